@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.20)
+project(sloshdock VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the simulator and solvers are only useful optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SLOSHDOCK_WITH_TORCH "Build the libtorch-based RL layer" ON)
+option(SLOSHDOCK_BUILD_TESTS "Build the unit tests" ON)
+option(SLOSHDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+if(SLOSHDOCK_WITH_TORCH)
+  find_package(Torch REQUIRED)
+endif()
+
+include(cmake/sloshdock_helpers.cmake)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+add_subdirectory(src/sloshdock/common)
+add_subdirectory(src/sloshdock/math)
+add_subdirectory(src/sloshdock/dynamics)
+add_subdirectory(apps)
+
+if(SLOSHDOCK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(SLOSHDOCK_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,6 @@
+file(GLOB sloshdock_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(source ${sloshdock_bench_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE sloshdock::dynamics benchmark::benchmark)
+endforeach()

@@ -1,0 +1,87 @@
+#include "sloshdock/dynamics/slosh/slosh_params.h"
+
+#include <cmath>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/slosh/slosh_damping.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
+
+namespace sloshdock::dynamics {
+
+SloshModelKind ParseSloshModelKind(const std::string& field, const std::string& text) {
+  if (text == "coupled") return SloshModelKind::kCoupled;
+  if (text == "rigid") return SloshModelKind::kRigid;
+  if (text == "frozen") return SloshModelKind::kFrozen;
+  throw InputError("field '" + field + "' = '" + text +
+                   "' is not allowed: allowed coupled, rigid, frozen");
+}
+
+const char* ToString(SloshModelKind kind) {
+  switch (kind) {
+    case SloshModelKind::kCoupled: return "coupled";
+    case SloshModelKind::kRigid: return "rigid";
+    case SloshModelKind::kFrozen: return "frozen";
+  }
+  return "?";
+}
+
+SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acceleration,
+                             const std::string& prefix) {
+  // Input ranges: a physical tank, liquid and fill.
+  RequireInRange(prefix + ".radius", spec.radius, 1e-3, 100.0);
+  RequireInOpenRange(prefix + ".fill", spec.fill, 0.0, 1.0);
+  RequirePositive(prefix + ".liquid_density", spec.liquid_density);
+  RequirePositive(prefix + ".liquid_viscosity", spec.liquid_viscosity);
+  RequirePositive(prefix + ".surface_tension", spec.surface_tension);
+  if (spec.damping_ratio >= 0.0 || !std::isfinite(spec.damping_ratio)) {
+    RequireInRange(prefix + ".damping_ratio", spec.damping_ratio, 0.0, 1.0);
+  }
+  if (spec.damping_reference_acceleration >= 0.0 ||
+      !std::isfinite(spec.damping_reference_acceleration)) {
+    RequirePositive(prefix + ".damping_reference_acceleration",
+                    spec.damping_reference_acceleration);
+  }
+
+  for (int i = 0; i < 3; ++i) {
+    RequireFinite(prefix + ".frozen_direction[" + std::to_string(i) + "]", spec.frozen_direction(i));
+  }
+  if (spec.frozen_direction.norm() < 1e-9) {
+    ThrowOutOfRange(prefix + ".frozen_direction (norm)", spec.frozen_direction.norm(), "> 0");
+  }
+
+  SloshParams params;
+  params.model = spec.model;
+  params.frozen_direction = spec.frozen_direction.normalized();
+  const double tank_volume = 4.0 / 3.0 * M_PI * spec.radius * spec.radius * spec.radius;
+  params.liquid_mass = spec.liquid_density * spec.fill * tank_volume;
+  params.fill_height = SphereFillHeight(spec.radius, spec.fill);
+
+  // First-mode pendulum from the reference table; a rigid liquid has no slosh mass.
+  const SpherePendulumTable& table = SpherePendulumTable::BuiltIn();
+  const double mass_fraction =
+      spec.model == SloshModelKind::kRigid ? 0.0 : table.SloshMassFraction(spec.fill);
+  params.slosh_mass = mass_fraction * params.liquid_mass;
+  params.fixed_mass = params.liquid_mass - params.slosh_mass;
+  params.pendulum_length = table.LengthOverRadius(spec.fill) * spec.radius;
+
+  // Damping: ratio from SP-106 (or the override) at a_ref, turned into a constant hinge coefficient.
+  params.reference_acceleration = spec.damping_reference_acceleration >= 0.0
+                                      ? spec.damping_reference_acceleration
+                                      : default_reference_acceleration;
+  RequirePositive(prefix + ".damping_reference_acceleration (automatic value)",
+                  params.reference_acceleration);
+  const double kinematic_viscosity = spec.liquid_viscosity / spec.liquid_density;
+  params.damping_ratio =
+      spec.damping_ratio >= 0.0
+          ? spec.damping_ratio
+          : SphereSloshDampingRatio(spec.radius, kinematic_viscosity, params.fill_height,
+                                    params.reference_acceleration);
+  const double omega_fixed_tank = std::sqrt(params.reference_acceleration / params.pendulum_length);
+  params.hinge_damping = 2.0 * params.damping_ratio * params.slosh_mass * params.pendulum_length *
+                         params.pendulum_length * omega_fixed_tank;
+  params.bond_number = spec.liquid_density * params.reference_acceleration * spec.radius *
+                       spec.radius / spec.surface_tension;
+  return params;
+}
+
+}  // namespace sloshdock::dynamics

@@ -1,0 +1,58 @@
+// Equivalent mechanical model of the liquid in a spherical tank, PHYSICS.md section 4:
+// a fixed mass m0 at the tank centre plus a slosh mass m1 on a spherical pendulum of length L1
+// hinged at the tank centre, with a viscous hinge torque of coefficient c opposing the
+// pendulum's motion relative to the tank.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+namespace sloshdock::dynamics {
+
+enum class SloshModelKind {
+  kCoupled,  // pendulum coupled to the hub (default)
+  kRigid,    // all liquid rigidly at the tank centre (no slosh), for ablations
+  kFrozen,   // slosh mass locked to the tank at its initial direction, for ablations
+};
+
+struct SloshSpec {
+  double radius = 0.5;               // tank radius R [m] (PHYSICS.md: R = 0.5 m assumption)
+  double fill = 0.5;                 // liquid volume / tank volume, in (0, 1) [-]
+  double liquid_density = 900.0;     // [kg/m^3]
+  double liquid_viscosity = 0.1;     // dynamic viscosity [Pa s]
+  double surface_tension = 0.03;     // [N/m]; used for the Bond number in summaries
+  SloshModelKind model = SloshModelKind::kCoupled;
+  // Damping ratio of the fixed-tank pendulum at the reference acceleration. Negative = from the
+  // SP-106 correlation (default).
+  double damping_ratio = -1.0;
+  // Apparent acceleration [m/s^2] at which the damping ratio is evaluated and converted into a
+  // hinge coefficient. Negative = the vehicle's single-axis full-thrust acceleration.
+  double damping_reference_acceleration = -1.0;
+  // kFrozen only: body-frame direction from the tank centre to the locked slosh mass [-].
+  Eigen::Vector3d frozen_direction = Eigen::Vector3d(-1.0, 0.0, 0.0);
+};
+
+// Derived, validated slosh parameters.
+struct SloshParams {
+  SloshModelKind model = SloshModelKind::kCoupled;
+  double liquid_mass = 0.0;          // m_L = rho fill (4/3) pi R^3 [kg]
+  double fixed_mass = 0.0;           // m0 at the tank centre [kg]
+  double slosh_mass = 0.0;           // m1 on the pendulum [kg] (0 for kRigid)
+  double pendulum_length = 0.0;      // L1 [m]
+  double fill_height = 0.0;          // liquid depth h [m]
+  double reference_acceleration = 0.0;  // a_ref [m/s^2]
+  double damping_ratio = 0.0;        // zeta at a_ref [-]
+  double hinge_damping = 0.0;        // c = 2 zeta m1 L1^2 sqrt(a_ref / L1) [N m s/rad]
+  double bond_number = 0.0;          // rho a_ref R^2 / sigma [-]
+  Eigen::Vector3d frozen_direction = Eigen::Vector3d(-1.0, 0.0, 0.0);  // unit, body (kFrozen)
+};
+
+// Builds the parameters; `default_reference_acceleration` [m/s^2] is used when the spec asks
+// for the automatic value. Throws InputError naming `prefix`.field on bad input.
+SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acceleration,
+                             const std::string& prefix);
+
+SloshModelKind ParseSloshModelKind(const std::string& field, const std::string& text);
+const char* ToString(SloshModelKind kind);
+
+}  // namespace sloshdock::dynamics

@@ -1,0 +1,71 @@
+// The 6-DOF docking tanker: a dry hub with a partially filled spherical tank and 12 on/off
+// thrusters, in the target's RSW frame (PHYSICS.md sections 1-4).
+//
+// TankerSpec is user-editable (YAML: configs/docking_fill*.yaml); BuildTankerModel validates it
+// once into an immutable TankerModel; the time-varying TankerState is separate (DESIGN rule 1).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "sloshdock/dynamics/orbit/orbit.h"
+#include "sloshdock/dynamics/slosh/slosh_params.h"
+#include "sloshdock/dynamics/thrusters/thruster_layout.h"
+
+namespace sloshdock::dynamics {
+
+// Mass properties and geometry of the dry spacecraft, body axes, origin at the dry CoM.
+struct TankerBodySpec {
+  double dry_mass = 250.0;                                        // M [kg]
+  Eigen::Vector3d dry_inertia = Eigen::Vector3d(100.0, 100.0, 150.0);  // principal moments [kg m^2]
+  Eigen::Vector3d tank_offset = Eigen::Vector3d(-0.3, 0.0, 0.0);  // tank centre b [m, body]
+  Eigen::Vector3d docking_port = Eigen::Vector3d(1.0, 0.0, 0.0);  // chaser port [m, body]
+};
+
+// How the commanded wrench reaches the hub.
+enum class ActuationKind {
+  kThrusters,  // PWM on/off thrusters with minimum impulse bit (the real vehicle)
+  kIdeal,      // the commanded wrench, constant over the step, unlimited (tests, ablations)
+};
+
+struct IntegratorSpec {
+  double control_step = 1.0;  // one control step, the PWM period [s]
+  double max_substep = 0.1;   // longest RK4 substep [s]
+};
+
+struct TankerSpec {
+  OrbitSpec orbit;
+  TankerBodySpec body;
+  SloshSpec slosh;
+  ThrusterSpec thrusters;
+  IntegratorSpec integrator;
+  ActuationKind actuation = ActuationKind::kThrusters;
+};
+
+ActuationKind ParseActuationKind(const std::string& field, const std::string& text);
+const char* ToString(ActuationKind kind);
+
+// Validated, immutable tanker model with the mass properties the equations of motion need.
+struct TankerModel {
+  TankerSpec spec;
+  OrbitModel orbit;
+  SloshParams slosh;
+  TankerThrusterLayout thrusters;
+
+  double dry_mass = 0.0;                               // M [kg]
+  Eigen::Matrix3d dry_inertia = Eigen::Matrix3d::Zero();  // about the dry CoM [kg m^2, body]
+  Eigen::Vector3d tank_offset = Eigen::Vector3d::Zero();  // hinge / tank centre b [m, body]
+  double total_mass = 0.0;                             // M + m_L [kg]
+  // The hub: dry body plus every liquid mass that moves rigidly with it, with the free
+  // pendulum's mass counted at its hinge (its offset L1 u enters through the coupling terms).
+  Eigen::Vector3d hub_first_moment = Eigen::Vector3d::Zero();  // sum m_k p_k [kg m, body]
+  Eigen::Matrix3d hub_inertia = Eigen::Matrix3d::Zero();       // about the dry CoM [kg m^2]
+  // Inverse of the hub's 6x6 mass matrix [[m I, -[h]x], [[h]x, I_hub]] (constant).
+  Eigen::Matrix<double, 6, 6> hub_mass_matrix_inverse = Eigen::Matrix<double, 6, 6>::Zero();
+  bool pendulum_free = false;  // kCoupled: the pendulum has its own two degrees of freedom
+};
+
+// Validates the spec and derives the model. Throws InputError naming the field on bad input.
+TankerModel BuildTankerModel(const TankerSpec& spec);
+
+}  // namespace sloshdock::dynamics
