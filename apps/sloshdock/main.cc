@@ -1,7 +1,25 @@
-// sloshdock command-line tool: a thin layer over the library (commands are added per issue).
+// sloshdock command-line tool. A thin layer over the library: each command parses its options,
+// calls the library and writes files. Bad input (InputError) is reported once, here, as one line.
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 
-int main() {
-  std::printf("sloshdock: command-line interface under construction\n");
+#include "commands.h"
+#include "sloshdock/common/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "sloshdock: spacecraft docking with a sloshing fuel tank (coupled 6-DOF simulator, "
+      "planar lab platform, MPC and RL controllers)"};
+  app.require_subcommand(1);
+  sloshdock::cli::RegisterSimulateCommand(&app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const sloshdock::InputError& e) {
+    std::fprintf(stderr, "sloshdock: error: %s\n", e.what());
+    return 2;
+  }
   return 0;
 }

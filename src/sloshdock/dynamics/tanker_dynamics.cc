@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "sloshdock/dynamics/attitude/attitude_kinematics.h"
 #include "sloshdock/math/rotation.h"
 
 // Derivation of the coupled equations (body components throughout; ' is the time derivative
@@ -104,11 +105,10 @@ void TankerDerivative(const TankerModel& model, const TankerVector& x, const Tan
   }
 
   // Kinematics and the orbit: the RSW frame turns at n about its z axis.
-  const Eigen::Vector3d frame_rate_body = body_to_rsw.transpose() * RswFrameRate(model.orbit);
   dx->segment<3>(0) = v;
   dx->segment<3>(3) = RelativeGravityAcceleration(model.orbit, x.segment<3>(0), v) +
                       body_to_rsw * a_body;
-  dx->segment<4>(6) = math::QuatDerivative(q, w - frame_rate_body);
+  dx->segment<4>(6) = AttitudeDerivative(q, body_to_rsw, w, model.orbit.mean_motion);
   dx->segment<3>(10) = alpha_body;
   if (model.pendulum_free) {
     dx->segment<3>(13) = (rod_rate - w).cross(u);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/attitude/attitude_kinematics.h"
 #include "sloshdock/math/rotation.h"
 #include "tanker_test_support.h"
 
@@ -289,7 +290,7 @@ TEST(TankerDynamics, AttitudeIsRelativeToTheRotatingRswFrame) {
   const TankerModel model = BuildTankerModel(spec);
   TankerState state;
   state.q_rsw_body = math::QuatFromAxisAngle(Eigen::Vector3d(0, 0, 1), 0.3);
-  state.w_body = state.q_rsw_body.conjugate() * RswFrameRate(model.orbit);
+  state.w_body = RswHoldingRate(state.q_rsw_body, model.orbit.mean_motion);
   const math::Quat q0 = state.q_rsw_body;
   RunConstantCommand(model, TankerWrench::Zero(), 1000, &state, nullptr);
   EXPECT_LT(math::AttitudeErrorAngle(q0, state.q_rsw_body), 1e-10);

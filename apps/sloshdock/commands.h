@@ -1,0 +1,15 @@
+// Registration of the CLI's commands; each runs inside CLI11's callback and throws
+// sloshdock::InputError on bad input.
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace sloshdock::cli {
+
+// `sloshdock simulate --config FILE [--out DIR]`: open-loop run of the tanker or the planar
+// platform, writing history.csv, summary.json and resolved_config.yaml.
+void RegisterSimulateCommand(CLI::App* app);
+
+}  // namespace sloshdock::cli

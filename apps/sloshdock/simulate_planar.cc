@@ -1,0 +1,157 @@
+#include "simulate_planar.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "sloshdock/common/atomic_file.h"
+#include "sloshdock/common/error.h"
+#include "sloshdock/common/rng.h"
+#include "sloshdock/dynamics/command_schedule.h"
+#include "sloshdock/dynamics/planar_platform_config.h"
+#include "sloshdock/dynamics/planar_platform_yaml.h"
+
+namespace sloshdock::cli {
+
+namespace {
+
+using dynamics::PlanarPlatformModel;
+using dynamics::PlanarPlatformState;
+using dynamics::PlanarStepOutput;
+
+constexpr double kDegree = M_PI / 180.0;
+
+std::string PlanarCsvHeader() {
+  std::string header =
+      "time,x,y,theta_deg,vx,vy,omega_deg_s,meas_x,meas_y,meas_theta_deg,meas_vx,meas_vy,"
+      "meas_omega_deg_s,cmd_fx,cmd_fy,cmd_mz,real_fx,real_fy,real_mz,saturated";
+  for (int i = 0; i < 8; ++i) header += fmt::format(",on_time_{}", i);
+  header += ",impulse_total,stable,on_floor\n";
+  return header;
+}
+
+}  // namespace
+
+void RunPlanarSimulation(const std::string& config_path, const std::string& out_dir,
+                         const ConfigNode& root) {
+  // Inputs: platform spec, simulation settings, initial state, schedule; no unknown keys.
+  dynamics::PlanarPlatformSpec spec;
+  dynamics::ReadPlanarPlatformSpec(root, &spec);
+  double duration = 60.0;
+  int seed = 1;
+  if (root.Has("simulation")) {
+    const ConfigNode simulation = root.Child("simulation");
+    simulation.Read("duration", &duration);
+    simulation.Read("seed", &seed);
+    std::string actuation = dynamics::ToString(spec.actuation);
+    simulation.ReadChoice("actuation", {"thrusters", "ideal"}, &actuation);
+    spec.actuation = dynamics::ParsePlanarActuation(simulation.PathOf("actuation"), actuation);
+  }
+  RequireInRange("simulation.duration", duration, spec.control_step, 1e6);
+  RequireInRange("simulation.seed", seed, 0, 2147483647);
+  dynamics::PlanarVector x0 = dynamics::PlanarVector::Zero();
+  dynamics::ReadPlanarInitialState(root, spec, &x0);
+  const dynamics::CommandSchedule schedule = dynamics::CommandSchedule::Read(root, "commands", 3);
+  root.RequireAllKeysUsed();
+  const PlanarPlatformModel model(spec);
+  CreateDirectories(out_dir);
+
+  // The run, with the lab's measurement drawn every control step as a controller would see it.
+  Rng rng(static_cast<std::uint64_t>(seed));
+  PlanarPlatformState state;
+  dynamics::ResetPlanarPlatformState(model, x0, &rng, &state);
+  const int steps = static_cast<int>(std::round(duration / spec.control_step));
+  const Eigen::VectorXd limits = model.layout().wrench_limit;
+  std::string csv = PlanarCsvHeader();
+  PlanarStepOutput out;
+  dynamics::PlanarMeasurement measurement;
+  double impulse_total = 0.0;
+  int saturated_steps = 0, substeps = 0, stable_steps = 0, completed = 0;
+  bool left_floor = false;
+  const auto wall_start = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) {
+    dynamics::MeasurePlanarPlatform(model, state, &rng, &measurement);
+    const Eigen::Vector3d command = schedule.WrenchAt(state.time, limits);
+    dynamics::StepPlanarPlatform(model, command, &state, &out);
+    if (out.non_finite) break;
+    ++completed;
+    impulse_total += out.impulse;
+    substeps += out.substeps;
+    saturated_steps += out.saturated ? 1 : 0;
+    const bool stable = dynamics::IsPlanarStable(model, state.x);
+    const bool on_floor = dynamics::IsOnFloor(model, state.x);
+    stable_steps += stable ? 1 : 0;
+    left_floor = left_floor || !on_floor;
+
+    fmt::memory_buffer row;
+    auto put = [&](double v) { fmt::format_to(std::back_inserter(row), "{:.10g},", v); };
+    put(state.time);
+    put(state.x(0));
+    put(state.x(1));
+    put(state.x(2) / kDegree);
+    put(state.x(3));
+    put(state.x(4));
+    put(state.x(5) / kDegree);
+    put(measurement.pose(0));
+    put(measurement.pose(1));
+    put(measurement.pose(2) / kDegree);
+    put(measurement.velocity(0));
+    put(measurement.velocity(1));
+    put(measurement.velocity(2) / kDegree);
+    for (int i = 0; i < 3; ++i) put(out.commanded_wrench_body(i));
+    for (int i = 0; i < 3; ++i) put(out.realised_wrench_body(i));
+    put(out.saturated ? 1.0 : 0.0);
+    for (int i = 0; i < 8; ++i) put(out.on_time(i));
+    put(impulse_total);
+    put(stable ? 1.0 : 0.0);
+    fmt::format_to(std::back_inserter(row), "{}\n", on_floor ? 1 : 0);
+    csv.append(row.data(), row.size());
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  // Outputs.
+  nlohmann::json summary;
+  summary["vehicle"] = "planar";
+  summary["config"] = config_path;
+  summary["status"] = out.non_finite ? "non_finite_state" : "completed";
+  summary["steps"] = completed;
+  summary["simulated_time_s"] = state.time;
+  summary["rk4_substeps"] = substeps;
+  summary["wall_time_s"] = wall;
+  summary["final_state"] = {{"position_m", {state.x(0), state.x(1)}},
+                            {"theta_deg", state.x(2) / kDegree},
+                            {"velocity_m_s", {state.x(3), state.x(4)}},
+                            {"omega_deg_s", state.x(5) / kDegree}};
+  summary["slope_acceleration_lab_m_s2"] = {state.slope_acceleration_lab.x(),
+                                            state.slope_acceleration_lab.y()};
+  summary["thruster_impulse_N_s"] = impulse_total;
+  summary["saturated_steps"] = saturated_steps;
+  summary["stable_at_end"] = dynamics::IsPlanarStable(model, state.x);
+  summary["stable_steps"] = stable_steps;
+  summary["left_floor"] = left_floor;
+  summary["seed"] = seed;
+  WriteFileAtomically(out_dir + "/history.csv", csv);
+  WriteFileAtomically(out_dir + "/summary.json", summary.dump(2) + "\n");
+  WriteFileAtomically(out_dir + "/resolved_config.yaml",
+                      "vehicle: planar\n" + dynamics::PlanarPlatformSpecToYaml(spec) +
+                          fmt::format("simulation:\n  duration: {}\n  seed: {}\n  actuation: {}\n",
+                                      duration, seed, dynamics::ToString(spec.actuation)));
+
+  std::printf("simulate: planar platform, %d steps of %g s (%g s simulated), seed %d\n",
+              completed, spec.control_step, state.time, seed);
+  std::printf("  final pose [%.4f m, %.4f m, %.2f deg], speed %.4f m/s, stable %s\n",
+              state.x(0), state.x(1), state.x(2) / kDegree, state.x.segment<2>(3).norm(),
+              summary["stable_at_end"].get<bool>() ? "yes" : "no");
+  std::printf("  thruster impulse %.3f N s, %d saturated steps\n", impulse_total, saturated_steps);
+  std::printf("  wrote %s/{history.csv,summary.json,resolved_config.yaml}\n", out_dir.c_str());
+  if (out.non_finite) {
+    throw InputError("the planar state became non-finite at t = " + FormatNumber(state.time) +
+                     " s; check the config's magnitudes");
+  }
+}
+
+}  // namespace sloshdock::cli

@@ -1,0 +1,75 @@
+// Speed of the coupled tanker dynamics (issue 2 acceptance 7): one control step of the
+// coupled model (1 s, 10 RK4 substeps, PWM thrusters), one bare RK4 substep, and the rigid-
+// liquid step as the in-process baseline.
+#include <benchmark/benchmark.h>
+
+#include "sloshdock/dynamics/rk4.h"
+#include "sloshdock/dynamics/tanker_step.h"
+
+namespace {
+
+using namespace sloshdock::dynamics;
+
+TankerState BenchState() {
+  TankerState state;
+  state.r_rsw = Eigen::Vector3d(10.0, -60.0, 2.0);
+  state.w_body = Eigen::Vector3d(0.01, -0.02, 0.03);
+  state.pendulum_direction_body = Eigen::Vector3d(-0.94, 0.34, 0.0).normalized();
+  return state;
+}
+
+TankerWrench BenchCommand() {
+  TankerWrench command;
+  command << 3.0, -1.0, 0.5, 0.2, -0.4, 0.1;  // a mixed wrench that fires several thrusters
+  return command;
+}
+
+void StepBenchmark(benchmark::State& bench, SloshModelKind slosh_model) {
+  TankerSpec spec;
+  spec.slosh.model = slosh_model;
+  const TankerModel model = BuildTankerModel(spec);
+  TankerState state = BenchState();
+  const TankerState start = state;
+  TankerStepOutput out;
+  long substeps = 0;
+  for (auto _ : bench) {
+    StepTanker(model, BenchCommand(), &state, &out);
+    substeps += out.substeps;
+    // Stay in the same regime: restart the episode every 1000 steps.
+    if (state.time > 1000.0) state = start;
+    benchmark::DoNotOptimize(state);
+  }
+  bench.counters["substeps_per_s"] =
+      benchmark::Counter(static_cast<double>(substeps), benchmark::Counter::kIsRate);
+}
+
+void BM_CoupledTankerControlStep(benchmark::State& bench) {
+  StepBenchmark(bench, SloshModelKind::kCoupled);
+}
+BENCHMARK(BM_CoupledTankerControlStep);
+
+void BM_RigidLiquidTankerControlStep(benchmark::State& bench) {
+  StepBenchmark(bench, SloshModelKind::kRigid);
+}
+BENCHMARK(BM_RigidLiquidTankerControlStep);
+
+// One RK4 substep of the coupled equations (four derivative evaluations and the projection).
+void BM_CoupledTankerRk4Substep(benchmark::State& bench) {
+  TankerSpec spec;
+  const TankerModel model = BuildTankerModel(spec);
+  TankerVector x = PackTankerState(BenchState());
+  const TankerWrench wrench = BenchCommand();
+  for (auto _ : bench) {
+    Rk4Step(&x, 0.1, [&](const TankerVector& s, TankerVector* dx) {
+      TankerDerivative(model, s, wrench, dx, nullptr);
+    });
+    ProjectTankerConstraints(model, &x);
+    benchmark::DoNotOptimize(x);
+  }
+  bench.SetItemsProcessed(bench.iterations());
+}
+BENCHMARK(BM_CoupledTankerRk4Substep);
+
+}  // namespace
+
+BENCHMARK_MAIN();
