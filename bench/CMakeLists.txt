@@ -2,5 +2,5 @@ file(GLOB sloshdock_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 foreach(source ${sloshdock_bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE sloshdock::dynamics benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE sloshdock::mpc benchmark::benchmark)
 endforeach()

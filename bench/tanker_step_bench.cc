@@ -3,8 +3,23 @@
 // liquid step as the in-process baseline.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
 #include "sloshdock/dynamics/rk4.h"
 #include "sloshdock/dynamics/tanker_step.h"
+
+// Heap allocations in this program, to show that a step allocates nothing (DESIGN rule 1).
+static std::atomic<long> g_allocations{0};
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -32,6 +47,7 @@ void StepBenchmark(benchmark::State& bench, SloshModelKind slosh_model) {
   const TankerState start = state;
   TankerStepOutput out;
   long substeps = 0;
+  const long allocations_before = g_allocations.load();
   for (auto _ : bench) {
     StepTanker(model, BenchCommand(), &state, &out);
     substeps += out.substeps;
@@ -41,6 +57,9 @@ void StepBenchmark(benchmark::State& bench, SloshModelKind slosh_model) {
   }
   bench.counters["substeps_per_s"] =
       benchmark::Counter(static_cast<double>(substeps), benchmark::Counter::kIsRate);
+  bench.counters["allocations_per_step"] = benchmark::Counter(
+      static_cast<double>(g_allocations.load() - allocations_before),
+      benchmark::Counter::kAvgIterations);
 }
 
 void BM_CoupledTankerControlStep(benchmark::State& bench) {

@@ -18,6 +18,7 @@ endfunction()
 sloshdock_folder_tests(sloshdock/common sloshdock::common)
 sloshdock_folder_tests(sloshdock/math sloshdock::math)
 sloshdock_folder_tests(sloshdock/dynamics sloshdock::dynamics)
+sloshdock_folder_tests(sloshdock/mpc sloshdock::mpc)
 # The CLI, run as a program (tests/apps mirrors apps/).
 sloshdock_folder_tests(apps sloshdock::common)
 if(TARGET sloshdock_apps_tests)

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "commands.h"
-#include "sloshdock/common/atomic_file.h"
+#include "sloshdock/common/file_io.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/dynamics/command_schedule.h"

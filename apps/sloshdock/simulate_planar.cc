@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "sloshdock/common/atomic_file.h"
+#include "sloshdock/common/file_io.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/command_schedule.h"

@@ -3,10 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/file_io.h"
 
 namespace sloshdock {
 
@@ -78,11 +77,7 @@ ConfigNode ConfigNode::Parse(const std::string& text, const std::string& origin)
 }
 
 ConfigNode ConfigNode::LoadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("config file '" + path + "' cannot be opened (missing or unreadable)");
-  std::stringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path);
+  return Parse(ReadTextFile(path, "config file"), path);
 }
 
 std::string ConfigNode::PathOf(const std::string& key) const { return JoinPath(path_, key); }

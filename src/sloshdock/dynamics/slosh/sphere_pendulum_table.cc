@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/file_io.h"
 
 namespace sloshdock::embedded {
 extern const char* const kSpherePendulumFirstModeCsv;
@@ -68,11 +68,7 @@ SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
 }
 
 SpherePendulumTable SpherePendulumTable::LoadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("slosh table '" + path + "' cannot be opened (missing or unreadable)");
-  std::stringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path);
+  return Parse(ReadTextFile(path, "slosh table"), path);
 }
 
 double SpherePendulumTable::Interpolate(double volume_fraction,

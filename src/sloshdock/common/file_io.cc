@@ -1,8 +1,9 @@
-#include "sloshdock/common/atomic_file.h"
+#include "sloshdock/common/file_io.h"
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "sloshdock/common/error.h"
 
@@ -21,6 +22,14 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
     std::remove(temporary.c_str());
     throw InputError("cannot move '" + temporary + "' to output file '" + path + "'");
   }
+}
+
+std::string ReadTextFile(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(what + " '" + path + "' cannot be opened (missing or unreadable)");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 void CreateDirectories(const std::string& path) {
