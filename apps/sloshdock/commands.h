@@ -12,4 +12,11 @@ namespace sloshdock::cli {
 // platform, writing history.csv, summary.json and resolved_config.yaml.
 void RegisterSimulateCommand(CLI::App* app);
 
+// `sloshdock plan --config FILE [--out DIR]`: one MPC plan from the config's initial state.
+void RegisterPlanCommand(CLI::App* app);
+
+// `sloshdock dock --controller mpc --config FILE [--fill F[,F...]] [--seed S] [--episodes N]`:
+// closed-loop docking episodes on the coupled slosh simulator with the metrics of PHYSICS.md 5.
+void RegisterDockCommand(CLI::App* app);
+
 }  // namespace sloshdock::cli

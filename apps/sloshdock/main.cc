@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
       "planar lab platform, MPC and RL controllers)"};
   app.require_subcommand(1);
   sloshdock::cli::RegisterSimulateCommand(&app);
+  sloshdock::cli::RegisterPlanCommand(&app);
+  sloshdock::cli::RegisterDockCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

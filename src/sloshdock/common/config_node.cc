@@ -217,4 +217,8 @@ void ConfigNode::RequireAllKeysUsed() const {
   }
 }
 
+std::string YamlList(const Eigen::Vector3d& v) {
+  return "[" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + "]";
+}
+
 }  // namespace sloshdock

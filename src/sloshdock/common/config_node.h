@@ -67,4 +67,7 @@ class ConfigNode {
   std::string path_;
 };
 
+// Formats a vector as a YAML flow list with round-trip precision: "[1, -0.5, 2]".
+std::string YamlList(const Eigen::Vector3d& v);
+
 }  // namespace sloshdock

@@ -128,12 +128,7 @@ void ReadTankerInitialState(const ConfigNode& root, TankerState* state) {
 std::string TankerSpecToYaml(const TankerSpec& spec) {
   std::ostringstream out;
   out.precision(17);
-  auto vec = [&](const Eigen::Vector3d& v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
-    return s.str();
-  };
+  auto vec = [](const Eigen::Vector3d& v) { return YamlList(v); };
   auto number_or_auto = [&](double v) { return v < 0.0 ? std::string("auto") : FormatNumber(v); };
   out << "orbit:\n"
       << "  altitude: " << spec.orbit.altitude << "\n"

@@ -1,0 +1,27 @@
+#include "docking_setup.h"
+
+namespace sloshdock::cli {
+
+DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fill) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  DockingSetup setup;
+  std::string vehicle = "tanker";
+  root.ReadChoice("vehicle", {"tanker"}, &vehicle);
+  dynamics::ReadTankerSpec(root, &setup.tanker);
+  if (fill) setup.tanker.slosh.fill = *fill;
+  dynamics::ReadDockingScenarioSpec(root, &setup.scenario);
+  mpc::ReadMpcSpec(root, &setup.mpc);
+  mpc::ReadAttitudeTrackerSpec(root, &setup.attitude);
+  setup.has_initial_state = root.Has("initial_state");
+  dynamics::ReadTankerInitialState(root, &setup.initial_state);
+  root.RequireAllKeysUsed();
+  return setup;
+}
+
+std::string DockingSetupToYaml(const DockingSetup& setup) {
+  return "vehicle: tanker\n" + dynamics::TankerSpecToYaml(setup.tanker) +
+         dynamics::DockingScenarioSpecToYaml(setup.scenario) +
+         mpc::MpcSpecToYaml(setup.mpc, setup.attitude);
+}
+
+}  // namespace sloshdock::cli

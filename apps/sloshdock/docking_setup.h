@@ -1,0 +1,30 @@
+// The parts of a docking config shared by `plan` and `dock`: vehicle, scenario, MPC and
+// attitude-tracker settings, read and validated from one YAML file.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "sloshdock/common/config_node.h"
+#include "sloshdock/dynamics/docking_scenario.h"
+#include "sloshdock/dynamics/tanker_config.h"
+#include "sloshdock/mpc/mpc_spec.h"
+
+namespace sloshdock::cli {
+
+struct DockingSetup {
+  dynamics::TankerSpec tanker;
+  dynamics::DockingScenarioSpec scenario;
+  mpc::MpcSpec mpc;
+  mpc::AttitudeTrackerSpec attitude;
+  bool has_initial_state = false;
+  dynamics::TankerState initial_state;  // from `initial_state` when present
+};
+
+// Reads `path`; `fill` overrides tank.fill when given. Unknown keys are rejected.
+DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fill);
+
+// The resolved config (every field) as YAML.
+std::string DockingSetupToYaml(const DockingSetup& setup);
+
+}  // namespace sloshdock::cli

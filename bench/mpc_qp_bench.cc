@@ -1,0 +1,134 @@
+// Docking-QP solve times (issue 3 acceptance 2): our Riccati interior point against Ipopt on
+// the same problems, one core. Cold: the 200 docking QPs of MakeDockingQpSamples (every
+// constraint type active somewhere). Warm: the re-plans of a closed-loop MPC run on the coupled
+// slosh simulator, each warm-started from the previous solution shifted by one stage.
+// Counters: median and 95th-percentile solve time [ms] and median iterations over the problems.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "sloshdock/mpc/docking_qp_samples.h"
+#include "sloshdock/mpc/ipopt_qp_solver.h"
+#include "sloshdock/mpc/riccati_ipm_solver.h"
+
+namespace {
+
+using namespace sloshdock::mpc;
+
+const std::vector<DockingQpSample>& Samples(int horizon) {
+  static std::vector<DockingQpSample> n50 = MakeDockingQpSamples(200, 50, 2.0, 77);
+  static std::vector<DockingQpSample> n100 = MakeDockingQpSamples(200, 100, 2.0, 77);
+  return horizon == 50 ? n50 : n100;
+}
+
+const std::vector<DockingQp>& ClosedLoop(int horizon) {
+  static std::vector<DockingQp> n50 = MakeClosedLoopDockingQps(200, 50, 5);
+  static std::vector<DockingQp> n100 = MakeClosedLoopDockingQps(200, 100, 5);
+  return horizon == 50 ? n50 : n100;
+}
+
+double Percentile(std::vector<double> values, double fraction) {
+  std::sort(values.begin(), values.end());
+  const std::size_t index = static_cast<std::size_t>(fraction * (values.size() - 1) + 0.5);
+  return values[index];
+}
+
+void Report(benchmark::State& state, const std::vector<double>& ms, const std::vector<double>& iterations,
+            int failures) {
+  state.counters["median_ms"] = Percentile(ms, 0.5);
+  state.counters["p95_ms"] = Percentile(ms, 0.95);
+  state.counters["median_iterations"] = Percentile(iterations, 0.5);
+  state.counters["problems"] = static_cast<double>(ms.size());
+  state.counters["not_solved"] = failures;
+}
+
+// Times Setup-free solves: the solver is set up once per problem outside the timed region for
+// cold runs (Setup allocates; an MPC does it once), and the timed part is UpdateProblem + Solve.
+template <typename Solver, typename Settings>
+void Cold(benchmark::State& state, const Settings& settings) {
+  const int horizon = static_cast<int>(state.range(0));
+  const auto& samples = Samples(horizon);
+  std::vector<double> ms, iterations;
+  int failures = 0;
+  for (auto _ : state) {
+    ms.clear();
+    iterations.clear();
+    failures = 0;
+    double total = 0.0;
+    for (const DockingQpSample& sample : samples) {
+      Solver solver;
+      solver.Setup(sample.qp, settings);
+      const auto start = std::chrono::steady_clock::now();
+      solver.UpdateProblem(sample.qp);
+      const QpResult result = solver.Solve();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      total += seconds;
+      ms.push_back(1e3 * seconds);
+      iterations.push_back(result.iterations);
+      failures += result.status == QpStatus::kSolved ? 0 : 1;
+    }
+    state.SetIterationTime(total);
+  }
+  Report(state, ms, iterations, failures);
+}
+
+template <typename Solver, typename Settings>
+void Warm(benchmark::State& state, Settings settings, bool warm) {
+  const int horizon = static_cast<int>(state.range(0));
+  const auto& sequence = ClosedLoop(horizon);
+  std::vector<double> ms, iterations;
+  int failures = 0;
+  for (auto _ : state) {
+    ms.clear();
+    iterations.clear();
+    failures = 0;
+    double total = 0.0;
+    Solver solver;
+    solver.Setup(sequence[0], settings);
+    solver.Solve();
+    OcpQpSolution<6, 3> shifted;
+    for (std::size_t i = 1; i < sequence.size(); ++i) {
+      const auto start = std::chrono::steady_clock::now();
+      if (warm) ShiftSolution(solver.solution(), &shifted);
+      solver.UpdateProblem(sequence[i]);
+      if (warm) solver.WarmStart(shifted);
+      const QpResult result = solver.Solve();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      total += seconds;
+      ms.push_back(1e3 * seconds);
+      iterations.push_back(result.iterations);
+      failures += result.status == QpStatus::kSolved ? 0 : 1;
+    }
+    state.SetIterationTime(total);
+  }
+  Report(state, ms, iterations, failures);
+}
+
+IpoptQpSettings IpoptBaseline(bool warm) {
+  IpoptQpSettings settings;  // the "tuned" settings of reference/qp-bench.md
+  settings.tolerance = 1e-9;
+  settings.warm_start = warm;
+  return settings;
+}
+
+void BM_RiccatiCold(benchmark::State& s) { Cold<RiccatiIpmSolver<6, 3>>(s, IpmSettings()); }
+void BM_IpoptCold(benchmark::State& s) { Cold<IpoptOcpQpSolver<6, 3>>(s, IpoptBaseline(false)); }
+void BM_RiccatiClosedLoopCold(benchmark::State& s) { Warm<RiccatiIpmSolver<6, 3>>(s, IpmSettings(), false); }
+void BM_RiccatiClosedLoopWarm(benchmark::State& s) { Warm<RiccatiIpmSolver<6, 3>>(s, IpmSettings(), true); }
+void BM_IpoptClosedLoopCold(benchmark::State& s) { Warm<IpoptOcpQpSolver<6, 3>>(s, IpoptBaseline(false), false); }
+void BM_IpoptClosedLoopWarm(benchmark::State& s) { Warm<IpoptOcpQpSolver<6, 3>>(s, IpoptBaseline(true), true); }
+
+BENCHMARK(BM_RiccatiCold)->Arg(50)->Arg(100)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IpoptCold)->Arg(50)->Arg(100)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RiccatiClosedLoopCold)->Arg(50)->Arg(100)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RiccatiClosedLoopWarm)->Arg(50)->Arg(100)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IpoptClosedLoopCold)->Arg(50)->Arg(100)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IpoptClosedLoopWarm)->Arg(50)->Arg(100)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,47 @@
+#include "sloshdock/mpc/cw_discretization.h"
+
+#include <cmath>
+
+namespace sloshdock::mpc {
+
+CwContinuous CwContinuousModel(double n, double mass) {
+  CwContinuous model;
+  model.A.block<3, 3>(0, 3).setIdentity();
+  model.A(3, 0) = 3.0 * n * n;
+  model.A(3, 4) = 2.0 * n;
+  model.A(4, 3) = -2.0 * n;
+  model.A(5, 2) = -n * n;
+  model.B.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity() / mass;
+  return model;
+}
+
+Eigen::MatrixXd MatrixExponential(const Eigen::MatrixXd& m) {
+  // Scale so that ||M / 2^s|| <= 0.5, sum the series to machine precision, square back.
+  const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
+  int squarings = 0;
+  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
+  const Eigen::MatrixXd scaled = m / std::ldexp(1.0, squarings);
+  Eigen::MatrixXd result = Eigen::MatrixXd::Identity(m.rows(), m.cols());
+  Eigen::MatrixXd term = result;
+  for (int k = 1; k <= 30; ++k) {
+    term = term * scaled / static_cast<double>(k);
+    result += term;
+    if (term.cwiseAbs().maxCoeff() <= 1e-18 * result.cwiseAbs().maxCoeff()) break;
+  }
+  for (int i = 0; i < squarings; ++i) result = result * result;
+  return result;
+}
+
+CwDiscrete DiscretizeCw(double n, double mass, double dt) {
+  const CwContinuous c = CwContinuousModel(n, mass);
+  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(9, 9);
+  augmented.topLeftCorner(6, 6) = c.A * dt;
+  augmented.topRightCorner(6, 3) = c.B * dt;
+  const Eigen::MatrixXd e = MatrixExponential(augmented);
+  CwDiscrete d;
+  d.A = e.topLeftCorner(6, 6);
+  d.B = e.topRightCorner(6, 3);
+  return d;
+}
+
+}  // namespace sloshdock::mpc

@@ -1,0 +1,144 @@
+#include "sloshdock/mpc/mpc_planner.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sloshdock::mpc {
+
+MpcPlanner::MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario,
+                       double mass, double mean_motion)
+    : spec_(spec), builder_(spec, scenario, mass, mean_motion) {
+  ValidateMpcSpec(spec);
+}
+
+bool MpcPlanner::ReplanDue(double t) const {
+  return !plan_.valid || t - last_plan_time_ >= spec_.replan_period - 1e-9;
+}
+
+void MpcPlanner::LinearisationPositions(double t, const Vector6& s,
+                                        std::vector<Eigen::Vector3d>* out) const {
+  const int N = spec_.horizon;
+  out->assign(N + 1, s.head<3>());
+  if (!plan_.valid) return;
+  for (int k = 0; k <= N; ++k) {
+    const double stage_time = t + k * spec_.stage_dt - plan_.start_time;
+    const int index = std::clamp(static_cast<int>(std::lround(stage_time / spec_.stage_dt)), 0, N);
+    (*out)[k] = plan_.states[index].head<3>();
+  }
+}
+
+QpResult MpcPlanner::SolveQp(bool warm) {
+  QpResult result;
+  if (spec_.backend == QpBackend::kRiccatiIpm) {
+    if (!solver_ready_) {
+      IpmSettings settings;
+      settings.tolerance = spec_.solver_tolerance;
+      settings.max_iterations = spec_.max_iterations;
+      result = riccati_.Setup(qp_, settings);
+      if (result.status == QpStatus::kInvalidInput) return result;
+      solver_ready_ = true;
+    } else {
+      riccati_.UpdateProblem(qp_);
+    }
+    if (warm) riccati_.WarmStart(warm_start_);
+    result = riccati_.Solve();
+    last_solution_ = riccati_.solution();
+  } else {
+    if (!solver_ready_) {
+      IpoptQpSettings settings;
+      settings.tolerance = spec_.solver_tolerance;
+      settings.max_iterations = std::max(spec_.max_iterations, 200);
+      result = ipopt_.Setup(qp_, settings);
+      if (result.status == QpStatus::kInvalidInput) return result;
+      solver_ready_ = true;
+    } else {
+      ipopt_.UpdateProblem(qp_);
+    }
+    if (warm) ipopt_.WarmStart(warm_start_);
+    result = ipopt_.Solve();
+    last_solution_ = ipopt_.solution();
+  }
+  ++stats_.qp_solves;
+  stats_.total_iterations += result.iterations;
+  stats_.total_solve_time_s += result.solve_time_s;
+  return result;
+}
+
+void MpcPlanner::StoreSolution(double t, const DockingQpSolution& solution) {
+  plan_.start_time = t;
+  plan_.stage_dt = spec_.stage_dt;
+  plan_.states.assign(solution.x.begin(), solution.x.end());
+  plan_.forces.assign(solution.u.begin(), solution.u.end());
+  plan_.valid = true;
+}
+
+const QpResult& MpcPlanner::Plan(double t, const Vector6& s) {
+  ++stats_.plans;
+  const bool first = !plan_.valid;
+  // Warm start from the previous solution shifted to the new stage times.
+  const int shift = first ? 0
+                          : static_cast<int>(std::lround((t - plan_.start_time) / spec_.stage_dt));
+  DockingQpSolution accepted = last_solution_;
+  if (!first) {
+    warm_start_ = accepted;
+    for (int k = 0; k < shift; ++k) ShiftSolution(warm_start_, &warm_start_);
+  }
+
+  // The first plan re-convexifies about its own solution a few times.
+  const int rounds = first ? spec_.initial_rounds : 1;
+  for (int round = 0; round < rounds; ++round) {
+    LinearisationPositions(t, s, &positions_);
+    builder_.Build(s, positions_, t, &qp_);
+    const bool warm = !first || round > 0;
+    if (first && round > 0) warm_start_ = last_solution_;
+    plan_.result = SolveQp(warm);
+    const bool usable = plan_.result.status == QpStatus::kSolved ||
+                        plan_.result.status == QpStatus::kInaccurate;
+    if (!usable) {
+      ++stats_.failures;
+      // Keep the last accepted plan (it is defined in absolute time) and its solution.
+      last_solution_ = accepted;
+      return plan_.result;
+    }
+    stats_.max_slack = std::max(stats_.max_slack, plan_.result.max_slack);
+    accepted = last_solution_;
+    StoreSolution(t, last_solution_);
+  }
+  last_plan_time_ = t;
+  return plan_.result;
+}
+
+Eigen::Vector3d MpcPlanner::Force(double t) const {
+  if (!plan_.valid) return Eigen::Vector3d::Zero();
+  const int N = static_cast<int>(plan_.forces.size());
+  const int stage = std::clamp(static_cast<int>(std::floor((t - plan_.start_time) / plan_.stage_dt + 1e-9)),
+                               0, N - 1);
+  return plan_.forces[stage];
+}
+
+void MpcPlanner::Reference(double t, Vector6* s_hat, Vector6* s_hat_dot) const {
+  if (!plan_.valid) {
+    s_hat->setZero();
+    s_hat_dot->setZero();
+    return;
+  }
+  const int N = static_cast<int>(plan_.forces.size());
+  const double elapsed = t - plan_.start_time;
+  const int stage = std::clamp(static_cast<int>(std::floor(elapsed / plan_.stage_dt + 1e-9)), 0, N - 1);
+  const double tau = std::clamp(elapsed - stage * plan_.stage_dt, 0.0, plan_.stage_dt * (N - stage));
+  const CwContinuous& c = builder_.continuous_model();
+  const Eigen::Vector3d& u = plan_.forces[stage];
+  if (tau <= 0.0) {
+    *s_hat = plan_.states[stage];
+  } else {
+    // Exact ZOH propagation from the stage start over tau.
+    Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(9, 9);
+    augmented.topLeftCorner(6, 6) = c.A * tau;
+    augmented.topRightCorner(6, 3) = c.B * tau;
+    const Eigen::MatrixXd e = MatrixExponential(augmented);
+    *s_hat = e.topLeftCorner(6, 6) * plan_.states[stage] + e.topRightCorner(6, 3) * u;
+  }
+  *s_hat_dot = c.A * (*s_hat) + c.B * u;
+}
+
+}  // namespace sloshdock::mpc

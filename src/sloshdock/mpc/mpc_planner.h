@@ -1,0 +1,77 @@
+// Receding-horizon (or shrinking-horizon) MPC docking planner: re-plans the docking QP every
+// replan_period from the measured state, warm-started from the previous plan, and provides
+// the reference trajectory s_hat(t), s_hat'(t) on any time grid (needed by the RL-MPC reward,
+// paper eq. 16) and the planned force.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "sloshdock/mpc/docking_qp.h"
+#include "sloshdock/mpc/ipopt_qp_solver.h"
+#include "sloshdock/mpc/riccati_ipm_solver.h"
+
+namespace sloshdock::mpc {
+
+struct MpcPlan {
+  double start_time = 0.0;              // time of stage 0 [s]
+  double stage_dt = 0.0;                // [s]
+  std::vector<Vector6> states;          // s_k, k = 0..N (dry CoM [r, v], RSW)
+  std::vector<Eigen::Vector3d> forces;  // u_k, k = 0..N-1 [N, RSW]
+  QpResult result;                      // of the last solve
+  bool valid = false;                   // a usable plan exists
+};
+
+// Counters over the planner's life.
+struct MpcPlannerStats {
+  int plans = 0;               // Plan() calls
+  int qp_solves = 0;           // QP solves (several per plan on the first one)
+  int failures = 0;            // solves whose status was not solved / inaccurate
+  long total_iterations = 0;
+  double total_solve_time_s = 0.0;
+  double max_slack = 0.0;      // largest soft-constraint slack any accepted plan used
+};
+
+class MpcPlanner {
+ public:
+  // mass [kg] of the vehicle with rigid liquid, mean_motion [rad/s].
+  MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario, double mass,
+             double mean_motion);
+
+  // Plans from state s (dry CoM [r, v], RSW) at time t [s]. Returns the last QP result; on a
+  // failed solve the previous plan is kept (shifted in time) and the failure is counted.
+  const QpResult& Plan(double t, const Vector6& s);
+  // True when no plan exists or replan_period has passed since the last plan.
+  bool ReplanDue(double t) const;
+  // Planned force at time t [N, RSW] (zero without a plan; the last stage's beyond it).
+  Eigen::Vector3d Force(double t) const;
+  // Reference state and its time derivative at time t (exact CW propagation inside a stage).
+  void Reference(double t, Vector6* s_hat, Vector6* s_hat_dot) const;
+
+  const MpcPlan& plan() const { return plan_; }
+  const MpcPlannerStats& stats() const { return stats_; }
+  const DockingQp& last_qp() const { return qp_; }
+  const DockingQpBuilder& builder() const { return builder_; }
+
+ private:
+  QpResult SolveQp(bool warm);
+  void StoreSolution(double t, const DockingQpSolution& solution);
+  // The linearisation positions for a plan at time t: the previous plan at the new stage
+  // times, or the current position everywhere for the first plan.
+  void LinearisationPositions(double t, const Vector6& s, std::vector<Eigen::Vector3d>* out) const;
+
+  MpcSpec spec_;
+  DockingQpBuilder builder_;
+  DockingQp qp_;
+  DockingQpSolution warm_start_;
+  RiccatiIpmSolver<6, 3> riccati_;
+  IpoptOcpQpSolver<6, 3> ipopt_;
+  bool solver_ready_ = false;
+  MpcPlan plan_;
+  DockingQpSolution last_solution_;
+  MpcPlannerStats stats_;
+  double last_plan_time_ = -1e300;
+  std::vector<Eigen::Vector3d> positions_;
+};
+
+}  // namespace sloshdock::mpc
