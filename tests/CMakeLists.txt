@@ -1,18 +1,31 @@
 # One test program per folder, mirroring src/sloshdock/<folder> (and apps/); every *_test.cc in
 # the folder is part of it (globbed so that new tests need no edit here).
-function(sloshdock_folder_tests folder)
-  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
-  if(NOT sources)
-    return()
-  endif()
-  get_filename_component(name ${folder} NAME)
-  set(target sloshdock_${name}_tests)
-  add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+# Files named *_long_test.cc (slow checks: long training, 1000-run Monte Carlo) go into a second
+# program whose tests carry the label "long", which scripts/test skips unless asked.
+function(sloshdock_test_program target label)
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE ${SLOSHDOCK_TEST_LIBRARIES} GTest::gtest GTest::gtest_main
+    GTest::gmock)
   target_compile_definitions(${target} PRIVATE
     SLOSHDOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SLOSHDOCK_CLI_PATH="$<TARGET_FILE:sloshdock>")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+endfunction()
+
+function(sloshdock_folder_tests folder)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  file(GLOB_RECURSE long_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_long_test.cc)
+  if(long_sources)
+    list(REMOVE_ITEM sources ${long_sources})
+  endif()
+  get_filename_component(name ${folder} NAME)
+  set(SLOSHDOCK_TEST_LIBRARIES ${ARGN})
+  if(sources)
+    sloshdock_test_program(sloshdock_${name}_tests ${name} ${sources})
+  endif()
+  if(long_sources)
+    sloshdock_test_program(sloshdock_${name}_long_tests long ${long_sources})
+  endif()
 endfunction()
 
 sloshdock_folder_tests(sloshdock/common sloshdock::common)

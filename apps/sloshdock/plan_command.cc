@@ -28,6 +28,15 @@ void RunPlan(const PlanOptions& options) {
   mpc::MpcPlanner planner(setup.mpc, setup.scenario, model.total_mass, model.orbit.mean_motion);
   mpc::Vector6 s0;
   s0 << setup.initial_state.r_rsw, setup.initial_state.v_rsw;
+  // A start outside the constraints is planned from (the rows are soft), and said so.
+  const dynamics::DockingViolation start_violation =
+      dynamics::ComputeDockingViolation(setup.scenario, setup.initial_state);
+  if (start_violation.Max() > 0.0) {
+    std::fprintf(stderr,
+                 "plan: warning: the initial state violates the scenario constraints (zone %.3g m, "
+                 "keep-out %.3g m, speed %.3g m/s); the plan recovers through slack\n",
+                 start_violation.zone, start_violation.keep_out, start_violation.speed);
+  }
   const mpc::QpResult& result = planner.Plan(0.0, s0);
   const mpc::MpcPlan& plan = planner.plan();
   CreateDirectories(options.out_dir);
@@ -65,6 +74,9 @@ void RunPlan(const PlanOptions& options) {
   summary["max_slack"] = result.max_slack;
   summary["soft_constraint_violation"] = soft_violation;
   summary["hard_constraint_violation"] = hard_violation;
+  summary["initial_state_violation"] = {{"zone_m", start_violation.zone},
+                                        {"keep_out_m", start_violation.keep_out},
+                                        {"speed_m_s", start_violation.speed}};
   summary["horizon"] = setup.mpc.horizon;
   summary["stage_dt_s"] = setup.mpc.stage_dt;
   WriteFileAtomically(options.out_dir + "/plan.csv", csv);

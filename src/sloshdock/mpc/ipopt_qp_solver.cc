@@ -229,8 +229,7 @@ class IpoptQpEngine {
       qp_.Restore(main_point);
       return status;
     }
-    status = second;
-    return status;
+    return second;
   }
 
  private:
@@ -796,7 +795,6 @@ void IpoptOcpQpSolver<NX, NU>::FillResiduals(QpResult* result) const {
 
 template <int NX, int NU>
 QpResult IpoptOcpQpSolver<NX, NU>::Solve() {
-  SLOSHDOCK_ASSERT(is_setup_, "IpoptOcpQpSolver::Solve before a successful Setup");
   const auto start_time = std::chrono::steady_clock::now();
   QpResult result;
   auto finish = [&]() {
@@ -805,9 +803,9 @@ QpResult IpoptOcpQpSolver<NX, NU>::Solve() {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
     return result;
   };
-  if (!invalid_.empty()) {
+  if (!is_setup_ || !invalid_.empty()) {
     result.status = QpStatus::kInvalidInput;
-    result.message = invalid_;
+    result.message = is_setup_ ? invalid_ : "Solve() without a successful Setup()";
     return finish();
   }
 

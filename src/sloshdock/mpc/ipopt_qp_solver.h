@@ -14,13 +14,15 @@
 //
 // Multipliers follow ocp_qp.h: pi_k is Ipopt's multiplier of the k-th dynamics equality
 // (Ipopt's Lagrangian is f + lambda' g - z_L' x + z_U' x), lam_upper = max(lambda, 0) and
-// lam_lower = max(-lambda, 0) of a row, and lam_u_lower/upper are Ipopt's z_L/z_U of u.
+// lam_lower = max(-lambda, 0) of a row, and lam_u_lower/upper are Ipopt's z_L/z_U of u. Ipopt
+// treats fixed inputs (u_lower == u_upper) as parameters without bound multipliers; theirs are
+// recovered from stationarity in u.
 //
 // Setup() allocates the Ipopt application and the NLP; Solve() reuses both. Solve() after an
 // UpdateProblem() that keeps the Ipopt structure (sizes, which bounds are finite, which rows are
 // equalities, soft or constant) re-optimises with warm_start_same_structure; otherwise it
-// rebuilds Ipopt's structure. Not thread-safe (MUMPS sequential): one solver per thread at most
-// and no two solvers solving at the same time.
+// rebuilds Ipopt's structure. Do not run two solvers concurrently: Debian's sequential MUMPS is
+// not known to be thread-safe.
 #pragma once
 
 #include <memory>
@@ -78,7 +80,7 @@ class IpoptOcpQpSolver {
   // has no line search, hence no restoration phase and no infeasibility detection: when it
   // stops without a verdict (iteration cap, tiny steps, step failure, divergence, acceptable
   // level only), standard Ipopt (filter line search) solves once more, cold, with the rest of
-  // max_iterations; iterations counts both runs.
+  // max_iterations; iterations counts both runs. Without a successful Setup(): kInvalidInput.
   QpResult Solve();
 
   const OcpQpSolution<NX, NU>& solution() const { return solution_; }

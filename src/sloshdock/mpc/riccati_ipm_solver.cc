@@ -6,6 +6,7 @@
 #if defined(IPM_TRACE) || defined(IPM_TRACE2)
 #include <cstdio>
 #include <Eigen/Eigenvalues>
+#include <iostream>
 #endif
 
 namespace sloshdock::mpc {
@@ -21,6 +22,34 @@ constexpr double kInfeasibleMultiplier = 1e6;
 constexpr double kStallStep = 1e-10;
 // Residuals within this factor of the tolerances give kInaccurate instead of a failure.
 constexpr double kInaccurateFactor = 1e3;
+
+// Cholesky factor L (lower) of a symmetric positive semidefinite matrix, M = L L'. A pivot that
+// falls to the rounding level of its diagonal entry (1e-14 relative) is taken as an exact zero:
+// its column of L is zero. Returns false when that happened (M is singular to working
+// precision) or M has a non-finite entry.
+template <int n>
+bool CholeskySemidefinite(const Eigen::Matrix<double, n, n>& M, Eigen::Matrix<double, n, n>* L_out) {
+  Eigen::Matrix<double, n, n>& L = *L_out;
+  L.setZero();
+  bool regular = true;
+  for (int j = 0; j < n; ++j) {
+    double d = M(j, j);
+    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    if (!(d > 1e-14 * std::abs(M(j, j))) || !(d > 0.0)) {
+      if (!std::isfinite(d)) return false;
+      regular = false;
+      continue;
+    }
+    const double ljj = std::sqrt(d);
+    L(j, j) = ljj;
+    for (int i = j + 1; i < n; ++i) {
+      double v = M(i, j);
+      for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+      L(i, j) = v / ljj;
+    }
+  }
+  return regular;
+}
 
 }  // namespace
 
@@ -138,6 +167,7 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   for (int k = 0; k <= N; ++k) row_begin_[k + 1] = row_begin_[k] + static_cast<int>(problem.C[k].rows());
   const int m = row_begin_[N + 1];
   rows_.assign(m, Row());
+  stage_push_.assign(N + 1, 0.0);
 
   // Iterate, residuals, directions and factorisation.
   x_.assign(N + 1, VecX::Zero());
@@ -171,7 +201,7 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   alb_up_.assign(N, VecU::Zero());
   alo_.assign(m, Side());
   aup_.assign(m, Side());
-  P_.assign(N + 1, MatXX::Zero());
+  Lp_.assign(N + 1, MatXX::Zero());
   L_.assign(N, MatUU::Identity());
   Lk_.assign(N, MatUX::Zero());
   l_.assign(N, VecU::Zero());
@@ -419,13 +449,19 @@ void RiccatiIpmSolver<NX, NU>::ApplyWarmStart() {
   const double mu_w = settings_.warm_start_mu;
   const double root = std::sqrt(mu_w);
   // Push a (slack, multiplier) pair off the boundary so that its product is at least mu_w.
+  double local = 0.0;  // slack floor of the current stage
   auto push = [&](double* t, double* lam) {
     const double t0 = std::max(*t, 0.0);
     const double l0 = std::max(*lam, 0.0);
-    *t = std::max(t0, mu_w / std::max(l0, root));
-    *lam = std::max(l0, mu_w / std::max(t0, root));
+    *t = std::max({t0, mu_w / std::max(l0, root), warm_t_min_, local});
+    *lam = std::max({l0, mu_w / std::max(t0, root), warm_lam_min_});
   };
+  // Local inconsistency of the guess: the dynamics residual into each stage (rdyn_ as scratch).
   x_[0] = x0_;
+  for (int k = 0; k < N_; ++k) {
+    const VecX& xk = k == 0 ? x0_ : guess_.x[k];
+    rdyn_[k] = A_[k] * xk + B_[k] * guess_.u[k] + b_[k] - guess_.x[k + 1];
+  }
   for (int k = 0; k < N_; ++k) {
     u_[k] = guess_.u[k];
     pi_[k] = guess_.pi[k];
@@ -437,6 +473,7 @@ void RiccatiIpmSolver<NX, NU>::ApplyWarmStart() {
     }
   }
   for (int k = 0; k < N_; ++k) {
+    local = 0.0;
     for (int i = 0; i < NU; ++i) {
       if (has_u_lower_[k](i) > 0.0) {
         tb_lo_[k](i) = u_[k](i) - u_lower_[k](i);
@@ -464,7 +501,10 @@ void RiccatiIpmSolver<NX, NU>::ApplyWarmStart() {
       // Soft slack and its multiplier from the slack stationarity l1 + l2 s = lam + nu.
       side->s = s;
       side->nu = row.l1 + row.l2 * std::max(s, 0.0) - lam;
+      const double keep = local;
+      local = 0.0;
       push(&side->s, &side->nu);
+      local = keep;
       side->t = c + side->s;
     } else {
       side->t = c;
@@ -475,6 +515,9 @@ void RiccatiIpmSolver<NX, NU>::ApplyWarmStart() {
     for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
       const int j = i - row_begin_[k];
       const Row& row = rows_[i];
+      local = k >= 1 ? std::abs(row.c.dot(rdyn_[k - 1])) : 0.0;
+      if (k < N_) local = std::max(local, std::abs(row.c.dot(rdyn_[k])));
+      local *= warm_local_;
       double g = row.c.dot(x_[k]);
       if (k < N_) g += row.d.dot(u_[k]);
       start_side(row.has_lower, row, g - row.lower, guess_.lam_lower[k](j), guess_.slack_lower[k](j), &lo_[i]);
@@ -646,7 +689,8 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
       w->w = w1;
     }
   };
-  // Adds the rows of stage k to the Hessian blocks.
+  // Adds the rows of stage k to the Hessian blocks (Qt, St may be null at stage 0, St and Rt
+  // at stage N).
   auto add_rows = [&](int k, MatXX* Qt, MatUX* St, MatUU* Rt) {
     for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
       const Row& row = rows_[i];
@@ -662,20 +706,22 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
       if (W == 0.0) continue;
       const VecX wc = W * row.c;
       if (Qt != nullptr) Qt->noalias() += wc * row.c.transpose();
-      if (k < N) {
+      if (Rt != nullptr) {
         if (St != nullptr) St->noalias() += row.d * wc.transpose();
         Rt->noalias() += (W * row.d) * row.d.transpose();
       }
     }
   };
 
-  P_[N] = Q_[N];
-  add_rows(N, &P_[N], nullptr, nullptr);
-  MatXX Qt = MatXX::Zero();
+  // Square-root Riccati recursion: P_k = Lp_k Lp_k' stays positive semidefinite by
+  // construction, which keeps the recursion stable when the barrier weights are large.
+  MatXX Qt = Q_[N];
+  add_rows(N, &Qt, nullptr, nullptr);
+  CholeskySemidefinite<NX>(Qt, &Lp_[N]);
   MatUX St = MatUX::Zero();
   MatUU Rt;
-  MatXU PB;
-  MatXX PA;
+  MatXU LtB;
+  MatXX LtA;
   MatUX Sb;
   for (int k = N - 1; k >= 0; --k) {
     wb_[k] = lb_lo_[k].cwiseQuotient(tb_lo_[k]) + lb_up_[k].cwiseQuotient(tb_up_[k]);
@@ -688,32 +734,26 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
     } else {
       add_rows(k, nullptr, nullptr, &Rt);
     }
-    const MatXX& P = P_[k + 1];
-    PB.noalias() = P * B_[k];
-    Rt.noalias() += B_[k].transpose() * PB;
+    const MatXX& Lp = Lp_[k + 1];
+    LtB.noalias() = Lp.transpose() * B_[k];
+    Rt.noalias() += LtB.transpose() * LtB;
     if (regularization > 0.0) Rt.diagonal().array() += regularization * (1.0 + Rt.diagonal().cwiseAbs().maxCoeff());
-    Eigen::LLT<MatUU> llt(Rt);
-    if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {
+    if (!CholeskySemidefinite<NU>(Rt, &L_[k]) || !L_[k].allFinite()) {
 #ifdef IPM_TRACE2
-      Eigen::SelfAdjointEigenSolver<MatXX> es(P);
-      Eigen::SelfAdjointEigenSolver<MatUU> er(Rt);
-      double wmax = 0; for (size_t i = 0; i < rows_.size(); ++i) wmax = std::max({wmax, wlo_[i].w, wup_[i].w});
-      std::printf("chol fail stage %d reg %g: eig P [%g %g] eig Rt [%g %g] wmax %g wb %g\n", k, regularization, es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff(), er.eigenvalues().minCoeff(), er.eigenvalues().maxCoeff(), wmax, wb_[k].maxCoeff());
+      std::printf("chol fail stage %d reg %g wb %g %g %g\n", k, regularization, wb_[k](0), wb_[k](NU-1), Lp_[k+1].cwiseAbs().maxCoeff());
+      std::cout << Rt << std::endl;
 #endif
       return false;
     }
-    L_[k] = llt.matrixL();
     if (k > 0) {
-      PA.noalias() = P * A_[k];
+      LtA.noalias() = Lp.transpose() * A_[k];
       Sb = St;
-      Sb.noalias() += PB.transpose() * A_[k];
+      Sb.noalias() += LtB.transpose() * LtA;
       L_[k].template triangularView<Eigen::Lower>().solveInPlace(Sb);
       Lk_[k] = Sb;
-      MatXX& Pk = P_[k];
-      Pk = Qt;
-      Pk.noalias() += A_[k].transpose() * PA;
-      Pk.noalias() -= Sb.transpose() * Sb;
-      Pk = 0.5 * (Pk + Pk.transpose()).eval();
+      Qt.noalias() += LtA.transpose() * LtA;
+      Qt.noalias() -= Sb.transpose() * Sb;
+      CholeskySemidefinite<NX>(Qt, &Lp_[k]);
     }
   }
   return true;
@@ -767,10 +807,11 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(bool corrector, double sigma_mu) {
 
   // Backward vector recursion.
   p_[N] = qt_[N];
-  VecX tmp;
+  VecX tmp, v;
   VecU rb;
   for (int k = N - 1; k >= 0; --k) {
-    tmp.noalias() = P_[k + 1] * rdyn_[k];
+    v.noalias() = Lp_[k + 1].transpose() * rdyn_[k];
+    tmp.noalias() = Lp_[k + 1] * v;
     tmp += p_[k + 1];
     rb = rt_[k];
     rb.noalias() += B_[k].transpose() * tmp;
@@ -785,14 +826,16 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(bool corrector, double sigma_mu) {
 
   // Forward substitution: du = -L^{-T} (Lk dx + l), dx' = A dx + B du + rdyn, dpi = P dx' + p.
   dx_[0].setZero();
+  VecX w;
   for (int k = 0; k < N; ++k) {
-    VecU v = l_[k];
-    if (k > 0) v.noalias() += Lk_[k] * dx_[k];
-    L_[k].transpose().template triangularView<Eigen::Upper>().solveInPlace(v);
-    du_[k] = -v;
+    VecU g = l_[k];
+    if (k > 0) g.noalias() += Lk_[k] * dx_[k];
+    L_[k].transpose().template triangularView<Eigen::Upper>().solveInPlace(g);
+    du_[k] = -g;
     dx_[k + 1].noalias() = A_[k] * dx_[k] + B_[k] * du_[k];
     dx_[k + 1] += rdyn_[k];
-    dpi_[k].noalias() = P_[k + 1] * dx_[k + 1];
+    w.noalias() = Lp_[k + 1].transpose() * dx_[k + 1];
+    dpi_[k].noalias() = Lp_[k + 1] * w;
     dpi_[k] += p_[k + 1];
   }
 
@@ -1035,6 +1078,7 @@ QpResult RiccatiIpmSolver<NX, NU>::Solve() {
       const double mu_aff = AffineMu(alpha_aff);
       const double ratio = mu_ > 0.0 ? std::min(1.0, std::max(0.0, mu_aff / mu_)) : 0.0;
       sigma_mu = ratio * ratio * ratio * mu_;
+      if (mu_floor_) sigma_mu = std::max(sigma_mu, 0.1 * tol * std::max(dual_scale_, multiplier_all_));
       // Corrector with centring.
       SolveNewton(true, sigma_mu);
       const double tau = adaptive_tau_ ? std::max(settings_.step_fraction, 1.0 - mu_) : settings_.step_fraction;

@@ -149,6 +149,9 @@ class RiccatiIpmSolver {
   bool warm_rollout_ = true;
   bool warm_pi_ = true;
   bool adaptive_tau_ = true;
+  bool mu_floor_ = true;
+  double warm_t_min_ = 0.0, warm_lam_min_ = 0.0, warm_local_ = 1.0;
+  std::vector<double> stage_push_;
  private:
 
   // Problem data.
@@ -192,7 +195,7 @@ class RiccatiIpmSolver {
   std::vector<Side> alo_, aup_;      // (dt, dlam, ds, dnu) of the affine step, stored as (t, lam, s, nu)
 
   // Riccati factorisation and vectors.
-  std::vector<MatXX> P_;             // P_k, k = 1..N
+  std::vector<MatXX> Lp_;            // Cholesky factor of P_k = Lp Lp', k = 1..N
   std::vector<MatUU> L_;             // Cholesky factor of R + B'PB, k = 0..N-1
   std::vector<MatUX> Lk_;            // L^{-1} (S + B'PA)
   std::vector<VecU> l_;              // L^{-1} (r + B'(P rdyn + p))

@@ -320,12 +320,14 @@ void CheckRandomKkt(std::uint64_t seed, int* active_total) {
 }
 
 TEST(IpoptQpSolver, ConstrainedRandomProblemsSatisfyKkt) {
-  int active_small = 0, active_mid = 0;
+  int active_small = 0, active_mid = 0, active_large = 0;
   for (std::uint64_t seed = 100; seed < 110; ++seed) CheckRandomKkt<2, 1>(seed, &active_small);
   for (std::uint64_t seed = 200; seed < 206; ++seed) CheckRandomKkt<6, 3>(seed, &active_mid);
+  CheckRandomKkt<12, 6>(250, &active_large);
   // The constraints bind: many multipliers are clearly positive.
   EXPECT_GE(active_small, 20);
   EXPECT_GE(active_mid, 20);
+  EXPECT_GE(active_large, 10);
 }
 
 TEST(IpoptQpSolver, RandomProblemsWithSoftRowsSatisfyKkt) {
@@ -482,7 +484,10 @@ TEST(IpoptQpSolver, InconsistentBoundsAreInvalidInput) {
   IpoptQpSettings bad_settings;
   bad_settings.tolerance = -1.0;
   IpoptOcpQpSolver<2, 1> other;
-  EXPECT_EQ(other.Setup(p, bad_settings).status, QpStatus::kInvalidInput);
+  const QpResult bad = other.Setup(p, bad_settings);
+  EXPECT_EQ(bad.status, QpStatus::kInvalidInput);
+  EXPECT_NE(bad.message.find("IpoptQpSettings.tolerance"), std::string::npos) << bad.message;
+  EXPECT_EQ(other.Solve().status, QpStatus::kInvalidInput);
 }
 
 TEST(IpoptQpSolver, InfeasibleHardProblemIsPrimalInfeasible) {
@@ -491,6 +496,40 @@ TEST(IpoptQpSolver, InfeasibleHardProblemIsPrimalInfeasible) {
   const QpResult result = solver.Solve();
   EXPECT_EQ(result.status, QpStatus::kPrimalInfeasible) << ToString(result.status) << " " << result.message;
   EXPECT_GT(result.primal_residual, 1e-3);
+}
+
+TEST(IpoptQpSolver, UnboundedProblemIsDualInfeasible) {
+  // R = 0 and a linear input cost without an input box: the cost falls without bound.
+  OcpQp<2, 1> p = WallProblem(0.0);
+  for (int k = 0; k < p.horizon; ++k) {
+    p.R[k] << 0.0;
+    p.r[k] << 1.0;
+    p.u_lower[k] << -kInfinity;
+    p.u_upper[k] << kInfinity;
+  }
+  for (int k = 0; k <= p.horizon; ++k) p.Q[k].setZero();
+  for (int k = 1; k <= p.horizon; ++k) p.upper[k] << kInfinity;
+  IpoptOcpQpSolver<2, 1> solver;
+  ASSERT_EQ(solver.Setup(p, {}).status, QpStatus::kSolved);
+  EXPECT_EQ(solver.Solve().status, QpStatus::kDualInfeasible);
+  // With the input box back the same cost is bounded: u = -0.1 throughout.
+  p.u_lower = WallProblem(0.0).u_lower;
+  p.u_upper = WallProblem(0.0).u_upper;
+  solver.UpdateProblem(p);
+  const QpResult bounded = solver.Solve();
+  EXPECT_EQ(bounded.status, QpStatus::kSolved);
+  EXPECT_NEAR(bounded.objective, -0.1 * p.horizon, 1e-8);
+}
+
+TEST(IpoptQpSolver, IterationLimitIsReported) {
+  Rng rng(550);
+  IpoptQpSettings settings;
+  settings.max_iterations = 3;
+  IpoptOcpQpSolver<6, 3> solver;
+  ASSERT_EQ(solver.Setup(RandomOcpQp<6, 3>(rng), settings).status, QpStatus::kSolved);
+  const QpResult result = solver.Solve();
+  EXPECT_EQ(result.status, QpStatus::kMaxIterations);
+  EXPECT_EQ(result.iterations, 3);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -510,7 +549,7 @@ TEST(IpoptQpSolver, WarmStartFromTheSolutionNeedsFewerIterations) {
     solver.WarmStart(exact);
     const QpResult warm = solver.Solve();
     ASSERT_EQ(warm.status, QpStatus::kSolved) << warm.message;
-    EXPECT_LT(warm.iterations, cold.iterations) << "seed " << seed;
+    EXPECT_LE(warm.iterations, cold.iterations / 3) << "seed " << seed;  // 2 against 17 seen
     EXPECT_LT(MaxTrajectoryDifference(exact, solver.solution()), 1e-7);
     // Without a new guess the next solve is cold again.
     EXPECT_EQ(solver.Solve().iterations, cold.iterations);

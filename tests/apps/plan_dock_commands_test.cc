@@ -1,0 +1,121 @@
+// `sloshdock plan` and `sloshdock dock` run as a user would run them.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class PlanDockCommands : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("sloshdock_plan_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  int Run(const std::string& arguments) {
+    const std::string command = std::string(SLOSHDOCK_CLI_PATH) + " " + arguments + " > " +
+                                (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string Stderr() { return ReadFile(dir_ / "stderr"); }
+  std::string Config() { return std::string(SLOSHDOCK_SOURCE_DIR) + "/configs/mpc_docking.yaml"; }
+
+  // The shipped config with `replace` substituted for `find`.
+  std::string ConfigWith(const std::string& find, const std::string& replace) {
+    std::string text = ReadFile(Config());
+    const std::size_t at = text.find(find);
+    EXPECT_NE(at, std::string::npos) << find;
+    text.replace(at, find.size(), replace);
+    const fs::path path = dir_ / "config.yaml";
+    std::ofstream(path) << text;
+    return path.string();
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(PlanDockCommands, PlanWritesTrajectoryAndSolverSummary) {
+  ASSERT_EQ(Run("plan --config " + Config() + " --out " + (dir_ / "plan").string()), 0) << Stderr();
+  const std::string csv = ReadFile(dir_ / "plan" / "plan.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 52);  // header + N + 1 stages
+  const std::string summary = ReadFile(dir_ / "plan" / "summary.json");
+  EXPECT_THAT(summary, ::testing::HasSubstr("\"status\": \"solved\""));
+  EXPECT_THAT(summary, ::testing::HasSubstr("\"iterations\""));
+  EXPECT_THAT(summary, ::testing::HasSubstr("\"solve_time_s\""));
+}
+
+TEST_F(PlanDockCommands, PlanFromOutsideTheZoneRecoversAndSaysSo) {
+  const std::string config = ConfigWith("position: [30.0, -80.0, 5.0]", "position: [30.0, -80.0, 14.0]");
+  ASSERT_EQ(Run("plan --config " + config + " --out " + (dir_ / "plan").string()), 0) << Stderr();
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("violates the scenario constraints (zone 4 m"));
+  const std::string summary = ReadFile(dir_ / "plan" / "summary.json");
+  EXPECT_THAT(summary, ::testing::HasSubstr("\"zone_m\": 4.0"));
+}
+
+TEST_F(PlanDockCommands, BadMpcSettingsAreRejected) {
+  EXPECT_EQ(Run("plan --config " + ConfigWith("max_force: 10 ", "max_force: -3 ") + " --out " +
+                (dir_ / "p").string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("field 'mpc.max_force' = -3 is out of range: allowed > 0"));
+  EXPECT_EQ(Run("plan --config " + ConfigWith("replan_period: 2.0", "replan_period: 3.0") + " --out " +
+                (dir_ / "p").string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("mpc.replan_period"));
+  EXPECT_EQ(Run("plan --config " + ConfigWith("zone_max: [60, 100, 10]", "zone_max: [-70, 100, 10]") +
+                " --out " + (dir_ / "p").string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("scenario.zone_max[0]"));
+  EXPECT_EQ(Run("plan --config " + ConfigWith("position: [30.0, -80.0, 5.0]", "position: [30.0, .nan, 5.0]") +
+                " --out " + (dir_ / "p").string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("initial_state.position[1]"));
+}
+
+TEST_F(PlanDockCommands, DockOneEpisodeWritesMetricsAndHistory) {
+  ASSERT_EQ(Run("dock --controller mpc --config " + Config() + " --fill 0.3 --seed 5 --out " +
+                (dir_ / "dock").string()), 0) << Stderr();
+  const std::string episodes = ReadFile(dir_ / "dock" / "episodes.csv");
+  EXPECT_THAT(episodes, ::testing::HasSubstr("\n0.3,5,1,1,0,0,"));  // fill, seed, success, docked, no violation
+  EXPECT_TRUE(fs::exists(dir_ / "dock" / "history.csv"));
+  EXPECT_THAT(ReadFile(dir_ / "dock" / "summary.json"), ::testing::HasSubstr("\"success_ratio\": 1.0"));
+  // Same seed, same result, whatever the thread count.
+  ASSERT_EQ(Run("dock --config " + Config() + " --fill 0.3 --seed 5 --threads 1 --out " +
+                (dir_ / "again").string()), 0);
+  // Every column but the two timings (mean_qp_ms, wall_time_s).
+  auto without_timings = [](const std::string& csv) {
+    std::stringstream in(csv.substr(csv.find('\n') + 1));
+    std::string cell, kept;
+    for (int column = 0; std::getline(in, cell, ','); ++column) {
+      if (column != 20 && column != 22) kept += cell + ",";
+    }
+    return kept;
+  };
+  EXPECT_EQ(without_timings(ReadFile(dir_ / "again" / "episodes.csv")), without_timings(episodes));
+}
+
+TEST_F(PlanDockCommands, DockRejectsBadOptions) {
+  EXPECT_EQ(Run("dock --controller ppo --out " + (dir_ / "d").string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("'--controller' = 'ppo'"));
+  EXPECT_EQ(Run("dock --config " + Config() + " --fill 1.4 --out " + (dir_ / "d").string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("'--fill' = 1.4 is out of range: allowed (0, 1)"));
+  EXPECT_EQ(Run("dock --config " + Config() + " --fill abc --out " + (dir_ / "d").string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("'--fill' = 'abc'"));
+  EXPECT_EQ(Run("dock --config /no/such.yaml --out " + (dir_ / "d").string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("cannot be opened"));
+}
+
+}  // namespace
