@@ -170,8 +170,14 @@ void RunDock(const DockOptions& options) {
       }
     }
   };
+  // Ipopt's sequential MUMPS is not thread-safe: its episodes run one at a time.
+  int threads = std::min(options.threads, total);
+  if (base.mpc.backend == mpc::QpBackend::kIpopt && threads > 1) {
+    std::fprintf(stderr, "dock: mpc.solver ipopt is not thread-safe; running on one thread\n");
+    threads = 1;
+  }
   std::vector<std::thread> pool;
-  for (int i = 0; i < std::min(options.threads, total); ++i) pool.emplace_back(worker);
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
   for (std::thread& thread : pool) thread.join();
 
   // Per-episode table.

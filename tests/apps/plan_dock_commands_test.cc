@@ -2,39 +2,19 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include "cli_test_support.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sloshdock::testing::ReadFile;
 
 class PlanDockCommands : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sloshdock_plan_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = sloshdock::testing::FreshTestFolder("sloshdock_plan_"); }
   void TearDown() override { fs::remove_all(dir_); }
 
-  int Run(const std::string& arguments) {
-    const std::string command = std::string(SLOSHDOCK_CLI_PATH) + " " + arguments + " > " +
-                                (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
+  int Run(const std::string& arguments) { return sloshdock::testing::RunCli(dir_, arguments); }
   std::string Stderr() { return ReadFile(dir_ / "stderr"); }
   std::string Config() { return std::string(SLOSHDOCK_SOURCE_DIR) + "/configs/mpc_docking.yaml"; }
 

@@ -3,17 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <string>
+#include "cli_test_support.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using sloshdock::testing::ReadFile;
 
 struct RunResult {
   int exit_code = -1;
@@ -21,21 +16,9 @@ struct RunResult {
   std::string stderr_text;
 };
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 class SimulateCommand : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sloshdock_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = sloshdock::testing::FreshTestFolder("sloshdock_cli_"); }
   void TearDown() override { fs::remove_all(dir_); }
 
   // Writes `yaml` to a config file and runs simulate on it.
@@ -46,11 +29,8 @@ class SimulateCommand : public ::testing::Test {
   }
 
   RunResult Run(const std::string& arguments) {
-    const std::string command = std::string(SLOSHDOCK_CLI_PATH) + " " + arguments + " > " +
-                                (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
-    const int status = std::system(command.c_str());
     RunResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.exit_code = sloshdock::testing::RunCli(dir_, arguments);
     result.stdout_text = ReadFile(dir_ / "stdout");
     result.stderr_text = ReadFile(dir_ / "stderr");
     return result;

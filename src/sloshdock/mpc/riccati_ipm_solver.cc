@@ -1,13 +1,10 @@
 #include "sloshdock/mpc/riccati_ipm_solver.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#if defined(IPM_TRACE) || defined(IPM_TRACE2)
-#include <cstdio>
-#include <Eigen/Eigenvalues>
-#include <iostream>
-#endif
+#include <limits>
 
 namespace sloshdock::mpc {
 
@@ -16,16 +13,22 @@ namespace {
 // Largest finite |value| of a bound (infinite bounds do not count).
 inline double FiniteAbs(double value) { return std::isfinite(value) ? std::abs(value) : 0.0; }
 
-// Multipliers grow past this multiple of dual_scale before infeasibility is considered.
+// Hard multipliers must exceed this multiple of max(1, |q|, |r|) before infeasibility is tested.
 constexpr double kInfeasibleMultiplier = 1e6;
 // Steps shorter than this count as a stall.
 constexpr double kStallStep = 1e-10;
-// Residuals within this factor of the tolerances give kInaccurate instead of a failure.
+// Residuals within this factor of the tolerances give kInaccurate instead of kMaxIterations.
 constexpr double kInaccurateFactor = 1e3;
+// Smallest resolvable complementarity relative to primal_scale * largest multiplier.
+constexpr double kCompResolution = 100.0 * std::numeric_limits<double>::epsilon();
+// The centring target sigma mu stays above this fraction of the complementarity tolerance.
+constexpr double kMuFloorFraction = 0.1;
+// Regularisation of the retry when R + B'PB is singular to working precision.
+constexpr double kRetryRegularization = 1e-10;
 
 // Cholesky factor L (lower) of a symmetric positive semidefinite matrix, M = L L'. A pivot that
-// falls to the rounding level of its diagonal entry (1e-14 relative) is taken as an exact zero:
-// its column of L is zero. Returns false when that happened (M is singular to working
+// falls to the rounding level of its diagonal entry (1e-14 relative) is taken as an exact zero
+// and its column of L is zero. Returns false when that happened (M is singular to working
 // precision) or M has a non-finite entry.
 template <int n>
 bool CholeskySemidefinite(const Eigen::Matrix<double, n, n>& M, Eigen::Matrix<double, n, n>* L_out) {
@@ -35,8 +38,8 @@ bool CholeskySemidefinite(const Eigen::Matrix<double, n, n>& M, Eigen::Matrix<do
   for (int j = 0; j < n; ++j) {
     double d = M(j, j);
     for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    if (!std::isfinite(d)) return false;
     if (!(d > 1e-14 * std::abs(M(j, j))) || !(d > 0.0)) {
-      if (!std::isfinite(d)) return false;
       regular = false;
       continue;
     }
@@ -49,6 +52,38 @@ bool CholeskySemidefinite(const Eigen::Matrix<double, n, n>& M, Eigen::Matrix<do
     }
   }
   return regular;
+}
+
+// Solves L X = B in place for a regular lower-triangular L (small fixed sizes: plain loops).
+template <int n, int m>
+inline void LowerSolve(const Eigen::Matrix<double, n, n>& L, Eigen::Matrix<double, n, m>* B) {
+  for (int c = 0; c < m; ++c) {
+    for (int i = 0; i < n; ++i) {
+      double v = (*B)(i, c);
+      for (int k = 0; k < i; ++k) v -= L(i, k) * (*B)(k, c);
+      (*B)(i, c) = v / L(i, i);
+    }
+  }
+}
+
+// Solves L' x = b in place for a regular lower-triangular L.
+template <int n>
+inline void LowerTransposeSolve(const Eigen::Matrix<double, n, n>& L, Eigen::Matrix<double, n, 1>* b) {
+  for (int i = n - 1; i >= 0; --i) {
+    double v = (*b)(i);
+    for (int k = i + 1; k < n; ++k) v -= L(k, i) * (*b)(k);
+    (*b)(i) = v / L(i, i);
+  }
+}
+
+// True when the symmetric matrix M is positive semidefinite up to 1e-10 of its largest entry
+// (pivoted LDL'; fixed sizes, no allocation).
+template <int n>
+bool IsPositiveSemidefinite(const Eigen::Matrix<double, n, n>& M) {
+  const double scale = M.cwiseAbs().maxCoeff();
+  if (scale == 0.0) return true;
+  const Eigen::LDLT<Eigen::Matrix<double, n, n>> ldlt(M);
+  return ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() >= -1e-10 * scale;
 }
 
 }  // namespace
@@ -120,28 +155,38 @@ void ShiftSolution(const OcpQpSolution<NX, NU>& previous, OcpQpSolution<NX, NU>*
 template <int NX, int NU>
 QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const IpmSettings& settings) {
   QpResult result;
+  result.status = QpStatus::kInvalidInput;
   ready_ = false;
   warm_pending_ = false;
   warm_ignored_ = false;
   // Settings.
   std::string bad;
-  if (settings.max_iterations < 0) bad = "max_iterations must be >= 0";
-  else if (!(settings.tolerance > 0.0)) bad = "tolerance must be > 0";
-  else if (!(settings.mu0 > 0.0) || !std::isfinite(settings.mu0)) bad = "mu0 must be finite and > 0";
-  else if (!(settings.cold_slack_min > 0.0) || !std::isfinite(settings.cold_slack_min)) bad = "cold_slack_min must be finite and > 0";
-  else if (!(settings.warm_start_mu > 0.0) || !std::isfinite(settings.warm_start_mu)) bad = "warm_start_mu must be finite and > 0";
-  else if (!(settings.step_fraction > 0.0 && settings.step_fraction < 1.0)) bad = "step_fraction must be in (0, 1)";
-  else if (!(settings.infeasibility_tolerance > 0.0)) bad = "infeasibility_tolerance must be > 0";
-  else if (settings.max_stall_iterations < 1) bad = "max_stall_iterations must be >= 1";
+  if (settings.max_iterations < 0) {
+    bad = "max_iterations = " + std::to_string(settings.max_iterations) + " must be >= 0";
+  } else if (!(settings.tolerance > 0.0) || !std::isfinite(settings.tolerance)) {
+    bad = "tolerance must be finite and > 0";
+  } else if (!(settings.mu0 > 0.0) || !std::isfinite(settings.mu0)) {
+    bad = "mu0 must be finite and > 0";
+  } else if (!(settings.cold_slack_min > 0.0) || !std::isfinite(settings.cold_slack_min)) {
+    bad = "cold_slack_min must be finite and > 0";
+  } else if (!(settings.warm_start_mu > 0.0) || !std::isfinite(settings.warm_start_mu)) {
+    bad = "warm_start_mu must be finite and > 0";
+  } else if (!(settings.warm_start_local_push >= 0.0) || !std::isfinite(settings.warm_start_local_push)) {
+    bad = "warm_start_local_push must be finite and >= 0";
+  } else if (!(settings.step_fraction > 0.0 && settings.step_fraction < 1.0)) {
+    bad = "step_fraction must be in (0, 1)";
+  } else if (!(settings.infeasibility_tolerance > 0.0) || !std::isfinite(settings.infeasibility_tolerance)) {
+    bad = "infeasibility_tolerance must be finite and > 0";
+  } else if (settings.max_stall_iterations < 1) {
+    bad = "max_stall_iterations must be >= 1";
+  }
   if (!bad.empty()) {
-    result.status = QpStatus::kInvalidInput;
     result.message = "IpmSettings: " + bad;
     invalid_ = result.message;
     return result;
   }
   const std::string message = ValidateOcpQp(problem);
   if (!message.empty()) {
-    result.status = QpStatus::kInvalidInput;
     result.message = message;
     invalid_ = message;
     return result;
@@ -150,7 +195,7 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   N_ = problem.horizon;
   const int N = N_;
 
-  // Stage data and row layout.
+  // Problem data and row layout.
   A_.assign(N, MatXX::Zero());
   B_.assign(N, MatXU::Zero());
   b_.assign(N, VecX::Zero());
@@ -167,7 +212,6 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   for (int k = 0; k <= N; ++k) row_begin_[k + 1] = row_begin_[k] + static_cast<int>(problem.C[k].rows());
   const int m = row_begin_[N + 1];
   rows_.assign(m, Row());
-  stage_push_.assign(N + 1, 0.0);
 
   // Iterate, residuals, directions and factorisation.
   x_.assign(N + 1, VecX::Zero());
@@ -179,7 +223,6 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   lb_up_.assign(N, VecU::Zero());
   lo_.assign(m, Side());
   up_.assign(m, Side());
-  g_.assign(m, 0.0);
   rx_.assign(N + 1, VecX::Zero());
   rdyn_.assign(N, VecX::Zero());
   ru_.assign(N, VecU::Zero());
@@ -194,7 +237,6 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   dtb_up_.assign(N, VecU::Zero());
   dlb_lo_.assign(N, VecU::Zero());
   dlb_up_.assign(N, VecU::Zero());
-  wb_.assign(N, VecU::Zero());
   atb_lo_.assign(N, VecU::Zero());
   atb_up_.assign(N, VecU::Zero());
   alb_lo_.assign(N, VecU::Zero());
@@ -202,7 +244,7 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   alo_.assign(m, Side());
   aup_.assign(m, Side());
   Lp_.assign(N + 1, MatXX::Zero());
-  L_.assign(N, MatUU::Identity());
+  Lu_.assign(N, MatUU::Identity());
   Lk_.assign(N, MatUX::Zero());
   l_.assign(N, VecU::Zero());
   p_.assign(N + 1, VecX::Zero());
@@ -210,6 +252,7 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   rt_.assign(N, VecU::Zero());
   guess_.Resize(problem);
   solution_.Resize(problem);
+  solution_.x[0] = problem.x0;
 
   CopyMatrices(problem);
   CopyVectors(problem);
@@ -224,12 +267,13 @@ template <int NX, int NU>
 bool RiccatiIpmSolver<NX, NU>::CheckStructure(const OcpQp<NX, NU>& problem) {
   if (!ready_) return false;
   if (problem.horizon != N_ || static_cast<int>(problem.C.size()) != N_ + 1) {
-    invalid_ = "horizon differs from Setup()";
+    invalid_ = "horizon " + std::to_string(problem.horizon) + " differs from Setup() (" + std::to_string(N_) + ")";
     return false;
   }
   for (int k = 0; k <= N_; ++k) {
     if (problem.C[k].rows() != row_begin_[k + 1] - row_begin_[k]) {
-      invalid_ = "C[" + std::to_string(k) + "] row count differs from Setup()";
+      invalid_ = "C[" + std::to_string(k) + "] has " + std::to_string(problem.C[k].rows()) +
+                 " rows, Setup() had " + std::to_string(row_begin_[k + 1] - row_begin_[k]);
       return false;
     }
   }
@@ -260,6 +304,7 @@ void RiccatiIpmSolver<NX, NU>::UpdateVectors(const OcpQp<NX, NU>& problem) {
 template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::CopyMatrices(const OcpQp<NX, NU>& p) {
   double coefficient = 1.0;
+  nonconvex_.clear();
   for (int k = 0; k < N_; ++k) {
     A_[k] = p.A[k];
     B_[k] = p.B[k];
@@ -273,7 +318,11 @@ void RiccatiIpmSolver<NX, NU>::CopyMatrices(const OcpQp<NX, NU>& p) {
       const int j = i - row_begin_[k];
       Row& row = rows_[i];
       row.c = p.C[k].row(j).transpose();
-      row.d = k < N_ ? VecU(p.D[k].row(j).transpose()) : VecU::Zero();
+      if (k < N_) {
+        row.d = p.D[k].row(j).transpose();
+      } else {
+        row.d.setZero();  // D_N is unused
+      }
       row.l1 = p.soft_l1[k](j);
       row.l2 = p.soft_l2[k](j);
       row.soft = row.l1 > 0.0 || row.l2 > 0.0;
@@ -282,7 +331,29 @@ void RiccatiIpmSolver<NX, NU>::CopyMatrices(const OcpQp<NX, NU>& p) {
       }
     }
   }
-  hard_cert_scale_ = coefficient;
+  coefficient_scale_ = coefficient;
+  // Convexity: [Q_k S_k'; S_k R_k] (k >= 1), R_0 and Q_N positive semidefinite. The message is
+  // only built for a non-convex problem.
+  for (int k = 0; k <= N_ && nonconvex_.empty(); ++k) {
+    bool psd = true;
+    if (k == 0) {
+      psd = IsPositiveSemidefinite<NU>(R_[0]);
+    } else if (k == N_) {
+      psd = IsPositiveSemidefinite<NX>(Q_[N_]);
+    } else {
+      Eigen::Matrix<double, NX + NU, NX + NU> H;
+      H.template topLeftCorner<NX, NX>() = Q_[k];
+      H.template topRightCorner<NX, NU>() = S_[k].transpose();
+      H.template bottomLeftCorner<NU, NX>() = S_[k];
+      H.template bottomRightCorner<NU, NU>() = R_[k];
+      psd = IsPositiveSemidefinite<NX + NU>(H);
+    }
+    if (!psd) {
+      nonconvex_ = "stage " + std::to_string(k) + ": the cost Hessian " +
+                   (k == 0 ? std::string("R") : k == N_ ? std::string("Q") : std::string("[Q S'; S R]")) +
+                   " is not positive semidefinite (the QP is not convex)";
+    }
+  }
 }
 
 template <int NX, int NU>
@@ -314,24 +385,24 @@ void RiccatiIpmSolver<NX, NU>::CopyVectors(const OcpQp<NX, NU>& p) {
 template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::ComputeScales() {
   double primal = std::max(1.0, x0_.cwiseAbs().maxCoeff());
-  double dual = 1.0;
+  double cost = 1.0;
   int pairs = 0;
   for (int k = 0; k < N_; ++k) {
     primal = std::max(primal, b_[k].cwiseAbs().maxCoeff());
-    dual = std::max(dual, r_[k].cwiseAbs().maxCoeff());
+    cost = std::max(cost, r_[k].cwiseAbs().maxCoeff());
     for (int i = 0; i < NU; ++i) {
       primal = std::max({primal, FiniteAbs(u_lower_[k](i)), FiniteAbs(u_upper_[k](i))});
     }
     pairs += static_cast<int>(has_u_lower_[k].sum() + has_u_upper_[k].sum());
   }
-  for (int k = 0; k <= N_; ++k) dual = std::max(dual, q_[k].cwiseAbs().maxCoeff());
+  for (int k = 0; k <= N_; ++k) cost = std::max(cost, q_[k].cwiseAbs().maxCoeff());
   for (const Row& row : rows_) {
     primal = std::max({primal, FiniteAbs(row.lower), FiniteAbs(row.upper)});
     const int sides = (row.has_lower ? 1 : 0) + (row.has_upper ? 1 : 0);
     pairs += row.soft ? 2 * sides : sides;
   }
   primal_scale_ = primal;
-  dual_scale_ = dual;
+  cost_scale_ = cost;
   num_pairs_ = pairs;
 }
 
@@ -364,7 +435,7 @@ void RiccatiIpmSolver<NX, NU>::WarmStart(const OcpQpSolution<NX, NU>& guess) {
     }
   }
   if (!finite) return;
-  // Copy into the preallocated guess (same sizes: no allocation).
+  // Copy into the preallocated guess (equal sizes: no allocation).
   for (int k = 0; k <= N; ++k) {
     guess_.x[k] = guess.x[k];
     guess_.lam_lower[k] = guess.lam_lower[k];
@@ -397,39 +468,33 @@ void RiccatiIpmSolver<NX, NU>::ColdStart() {
     x_[k + 1] += b_[k];
     pi_[k].setZero();
   }
-  // Box sides: t = max(c, theta), lam = mu0 / t.
+  // Box sides: t = max(c, theta), lam = mu0 / t; absent sides keep t = 1, lam = 0.
   for (int k = 0; k < N_; ++k) {
     for (int i = 0; i < NU; ++i) {
+      tb_lo_[k](i) = 1.0;
+      lb_lo_[k](i) = 0.0;
+      tb_up_[k](i) = 1.0;
+      lb_up_[k](i) = 0.0;
       if (has_u_lower_[k](i) > 0.0) {
         tb_lo_[k](i) = std::max(u_[k](i) - u_lower_[k](i), theta);
         lb_lo_[k](i) = mu0 / tb_lo_[k](i);
-      } else {
-        tb_lo_[k](i) = 1.0;
-        lb_lo_[k](i) = 0.0;
       }
       if (has_u_upper_[k](i) > 0.0) {
         tb_up_[k](i) = std::max(u_upper_[k](i) - u_[k](i), theta);
         lb_up_[k](i) = mu0 / tb_up_[k](i);
-      } else {
-        tb_up_[k](i) = 1.0;
-        lb_up_[k](i) = 0.0;
       }
     }
   }
-  // Row sides: hard t = max(c, theta); soft s = max(theta, theta - c), t = c + s.
+  // Row sides: hard t = max(c, theta); soft s = max(theta, theta - c) and t = c + s >= theta.
   auto start_side = [&](bool present, bool soft, double c, Side* side) {
-    if (!present) {
-      *side = Side();
-      return;
-    }
+    *side = Side();
+    if (!present) return;
     if (soft) {
       side->s = std::max(theta, theta - c);
       side->t = c + side->s;
       side->nu = mu0 / side->s;
     } else {
-      side->s = 0.0;
       side->t = std::max(c, theta);
-      side->nu = 0.0;
     }
     side->lam = mu0 / side->t;
   };
@@ -448,52 +513,45 @@ template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::ApplyWarmStart() {
   const double mu_w = settings_.warm_start_mu;
   const double root = std::sqrt(mu_w);
-  // Push a (slack, multiplier) pair off the boundary so that its product is at least mu_w.
-  double local = 0.0;  // slack floor of the current stage
-  auto push = [&](double* t, double* lam) {
+  // Pushes a (slack, multiplier) pair off the boundary: the product becomes at least mu_w by
+  // raising the smaller partner, and the slack at least `floor`.
+  auto push = [&](double floor, double* t, double* lam) {
     const double t0 = std::max(*t, 0.0);
     const double l0 = std::max(*lam, 0.0);
-    *t = std::max({t0, mu_w / std::max(l0, root), warm_t_min_, local});
-    *lam = std::max({l0, mu_w / std::max(t0, root), warm_lam_min_});
+    *t = std::max({t0, mu_w / std::max(l0, root), floor});
+    *lam = std::max(l0, mu_w / std::max(t0, root));
   };
-  // Local inconsistency of the guess: the dynamics residual into each stage (rdyn_ as scratch).
+  // Primal-dual point of the guess; the dynamics inconsistency into each stage (rdyn_ used as
+  // scratch; it is recomputed by ComputeResiduals) sets the local slack floor.
   x_[0] = x0_;
   for (int k = 0; k < N_; ++k) {
-    const VecX& xk = k == 0 ? x0_ : guess_.x[k];
-    rdyn_[k] = A_[k] * xk + B_[k] * guess_.u[k] + b_[k] - guess_.x[k + 1];
-  }
-  for (int k = 0; k < N_; ++k) {
+    x_[k + 1] = guess_.x[k + 1];
     u_[k] = guess_.u[k];
     pi_[k] = guess_.pi[k];
-    if (warm_rollout_) {
-      x_[k + 1].noalias() = A_[k] * x_[k] + B_[k] * u_[k];
-      x_[k + 1] += b_[k];
-    } else {
-      x_[k + 1] = guess_.x[k + 1];
-    }
   }
   for (int k = 0; k < N_; ++k) {
-    local = 0.0;
+    rdyn_[k].noalias() = A_[k] * x_[k] + B_[k] * u_[k];
+    rdyn_[k] += b_[k] - x_[k + 1];
+  }
+  for (int k = 0; k < N_; ++k) {
     for (int i = 0; i < NU; ++i) {
+      tb_lo_[k](i) = 1.0;
+      lb_lo_[k](i) = 0.0;
+      tb_up_[k](i) = 1.0;
+      lb_up_[k](i) = 0.0;
       if (has_u_lower_[k](i) > 0.0) {
         tb_lo_[k](i) = u_[k](i) - u_lower_[k](i);
         lb_lo_[k](i) = guess_.lam_u_lower[k](i);
-        push(&tb_lo_[k](i), &lb_lo_[k](i));
-      } else {
-        tb_lo_[k](i) = 1.0;
-        lb_lo_[k](i) = 0.0;
+        push(0.0, &tb_lo_[k](i), &lb_lo_[k](i));
       }
       if (has_u_upper_[k](i) > 0.0) {
         tb_up_[k](i) = u_upper_[k](i) - u_[k](i);
         lb_up_[k](i) = guess_.lam_u_upper[k](i);
-        push(&tb_up_[k](i), &lb_up_[k](i));
-      } else {
-        tb_up_[k](i) = 1.0;
-        lb_up_[k](i) = 0.0;
+        push(0.0, &tb_up_[k](i), &lb_up_[k](i));
       }
     }
   }
-  auto start_side = [&](bool present, const Row& row, double c, double lam, double s, Side* side) {
+  auto start_side = [&](bool present, const Row& row, double c, double lam, double s, double floor, Side* side) {
     *side = Side();
     if (!present) return;
     side->lam = lam;
@@ -501,128 +559,102 @@ void RiccatiIpmSolver<NX, NU>::ApplyWarmStart() {
       // Soft slack and its multiplier from the slack stationarity l1 + l2 s = lam + nu.
       side->s = s;
       side->nu = row.l1 + row.l2 * std::max(s, 0.0) - lam;
-      const double keep = local;
-      local = 0.0;
-      push(&side->s, &side->nu);
-      local = keep;
+      push(0.0, &side->s, &side->nu);
       side->t = c + side->s;
     } else {
       side->t = c;
     }
-    push(&side->t, &side->lam);
+    push(floor, &side->t, &side->lam);
   };
+  const double kappa = settings_.warm_start_local_push;
   for (int k = 0; k <= N_; ++k) {
     for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
       const int j = i - row_begin_[k];
       const Row& row = rows_[i];
-      local = k >= 1 ? std::abs(row.c.dot(rdyn_[k - 1])) : 0.0;
-      if (k < N_) local = std::max(local, std::abs(row.c.dot(rdyn_[k])));
-      local *= warm_local_;
       double g = row.c.dot(x_[k]);
       if (k < N_) g += row.d.dot(u_[k]);
-      start_side(row.has_lower, row, g - row.lower, guess_.lam_lower[k](j), guess_.slack_lower[k](j), &lo_[i]);
-      start_side(row.has_upper, row, row.upper - g, guess_.lam_upper[k](j), guess_.slack_upper[k](j), &up_[i]);
-    }
-  }
-  if (warm_pi_) {
-    // Dynamics multipliers from the stationarity in x, backwards: pi_{k-1} = Q x + S'u + q + A'pi_k + C'y.
-    for (int k = N_; k >= 1; --k) {
-      VecX v = Q_[k] * x_[k] + q_[k];
-      if (k < N_) v.noalias() += S_[k].transpose() * u_[k] + A_[k].transpose() * pi_[k];
-      for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
-        const double y = (rows_[i].has_upper ? up_[i].lam : 0.0) - (rows_[i].has_lower ? lo_[i].lam : 0.0);
-        v += y * rows_[i].c;
+      // How far the row would move if the inconsistency into or out of this stage were closed.
+      double floor = 0.0;
+      if (kappa > 0.0) {
+        if (k >= 1) floor = std::abs(row.c.dot(rdyn_[k - 1]));
+        if (k < N_) floor = std::max(floor, std::abs(row.c.dot(rdyn_[k])));
+        floor *= kappa;
       }
-      pi_[k - 1] = v;
+      start_side(row.has_lower, row, g - row.lower, guess_.lam_lower[k](j), guess_.slack_lower[k](j), floor, &lo_[i]);
+      start_side(row.has_upper, row, row.upper - g, guess_.lam_upper[k](j), guess_.slack_upper[k](j), floor, &up_[i]);
     }
   }
 }
 
 // ---------------------------------------------------------------------------------------------
-// Residuals, including the pieces of the Farkas certificate.
+// Residuals, with the pieces of the Farkas certificate.
 
 template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
   const int N = N_;
   double res_p = 0.0, res_d = 0.0, comp_max = 0.0, comp_sum = 0.0;
-  double ray_norm = 0.0, ray_value = 0.0, mult = 0.0, mult_soft = 0.0;
+  double ray_norm = 0.0, ray_value = 0.0, hard_mult = 0.0, soft_mult = 0.0;
+  // One side: primal residual, complementarity, and either the soft-slack stationarity or the
+  // certificate value lam * e (e: the constant part of the inequality, sign = +1 lower side).
+  auto side = [&](const Row& row, const Side& s, double c, double e, SideWork* w) {
+    w->rp = c + s.s - s.t;
+    res_p = std::max(res_p, std::abs(w->rp));
+    const double prod = s.t * s.lam;
+    comp_max = std::max(comp_max, prod);
+    comp_sum += prod;
+    if (row.soft) {
+      w->rs = row.l1 + row.l2 * s.s - s.lam - s.nu;
+      res_d = std::max(res_d, std::abs(w->rs));
+      const double prod_s = s.s * s.nu;
+      comp_max = std::max(comp_max, prod_s);
+      comp_sum += prod_s;
+      soft_mult = std::max(soft_mult, s.lam);
+    } else {
+      ray_value += s.lam * e;
+      hard_mult = std::max(hard_mult, s.lam);
+    }
+  };
   for (int k = 0; k <= N; ++k) {
-    // Row contributions: y = lam_up - lam_lo multiplies [c; d] in the stationarity; hard rows
-    // go to the ray part (the homogeneous stationarity G'pi - A'lam), soft rows to the rest.
+    // Row contributions y [c; d] with y = lam_up - lam_lo. Hard rows go to the "ray" part (the
+    // homogeneous stationarity G'pi - A'lam of the certificate), soft rows to the rest.
     VecX ray_x = VecX::Zero(), rest_x = VecX::Zero();
     VecU ray_u = VecU::Zero(), rest_u = VecU::Zero();
     for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
       const Row& row = rows_[i];
       double g = row.c.dot(x_[k]);
       if (k < N) g += row.d.dot(u_[k]);
-      g_[i] = g;
-      const double c0 = k == 0 ? row.c.dot(x0_) : 0.0;  // constant part at stage 0
+      const double c0 = k == 0 ? row.c.dot(x0_) : 0.0;  // constant part at stage 0 (x_0 fixed)
       double y = 0.0;
       if (row.has_lower) {
-        const Side& s = lo_[i];
-        SideWork& w = wlo_[i];
-        w.rp = g - row.lower + s.s - s.t;
-        res_p = std::max(res_p, std::abs(w.rp));
-        const double prod = s.t * s.lam;
-        comp_max = std::max(comp_max, prod);
-        comp_sum += prod;
-        y -= s.lam;
-        if (row.soft) {
-          w.rs = row.l1 + row.l2 * s.s - s.lam - s.nu;
-          res_d = std::max(res_d, std::abs(w.rs));
-          const double prod_s = s.s * s.nu;
-          comp_max = std::max(comp_max, prod_s);
-          comp_sum += prod_s;
-          mult_soft = std::max({mult_soft, s.lam, s.nu});
-        } else {
-          ray_value += s.lam * (row.lower - c0);
-          mult = std::max(mult, s.lam);
-        }
+        side(row, lo_[i], g - row.lower, row.lower - c0, &wlo_[i]);
+        y -= lo_[i].lam;
       }
       if (row.has_upper) {
-        const Side& s = up_[i];
-        SideWork& w = wup_[i];
-        w.rp = row.upper - g + s.s - s.t;
-        res_p = std::max(res_p, std::abs(w.rp));
-        const double prod = s.t * s.lam;
-        comp_max = std::max(comp_max, prod);
-        comp_sum += prod;
-        y += s.lam;
-        if (row.soft) {
-          w.rs = row.l1 + row.l2 * s.s - s.lam - s.nu;
-          res_d = std::max(res_d, std::abs(w.rs));
-          const double prod_s = s.s * s.nu;
-          comp_max = std::max(comp_max, prod_s);
-          comp_sum += prod_s;
-          mult_soft = std::max({mult_soft, s.lam, s.nu});
-        } else {
-          ray_value -= s.lam * (row.upper - c0);
-          mult = std::max(mult, s.lam);
-        }
+        side(row, up_[i], row.upper - g, -(row.upper - c0), &wup_[i]);
+        y += up_[i].lam;
       }
-      if (y != 0.0) {
-        if (row.soft) {
-          rest_x += y * row.c;
-          if (k < N) rest_u += y * row.d;
-        } else {
-          ray_x += y * row.c;
-          if (k < N) ray_u += y * row.d;
-        }
+      if (y == 0.0) continue;
+      if (row.soft) {
+        rest_x += y * row.c;
+        if (k < N) rest_u += y * row.d;
+      } else {
+        ray_x += y * row.c;
+        if (k < N) ray_u += y * row.d;
       }
     }
     if (k >= 1) ray_x -= pi_[k - 1];
     if (k < N) {
       // Input box.
       for (int i = 0; i < NU; ++i) {
+        rpb_lo_[k](i) = 0.0;
+        rpb_up_[k](i) = 0.0;
         if (has_u_lower_[k](i) > 0.0) {
           rpb_lo_[k](i) = u_[k](i) - u_lower_[k](i) - tb_lo_[k](i);
           const double prod = tb_lo_[k](i) * lb_lo_[k](i);
           comp_max = std::max(comp_max, prod);
           comp_sum += prod;
           ray_value += lb_lo_[k](i) * u_lower_[k](i);
-          mult = std::max(mult, lb_lo_[k](i));
-        } else {
-          rpb_lo_[k](i) = 0.0;
+          hard_mult = std::max(hard_mult, lb_lo_[k](i));
         }
         if (has_u_upper_[k](i) > 0.0) {
           rpb_up_[k](i) = u_upper_[k](i) - u_[k](i) - tb_up_[k](i);
@@ -630,9 +662,7 @@ void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
           comp_max = std::max(comp_max, prod);
           comp_sum += prod;
           ray_value -= lb_up_[k](i) * u_upper_[k](i);
-          mult = std::max(mult, lb_up_[k](i));
-        } else {
-          rpb_up_[k](i) = 0.0;
+          hard_mult = std::max(hard_mult, lb_up_[k](i));
         }
       }
       res_p = std::max({res_p, rpb_lo_[k].cwiseAbs().maxCoeff(), rpb_up_[k].cwiseAbs().maxCoeff()});
@@ -645,14 +675,14 @@ void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
       ray_u.noalias() += B_[k].transpose() * pi_[k];
       ray_value += pi_[k].dot(b_[k]);
       if (k == 0) ray_value += pi_[0].dot(A_[0] * x0_);
-      mult = std::max(mult, pi_[k].cwiseAbs().maxCoeff());
+      hard_mult = std::max(hard_mult, pi_[k].cwiseAbs().maxCoeff());
       // Stationarity in u.
       ru_[k].noalias() = R_[k] * u_[k] + S_[k] * x_[k];
       ru_[k] += r_[k] + rest_u + ray_u;
       res_d = std::max(res_d, ru_[k].cwiseAbs().maxCoeff());
       ray_norm = std::max(ray_norm, ray_u.cwiseAbs().maxCoeff());
     }
-    // Stationarity in x (x_0 is fixed: no condition).
+    // Stationarity in x (x_0 is fixed: no condition there).
     if (k >= 1) {
       rx_[k].noalias() = Q_[k] * x_[k];
       if (k < N) rx_[k].noalias() += S_[k].transpose() * u_[k];
@@ -667,8 +697,8 @@ void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
   mu_ = num_pairs_ > 0 ? comp_sum / num_pairs_ : 0.0;
   ray_norm_ = ray_norm;
   ray_value_ = ray_value;
-  multiplier_norm_ = mult;
-  multiplier_all_ = std::max(mult, mult_soft);
+  hard_multiplier_ = hard_mult;
+  multiplier_ = std::max(hard_mult, soft_mult);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -677,7 +707,7 @@ void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
 template <int NX, int NU>
 bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
   const int N = N_;
-  // Effective weight of one side after eliminating t, lam (and s, nu for soft sides).
+  // Hessian weight of one side after eliminating t, lam (and s, nu of a soft side).
   auto weigh = [](const Row& row, const Side& s, SideWork* w) {
     const double w1 = s.lam / s.t;
     if (row.soft) {
@@ -689,8 +719,8 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
       w->w = w1;
     }
   };
-  // Adds the rows of stage k to the Hessian blocks (Qt, St may be null at stage 0, St and Rt
-  // at stage N).
+  // Adds W [c; d] [c; d]' of the rows of stage k to the Hessian blocks (Qt and St are null at
+  // stage 0, where x_0 is fixed; St and Rt at stage N).
   auto add_rows = [&](int k, MatXX* Qt, MatUX* St, MatUU* Rt) {
     for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
       const Row& row = rows_[i];
@@ -713,8 +743,7 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
     }
   };
 
-  // Square-root Riccati recursion: P_k = Lp_k Lp_k' stays positive semidefinite by
-  // construction, which keeps the recursion stable when the barrier weights are large.
+  // Square-root recursion: P_k = Lp_k Lp_k' is positive semidefinite by construction.
   MatXX Qt = Q_[N];
   add_rows(N, &Qt, nullptr, nullptr);
   CholeskySemidefinite<NX>(Qt, &Lp_[N]);
@@ -724,9 +753,8 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
   MatXX LtA;
   MatUX Sb;
   for (int k = N - 1; k >= 0; --k) {
-    wb_[k] = lb_lo_[k].cwiseQuotient(tb_lo_[k]) + lb_up_[k].cwiseQuotient(tb_up_[k]);
     Rt = R_[k];
-    Rt.diagonal() += wb_[k];
+    Rt.diagonal() += lb_lo_[k].cwiseQuotient(tb_lo_[k]) + lb_up_[k].cwiseQuotient(tb_up_[k]);
     if (k > 0) {
       Qt = Q_[k];
       St = S_[k];
@@ -738,18 +766,12 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
     LtB.noalias() = Lp.transpose() * B_[k];
     Rt.noalias() += LtB.transpose() * LtB;
     if (regularization > 0.0) Rt.diagonal().array() += regularization * (1.0 + Rt.diagonal().cwiseAbs().maxCoeff());
-    if (!CholeskySemidefinite<NU>(Rt, &L_[k]) || !L_[k].allFinite()) {
-#ifdef IPM_TRACE2
-      std::printf("chol fail stage %d reg %g wb %g %g %g\n", k, regularization, wb_[k](0), wb_[k](NU-1), Lp_[k+1].cwiseAbs().maxCoeff());
-      std::cout << Rt << std::endl;
-#endif
-      return false;
-    }
+    if (!CholeskySemidefinite<NU>(Rt, &Lu_[k])) return false;
     if (k > 0) {
       LtA.noalias() = Lp.transpose() * A_[k];
       Sb = St;
       Sb.noalias() += LtB.transpose() * LtA;
-      L_[k].template triangularView<Eigen::Lower>().solveInPlace(Sb);
+      LowerSolve<NU, NX>(Lu_[k], &Sb);
       Lk_[k] = Sb;
       Qt.noalias() += LtA.transpose() * LtA;
       Qt.noalias() -= Sb.transpose() * Sb;
@@ -760,23 +782,26 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
 }
 
 template <int NX, int NU>
-void RiccatiIpmSolver<NX, NU>::SolveNewton(bool corrector, double sigma_mu) {
+void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
   const int N = N_;
-  // Complementarity right-hand sides: affine t lam, corrected t lam + dt_a dlam_a - sigma mu.
+  // Complementarity right-hand side: affine t lam; Mehrotra t lam + dt_aff dlam_aff - sigma mu;
+  // centred t lam - sigma mu.
+  const double second_order = kind == StepKind::kMehrotra ? 1.0 : 0.0;
+  const double target = kind == StepKind::kAffine ? 0.0 : sigma_mu;
   auto rc_pair = [&](double t, double lam, double at, double alam) {
-    return corrector ? t * lam + at * alam - sigma_mu : t * lam;
+    return t * lam + second_order * at * alam - target;
   };
-  // Gradient contribution G of one side (sign: lower +, upper -), see the header comment.
+  // Gradient contribution of one side, G = g1 (hard) or g1 - w1 (rs + rcs / s + g1) / den
+  // (soft) with g1 = (rc + lam rp) / t; it enters the modified gradient as +-G [c; d].
   auto side_gradient = [&](const Row& row, const Side& s, const Side& a, const SideWork& w) {
     const double rc = rc_pair(s.t, s.lam, a.t, a.lam);
     const double g1 = (rc + s.lam * w.rp) / s.t;
     if (!row.soft) return g1;
     const double rcs = rc_pair(s.s, s.nu, a.s, a.nu);
-    const double w1 = s.lam / s.t;
-    return g1 - w1 * (w.rs + rcs / s.s + g1) / w.den;
+    return g1 - (s.lam / s.t) * (w.rs + rcs / s.s + g1) / w.den;
   };
 
-  // Modified gradients q~, r~.
+  // Modified gradients q~ (k = 1..N) and r~ (k = 0..N-1).
   for (int k = 0; k <= N; ++k) {
     VecX qt = k >= 1 ? rx_[k] : VecX::Zero();
     VecU rt = k < N ? ru_[k] : VecU::Zero();
@@ -805,55 +830,55 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(bool corrector, double sigma_mu) {
     qt_[k] = qt;
   }
 
-  // Backward vector recursion.
+  // Backward vector recursion: with v = P_{k+1} rdyn_k + p_{k+1}, l_k = Lu^{-1} (r~ + B'v) and
+  // p_k = q~ + A'v - Lk' l_k.
   p_[N] = qt_[N];
-  VecX tmp, v;
+  VecX v, tmp;
   VecU rb;
   for (int k = N - 1; k >= 0; --k) {
-    v.noalias() = Lp_[k + 1].transpose() * rdyn_[k];
-    tmp.noalias() = Lp_[k + 1] * v;
-    tmp += p_[k + 1];
+    tmp.noalias() = Lp_[k + 1].transpose() * rdyn_[k];
+    v.noalias() = Lp_[k + 1] * tmp;
+    v += p_[k + 1];
     rb = rt_[k];
-    rb.noalias() += B_[k].transpose() * tmp;
-    L_[k].template triangularView<Eigen::Lower>().solveInPlace(rb);
+    rb.noalias() += B_[k].transpose() * v;
+    LowerSolve<NU, 1>(Lu_[k], &rb);
     l_[k] = rb;
     if (k > 0) {
       p_[k] = qt_[k];
-      p_[k].noalias() += A_[k].transpose() * tmp;
+      p_[k].noalias() += A_[k].transpose() * v;
       p_[k].noalias() -= Lk_[k].transpose() * rb;
     }
   }
 
-  // Forward substitution: du = -L^{-T} (Lk dx + l), dx' = A dx + B du + rdyn, dpi = P dx' + p.
+  // Forward substitution: du = -Lu^{-T} (Lk dx + l), dx' = A dx + B du + rdyn, dpi = P dx' + p.
   dx_[0].setZero();
-  VecX w;
   for (int k = 0; k < N; ++k) {
     VecU g = l_[k];
     if (k > 0) g.noalias() += Lk_[k] * dx_[k];
-    L_[k].transpose().template triangularView<Eigen::Upper>().solveInPlace(g);
+    LowerTransposeSolve<NU>(Lu_[k], &g);
     du_[k] = -g;
     dx_[k + 1].noalias() = A_[k] * dx_[k] + B_[k] * du_[k];
     dx_[k + 1] += rdyn_[k];
-    w.noalias() = Lp_[k + 1].transpose() * dx_[k + 1];
-    dpi_[k].noalias() = Lp_[k + 1] * w;
+    tmp.noalias() = Lp_[k + 1].transpose() * dx_[k + 1];
+    dpi_[k].noalias() = Lp_[k + 1] * tmp;
     dpi_[k] += p_[k + 1];
   }
 
-  // Recover the inequality directions.
-  auto recover = [&](const Row& row, const Side& s, const Side& a, const SideWork& w_in, double delta,
-                     SideWork* w) {
+  // Recover the inequality directions of one side from delta = +-[c; d]'[dx; du]:
+  // ds = -(rs + rcs / s + g1 + w1 delta) / den, dt = delta + ds + rp,
+  // dlam = -(rc + lam dt) / t, dnu = -(rcs + nu ds) / s.
+  auto recover = [&](const Row& row, const Side& s, const Side& a, double delta, SideWork* w) {
     const double rc = rc_pair(s.t, s.lam, a.t, a.lam);
-    const double g1 = (rc + s.lam * w_in.rp) / s.t;
     if (row.soft) {
       const double rcs = rc_pair(s.s, s.nu, a.s, a.nu);
-      const double w1 = s.lam / s.t;
-      w->ds = -(w_in.rs + rcs / s.s + g1 + w1 * delta) / w_in.den;
+      const double g1 = (rc + s.lam * w->rp) / s.t;
+      w->ds = -(w->rs + rcs / s.s + g1 + (s.lam / s.t) * delta) / w->den;
       w->dnu = -(rcs + s.nu * w->ds) / s.s;
     } else {
       w->ds = 0.0;
       w->dnu = 0.0;
     }
-    w->dt = delta + w->ds + w_in.rp;
+    w->dt = delta + w->ds + w->rp;
     w->dlam = -(rc + s.lam * w->dt) / s.t;
   };
   for (int k = 0; k <= N; ++k) {
@@ -861,33 +886,31 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(bool corrector, double sigma_mu) {
       const Row& row = rows_[i];
       double delta = k >= 1 ? row.c.dot(dx_[k]) : 0.0;
       if (k < N) delta += row.d.dot(du_[k]);
-      if (row.has_lower) recover(row, lo_[i], alo_[i], wlo_[i], delta, &wlo_[i]);
-      if (row.has_upper) recover(row, up_[i], aup_[i], wup_[i], -delta, &wup_[i]);
+      if (row.has_lower) recover(row, lo_[i], alo_[i], delta, &wlo_[i]);
+      if (row.has_upper) recover(row, up_[i], aup_[i], -delta, &wup_[i]);
     }
     if (k < N) {
       for (int i = 0; i < NU; ++i) {
+        dtb_lo_[k](i) = 0.0;
+        dlb_lo_[k](i) = 0.0;
+        dtb_up_[k](i) = 0.0;
+        dlb_up_[k](i) = 0.0;
         if (has_u_lower_[k](i) > 0.0) {
           const double rc = rc_pair(tb_lo_[k](i), lb_lo_[k](i), atb_lo_[k](i), alb_lo_[k](i));
           dtb_lo_[k](i) = du_[k](i) + rpb_lo_[k](i);
           dlb_lo_[k](i) = -(rc + lb_lo_[k](i) * dtb_lo_[k](i)) / tb_lo_[k](i);
-        } else {
-          dtb_lo_[k](i) = 0.0;
-          dlb_lo_[k](i) = 0.0;
         }
         if (has_u_upper_[k](i) > 0.0) {
           const double rc = rc_pair(tb_up_[k](i), lb_up_[k](i), atb_up_[k](i), alb_up_[k](i));
           dtb_up_[k](i) = -du_[k](i) + rpb_up_[k](i);
           dlb_up_[k](i) = -(rc + lb_up_[k](i) * dtb_up_[k](i)) / tb_up_[k](i);
-        } else {
-          dtb_up_[k](i) = 0.0;
-          dlb_up_[k](i) = 0.0;
         }
       }
     }
   }
 
   // Keep the affine directions for the corrector.
-  if (!corrector) {
+  if (kind == StepKind::kAffine) {
     for (int k = 0; k < N; ++k) {
       atb_lo_[k] = dtb_lo_[k];
       atb_up_[k] = dtb_up_[k];
@@ -895,35 +918,23 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(bool corrector, double sigma_mu) {
       alb_up_[k] = dlb_up_[k];
     }
     for (size_t i = 0; i < rows_.size(); ++i) {
-      alo_[i].t = wlo_[i].dt;
-      alo_[i].lam = wlo_[i].dlam;
-      alo_[i].s = wlo_[i].ds;
-      alo_[i].nu = wlo_[i].dnu;
-      aup_[i].t = wup_[i].dt;
-      aup_[i].lam = wup_[i].dlam;
-      aup_[i].s = wup_[i].ds;
-      aup_[i].nu = wup_[i].dnu;
+      alo_[i] = Side{wlo_[i].dt, wlo_[i].dlam, wlo_[i].ds, wlo_[i].dnu};
+      aup_[i] = Side{wup_[i].dt, wup_[i].dlam, wup_[i].ds, wup_[i].dnu};
     }
   }
 }
 
+// Largest step in (0, 1] that keeps t, lam, s, nu >= 0; NaN when the direction is not finite.
 template <int NX, int NU>
 double RiccatiIpmSolver<NX, NU>::MaxStep() const {
   double alpha = 1.0;
-#ifdef IPM_TRACE
-  static int who = -1; static const char* what = ""; int cur = -1; const char* cw = "";
+  double check = 0.0;  // sum of all direction entries: NaN or inf if any of them is
   auto limit = [&](double v, double dv) {
-    if (dv < 0.0 && -v / dv < alpha) { alpha = -v / dv; who = cur; what = cw; }
-  };
-#else
-  auto limit = [&alpha](double v, double dv) {
+    check += dv;
     if (dv < 0.0) alpha = std::min(alpha, -v / dv);
   };
-#endif
   for (int k = 0; k < N_; ++k) {
-#ifdef IPM_TRACE
-    cur = k; cw = "box";
-#endif
+    check += dx_[k + 1].sum() + du_[k].sum() + dpi_[k].sum();
     for (int i = 0; i < NU; ++i) {
       if (has_u_lower_[k](i) > 0.0) {
         limit(tb_lo_[k](i), dtb_lo_[k](i));
@@ -937,9 +948,6 @@ double RiccatiIpmSolver<NX, NU>::MaxStep() const {
   }
   for (size_t i = 0; i < rows_.size(); ++i) {
     const Row& row = rows_[i];
-#ifdef IPM_TRACE
-    cur = static_cast<int>(i); cw = "row";
-#endif
     if (row.has_lower) {
       limit(lo_[i].t, wlo_[i].dt);
       limit(lo_[i].lam, wlo_[i].dlam);
@@ -957,15 +965,10 @@ double RiccatiIpmSolver<NX, NU>::MaxStep() const {
       }
     }
   }
-#ifdef IPM_TRACE
-  if (alpha < 0.5) {
-    if (what[0] == 'r') { int k = 0; while (row_begin_[k + 1] <= who) ++k; std::printf("   block %s stage %d row %d alpha %.2e\n", what, k, who - row_begin_[k], alpha); }
-    else std::printf("   block %s stage %d alpha %.2e\n", what, who, alpha);
-  }
-#endif
-  return alpha;
+  return std::isfinite(check) ? alpha : std::numeric_limits<double>::quiet_NaN();
 }
 
+// Mean complementarity after a step alpha along the current direction.
 template <int NX, int NU>
 double RiccatiIpmSolver<NX, NU>::AffineMu(double alpha) const {
   if (num_pairs_ == 0) return 0.0;
@@ -1027,6 +1030,12 @@ QpResult RiccatiIpmSolver<NX, NU>::Solve() {
     result.message = invalid_.empty() ? "Setup() has not succeeded" : invalid_;
     return result;
   }
+  if (!nonconvex_.empty()) {
+    result.status = QpStatus::kDualInfeasible;
+    result.message = nonconvex_;
+    warm_pending_ = false;
+    return result;
+  }
   const bool warm = warm_pending_;
   if (warm) {
     ApplyWarmStart();
@@ -1037,6 +1046,8 @@ QpResult RiccatiIpmSolver<NX, NU>::Solve() {
 
   const double tol = settings_.tolerance;
   const double tol_p = tol * primal_scale_;
+  double tol_d = tol * cost_scale_;
+  double tol_c = tol_d;
   bool breakdown = false;
   bool stalled = false;
   int stall_count = 0;
@@ -1044,63 +1055,71 @@ QpResult RiccatiIpmSolver<NX, NU>::Solve() {
   QpStatus status = QpStatus::kMaxIterations;
   for (;;) {
     ComputeResiduals();
-    if (!std::isfinite(res_primal_ + res_dual_ + res_comp_ + ray_value_)) {
+    if (!std::isfinite(res_primal_ + res_dual_ + res_comp_ + ray_norm_ + ray_value_)) {
       breakdown = true;
       break;
     }
-    // The dual scale grows with the multipliers: the residual of a stationarity row that sums
-    // large multipliers cannot be resolved more finely than their size.
-    const double tol_d = tol * std::max(dual_scale_, multiplier_all_);
-    if (res_primal_ <= tol_p && res_dual_ <= tol_d && res_comp_ <= tol_d) {
+    // Stationarity sums multipliers and cannot be resolved more finely than their size;
+    // complementarity is held to the cost scale unless double precision cannot resolve t lam
+    // that finely (t known to eps * primal_scale).
+    tol_d = tol * std::max(cost_scale_, multiplier_);
+    tol_c = std::max(tol * cost_scale_, kCompResolution * primal_scale_ * multiplier_);
+    if (res_primal_ <= tol_p && res_dual_ <= tol_d && res_comp_ <= tol_c) {
       status = QpStatus::kSolved;
       break;
     }
-    // Farkas certificate of primal infeasibility from diverging multipliers.
-    if (multiplier_norm_ > kInfeasibleMultiplier * dual_scale_ &&
-        ray_norm_ <= settings_.infeasibility_tolerance * hard_cert_scale_ * multiplier_norm_ &&
-        ray_value_ > settings_.infeasibility_tolerance * primal_scale_ * multiplier_norm_) {
+    // Farkas certificate of primal infeasibility from diverging hard multipliers.
+    const double eps = settings_.infeasibility_tolerance;
+    if (hard_multiplier_ > kInfeasibleMultiplier * cost_scale_ &&
+        ray_norm_ <= eps * coefficient_scale_ * hard_multiplier_ &&
+        ray_value_ > eps * primal_scale_ * hard_multiplier_) {
       status = QpStatus::kPrimalInfeasible;
       break;
     }
     if (iterations >= settings_.max_iterations || stalled) break;
 
-    // Factorise (one regularised retry); failure means a non-convex problem.
-    if (!Factorize(0.0) && !Factorize(1e-10)) {
+    // Factorise (one regularised retry); a singular R + B'PB means an input direction with
+    // neither cost nor bounds.
+    if (!Factorize(0.0) && !Factorize(kRetryRegularization)) {
       status = QpStatus::kDualInfeasible;
       break;
     }
-    // Predictor (affine scaling) step.
-    double alpha = 1.0;
-    double sigma_mu = 0.0;
-    SolveNewton(false, 0.0);
-    if (num_pairs_ > 0) {
-      const double alpha_aff = MaxStep();
-      const double mu_aff = AffineMu(alpha_aff);
-      const double ratio = mu_ > 0.0 ? std::min(1.0, std::max(0.0, mu_aff / mu_)) : 0.0;
-      sigma_mu = ratio * ratio * ratio * mu_;
-      if (mu_floor_) sigma_mu = std::max(sigma_mu, 0.1 * tol * std::max(dual_scale_, multiplier_all_));
-      // Corrector with centring.
-      SolveNewton(true, sigma_mu);
-      const double tau = adaptive_tau_ ? std::max(settings_.step_fraction, 1.0 - mu_) : settings_.step_fraction;
-      alpha = std::min(1.0, tau * MaxStep());
+    // Predictor (affine scaling), then Mehrotra's corrector with centring sigma mu, sigma from
+    // his rule (mu_aff / mu)^3.
+    SolveNewton(StepKind::kAffine, 0.0);
+    double alpha = MaxStep();  // NaN for a non-finite direction; 1 without inequalities
+    if (num_pairs_ > 0 && std::isfinite(alpha)) {
+      const double alpha_aff = alpha;
+      const double ratio = mu_ > 0.0 ? std::min(1.0, std::max(0.0, AffineMu(alpha_aff) / mu_)) : 0.0;
+      const double sigma_mu = std::max(ratio * ratio * ratio * mu_, kMuFloorFraction * tol_c);
+      SolveNewton(StepKind::kMehrotra, sigma_mu);
+      double alpha_max = MaxStep();
+      // The second-order term is a poor guess after a short affine step and can block the
+      // step (or cycle): then take the plain centred direction if it goes further.
+      if (alpha_max < alpha_aff) {
+        SolveNewton(StepKind::kCentred, sigma_mu);
+        const double alpha_centred = MaxStep();
+        if (alpha_centred >= alpha_max) {
+          alpha_max = alpha_centred;
+        } else {
+          SolveNewton(StepKind::kMehrotra, sigma_mu);
+        }
+      }
+      const double tau = std::max(settings_.step_fraction, 1.0 - mu_);
+      alpha = std::min(1.0, tau * alpha_max);
     }
     if (!std::isfinite(alpha)) {
       breakdown = true;
       break;
     }
-#ifdef IPM_TRACE
-    std::printf("it %2d rp %.2e rd %.2e comp %.2e mu %.2e sigma %.2e alpha %.3e M %.2e ray %.2e val %.2e\n", iterations, res_primal_, res_dual_, res_comp_, mu_, mu_ > 0 ? sigma_mu / mu_ : 0.0, alpha, multiplier_norm_, ray_norm_, ray_value_);
-#endif
     TakeStep(alpha);
     ++iterations;
     stall_count = alpha < kStallStep ? stall_count + 1 : 0;
     stalled = stall_count >= settings_.max_stall_iterations;
   }
 
-  const double tol_d = tol * std::max(dual_scale_, multiplier_all_);
-  if (status == QpStatus::kMaxIterations &&
-      res_primal_ <= kInaccurateFactor * tol_p && res_dual_ <= kInaccurateFactor * tol_d &&
-      res_comp_ <= kInaccurateFactor * tol_d) {
+  if (status == QpStatus::kMaxIterations && res_primal_ <= kInaccurateFactor * tol_p &&
+      res_dual_ <= kInaccurateFactor * tol_d && res_comp_ <= kInaccurateFactor * tol_c) {
     status = QpStatus::kInaccurate;
   }
   ExtractSolution();
@@ -1111,12 +1130,12 @@ QpResult RiccatiIpmSolver<NX, NU>::Solve() {
     result.message = "numerical breakdown (non-finite values) after " + std::to_string(iterations) +
                      " iterations; the solution holds the last finite iterate";
   } else if (status == QpStatus::kDualInfeasible) {
-    result.message = "R + B'PB is not positive definite: the problem is not convex";
+    result.message = "R + B'PB is singular: an input direction has neither cost nor bounds";
   } else if (stalled && status != QpStatus::kSolved) {
-    result.message = "step length stalled below 1e-10";
+    result.message = "stalled: " + std::to_string(settings_.max_stall_iterations) + " steps shorter than 1e-10";
   }
   if (warm_ignored_ && !warm) {
-    result.message += result.message.empty() ? "" : "; ";
+    if (!result.message.empty()) result.message += "; ";
     result.message += "warm start ignored (sizes differ or not finite)";
   }
   warm_ignored_ = false;
@@ -1126,34 +1145,23 @@ QpResult RiccatiIpmSolver<NX, NU>::Solve() {
 
 template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::ExtractSolution() {
-  // A non-finite iterate is never handed out: those entries become zero (the status says so).
-  auto clean = [](auto& v) {
-    if (!v.allFinite()) v = v.unaryExpr([](double a) { return std::isfinite(a) ? a : 0.0; });
-  };
-  Solution& s = solution_;
-  for (int k = 0; k <= N_; ++k) {
-    s.x[k] = x_[k];
-    clean(s.x[k]);
-  }
+  OcpQpSolution<NX, NU>& s = solution_;
+  s.x[0] = x0_;
   for (int k = 0; k < N_; ++k) {
+    s.x[k + 1] = x_[k + 1];
     s.u[k] = u_[k];
     s.pi[k] = pi_[k];
     s.lam_u_lower[k] = lb_lo_[k];
     s.lam_u_upper[k] = lb_up_[k];
-    clean(s.u[k]);
-    clean(s.pi[k]);
-    clean(s.lam_u_lower[k]);
-    clean(s.lam_u_upper[k]);
   }
   for (int k = 0; k <= N_; ++k) {
     for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
       const int j = i - row_begin_[k];
       const Row& row = rows_[i];
-      auto finite = [](double a) { return std::isfinite(a) ? a : 0.0; };
-      s.lam_lower[k](j) = row.has_lower ? finite(lo_[i].lam) : 0.0;
-      s.lam_upper[k](j) = row.has_upper ? finite(up_[i].lam) : 0.0;
-      s.slack_lower[k](j) = row.has_lower && row.soft ? finite(lo_[i].s) : 0.0;
-      s.slack_upper[k](j) = row.has_upper && row.soft ? finite(up_[i].s) : 0.0;
+      s.lam_lower[k](j) = row.has_lower ? lo_[i].lam : 0.0;
+      s.lam_upper[k](j) = row.has_upper ? up_[i].lam : 0.0;
+      s.slack_lower[k](j) = row.has_lower && row.soft ? lo_[i].s : 0.0;
+      s.slack_upper[k](j) = row.has_upper && row.soft ? up_[i].s : 0.0;
     }
   }
 }
@@ -1162,33 +1170,29 @@ template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::FillResult(QpResult* result) const {
   result->primal_residual = res_primal_;
   result->dual_residual = res_dual_;
-  double max_slack = 0.0;
-  for (int k = 0; k <= N_; ++k) {
-    if (solution_.slack_lower[k].size() > 0) {
-      max_slack = std::max({max_slack, solution_.slack_lower[k].maxCoeff(), solution_.slack_upper[k].maxCoeff()});
-    }
-  }
-  result->max_slack = max_slack;
-  // OcpQpObjective needs the problem; evaluate the same formula on the stored data.
+  // Objective of ocp_qp.h on the stored data (the same formula as OcpQpObjective).
+  const OcpQpSolution<NX, NU>& s = solution_;
   double f = 0.0;
-  const Solution& s = solution_;
   for (int k = 0; k < N_; ++k) {
     f += 0.5 * s.x[k].dot(Q_[k] * s.x[k]) + s.u[k].dot(S_[k] * s.x[k]) + 0.5 * s.u[k].dot(R_[k] * s.u[k]) +
          q_[k].dot(s.x[k]) + r_[k].dot(s.u[k]);
   }
   f += 0.5 * s.x[N_].dot(Q_[N_] * s.x[N_]) + q_[N_].dot(s.x[N_]);
+  double max_slack = 0.0;
   for (int k = 0; k <= N_; ++k) {
     for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
       const int j = i - row_begin_[k];
       const double sl = s.slack_lower[k](j), su = s.slack_upper[k](j);
       f += rows_[i].l1 * (sl + su) + 0.5 * rows_[i].l2 * (sl * sl + su * su);
+      max_slack = std::max({max_slack, sl, su});
     }
   }
   result->objective = f;
+  result->max_slack = max_slack;
 }
 
-#define SLOSHDOCK_INSTANTIATE_RICCATI_IPM(NX, NU)                                              \
-  template class RiccatiIpmSolver<NX, NU>;                                                     \
+#define SLOSHDOCK_INSTANTIATE_RICCATI_IPM(NX, NU) \
+  template class RiccatiIpmSolver<NX, NU>;        \
   template void ShiftSolution(const OcpQpSolution<NX, NU>&, OcpQpSolution<NX, NU>*);
 SLOSHDOCK_INSTANTIATE_RICCATI_IPM(6, 3)
 SLOSHDOCK_INSTANTIATE_RICCATI_IPM(12, 6)

@@ -8,8 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "sloshdock/common/rng.h"
-#include "sloshdock/mpc/mpc_docking_controller.h"
+#include "mpc_test_support.h"
 
 namespace sloshdock::mpc {
 namespace {
@@ -25,12 +24,7 @@ TEST(MpcDockingControllerLong, DocksInNinetyPercentOfHundredEpisodesPerFill) {
     std::atomic<int> next{0};
     auto worker = [&]() {
       for (int i = next++; i < kEpisodes; i = next++) {
-        const std::uint64_t seed = 1000 + i;
-        Rng rng(seed);
-        const dynamics::TankerState start =
-            dynamics::SampleDockingInitialState(scenario, model.orbit.mean_motion, &rng);
-        MpcDockingController controller(MpcSpec(), AttitudeTrackerSpec(), scenario, model);
-        results[i] = dynamics::RunDockingEpisode(model, scenario, &controller, start, seed, nullptr);
+        results[i] = testing::RunSeededMpcEpisode(model, scenario, 1000 + i).result;
       }
     };
     std::thread a(worker), b(worker);

@@ -8,7 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "sloshdock/common/rng.h"
+#include "mpc_test_support.h"
 #include "sloshdock/math/rotation.h"
 
 namespace sloshdock::mpc {
@@ -21,17 +21,13 @@ TEST(MpcDockingController, DocksAtEveryFillWithoutViolatingConstraints) {
     spec.slosh.fill = fill;
     const dynamics::TankerModel model = dynamics::BuildTankerModel(spec);
     for (std::uint64_t seed : {11u, 12u}) {
-      Rng rng(seed);
-      const dynamics::TankerState start =
-          dynamics::SampleDockingInitialState(scenario, model.orbit.mean_motion, &rng);
-      MpcDockingController controller(MpcSpec(), AttitudeTrackerSpec(), scenario, model);
-      const dynamics::DockingEpisodeResult r =
-          dynamics::RunDockingEpisode(model, scenario, &controller, start, seed, nullptr);
+      const testing::SeededEpisode episode = testing::RunSeededMpcEpisode(model, scenario, seed);
+      const dynamics::DockingEpisodeResult& r = episode.result;
       EXPECT_TRUE(r.success) << "fill " << fill << " seed " << seed << ": docked " << r.docked
                              << ", peak violation " << r.peak_violation.Max() << ", position error "
                              << r.final_errors.position;
-      EXPECT_EQ(controller.planner().stats().failures, 0);
-      EXPECT_LT(controller.planner().stats().max_slack, 1e-6);
+      EXPECT_EQ(episode.planner.failures, 0);
+      EXPECT_LT(episode.planner.max_slack, 1e-6);
     }
   }
 }
