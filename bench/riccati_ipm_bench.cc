@@ -8,7 +8,8 @@
 // Modes (each timing is UpdateVectors + WarmStart + Solve of one problem):
 //   Cold/N          200 samples of x0 near (-60, 80, 20) m at rest (0.1 m, 1 mm/s), cold starts
 //   WarmSamples/N   the same samples chained, each warm-started from the previous solution
-//   ColdReceding/N  a receding-horizon sequence of 200 problems (x0 = previous x1 + noise)
+//   ColdReceding/N  a receding-horizon sequence of 150 problems (x0 = previous x1 + 5 cm,
+//                   2 mm/s noise; 300 s of the approach, the keep-out active for 50 s)
 //   WarmReceding/N  the same sequence warm-started from the shifted previous solution
 // Counters: median and p95 of the per-solve wall time [ms], mean and median iterations, the
 // share of solves with status solved, and heap allocations per solve (must be 0).
@@ -121,6 +122,9 @@ struct Sequence {
 };
 
 constexpr int kProblems = 200;
+// The receding sequence stops before the chaser reaches the cone apex (about step 155), where
+// the noisy x0 can leave no feasible first stage for the hard cone rows.
+constexpr int kRecedingSteps = 150;
 
 Sequence MakeSamples(int N, bool warm) {
   Sequence s;
@@ -161,7 +165,7 @@ Sequence MakeReceding(int N, bool warm) {
   OcpQpSolution<6, 3> previous = solver.solution(), shifted;
   std::mt19937 rng(2025);
   std::normal_distribution<double> normal(0.0, 1.0);
-  for (int i = 0; i < kProblems; ++i) {
+  for (int i = 0; i < kRecedingSteps; ++i) {
     Vec6 x = previous.x[1];
     for (int j = 0; j < 3; ++j) {
       x(j) += 0.05 * normal(rng);

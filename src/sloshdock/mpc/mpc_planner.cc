@@ -42,6 +42,14 @@ QpResult MpcPlanner::SolveQp(bool warm) {
     }
     if (warm) riccati_.WarmStart(warm_start_);
     result = riccati_.Solve();
+    // A warm start that leads the interior point astray is retried cold once.
+    if (warm && result.status != QpStatus::kSolved && result.status != QpStatus::kInaccurate) {
+      ++stats_.cold_retries;
+      stats_.total_iterations += result.iterations;
+      stats_.total_solve_time_s += result.solve_time_s;
+      riccati_.UpdateProblem(qp_);
+      result = riccati_.Solve();
+    }
     last_solution_ = riccati_.solution();
   } else {
     if (!solver_ready_) {

@@ -27,6 +27,7 @@ struct MpcPlannerStats {
   int plans = 0;               // Plan() calls
   int qp_solves = 0;           // QP solves (several per plan on the first one)
   int failures = 0;            // solves whose status was not solved / inaccurate
+  int cold_retries = 0;        // warm-started solves that failed and were re-solved cold
   long total_iterations = 0;
   double total_solve_time_s = 0.0;
   double max_slack = 0.0;      // largest soft-constraint slack any accepted plan used

@@ -14,7 +14,12 @@ namespace {
 inline double FiniteAbs(double value) { return std::isfinite(value) ? std::abs(value) : 0.0; }
 
 // Hard multipliers must exceed this multiple of max(1, |q|, |r|) before infeasibility is tested.
-constexpr double kInfeasibleMultiplier = 1e6;
+constexpr double kInfeasibleMultiplier = 1e3;
+// Safety factor of the Farkas test h'pi + e'lam > margin |G'pi - A'lam| (|z|_1 + primal_scale).
+constexpr double kCertificateMargin = 10.0;
+// The fraction to the boundary grows as max(step_fraction, 1 - mu) up to this value: near
+// the solution almost full steps, but no pair collapses by more than 1e4 in one step.
+constexpr double kMaxStepFraction = 0.9999;
 // Steps shorter than this count as a stall.
 constexpr double kStallStep = 1e-10;
 // Residuals within this factor of the tolerances give kInaccurate instead of kMaxIterations.
@@ -593,7 +598,7 @@ template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
   const int N = N_;
   double res_p = 0.0, res_d = 0.0, comp_max = 0.0, comp_sum = 0.0;
-  double ray_norm = 0.0, ray_value = 0.0, hard_mult = 0.0, soft_mult = 0.0;
+  double ray_norm = 0.0, ray_value = 0.0, hard_mult = 0.0, soft_mult = 0.0, z_norm1 = 0.0;
   // One side: primal residual, complementarity, and either the soft-slack stationarity or the
   // certificate value lam * e (e: the constant part of the inequality, sign = +1 lower side).
   auto side = [&](const Row& row, const Side& s, double c, double e, SideWork* w) {
@@ -676,6 +681,7 @@ void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
       ray_value += pi_[k].dot(b_[k]);
       if (k == 0) ray_value += pi_[0].dot(A_[0] * x0_);
       hard_mult = std::max(hard_mult, pi_[k].cwiseAbs().maxCoeff());
+      z_norm1 += u_[k].cwiseAbs().sum() + x_[k + 1].cwiseAbs().sum();
       // Stationarity in u.
       ru_[k].noalias() = R_[k] * u_[k] + S_[k] * x_[k];
       ru_[k] += r_[k] + rest_u + ray_u;
@@ -696,6 +702,7 @@ void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
   res_comp_ = comp_max;
   mu_ = num_pairs_ > 0 ? comp_sum / num_pairs_ : 0.0;
   ray_norm_ = ray_norm;
+  z_norm1_ = z_norm1;
   ray_value_ = ray_value;
   hard_multiplier_ = hard_mult;
   multiplier_ = std::max(hard_mult, soft_mult);
@@ -784,12 +791,10 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
 template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
   const int N = N_;
-  // Complementarity right-hand side: affine t lam; Mehrotra t lam + dt_aff dlam_aff - sigma mu;
-  // centred t lam - sigma mu.
-  const double second_order = kind == StepKind::kMehrotra ? 1.0 : 0.0;
-  const double target = kind == StepKind::kAffine ? 0.0 : sigma_mu;
+  // Complementarity right-hand side: affine t lam; corrector t lam + dt_aff dlam_aff - sigma mu.
+  const bool corrector = kind == StepKind::kCorrector;
   auto rc_pair = [&](double t, double lam, double at, double alam) {
-    return t * lam + second_order * at * alam - target;
+    return corrector ? t * lam + at * alam - sigma_mu : t * lam;
   };
   // Gradient contribution of one side, G = g1 (hard) or g1 - w1 (rs + rcs / s + g1) / den
   // (soft) with g1 = (rc + lam rp) / t; it enters the modified gradient as +-G [c; d].
@@ -1068,11 +1073,13 @@ QpResult RiccatiIpmSolver<NX, NU>::Solve() {
       status = QpStatus::kSolved;
       break;
     }
-    // Farkas certificate of primal infeasibility from diverging hard multipliers.
-    const double eps = settings_.infeasibility_tolerance;
+    // Farkas certificate of primal infeasibility from diverging hard multipliers: for any
+    // feasible z*, h'pi + e'lam = -(G'pi - A'lam)'z* - lam'c(z*) <= |G'pi - A'lam|_inf |z*|_1,
+    // so a value well above that bound (the iterate's |z|_1 standing in for |z*|_1) proves
+    // that no feasible point exists.
     if (hard_multiplier_ > kInfeasibleMultiplier * cost_scale_ &&
-        ray_norm_ <= eps * coefficient_scale_ * hard_multiplier_ &&
-        ray_value_ > eps * primal_scale_ * hard_multiplier_) {
+        ray_value_ > kCertificateMargin * ray_norm_ * (z_norm1_ + primal_scale_) &&
+        ray_value_ > settings_.infeasibility_tolerance * primal_scale_ * hard_multiplier_) {
       status = QpStatus::kPrimalInfeasible;
       break;
     }
@@ -1092,20 +1099,9 @@ QpResult RiccatiIpmSolver<NX, NU>::Solve() {
       const double alpha_aff = alpha;
       const double ratio = mu_ > 0.0 ? std::min(1.0, std::max(0.0, AffineMu(alpha_aff) / mu_)) : 0.0;
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, kMuFloorFraction * tol_c);
-      SolveNewton(StepKind::kMehrotra, sigma_mu);
-      double alpha_max = MaxStep();
-      // The second-order term is a poor guess after a short affine step and can block the
-      // step (or cycle): then take the plain centred direction if it goes further.
-      if (alpha_max < alpha_aff) {
-        SolveNewton(StepKind::kCentred, sigma_mu);
-        const double alpha_centred = MaxStep();
-        if (alpha_centred >= alpha_max) {
-          alpha_max = alpha_centred;
-        } else {
-          SolveNewton(StepKind::kMehrotra, sigma_mu);
-        }
-      }
-      const double tau = std::max(settings_.step_fraction, 1.0 - mu_);
+      SolveNewton(StepKind::kCorrector, sigma_mu);
+      const double alpha_max = MaxStep();
+      const double tau = std::min(std::max(settings_.step_fraction, 1.0 - mu_), kMaxStepFraction);
       alpha = std::min(1.0, tau * alpha_max);
     }
     if (!std::isfinite(alpha)) {

@@ -147,7 +147,7 @@ class RiccatiIpmSolver {
   void ApplyWarmStart();
   void ComputeResiduals();
   bool Factorize(double regularization);
-  enum class StepKind { kAffine, kMehrotra, kCentred };
+  enum class StepKind { kAffine, kCorrector };
   void SolveNewton(StepKind kind, double sigma_mu);
   double MaxStep() const;
   double AffineMu(double alpha) const;
@@ -191,6 +191,7 @@ class RiccatiIpmSolver {
   std::vector<SideWork> wlo_, wup_;
   double res_primal_ = 0.0, res_dual_ = 0.0, res_comp_ = 0.0, mu_ = 0.0;
   double ray_norm_ = 0.0, ray_value_ = 0.0;  // |G'pi - A'lam| and h'pi + e'lam (hard constraints)
+  double z_norm1_ = 0.0;                     // |(u, x_1..x_N)|_1
   double hard_multiplier_ = 0.0;             // max |pi|, lam of hard sides
   double multiplier_ = 0.0;                  // max |pi|, lam, nu of all sides
 
