@@ -1,6 +1,13 @@
 file(GLOB sloshdock_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+# rl_bench needs the torch-based RL layer; it is left out of torch-free builds.
+if(NOT SLOSHDOCK_WITH_TORCH)
+  list(FILTER sloshdock_bench_sources EXCLUDE REGEX "rl_bench\\.cc$")
+endif()
 foreach(source ${sloshdock_bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE sloshdock::mpc benchmark::benchmark)
 endforeach()
+if(TARGET rl_bench)
+  target_link_libraries(rl_bench PRIVATE sloshdock::rl ${TORCH_LIBRARIES})
+endif()

@@ -19,4 +19,16 @@ void RegisterPlanCommand(CLI::App* app);
 // closed-loop docking episodes on the coupled slosh simulator with the metrics of PHYSICS.md 5.
 void RegisterDockCommand(CLI::App* app);
 
+// The RL commands exist only when the CLI is built with sloshdock::rl (SLOSHDOCK_HAVE_RL).
+#if defined(SLOSHDOCK_HAVE_RL)
+// `sloshdock train --task T --algo ppo|sac [--config FILE] [--steps N] [--seed S] [--threads T]
+// [--out DIR] [--resume] [--quiet] [--print-config]`: trains an agent; the run folder gets the
+// files listed in rl/train.h.
+void RegisterTrainCommand(CLI::App* app);
+
+// `sloshdock eval-policy --task T --policy FILE [--episodes N] [--seed S] [--out DIR]`:
+// deterministic episodes of an exported policy, mean +- std of the returns.
+void RegisterEvalPolicyCommand(CLI::App* app);
+#endif
+
 }  // namespace sloshdock::cli

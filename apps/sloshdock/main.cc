@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
   sloshdock::cli::RegisterSimulateCommand(&app);
   sloshdock::cli::RegisterPlanCommand(&app);
   sloshdock::cli::RegisterDockCommand(&app);
+#if defined(SLOSHDOCK_HAVE_RL)
+  sloshdock::cli::RegisterTrainCommand(&app);
+  sloshdock::cli::RegisterEvalPolicyCommand(&app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

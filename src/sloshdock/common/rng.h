@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 
 namespace sloshdock {
 
@@ -34,6 +35,11 @@ class Rng {
   }
   double Normal(double mean, double stddev) { return mean + stddev * Normal(); }
   std::uint64_t NextU64() { return engine_(); }
+
+  // The complete generator state as text (for checkpoints); LoadState() restores it exactly.
+  std::string SaveState() const;
+  // Throws InputError when `state` was not written by SaveState().
+  void LoadState(const std::string& state);
 
  private:
   std::mt19937_64 engine_;

@@ -1,0 +1,122 @@
+// One description of every field of an algorithm's Args struct (DESIGN.md rules 7 and 8),
+// used four ways: reading a YAML file, writing the resolved config, printing the --help text
+// and validating ranges.
+//
+// An Args struct lists its fields once, in a member template
+//   template <class Visitor> void VisitFields(Visitor& v) {
+//     v.Int("total_steps", &total_steps, 1, 1e12, "environment steps to train for");
+//     ...
+//   }
+// and the visitors below do the rest. Ranges are closed intervals; a value outside gives an
+// InputError naming the field, the value and the range.
+#pragma once
+
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sloshdock/common/config_node.h"
+
+namespace sloshdock::rl {
+
+// Overwrites the fields present in a YAML map; every value is range-checked.
+class ArgsYamlReader {
+ public:
+  explicit ArgsYamlReader(const ConfigNode& node) : node_(node) {}
+  void Int(const char* name, std::int64_t* value, double lo, double hi, const char* doc);
+  void Int(const char* name, int* value, double lo, double hi, const char* doc);
+  void Real(const char* name, double* value, double lo, double hi, const char* doc);
+  void Bool(const char* name, bool* value, const char* doc);
+  void Choice(const char* name, std::string* value, const std::vector<std::string>& choices,
+              const char* doc);
+  void IntList(const char* name, std::vector<int>* value, double lo, double hi, const char* doc);
+
+ private:
+  const ConfigNode& node_;
+};
+
+// Checks every field of an Args struct built in code (defaults plus command-line overrides).
+class ArgsValidator {
+ public:
+  explicit ArgsValidator(std::string prefix) : prefix_(std::move(prefix)) {}
+  void Int(const char* name, std::int64_t* value, double lo, double hi, const char* doc);
+  void Int(const char* name, int* value, double lo, double hi, const char* doc);
+  void Real(const char* name, double* value, double lo, double hi, const char* doc);
+  void Bool(const char*, bool*, const char*) {}
+  void Choice(const char* name, std::string* value, const std::vector<std::string>& choices,
+              const char* doc);
+  void IntList(const char* name, std::vector<int>* value, double lo, double hi, const char* doc);
+
+ private:
+  std::string prefix_;
+};
+
+// Writes "name: value  # doc" lines (the resolved config; round-trips through the reader).
+class ArgsYamlWriter {
+ public:
+  void Int(const char* name, std::int64_t* value, double lo, double hi, const char* doc);
+  void Int(const char* name, int* value, double lo, double hi, const char* doc);
+  void Real(const char* name, double* value, double lo, double hi, const char* doc);
+  void Bool(const char* name, bool* value, const char* doc);
+  void Choice(const char* name, std::string* value, const std::vector<std::string>& choices,
+              const char* doc);
+  void IntList(const char* name, std::vector<int>* value, double lo, double hi, const char* doc);
+  std::string text() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+};
+
+// Writes one help line per field: name, default, allowed range, doc.
+class ArgsHelpWriter {
+ public:
+  void Int(const char* name, std::int64_t* value, double lo, double hi, const char* doc);
+  void Int(const char* name, int* value, double lo, double hi, const char* doc);
+  void Real(const char* name, double* value, double lo, double hi, const char* doc);
+  void Bool(const char* name, bool* value, const char* doc);
+  void Choice(const char* name, std::string* value, const std::vector<std::string>& choices,
+              const char* doc);
+  void IntList(const char* name, std::vector<int>* value, double lo, double hi, const char* doc);
+  std::string text() const { return out_.str(); }
+
+ private:
+  void Line(const char* name, const std::string& value, const std::string& range,
+            const char* doc);
+  std::ostringstream out_;
+};
+
+// Loads an Args struct from a YAML file: defaults, then the file's keys (a top-level map of
+// field names); unknown keys and out-of-range values throw InputError.
+template <class Args>
+Args LoadArgsFile(const std::string& path) {
+  Args args;
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  ArgsYamlReader reader(root);
+  args.VisitFields(reader);
+  root.RequireAllKeysUsed();
+  return args;
+}
+
+// Throws InputError naming the first out-of-range field.
+template <class Args>
+void ValidateArgs(Args args) {
+  ArgsValidator validator("");
+  args.VisitFields(validator);
+}
+
+template <class Args>
+std::string ArgsToYaml(Args args) {
+  ArgsYamlWriter writer;
+  args.VisitFields(writer);
+  return writer.text();
+}
+
+template <class Args>
+std::string ArgsHelp(Args args) {
+  ArgsHelpWriter writer;
+  args.VisitFields(writer);
+  return writer.text();
+}
+
+}  // namespace sloshdock::rl

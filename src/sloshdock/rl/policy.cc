@@ -1,0 +1,155 @@
+#include "sloshdock/rl/policy.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/rl/checkpoint.h"
+#include "sloshdock/rl/policy_export.h"
+#include "sloshdock/tasks/vector_env.h"
+
+namespace sloshdock::rl {
+
+namespace {
+
+constexpr const char* kPolicyFormat = "sloshdock-policy-v1";
+
+std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+Eigen::VectorXd ToEigen(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+}  // namespace
+
+struct Policy::Impl {
+  PolicyDescription description;
+  torch::Tensor parameters;
+  LinearStack actor;
+  int action_dim = 0;
+};
+
+void ExportPolicy(const std::string& path, const PolicyDescription& d,
+                  const torch::Tensor& actor_parameters) {
+  nlohmann::json meta;
+  meta["algorithm"] = d.algorithm;
+  meta["task"] = d.task;
+  meta["ensemble"] = d.actor.ensemble;
+  meta["input_dim"] = d.actor.input_dim;
+  meta["hidden"] = d.actor.hidden;
+  meta["output_dim"] = d.actor.output_dim;
+  meta["activation"] = d.actor.activation == Activation::kTanh ? "tanh" : "relu";
+  meta["squash"] = d.squash;
+  meta["action_low"] = ToStd(d.action_low);
+  meta["action_high"] = ToStd(d.action_high);
+  meta["normalize_observations"] = d.normalize_observations;
+  CheckpointWriter writer(kPolicyFormat);
+  writer.PutText("meta", meta.dump());
+  writer.PutText("normalizer", d.normalizer.SaveState());
+  writer.PutTensor("actor", actor_parameters);
+  writer.Save(path);
+}
+
+Policy Policy::Load(const std::string& path) {
+  CheckpointReader reader(path, kPolicyFormat, "policy file");
+  auto impl = std::make_unique<Impl>();
+  PolicyDescription& d = impl->description;
+  try {
+    const nlohmann::json meta = nlohmann::json::parse(reader.GetText("meta"));
+    d.algorithm = meta.at("algorithm").get<std::string>();
+    d.task = meta.at("task").get<std::string>();
+    d.actor.ensemble = meta.at("ensemble").get<int>();
+    d.actor.input_dim = meta.at("input_dim").get<int>();
+    d.actor.hidden = meta.at("hidden").get<std::vector<int>>();
+    d.actor.output_dim = meta.at("output_dim").get<int>();
+    d.actor.activation = ParseActivation(meta.at("activation").get<std::string>());
+    d.squash = meta.at("squash").get<std::string>();
+    d.action_low = ToEigen(meta.at("action_low").get<std::vector<double>>());
+    d.action_high = ToEigen(meta.at("action_high").get<std::vector<double>>());
+    d.normalize_observations = meta.at("normalize_observations").get<bool>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("policy file '" + path + "' has a corrupt description (" + e.what() + ")");
+  }
+  const int action_dim = static_cast<int>(d.action_low.size());
+  bool valid = d.actor.ensemble == 1 && d.actor.input_dim >= 1 && action_dim >= 1 &&
+               d.action_high.size() == action_dim && d.actor.output_dim >= action_dim &&
+               (d.squash == "clip" || d.squash == "tanh");
+  for (int width : d.actor.hidden) valid = valid && width >= 1;
+  if (!valid) throw InputError("policy file '" + path + "' describes an invalid actor");
+  d.normalizer = RunningNormalizer(d.actor.input_dim, 10.0);
+  d.normalizer.LoadState(reader.GetText("normalizer"));
+  impl->parameters =
+      reader.GetTensor("actor", {d.actor.ParameterCount()}, "actor parameters").clone();
+  impl->actor = LinearStack(d.actor, impl->parameters, torch::Tensor());
+  impl->action_dim = action_dim;
+  return Policy(std::move(impl));
+}
+
+Policy::Policy(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Policy::~Policy() = default;
+Policy::Policy(Policy&&) noexcept = default;
+Policy& Policy::operator=(Policy&&) noexcept = default;
+
+std::string Policy::algorithm() const { return impl_->description.algorithm; }
+std::string Policy::task_name() const { return impl_->description.task; }
+int Policy::observation_dim() const { return impl_->description.actor.input_dim; }
+int Policy::action_dim() const { return impl_->action_dim; }
+
+void Policy::Act(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                 Eigen::Ref<Eigen::VectorXd> action) const {
+  const PolicyDescription& d = impl_->description;
+  SLOSHDOCK_ASSERT(observation.size() == d.actor.input_dim && action.size() == impl_->action_dim,
+                   "policy input/output sizes");
+  Eigen::VectorXd x = observation;
+  if (d.normalize_observations) d.normalizer.Normalize(observation, x);
+  torch::InferenceMode inference;
+  torch::Tensor input = torch::empty({1, d.actor.input_dim});
+  float* in = input.data_ptr<float>();
+  for (int i = 0; i < d.actor.input_dim; ++i) in[i] = static_cast<float>(x[i]);
+  const torch::Tensor output = impl_->actor.Forward(input);
+  const float* out = output.data_ptr<float>();
+  for (int i = 0; i < impl_->action_dim; ++i) {
+    const double mean = out[i];
+    const double squashed = d.squash == "tanh" ? std::tanh(mean) : std::clamp(mean, -1.0, 1.0);
+    action[i] = ScaleAction(squashed, d.action_low[i], d.action_high[i]);
+  }
+}
+
+EvaluationResult EvaluatePolicy(const Policy& policy, const tasks::Task& prototype, int episodes,
+                                std::uint64_t seed) {
+  if (policy.observation_dim() != prototype.observation_space().dim() ||
+      policy.action_dim() != prototype.action_space().dim()) {
+    throw InputError("the policy (observation " + std::to_string(policy.observation_dim()) +
+                     ", action " + std::to_string(policy.action_dim()) +
+                     ") does not fit task '" + prototype.name() + "' (observation " +
+                     std::to_string(prototype.observation_space().dim()) + ", action " +
+                     std::to_string(prototype.action_space().dim()) + ")");
+  }
+  if (episodes < 1) ThrowOutOfRange("episodes", episodes, "[1, inf)");
+  EvaluationResult result;
+  std::unique_ptr<tasks::Task> task = prototype.Clone();
+  Eigen::VectorXd observation(policy.observation_dim());
+  Eigen::VectorXd action(policy.action_dim());
+  Eigen::VectorXd info(static_cast<Eigen::Index>(task->info_names().size()));
+  for (int k = 0; k < episodes; ++k) {
+    task->Reset(tasks::DeriveSeed(seed, static_cast<std::uint64_t>(k)), observation);
+    double episode_return = 0.0;
+    int length = 0;
+    for (;;) {
+      policy.Act(observation, action);
+      const tasks::StepOutcome outcome = task->Step(action, observation, info);
+      episode_return += outcome.reward;
+      ++length;
+      if (outcome.terminated || outcome.truncated) break;
+    }
+    result.returns.push_back(episode_return);
+    result.lengths.push_back(length);
+  }
+  const Eigen::Map<const Eigen::VectorXd> r(result.returns.data(), episodes);
+  result.mean = r.mean();
+  result.std = std::sqrt((r.array() - result.mean).square().mean());
+  result.min = r.minCoeff();
+  result.max = r.maxCoeff();
+  return result;
+}
+
+}  // namespace sloshdock::rl

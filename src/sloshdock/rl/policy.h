@@ -1,0 +1,56 @@
+// A trained policy loaded from an exported file (policy.pt), usable without the training code:
+// the file holds the actor's definition (layer widths, activation, squashing), its weights,
+// the observation normaliser and the task's action bounds.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sloshdock/tasks/task.h"
+
+namespace sloshdock::rl {
+
+class Policy {
+ public:
+  // Throws InputError when the file is missing, truncated, corrupt or not a sloshdock policy.
+  static Policy Load(const std::string& path);
+  ~Policy();
+  Policy(Policy&&) noexcept;
+  Policy& operator=(Policy&&) noexcept;
+
+  std::string algorithm() const;  // "ppo" or "sac"
+  std::string task_name() const;  // the task it was trained on
+  int observation_dim() const;
+  int action_dim() const;
+
+  // The deterministic action (the mean, squashed to [-1, 1], scaled to the task's action
+  // bounds) for one raw observation.
+  void Act(const Eigen::Ref<const Eigen::VectorXd>& observation,
+           Eigen::Ref<Eigen::VectorXd> action) const;
+
+  struct Impl;
+
+ private:
+  explicit Policy(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+struct EvaluationResult {
+  std::vector<double> returns;   // one per episode, in episode order
+  std::vector<int> lengths;
+  double mean = 0.0;
+  double std = 0.0;              // population standard deviation
+  double min = 0.0;
+  double max = 0.0;
+};
+
+// Runs `episodes` deterministic episodes of `policy` on copies of `prototype`; episode k is
+// reset with seed DeriveSeed(seed, k). Throws InputError when the policy's dimensions do not
+// match the task.
+EvaluationResult EvaluatePolicy(const Policy& policy, const tasks::Task& prototype, int episodes,
+                                std::uint64_t seed);
+
+}  // namespace sloshdock::rl

@@ -1,0 +1,117 @@
+#include "sloshdock/rl/run_log.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/common/file_io.h"
+
+namespace sloshdock::rl {
+
+ProgressLog::ProgressLog(std::string path, const std::vector<std::string>& columns)
+    : path_(std::move(path)), columns_(columns.size()) {
+  for (std::size_t i = 0; i < columns.size(); ++i) text_ += (i ? "," : "") + columns[i];
+  text_ += '\n';
+}
+
+void ProgressLog::Append(const std::vector<double>& row) {
+  SLOSHDOCK_ASSERT(row.size() == columns_, "progress row width");
+  fmt::memory_buffer line;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    fmt::format_to(std::back_inserter(line), "{}{:.9g}", i ? "," : "", row[i]);
+  }
+  text_.append(line.data(), line.size());
+  text_ += '\n';
+  WriteFileAtomically(path_, text_);
+}
+
+void ProgressLog::Restore(const std::string& text) {
+  text_ = text;
+  WriteFileAtomically(path_, text_);
+}
+
+void EpisodeWindow::Add(const std::vector<tasks::EpisodeRecord>& finished) {
+  for (const tasks::EpisodeRecord& e : finished) {
+    ++total_;
+    window_.push_back(e.episode_return);
+    recent_.push_back(e.episode_return);
+    if (recent_.size() > 10) recent_.pop_front();
+  }
+}
+
+void EpisodeWindow::TakeWindow(double* mean, double* min, double* max) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  *mean = *min = *max = nan;
+  if (!window_.empty()) {
+    double sum = 0.0;
+    *min = *max = window_.front();
+    for (double r : window_) {
+      sum += r;
+      *min = std::min(*min, r);
+      *max = std::max(*max, r);
+    }
+    *mean = sum / static_cast<double>(window_.size());
+  }
+  window_.clear();
+}
+
+double EpisodeWindow::RecentMean() const {
+  if (recent_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (double r : recent_) sum += r;
+  return sum / static_cast<double>(recent_.size());
+}
+
+std::string EpisodeWindow::SaveState() const {
+  std::ostringstream out;
+  out.precision(17);
+  out << total_ << ' ' << window_.size();
+  for (double r : window_) out << ' ' << r;
+  out << ' ' << recent_.size();
+  for (double r : recent_) out << ' ' << r;
+  return out.str();
+}
+
+void EpisodeWindow::LoadState(const std::string& state) {
+  std::istringstream in(state);
+  std::size_t n = 0;
+  in >> total_ >> n;
+  window_.assign(n, 0.0);
+  for (double& r : window_) in >> r;
+  in >> n;
+  recent_.assign(n, 0.0);
+  for (double& r : recent_) in >> r;
+  if (in.fail()) throw InputError("checkpoint: the episode statistics are corrupt");
+}
+
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void WriteTrainSummary(const std::string& path, const std::string& algorithm,
+                       const std::string& task, const TrainSummary& s) {
+  auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  nlohmann::json j;
+  j["algorithm"] = algorithm;
+  j["task"] = task;
+  j["steps"] = s.steps;
+  j["wall_seconds"] = s.wall_seconds;
+  j["cpu_seconds"] = s.cpu_seconds;
+  j["episodes"] = s.episodes;
+  j["recent_return_mean"] = number(s.recent_return_mean);
+  j["eval_episodes"] = s.eval_returns.size();
+  j["eval_return_mean"] = number(s.eval_return_mean);
+  j["eval_return_std"] = number(s.eval_return_std);
+  j["eval_returns"] = s.eval_returns;
+  j["policy"] = s.policy_path;
+  WriteFileAtomically(path, j.dump(2) + "\n");
+}
+
+}  // namespace sloshdock::rl

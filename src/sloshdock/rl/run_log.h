@@ -1,0 +1,60 @@
+// What a training run reports while it runs: the per-iteration CSV (progress.csv), the window
+// of recent episode returns, the progress line and the final summary.json. Shared by ppo.cc and
+// sac.cc; torch-free.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "sloshdock/rl/train.h"
+#include "sloshdock/tasks/vector_env.h"
+
+namespace sloshdock::rl {
+
+// A CSV file rewritten atomically after every row, so that a killed run keeps every row it
+// logged; its text is also stored in checkpoints, so a resumed run continues the same file
+// without the rows logged after the checkpoint.
+class ProgressLog {
+ public:
+  ProgressLog(std::string path, const std::vector<std::string>& columns);
+  // Appends one row (same length as the columns) and rewrites the file.
+  void Append(const std::vector<double>& row);
+  const std::string& text() const { return text_; }
+  // Restores the text stored in a checkpoint (and rewrites the file).
+  void Restore(const std::string& text);
+
+ private:
+  std::string path_;
+  std::size_t columns_ = 0;
+  std::string text_;
+};
+
+// Episode returns since the last log row, and the last ten overall.
+class EpisodeWindow {
+ public:
+  void Add(const std::vector<tasks::EpisodeRecord>& finished);
+  int total_episodes() const { return total_; }
+  // Mean / min / max of the episodes since the last TakeWindow() (NaN when there were none),
+  // then starts a new window.
+  void TakeWindow(double* mean, double* min, double* max);
+  // Mean of the last (up to) ten episodes, NaN when none finished yet.
+  double RecentMean() const;
+  std::string SaveState() const;
+  void LoadState(const std::string& state);
+
+ private:
+  int total_ = 0;
+  std::vector<double> window_;
+  std::deque<double> recent_;
+};
+
+// Process CPU time [s] (all threads).
+double ProcessCpuSeconds();
+
+// Writes summary.json of a finished run atomically.
+void WriteTrainSummary(const std::string& path, const std::string& algorithm,
+                       const std::string& task, const TrainSummary& summary);
+
+}  // namespace sloshdock::rl

@@ -1,0 +1,87 @@
+// Every setting of SAC (paper eqs. 11-14), with the paper's values as defaults: Table I networks
+// (actor 256-128-64 tanh with linear means and softplus standard deviations, two critics
+// 256-128-64 tanh with target copies) and Table IV settings (gamma 0.99, learning rates 1e-4,
+// replay 1e6, batch 256, tau 0.005). Task-specific files in configs/rl/ override them
+// (configs/rl/sac_pendulum.yaml).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sloshdock::rl {
+
+struct SacArgs {
+  std::uint64_t seed = 1;
+  std::int64_t total_steps = 100000;
+  int num_envs = 1;
+  int num_threads = 1;
+  std::int64_t buffer_size = 1000000;
+  int batch_size = 256;
+  double gamma = 0.99;
+  double tau = 0.005;
+  double actor_lr = 1e-4;
+  double critic_lr = 1e-4;
+  double alpha_lr = 1e-4;
+  std::int64_t learning_starts = 1000;
+  int updates_per_step = 1;
+  int policy_frequency = 1;
+  bool autotune_entropy = true;
+  double initial_alpha = 1.0;
+  double target_entropy_per_action = -1.0;
+  std::vector<int> actor_hidden = {256, 128, 64};
+  std::vector<int> critic_hidden = {256, 128, 64};
+  std::string activation = "tanh";
+  double min_std = 1e-4;
+  bool normalize_observations = true;
+  double observation_clip = 10.0;
+  bool checkpoint_replay_buffer = true;
+  std::int64_t checkpoint_every = 10000;
+  std::int64_t log_every = 1000;
+  int final_eval_episodes = 100;
+
+  template <class Visitor>
+  void VisitFields(Visitor& v) {
+    std::int64_t seed_value = static_cast<std::int64_t>(seed);
+    v.Int("seed", &seed_value, 0, 9.0e15, "random seed of the run (networks, sampling, envs)");
+    seed = static_cast<std::uint64_t>(seed_value);
+    v.Int("total_steps", &total_steps, 1, 1e12, "environment steps to train for (all copies)");
+    v.Int("num_envs", &num_envs, 1, 4096, "environment copies stepped together");
+    v.Int("num_threads", &num_threads, 1, 256,
+          "worker threads of the vector env (results do not depend on it)");
+    v.Int("buffer_size", &buffer_size, 1, 1e9, "replay buffer capacity [transitions]");
+    v.Int("batch_size", &batch_size, 1, 1e7, "transitions per gradient step");
+    v.Real("gamma", &gamma, 0, 1, "discount factor");
+    v.Real("tau", &tau, 0, 1, "Polyak factor of the target critics (eq. 14)");
+    v.Real("actor_lr", &actor_lr, 1e-10, 1, "Adam step size of the actor");
+    v.Real("critic_lr", &critic_lr, 1e-10, 1, "Adam step size of the critics");
+    v.Real("alpha_lr", &alpha_lr, 1e-10, 1, "Adam step size of log(alpha)");
+    v.Int("learning_starts", &learning_starts, 0, 1e12,
+          "steps of uniformly random actions before learning starts");
+    v.Int("updates_per_step", &updates_per_step, 1, 1000, "gradient steps per environment step");
+    v.Int("policy_frequency", &policy_frequency, 1, 1000,
+          "critic updates per actor (and alpha) update");
+    v.Bool("autotune_entropy", &autotune_entropy,
+           "tune alpha to reach the target entropy (otherwise alpha = initial_alpha)");
+    v.Real("initial_alpha", &initial_alpha, 1e-12, 1e6, "entropy coefficient alpha at the start");
+    v.Real("target_entropy_per_action", &target_entropy_per_action, -1e3, 1e3,
+           "target entropy divided by dim(A) (-1 gives the usual -dim(A))");
+    v.IntList("actor_hidden", &actor_hidden, 1, 65536, "hidden layer widths of the actor");
+    v.IntList("critic_hidden", &critic_hidden, 1, 65536,
+              "hidden layer widths of each of the two critics");
+    v.Choice("activation", &activation, {"tanh", "relu"}, "hidden-layer activation");
+    v.Real("min_std", &min_std, 0, 1, "floor added to the softplus standard deviation");
+    v.Bool("normalize_observations", &normalize_observations,
+           "running mean/std observation normalisation");
+    v.Real("observation_clip", &observation_clip, 0.1, 1e9, "clip normalised observations to +-this");
+    v.Bool("checkpoint_replay_buffer", &checkpoint_replay_buffer,
+           "store the replay buffer in checkpoints (needed for an exact resume)");
+    v.Int("checkpoint_every", &checkpoint_every, 1, 1e12,
+          "environment steps between checkpoints (and at the end)");
+    v.Int("log_every", &log_every, 1, 1e12, "environment steps between log rows");
+    v.Int("final_eval_episodes", &final_eval_episodes, 0, 1e7,
+          "deterministic evaluation episodes after training (0 = none)");
+  }
+};
+
+}  // namespace sloshdock::rl

@@ -1,0 +1,231 @@
+// PPO end to end on Pendulum with small networks (about a second per run): the run folder's
+// files, finite losses, the exported policy, bit-identical reruns (also across thread counts),
+// an exact checkpoint/resume round trip, and the errors of a mismatched or broken checkpoint.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/ppo_args.h"
+#include "sloshdock/rl/sac_args.h"
+#include "sloshdock/rl/train.h"
+#include "sloshdock/tasks/pendulum_task.h"
+#include "sloshdock/tasks/vector_env.h"
+#include "train_test_util.h"
+
+namespace sloshdock::rl {
+namespace {
+
+using ::testing::HasSubstr;
+using train_test::CsvWithoutTiming;
+using train_test::PolicyActor;
+using train_test::ReadCsv;
+using train_test::RunFolderTest;
+namespace fs = std::filesystem;
+
+// Pendulum's worst reward per step: pi^2 + 0.1 * 8^2 + 0.001 * 2^2.
+const double kWorstEpisodeReturn = -200.0 * (M_PI * M_PI + 6.4 + 0.004);
+
+PpoArgs SmallArgs() {
+  PpoArgs args;
+  args.num_envs = 2;
+  args.num_threads = 1;
+  args.rollout_steps = 128;
+  args.total_steps = 2048;  // 8 iterations of 256 steps
+  args.minibatch_size = 64;
+  args.update_epochs = 2;
+  args.learning_rate = 1e-3;
+  args.actor_hidden = {32, 32};
+  args.critic_hidden = {32, 32};
+  args.checkpoint_every = 1;
+  args.final_eval_episodes = 2;
+  return args;
+}
+
+RunOptions Options(const std::string& folder, bool resume = false) {
+  RunOptions options;
+  options.out_dir = folder;
+  options.resume = resume;
+  options.progress = false;
+  return options;
+}
+
+// Both runs produced the same log (apart from timing) and the same final actor, bit for bit.
+void ExpectSameRun(const std::string& a, const std::string& b) {
+  EXPECT_EQ(CsvWithoutTiming(a + "/progress.csv"), CsvWithoutTiming(b + "/progress.csv"));
+  EXPECT_TRUE(torch::equal(PolicyActor(a + "/policy.pt"), PolicyActor(b + "/policy.pt")));
+  EXPECT_TRUE(torch::equal(train_test::CheckpointTensor(a + "/checkpoint.pt", "agent"),
+                           train_test::CheckpointTensor(b + "/checkpoint.pt", "agent")));
+}
+
+class PpoTrainTest : public RunFolderTest {};
+
+TEST_F(PpoTrainTest, SmokeRunWritesFilesWithFiniteLossesAndALoadablePolicy) {
+  const std::string folder = Folder("run");
+  const PpoArgs args = SmallArgs();
+  const TrainSummary summary = TrainPpo(args, tasks::PendulumTask(), Options(folder));
+  for (const char* file :
+       {"resolved_config.yaml", "progress.csv", "checkpoint.pt", "policy.pt", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(folder + "/" + file)) << file;
+  }
+  EXPECT_EQ(summary.steps, 2048);
+  // 2 copies x 1024 steps each: 5 episodes of 200 steps per copy finished.
+  EXPECT_EQ(summary.episodes, 10);
+
+  const train_test::Csv csv = ReadCsv(folder + "/progress.csv");
+  ASSERT_EQ(csv.rows.size(), 8u);
+  for (const char* column : {"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction",
+                             "explained_variance", "learning_rate"}) {
+    const int c = csv.Column(column);
+    for (const auto& row : csv.rows) EXPECT_TRUE(std::isfinite(row[c])) << column;
+  }
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    EXPECT_EQ(csv.rows[k][csv.Column("iteration")], k + 1.0);
+    EXPECT_EQ(csv.rows[k][csv.Column("steps")], 256.0 * (k + 1));
+    EXPECT_GE(csv.rows[k][csv.Column("epochs")], 0.0);
+    EXPECT_LE(csv.rows[k][csv.Column("epochs")], 2.0);
+    EXPECT_GE(csv.rows[k][csv.Column("approx_kl")], 0.0);
+  }
+  // The entropy of the state-independent Gaussian starts at log_std 0: 0.5 log(2 pi e) = 1.419.
+  EXPECT_NEAR(csv.rows[0][csv.Column("entropy")], 0.5 * std::log(2 * M_PI * M_E), 0.05);
+
+  const nlohmann::json json = nlohmann::json::parse(train_test::ReadFile(folder + "/summary.json"));
+  EXPECT_EQ(json.at("algorithm").get<std::string>(), "ppo");
+  EXPECT_EQ(json.at("task").get<std::string>(), "pendulum");
+  EXPECT_EQ(json.at("steps").get<std::int64_t>(), 2048);
+  ASSERT_EQ(json.at("eval_returns").size(), 2u);
+  EXPECT_DOUBLE_EQ(json.at("eval_return_mean").get<double>(), summary.eval_return_mean);
+
+  const Policy policy = Policy::Load(folder + "/policy.pt");
+  EXPECT_EQ(policy.algorithm(), "ppo");
+  EXPECT_EQ(policy.task_name(), "pendulum");
+  EXPECT_EQ(policy.observation_dim(), 3);
+  EXPECT_EQ(policy.action_dim(), 1);
+  // The summary's evaluation is EvaluatePolicy on the exported file with seed DeriveSeed(seed, 3).
+  const EvaluationResult eval =
+      EvaluatePolicy(policy, tasks::PendulumTask(), 2, tasks::DeriveSeed(args.seed, 3));
+  ASSERT_EQ(summary.eval_returns.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(std::isfinite(eval.returns[k]));
+    EXPECT_EQ(eval.returns[k], summary.eval_returns[k]);
+    EXPECT_LE(eval.returns[k], 0.0);
+    EXPECT_GE(eval.returns[k], kWorstEpisodeReturn);
+  }
+}
+
+TEST_F(PpoTrainTest, SameArgsGiveBitIdenticalRuns) {
+  const PpoArgs args = SmallArgs();
+  const TrainSummary a = TrainPpo(args, tasks::PendulumTask(), Options(Folder("a")));
+  const TrainSummary b = TrainPpo(args, tasks::PendulumTask(), Options(Folder("b")));
+  ExpectSameRun(Folder("a"), Folder("b"));
+  EXPECT_EQ(a.eval_returns, b.eval_returns);
+  // And the seed matters (otherwise the comparison above proves nothing).
+  PpoArgs other = args;
+  other.seed = 2;
+  TrainPpo(other, tasks::PendulumTask(), Options(Folder("c")));
+  EXPECT_FALSE(torch::equal(PolicyActor(Folder("a") + "/policy.pt"),
+                            PolicyActor(Folder("c") + "/policy.pt")));
+}
+
+TEST_F(PpoTrainTest, ResultsDoNotDependOnTheNumberOfThreads) {
+  PpoArgs args = SmallArgs();
+  args.num_envs = 4;
+  args.rollout_steps = 64;
+  args.num_threads = 1;
+  TrainPpo(args, tasks::PendulumTask(), Options(Folder("one")));
+  args.num_threads = 2;
+  TrainPpo(args, tasks::PendulumTask(), Options(Folder("two")));
+  ExpectSameRun(Folder("one"), Folder("two"));
+}
+
+TEST_F(PpoTrainTest, ResumeFromAHalfwayCheckpointReproducesTheUninterruptedRun) {
+  const PpoArgs full = SmallArgs();
+  TrainPpo(full, tasks::PendulumTask(), Options(Folder("full")));
+  PpoArgs half = full;
+  half.total_steps = full.total_steps / 2;  // 4 iterations, checkpoint after each
+  TrainPpo(half, tasks::PendulumTask(), Options(Folder("resumed")));
+  ASSERT_EQ(ReadCsv(Folder("resumed") + "/progress.csv").rows.size(), 4u);
+  const TrainSummary resumed =
+      TrainPpo(full, tasks::PendulumTask(), Options(Folder("resumed"), /*resume=*/true));
+  EXPECT_EQ(resumed.steps, full.total_steps);
+  EXPECT_EQ(resumed.episodes, 10);
+  ExpectSameRun(Folder("full"), Folder("resumed"));
+}
+
+TEST_F(PpoTrainTest, ResumeWithADifferentNetworkSaysTheCheckpointDoesNotMatch) {
+  PpoArgs args = SmallArgs();
+  args.total_steps = 512;
+  TrainPpo(args, tasks::PendulumTask(), Options(Folder("run")));
+  PpoArgs other = args;
+  other.total_steps = 1024;
+  other.actor_hidden = {16};
+  try {
+    TrainPpo(other, tasks::PendulumTask(), Options(Folder("run"), true));
+    ADD_FAILURE() << "resumed a checkpoint of another network";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("does not match"));
+    EXPECT_THAT(e.what(), HasSubstr("checkpoint.pt"));
+  }
+}
+
+TEST_F(PpoTrainTest, ResumeWithAnotherNumberOfEnvsIsAnInputError) {
+  PpoArgs args = SmallArgs();
+  args.total_steps = 512;
+  TrainPpo(args, tasks::PendulumTask(), Options(Folder("run")));
+  PpoArgs other = args;
+  other.num_envs = 4;
+  other.rollout_steps = 64;
+  other.total_steps = 1024;
+  EXPECT_THROW(TrainPpo(other, tasks::PendulumTask(), Options(Folder("run"), true)), InputError);
+}
+
+TEST_F(PpoTrainTest, ResumeWithoutACheckpointIsAnInputError) {
+  try {
+    TrainPpo(SmallArgs(), tasks::PendulumTask(), Options(Folder("empty"), true));
+    ADD_FAILURE() << "resumed from nothing";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("checkpoint.pt"));
+  }
+}
+
+TEST_F(PpoTrainTest, ResumeFromATruncatedCheckpointIsAnInputError) {
+  PpoArgs args = SmallArgs();
+  args.total_steps = 512;
+  TrainPpo(args, tasks::PendulumTask(), Options(Folder("run")));
+  const std::string checkpoint = Folder("run") + "/checkpoint.pt";
+  fs::resize_file(checkpoint, fs::file_size(checkpoint) / 2);
+  args.total_steps = 1024;
+  try {
+    TrainPpo(args, tasks::PendulumTask(), Options(Folder("run"), true));
+    ADD_FAILURE() << "resumed a truncated checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("checkpoint.pt"));
+  }
+}
+
+TEST_F(PpoTrainTest, SacCannotResumeAPpoCheckpoint) {
+  PpoArgs args = SmallArgs();
+  args.total_steps = 512;
+  TrainPpo(args, tasks::PendulumTask(), Options(Folder("run")));
+  SacArgs sac;
+  sac.total_steps = 600;
+  sac.actor_hidden = {32, 32};
+  sac.critic_hidden = {32, 32};
+  sac.final_eval_episodes = 0;
+  try {
+    TrainSac(sac, tasks::PendulumTask(), Options(Folder("run"), true));
+    ADD_FAILURE() << "SAC resumed a PPO checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("ppo"));
+  }
+}
+
+}  // namespace
+}  // namespace sloshdock::rl

@@ -1,0 +1,229 @@
+// SAC end to end on Pendulum with small networks (600 steps, 400 updates: about a second per
+// run): the run folder's files, losses finite once learning starts (and absent before), the
+// exported policy, bit-identical reruns, an exact checkpoint/resume round trip with the replay
+// buffer, and the errors of a mismatched or broken checkpoint.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/ppo_args.h"
+#include "sloshdock/rl/sac_args.h"
+#include "sloshdock/rl/train.h"
+#include "sloshdock/tasks/pendulum_task.h"
+#include "sloshdock/tasks/vector_env.h"
+#include "train_test_util.h"
+
+namespace sloshdock::rl {
+namespace {
+
+using ::testing::HasSubstr;
+using train_test::CsvWithoutTiming;
+using train_test::PolicyActor;
+using train_test::ReadCsv;
+using train_test::RunFolderTest;
+namespace fs = std::filesystem;
+
+const double kWorstEpisodeReturn = -200.0 * (M_PI * M_PI + 6.4 + 0.004);
+
+SacArgs SmallArgs() {
+  SacArgs args;
+  args.total_steps = 600;
+  args.learning_starts = 200;
+  args.batch_size = 64;
+  args.log_every = 100;
+  args.checkpoint_every = 300;
+  args.final_eval_episodes = 2;
+  args.actor_lr = 1e-3;
+  args.critic_lr = 1e-3;
+  args.alpha_lr = 1e-3;
+  args.actor_hidden = {32, 32};
+  args.critic_hidden = {32, 32};
+  args.checkpoint_replay_buffer = true;
+  return args;
+}
+
+RunOptions Options(const std::string& folder, bool resume = false) {
+  RunOptions options;
+  options.out_dir = folder;
+  options.resume = resume;
+  options.progress = false;
+  return options;
+}
+
+// Same log (apart from timing), same final actor, critics and target critics, bit for bit.
+void ExpectSameRun(const std::string& a, const std::string& b) {
+  EXPECT_EQ(CsvWithoutTiming(a + "/progress.csv"), CsvWithoutTiming(b + "/progress.csv"));
+  EXPECT_TRUE(torch::equal(PolicyActor(a + "/policy.pt"), PolicyActor(b + "/policy.pt")));
+  for (const char* name : {"actor", "critic", "critic_target", "critic.adam_v"}) {
+    EXPECT_TRUE(torch::equal(train_test::CheckpointTensor(a + "/checkpoint.pt", name),
+                             train_test::CheckpointTensor(b + "/checkpoint.pt", name)))
+        << name;
+  }
+}
+
+class SacTrainTest : public RunFolderTest {};
+
+TEST_F(SacTrainTest, SmokeRunWritesFilesWithFiniteLossesAndALoadablePolicy) {
+  const std::string folder = Folder("run");
+  const SacArgs args = SmallArgs();
+  const TrainSummary summary = TrainSac(args, tasks::PendulumTask(), Options(folder));
+  for (const char* file :
+       {"resolved_config.yaml", "progress.csv", "checkpoint.pt", "policy.pt", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(folder + "/" + file)) << file;
+  }
+  EXPECT_EQ(summary.steps, 600);
+  EXPECT_EQ(summary.episodes, 3);
+
+  const train_test::Csv csv = ReadCsv(folder + "/progress.csv");
+  ASSERT_EQ(csv.rows.size(), 6u);
+  const std::vector<const char*> losses = {"critic_loss", "actor_loss", "alpha",
+                                           "alpha_loss",  "entropy",    "q_mean"};
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    const auto& row = csv.rows[k];
+    EXPECT_EQ(row[csv.Column("steps")], 100.0 * (k + 1));
+    if (row[csv.Column("steps")] >= args.learning_starts) {
+      for (const char* column : losses) {
+        EXPECT_TRUE(std::isfinite(row[csv.Column(column)])) << column << " at row " << k;
+      }
+      EXPECT_GE(row[csv.Column("critic_loss")], 0.0);
+    } else {
+      // No update before learning starts: no critic loss yet, alpha still the initial 1.
+      EXPECT_TRUE(std::isnan(row[csv.Column("critic_loss")]));
+      EXPECT_EQ(row[csv.Column("alpha")], 1.0);
+    }
+  }
+  // Alpha was tuned (the entropy is above the target -1 at the start, so alpha falls).
+  EXPECT_LT(csv.rows.back()[csv.Column("alpha")], 1.0);
+
+  const nlohmann::json json =
+      nlohmann::json::parse(train_test::ReadFile(folder + "/summary.json"));
+  EXPECT_EQ(json.at("algorithm").get<std::string>(), "sac");
+  EXPECT_EQ(json.at("steps").get<std::int64_t>(), 600);
+  ASSERT_EQ(json.at("eval_returns").size(), 2u);
+
+  const Policy policy = Policy::Load(folder + "/policy.pt");
+  EXPECT_EQ(policy.algorithm(), "sac");
+  EXPECT_EQ(policy.observation_dim(), 3);
+  EXPECT_EQ(policy.action_dim(), 1);
+  const EvaluationResult eval =
+      EvaluatePolicy(policy, tasks::PendulumTask(), 2, tasks::DeriveSeed(args.seed, 3));
+  ASSERT_EQ(summary.eval_returns.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(std::isfinite(eval.returns[k]));
+    EXPECT_EQ(eval.returns[k], summary.eval_returns[k]);
+    EXPECT_LE(eval.returns[k], 0.0);
+    EXPECT_GE(eval.returns[k], kWorstEpisodeReturn);
+  }
+}
+
+TEST_F(SacTrainTest, SameArgsGiveBitIdenticalRuns) {
+  const SacArgs args = SmallArgs();
+  const TrainSummary a = TrainSac(args, tasks::PendulumTask(), Options(Folder("a")));
+  const TrainSummary b = TrainSac(args, tasks::PendulumTask(), Options(Folder("b")));
+  ExpectSameRun(Folder("a"), Folder("b"));
+  EXPECT_EQ(a.eval_returns, b.eval_returns);
+  SacArgs other = args;
+  other.seed = 2;
+  TrainSac(other, tasks::PendulumTask(), Options(Folder("c")));
+  EXPECT_FALSE(torch::equal(PolicyActor(Folder("a") + "/policy.pt"),
+                            PolicyActor(Folder("c") + "/policy.pt")));
+}
+
+TEST_F(SacTrainTest, ResumeWithTheReplayBufferReproducesTheUninterruptedRun) {
+  const SacArgs full = SmallArgs();
+  TrainSac(full, tasks::PendulumTask(), Options(Folder("full")));
+  SacArgs half = full;
+  half.total_steps = 300;  // a multiple of checkpoint_every and log_every
+  TrainSac(half, tasks::PendulumTask(), Options(Folder("resumed")));
+  ASSERT_EQ(ReadCsv(Folder("resumed") + "/progress.csv").rows.size(), 3u);
+  const TrainSummary resumed =
+      TrainSac(full, tasks::PendulumTask(), Options(Folder("resumed"), /*resume=*/true));
+  EXPECT_EQ(resumed.steps, 600);
+  EXPECT_EQ(resumed.episodes, 3);
+  ExpectSameRun(Folder("full"), Folder("resumed"));
+}
+
+TEST_F(SacTrainTest, ResumeWithoutTheReplayBufferContinuesButDoesNotReproduce) {
+  // The documented limit of train.h, and a check that the comparison above can fail: a
+  // resume that refills the buffer from scratch trains on other data.
+  SacArgs full = SmallArgs();
+  full.checkpoint_replay_buffer = false;
+  TrainSac(full, tasks::PendulumTask(), Options(Folder("full")));
+  SacArgs half = full;
+  half.total_steps = 300;
+  TrainSac(half, tasks::PendulumTask(), Options(Folder("resumed")));
+  TrainSac(full, tasks::PendulumTask(), Options(Folder("resumed"), true));
+  const std::vector<std::string> a = CsvWithoutTiming(Folder("full") + "/progress.csv");
+  const std::vector<std::string> b = CsvWithoutTiming(Folder("resumed") + "/progress.csv");
+  ASSERT_EQ(a.size(), 7u);
+  ASSERT_EQ(b.size(), 7u);
+  // Header and the three rows logged before the checkpoint are restored exactly.
+  for (int k = 0; k <= 3; ++k) EXPECT_EQ(a[k], b[k]) << "line " << k;
+  EXPECT_NE(a[6], b[6]);
+  EXPECT_FALSE(torch::equal(PolicyActor(Folder("full") + "/policy.pt"),
+                            PolicyActor(Folder("resumed") + "/policy.pt")));
+}
+
+TEST_F(SacTrainTest, ResumeWithADifferentNetworkSaysTheCheckpointDoesNotMatch) {
+  SacArgs args = SmallArgs();
+  args.total_steps = 300;
+  args.final_eval_episodes = 0;
+  TrainSac(args, tasks::PendulumTask(), Options(Folder("run")));
+  SacArgs other = args;
+  other.total_steps = 600;
+  other.actor_hidden = {16};
+  try {
+    TrainSac(other, tasks::PendulumTask(), Options(Folder("run"), true));
+    ADD_FAILURE() << "resumed a checkpoint of another network";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("does not match"));
+    EXPECT_THAT(e.what(), HasSubstr("checkpoint.pt"));
+  }
+}
+
+TEST_F(SacTrainTest, ResumeWithoutACheckpointOrFromATruncatedOneIsAnInputError) {
+  SacArgs args = SmallArgs();
+  EXPECT_THROW(TrainSac(args, tasks::PendulumTask(), Options(Folder("empty"), true)), InputError);
+  args.total_steps = 300;
+  args.final_eval_episodes = 0;
+  TrainSac(args, tasks::PendulumTask(), Options(Folder("run")));
+  const std::string checkpoint = Folder("run") + "/checkpoint.pt";
+  fs::resize_file(checkpoint, fs::file_size(checkpoint) / 2);
+  args.total_steps = 600;
+  try {
+    TrainSac(args, tasks::PendulumTask(), Options(Folder("run"), true));
+    ADD_FAILURE() << "resumed a truncated checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("checkpoint.pt"));
+  }
+}
+
+TEST_F(SacTrainTest, PpoCannotResumeASacCheckpoint) {
+  SacArgs args = SmallArgs();
+  args.total_steps = 300;
+  args.final_eval_episodes = 0;
+  TrainSac(args, tasks::PendulumTask(), Options(Folder("run")));
+  PpoArgs ppo;
+  ppo.num_envs = 1;
+  ppo.rollout_steps = 64;
+  ppo.total_steps = 128;
+  ppo.minibatch_size = 64;
+  ppo.final_eval_episodes = 0;
+  try {
+    TrainPpo(ppo, tasks::PendulumTask(), Options(Folder("run"), true));
+    ADD_FAILURE() << "PPO resumed a SAC checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sac"));
+  }
+}
+
+}  // namespace
+}  // namespace sloshdock::rl

@@ -1,0 +1,116 @@
+// Helpers of the training smoke tests (ppo_train_test.cc, sac_train_test.cc): a fresh run
+// folder per test, progress.csv as numbers, and the actor tensor of a policy file.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sloshdock/rl/checkpoint.h"
+
+namespace sloshdock::rl::train_test {
+
+namespace fs = std::filesystem;
+
+// A run folder under the temp directory, unique per process and test, removed afterwards.
+class RunFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("sloshdock_train_test_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  std::string Folder(const std::string& name) const { return (root_ / name).string(); }
+
+  fs::path root_;
+};
+
+// progress.csv: the header and the rows as numbers (nan parsed as NaN).
+struct Csv {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+
+  int Column(const std::string& name) const {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      if (columns[i] == name) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+inline std::vector<std::string> SplitCommas(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  return cells;
+}
+
+inline Csv ReadCsv(const std::string& path) {
+  Csv csv;
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::string line;
+  if (std::getline(in, line)) csv.columns = SplitCommas(line);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    for (const std::string& cell : SplitCommas(line)) row.push_back(std::strtod(cell.c_str(), nullptr));
+    EXPECT_EQ(row.size(), csv.columns.size()) << path << ": " << line;
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+// The CSV text with the timing columns (which differ between runs by design) removed.
+inline std::vector<std::string> CsvWithoutTiming(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> lines;
+  std::vector<bool> keep;
+  bool header = true;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = SplitCommas(line);
+    if (header) {
+      for (const std::string& c : cells) keep.push_back(c != "steps_per_second" && c != "wall_seconds");
+      header = false;
+    }
+    std::string kept;
+    for (std::size_t i = 0; i < cells.size() && i < keep.size(); ++i) {
+      if (keep[i]) kept += cells[i] + ",";
+    }
+    lines.push_back(kept);
+  }
+  return lines;
+}
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The actor parameters stored in a policy file.
+inline torch::Tensor PolicyActor(const std::string& path) {
+  const CheckpointReader reader(path, "sloshdock-policy-v1", "policy file");
+  return reader.GetTensorAnyShape("actor");
+}
+
+// A tensor stored in a checkpoint.
+inline torch::Tensor CheckpointTensor(const std::string& path, const std::string& name) {
+  const CheckpointReader reader(path, "sloshdock-checkpoint-v1", "checkpoint");
+  return reader.GetTensorAnyShape(name);
+}
+
+}  // namespace sloshdock::rl::train_test
