@@ -86,6 +86,19 @@ class ArgsHelpWriter {
   std::ostringstream out_;
 };
 
+// The fields every algorithm's run has: seed, length and vector-env size.
+template <class Visitor>
+void VisitRunFields(Visitor& v, std::uint64_t* seed, std::int64_t* total_steps, int* num_envs,
+                    int* num_threads) {
+  std::int64_t seed_value = static_cast<std::int64_t>(*seed);
+  v.Int("seed", &seed_value, 0, 9.0e15, "random seed of the run (networks, sampling, envs)");
+  *seed = static_cast<std::uint64_t>(seed_value);
+  v.Int("total_steps", total_steps, 1, 1e12, "environment steps to train for (all copies)");
+  v.Int("num_envs", num_envs, 1, 4096, "environment copies stepped together");
+  v.Int("num_threads", num_threads, 1, 256,
+        "worker threads of the vector env (results do not depend on it)");
+}
+
 // Loads an Args struct from a YAML file: defaults, then the file's keys (a top-level map of
 // field names); unknown keys and out-of-range values throw InputError.
 template <class Args>

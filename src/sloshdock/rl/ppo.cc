@@ -120,14 +120,9 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   ValidateArgs(args);
   ConfigureTorchRuntime();
   torch::manual_seed(args.seed);
-  const auto wall_start = std::chrono::steady_clock::now();
-  const double cpu_start = ProcessCpuSeconds();
-  CreateDirectories(options.out_dir);
-  const std::string checkpoint_path = options.out_dir + "/checkpoint.pt";
-  const std::string policy_path = options.out_dir + "/policy.pt";
-  WriteFileAtomically(options.out_dir + "/resolved_config.yaml",
-                      "# sloshdock train --algo ppo --task " + prototype.name() + "\n" +
-                          ArgsToYaml(args));
+  TrainingRun run(options, "ppo", prototype, ArgsToYaml(args));
+  const std::string& checkpoint_path = run.checkpoint_path();
+  const std::string& policy_path = run.policy_path();
 
   tasks::VectorEnv env(prototype, args.num_envs, args.num_threads,
                        tasks::DeriveSeed(args.seed, 1));
@@ -146,7 +141,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   Eigen::VectorXd running_returns = Eigen::VectorXd::Zero(n_envs);  // for reward scaling
   Rng rng(tasks::DeriveSeed(args.seed, 2));
   EpisodeWindow episodes;
-  ProgressLog log(options.out_dir + "/progress.csv",
+  ProgressLog log(run.FilePath("progress.csv"),
                   {"iteration", "steps", "episodes", "return_mean", "return_min", "return_max",
                    "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction",
                    "explained_variance", "epochs", "learning_rate", "steps_per_second",
@@ -411,7 +406,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
                 policy_loss_sum / mb, value_loss_sum / mb, entropy_sum / mb, kl_sum / mb,
                 clip_sum / mb, explained_variance, static_cast<double>(epochs_done),
                 agent.optimizer().learning_rate(), seconds > 0 ? batch / seconds : 0.0,
-                std::chrono::duration<double>(now - wall_start).count()});
+                run.WallSeconds()});
     if (options.progress) {
       std::fprintf(stderr,
                    "ppo  iteration %lld/%lld  step %lld  return %.1f (last 10)  kl %.2g  "
@@ -424,27 +419,9 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   }
 
   // ---- Final deterministic evaluation of the exported policy.
-  TrainSummary summary;
-  summary.steps = iteration * batch;
-  summary.episodes = episodes.total_episodes();
-  summary.recent_return_mean = episodes.RecentMean();
-  summary.policy_path = policy_path;
-  summary.eval_return_mean = std::numeric_limits<double>::quiet_NaN();
-  summary.eval_return_std = std::numeric_limits<double>::quiet_NaN();
   ExportPolicy(policy_path, describe_policy(), agent.ActorParameters());
-  if (args.final_eval_episodes > 0) {
-    const EvaluationResult eval = EvaluatePolicy(Policy::Load(policy_path), prototype,
-                                                 args.final_eval_episodes,
-                                                 tasks::DeriveSeed(args.seed, 3));
-    summary.eval_returns = eval.returns;
-    summary.eval_return_mean = eval.mean;
-    summary.eval_return_std = eval.std;
-  }
-  summary.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  summary.cpu_seconds = ProcessCpuSeconds() - cpu_start;
-  WriteTrainSummary(options.out_dir + "/summary.json", "ppo", prototype.name(), summary);
-  return summary;
+  return run.Finish(prototype, iteration * batch, episodes, args.final_eval_episodes,
+                    tasks::DeriveSeed(args.seed, 3));
 }
 
 }  // namespace sloshdock::rl

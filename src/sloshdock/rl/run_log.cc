@@ -10,6 +10,7 @@
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
+#include "sloshdock/rl/policy.h"
 
 namespace sloshdock::rl {
 
@@ -112,6 +113,47 @@ void WriteTrainSummary(const std::string& path, const std::string& algorithm,
   j["eval_returns"] = s.eval_returns;
   j["policy"] = s.policy_path;
   WriteFileAtomically(path, j.dump(2) + "\n");
+}
+
+TrainingRun::TrainingRun(const RunOptions& options, std::string algorithm, const tasks::Task& task,
+                         const std::string& args_yaml)
+    : out_dir_(options.out_dir),
+      algorithm_(std::move(algorithm)),
+      checkpoint_path_(options.out_dir + "/checkpoint.pt"),
+      policy_path_(options.out_dir + "/policy.pt"),
+      wall_start_(std::chrono::steady_clock::now()),
+      cpu_start_(ProcessCpuSeconds()) {
+  CreateDirectories(out_dir_);
+  WriteFileAtomically(FilePath("resolved_config.yaml"),
+                      "# sloshdock train --algo " + algorithm_ + " --task " + task.name() + "\n" +
+                          args_yaml);
+}
+
+double TrainingRun::WallSeconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+}
+
+TrainSummary TrainingRun::Finish(const tasks::Task& task, std::int64_t steps,
+                                 const EpisodeWindow& episodes, int eval_episodes,
+                                 std::uint64_t eval_seed) const {
+  TrainSummary summary;
+  summary.steps = steps;
+  summary.episodes = episodes.total_episodes();
+  summary.recent_return_mean = episodes.RecentMean();
+  summary.policy_path = policy_path_;
+  summary.eval_return_mean = std::numeric_limits<double>::quiet_NaN();
+  summary.eval_return_std = std::numeric_limits<double>::quiet_NaN();
+  if (eval_episodes > 0) {
+    const EvaluationResult eval =
+        EvaluatePolicy(Policy::Load(policy_path_), task, eval_episodes, eval_seed);
+    summary.eval_returns = eval.returns;
+    summary.eval_return_mean = eval.mean;
+    summary.eval_return_std = eval.std;
+  }
+  summary.wall_seconds = WallSeconds();
+  summary.cpu_seconds = ProcessCpuSeconds() - cpu_start_;
+  WriteTrainSummary(FilePath("summary.json"), algorithm_, task.name(), summary);
+  return summary;
 }
 
 }  // namespace sloshdock::rl

@@ -3,6 +3,7 @@
 // sac.cc; torch-free.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -56,5 +57,32 @@ double ProcessCpuSeconds();
 // Writes summary.json of a finished run atomically.
 void WriteTrainSummary(const std::string& path, const std::string& algorithm,
                        const std::string& task, const TrainSummary& summary);
+
+// The beginning and the end of a training run, the same for every algorithm: the run folder
+// with its resolved config and file paths, the clocks, and the final deterministic evaluation
+// of the exported policy with summary.json.
+class TrainingRun {
+ public:
+  // Creates the folder and writes resolved_config.yaml (the Args as YAML).
+  TrainingRun(const RunOptions& options, std::string algorithm, const tasks::Task& task,
+              const std::string& args_yaml);
+  const std::string& checkpoint_path() const { return checkpoint_path_; }
+  const std::string& policy_path() const { return policy_path_; }
+  std::string FilePath(const std::string& name) const { return out_dir_ + "/" + name; }
+  double WallSeconds() const;
+
+  // Evaluates policy.pt (already exported) for `eval_episodes` episodes from seed `eval_seed`
+  // (none when 0), writes summary.json and returns the summary.
+  TrainSummary Finish(const tasks::Task& task, std::int64_t steps, const EpisodeWindow& episodes,
+                      int eval_episodes, std::uint64_t eval_seed) const;
+
+ private:
+  std::string out_dir_;
+  std::string algorithm_;
+  std::string checkpoint_path_;
+  std::string policy_path_;
+  std::chrono::steady_clock::time_point wall_start_;
+  double cpu_start_ = 0.0;
+};
 
 }  // namespace sloshdock::rl

@@ -310,14 +310,9 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
   ValidateArgs(args);
   ConfigureTorchRuntime();
   torch::manual_seed(args.seed);
-  const auto wall_start = std::chrono::steady_clock::now();
-  const double cpu_start = ProcessCpuSeconds();
-  CreateDirectories(options.out_dir);
-  const std::string checkpoint_path = options.out_dir + "/checkpoint.pt";
-  const std::string policy_path = options.out_dir + "/policy.pt";
-  WriteFileAtomically(options.out_dir + "/resolved_config.yaml",
-                      "# sloshdock train --algo sac --task " + prototype.name() + "\n" +
-                          ArgsToYaml(args));
+  TrainingRun run(options, "sac", prototype, ArgsToYaml(args));
+  const std::string& checkpoint_path = run.checkpoint_path();
+  const std::string& policy_path = run.policy_path();
 
   tasks::VectorEnv env(prototype, args.num_envs, args.num_threads,
                        tasks::DeriveSeed(args.seed, 1));
@@ -330,7 +325,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
                       observation_dim, action_dim);
   Rng rng(tasks::DeriveSeed(args.seed, 2));
   EpisodeWindow episodes;
-  ProgressLog log(options.out_dir + "/progress.csv",
+  ProgressLog log(run.FilePath("progress.csv"),
                   {"steps", "episodes", "return_mean", "return_min", "return_max", "critic_loss",
                    "actor_loss", "alpha", "alpha_loss", "entropy", "q_mean", "steps_per_second",
                    "wall_seconds"});
@@ -428,7 +423,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
       log.Append({static_cast<double>(steps), static_cast<double>(episodes.total_episodes()), mean,
                   min, max, agent.last_critic_loss(), agent.last_actor_loss(), agent.alpha(),
                   agent.last_alpha_loss(), agent.last_entropy(), agent.last_q_mean(), rate,
-                  std::chrono::duration<double>(now - wall_start).count()});
+                  run.WallSeconds()});
       if (options.progress) {
         std::fprintf(stderr,
                      "sac  step %lld/%lld  return %.1f (last 10)  critic %.3g  alpha %.3g  "
@@ -444,28 +439,10 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
   }
 
   // ---- Final deterministic evaluation of the exported policy.
-  TrainSummary summary;
-  summary.steps = steps;
-  summary.episodes = episodes.total_episodes();
-  summary.recent_return_mean = episodes.RecentMean();
-  summary.policy_path = policy_path;
-  summary.eval_return_mean = std::numeric_limits<double>::quiet_NaN();
-  summary.eval_return_std = std::numeric_limits<double>::quiet_NaN();
   ExportPolicy(policy_path, DescribePolicy(agent, args, prototype, agent.normalizer()),
                agent.actor_parameters());
-  if (args.final_eval_episodes > 0) {
-    const EvaluationResult eval = EvaluatePolicy(Policy::Load(policy_path), prototype,
-                                                 args.final_eval_episodes,
-                                                 tasks::DeriveSeed(args.seed, 3));
-    summary.eval_returns = eval.returns;
-    summary.eval_return_mean = eval.mean;
-    summary.eval_return_std = eval.std;
-  }
-  summary.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  summary.cpu_seconds = ProcessCpuSeconds() - cpu_start;
-  WriteTrainSummary(options.out_dir + "/summary.json", "sac", prototype.name(), summary);
-  return summary;
+  return run.Finish(prototype, steps, episodes, args.final_eval_episodes,
+                    tasks::DeriveSeed(args.seed, 3));
 }
 
 // ---- The update-timing probe for bench/rl_bench.cc.

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "sloshdock/rl/args_fields.h"
+
 namespace sloshdock::rl {
 
 struct SacArgs {
@@ -42,13 +44,7 @@ struct SacArgs {
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
-    std::int64_t seed_value = static_cast<std::int64_t>(seed);
-    v.Int("seed", &seed_value, 0, 9.0e15, "random seed of the run (networks, sampling, envs)");
-    seed = static_cast<std::uint64_t>(seed_value);
-    v.Int("total_steps", &total_steps, 1, 1e12, "environment steps to train for (all copies)");
-    v.Int("num_envs", &num_envs, 1, 4096, "environment copies stepped together");
-    v.Int("num_threads", &num_threads, 1, 256,
-          "worker threads of the vector env (results do not depend on it)");
+    VisitRunFields(v, &seed, &total_steps, &num_envs, &num_threads);
     v.Int("buffer_size", &buffer_size, 1, 1e9, "replay buffer capacity [transitions]");
     v.Int("batch_size", &batch_size, 1, 1e7, "transitions per gradient step");
     v.Real("gamma", &gamma, 0, 1, "discount factor");
