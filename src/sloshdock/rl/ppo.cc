@@ -373,7 +373,11 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
             policy_loss - args.entropy_coef * entropy + args.value_coef * value_loss;
         agent.gradients().zero_();
         loss.backward();
-        ClipGradientNorm(agent.gradients(), args.max_grad_norm);
+        const double gradient_norm = ClipGradientNorm(agent.gradients(), args.max_grad_norm);
+        if (!std::isfinite(gradient_norm)) {
+          ThrowDiverged("ppo", "gradient norm", gradient_norm, iteration * batch,
+                        "learning_rate or max_grad_norm", checkpoint_path);
+        }
         agent.optimizer().Step();
 
         policy_loss_sum += policy_loss.item<double>();

@@ -90,6 +90,14 @@ void EpisodeWindow::LoadState(const std::string& state) {
   if (in.fail()) throw InputError("checkpoint: the episode statistics are corrupt");
 }
 
+void ThrowDiverged(const std::string& algorithm, const std::string& quantity, double value,
+                   std::int64_t step, const std::string& settings,
+                   const std::string& checkpoint_path) {
+  throw InputError(algorithm + " diverged at step " + std::to_string(step) + ": the " + quantity +
+                   " is " + FormatNumber(value) + "; lower " + settings + ". The last checkpoint (" +
+                   checkpoint_path + ", if written) holds the run before this");
+}
+
 double ProcessCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);

@@ -51,6 +51,13 @@ class EpisodeWindow {
   std::deque<double> recent_;
 };
 
+// Stops a run whose losses or gradients stopped being finite, before the optimiser step writes
+// NaN into the networks: throws InputError naming the quantity, the step, the settings to
+// lower and the checkpoint that still holds the run before it went wrong.
+void ThrowDiverged(const std::string& algorithm, const std::string& quantity, double value,
+                   std::int64_t step, const std::string& settings,
+                   const std::string& checkpoint_path);
+
 // Process CPU time [s] (all threads).
 double ProcessCpuSeconds();
 

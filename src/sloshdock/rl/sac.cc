@@ -109,7 +109,9 @@ class SacAgent {
   }
 
   // One gradient step of the critics, optionally of the actor and alpha, then the Polyak step.
-  void Update(const ReplayBuffer& buffer, Rng& rng, bool update_actor) {
+  // Returns the name of the first loss that is not finite (and leaves the networks untouched
+  // by it), or nullptr.
+  const char* Update(const ReplayBuffer& buffer, Rng& rng, bool update_actor) {
     // Sample a batch and the two noise draws from the run's generator.
     buffer.SampleIndices(rng, indices_);
     FillNormal(rng, next_noise_, next_noise_log_density_);
@@ -139,10 +141,11 @@ class SacAgent {
     // Critic step (eq. 11): both critics' squared Bellman errors, summed.
     const torch::Tensor q = critic_.Forward(torch::cat({observations, actions}, 1));
     const torch::Tensor critic_loss = (q - target).pow(2).mean({1, 2}).sum();
+    last_critic_loss_ = critic_loss.item<double>();
+    if (!std::isfinite(last_critic_loss_)) return "critic loss";
     critic_gradients_.zero_();
     critic_loss.backward();
     critic_optimizer_.Step();
-    last_critic_loss_ = critic_loss.item<double>();
     last_q_mean_ = q.mean().item<double>();
 
     // Actor step (eq. 13) through the (not trained here) critics, then alpha.
@@ -153,10 +156,11 @@ class SacAgent {
           std::get<0>(critic_constant_.Forward(torch::cat({observations, torch::tanh(u)}, 1))
                           .min(0));
       const torch::Tensor actor_loss = (alpha * log_prob - q_pi.squeeze(1)).mean();
+      last_actor_loss_ = actor_loss.item<double>();
+      if (!std::isfinite(last_actor_loss_)) return "actor loss";
       actor_gradients_.zero_();
       actor_loss.backward();
       actor_optimizer_.Step();
-      last_actor_loss_ = actor_loss.item<double>();
       const double mean_log_prob = log_prob.mean().item<double>();
       last_entropy_ = -mean_log_prob;
       // Alpha loss -log(alpha) (log pi + target entropy): its gradient in log(alpha).
@@ -167,6 +171,7 @@ class SacAgent {
       }
     }
     PolyakUpdate(target_parameters_, critic_parameters_, args_.tau);
+    return nullptr;
   }
 
   double last_critic_loss() const { return last_critic_loss_; }
@@ -405,7 +410,10 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
 
     if (steps >= args.learning_starts) {
       for (int k = 0; k < args.updates_per_step * args.num_envs; ++k) {
-        agent.Update(buffer, rng, updates % args.policy_frequency == 0);
+        if (const char* bad = agent.Update(buffer, rng, updates % args.policy_frequency == 0)) {
+          ThrowDiverged("sac", bad, std::nan(""), steps, "actor_lr / critic_lr",
+                        checkpoint_path);
+        }
         ++updates;
       }
     }
@@ -472,7 +480,10 @@ SacUpdateProbe::SacUpdateProbe(const SacArgs& args, int observation_dim, int act
   impl_ = new Impl(args, observation_dim, action_dim);
 }
 SacUpdateProbe::~SacUpdateProbe() { delete impl_; }
-void SacUpdateProbe::Update() { impl_->agent.Update(impl_->buffer, impl_->rng, true); }
+void SacUpdateProbe::Update() {
+  const char* diverged = impl_->agent.Update(impl_->buffer, impl_->rng, true);
+  SLOSHDOCK_ASSERT(diverged == nullptr, "the probe's update diverged");
+}
 double SacUpdateProbe::last_critic_loss() const { return impl_->agent.last_critic_loss(); }
 
 }  // namespace sloshdock::rl

@@ -30,9 +30,6 @@ using train_test::ReadCsv;
 using train_test::RunFolderTest;
 namespace fs = std::filesystem;
 
-// Pendulum's worst reward per step: pi^2 + 0.1 * 8^2 + 0.001 * 2^2.
-const double kWorstEpisodeReturn = -200.0 * (M_PI * M_PI + 6.4 + 0.004);
-
 PpoArgs SmallArgs() {
   PpoArgs args;
   args.num_envs = 2;
@@ -103,21 +100,8 @@ TEST_F(PpoTrainTest, SmokeRunWritesFilesWithFiniteLossesAndALoadablePolicy) {
   ASSERT_EQ(json.at("eval_returns").size(), 2u);
   EXPECT_DOUBLE_EQ(json.at("eval_return_mean").get<double>(), summary.eval_return_mean);
 
-  const Policy policy = Policy::Load(folder + "/policy.pt");
-  EXPECT_EQ(policy.algorithm(), "ppo");
-  EXPECT_EQ(policy.task_name(), "pendulum");
-  EXPECT_EQ(policy.observation_dim(), 3);
-  EXPECT_EQ(policy.action_dim(), 1);
-  // The summary's evaluation is EvaluatePolicy on the exported file with seed DeriveSeed(seed, 3).
-  const EvaluationResult eval =
-      EvaluatePolicy(policy, tasks::PendulumTask(), 2, tasks::DeriveSeed(args.seed, 3));
   ASSERT_EQ(summary.eval_returns.size(), 2u);
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_TRUE(std::isfinite(eval.returns[k]));
-    EXPECT_EQ(eval.returns[k], summary.eval_returns[k]);
-    EXPECT_LE(eval.returns[k], 0.0);
-    EXPECT_GE(eval.returns[k], kWorstEpisodeReturn);
-  }
+  train_test::ExpectExportedPolicyMatchesSummary(folder, "ppo", args.seed, summary);
 }
 
 TEST_F(PpoTrainTest, SameArgsGiveBitIdenticalRuns) {

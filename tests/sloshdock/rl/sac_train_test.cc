@@ -31,8 +31,6 @@ using train_test::ReadCsv;
 using train_test::RunFolderTest;
 namespace fs = std::filesystem;
 
-const double kWorstEpisodeReturn = -200.0 * (M_PI * M_PI + 6.4 + 0.004);
-
 SacArgs SmallArgs() {
   SacArgs args;
   args.total_steps = 600;
@@ -109,19 +107,8 @@ TEST_F(SacTrainTest, SmokeRunWritesFilesWithFiniteLossesAndALoadablePolicy) {
   EXPECT_EQ(json.at("steps").get<std::int64_t>(), 600);
   ASSERT_EQ(json.at("eval_returns").size(), 2u);
 
-  const Policy policy = Policy::Load(folder + "/policy.pt");
-  EXPECT_EQ(policy.algorithm(), "sac");
-  EXPECT_EQ(policy.observation_dim(), 3);
-  EXPECT_EQ(policy.action_dim(), 1);
-  const EvaluationResult eval =
-      EvaluatePolicy(policy, tasks::PendulumTask(), 2, tasks::DeriveSeed(args.seed, 3));
   ASSERT_EQ(summary.eval_returns.size(), 2u);
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_TRUE(std::isfinite(eval.returns[k]));
-    EXPECT_EQ(eval.returns[k], summary.eval_returns[k]);
-    EXPECT_LE(eval.returns[k], 0.0);
-    EXPECT_GE(eval.returns[k], kWorstEpisodeReturn);
-  }
+  train_test::ExpectExportedPolicyMatchesSummary(folder, "sac", args.seed, summary);
 }
 
 TEST_F(SacTrainTest, SameArgsGiveBitIdenticalRuns) {

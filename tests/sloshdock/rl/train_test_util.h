@@ -14,6 +14,10 @@
 #include <vector>
 
 #include "sloshdock/rl/checkpoint.h"
+#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/train.h"
+#include "sloshdock/tasks/pendulum_task.h"
+#include "sloshdock/tasks/vector_env.h"
 
 namespace sloshdock::rl::train_test {
 
@@ -111,6 +115,33 @@ inline torch::Tensor PolicyActor(const std::string& path) {
 inline torch::Tensor CheckpointTensor(const std::string& path, const std::string& name) {
   const CheckpointReader reader(path, "sloshdock-checkpoint-v1", "checkpoint");
   return reader.GetTensorAnyShape(name);
+}
+
+
+// Pendulum-v1's worst possible episode: 200 steps of the largest cost pi^2 + 0.1 * 8^2 + 0.001 * 2^2.
+constexpr double kWorstPendulumEpisodeReturn = -200.0 * (M_PI * M_PI + 6.4 + 0.004);
+
+// The exported policy.pt of a finished Pendulum run loads, has the run's algorithm and
+// dimensions, and reproduces the summary's final evaluation (EvaluatePolicy on the exported file
+// with seed DeriveSeed(seed, 3)) with returns inside Pendulum's bounds.
+inline void ExpectExportedPolicyMatchesSummary(const std::string& folder,
+                                               const std::string& algorithm, std::uint64_t seed,
+                                               const TrainSummary& summary) {
+  const Policy policy = Policy::Load(folder + "/policy.pt");
+  EXPECT_EQ(policy.algorithm(), algorithm);
+  EXPECT_EQ(policy.task_name(), "pendulum");
+  EXPECT_EQ(policy.observation_dim(), 3);
+  EXPECT_EQ(policy.action_dim(), 1);
+  const int episodes = static_cast<int>(summary.eval_returns.size());
+  ASSERT_GT(episodes, 0);
+  const EvaluationResult eval =
+      EvaluatePolicy(policy, tasks::PendulumTask(), episodes, tasks::DeriveSeed(seed, 3));
+  for (int k = 0; k < episodes; ++k) {
+    EXPECT_TRUE(std::isfinite(eval.returns[k]));
+    EXPECT_EQ(eval.returns[k], summary.eval_returns[k]);
+    EXPECT_LE(eval.returns[k], 0.0);
+    EXPECT_GE(eval.returns[k], kWorstPendulumEpisodeReturn);
+  }
 }
 
 }  // namespace sloshdock::rl::train_test
