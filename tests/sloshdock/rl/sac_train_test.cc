@@ -124,6 +124,17 @@ TEST_F(SacTrainTest, SameArgsGiveBitIdenticalRuns) {
                             PolicyActor(Folder("c") + "/policy.pt")));
 }
 
+TEST_F(SacTrainTest, ResultsDoNotDependOnTheNumberOfThreads) {
+  SacArgs args = SmallArgs();
+  args.num_envs = 3;
+  args.total_steps = 600;  // 200 steps of 3 copies
+  args.num_threads = 1;
+  TrainSac(args, tasks::PendulumTask(), Options(Folder("one")));
+  args.num_threads = 2;
+  TrainSac(args, tasks::PendulumTask(), Options(Folder("two")));
+  ExpectSameRun(Folder("one"), Folder("two"));
+}
+
 TEST_F(SacTrainTest, ResumeWithTheReplayBufferReproducesTheUninterruptedRun) {
   const SacArgs full = SmallArgs();
   TrainSac(full, tasks::PendulumTask(), Options(Folder("full")));
