@@ -21,9 +21,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "sloshdock/mpc/reference_docking_qp.h"
 #include "sloshdock/mpc/riccati_ipm_solver.h"
 
 // Counts heap allocations (Eigen and C++ both allocate through malloc) while enabled.
@@ -43,68 +43,6 @@ namespace sloshdock::mpc {
 namespace {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-// The keep-out row (row 7) holds n'r >= 10 m at the stages whose time t0 + k dt is at most
-// 50 s: an obstacle that the plan must clear during the first 50 s of the approach. Defined on
-// absolute time, it moves with the receding horizon like every other part of the problem.
-void SetKeepOut(double t0, double dt, OcpQp<6, 3>* p) {
-  for (int k = 1; k <= p->horizon; ++k) p->lower[k](7) = t0 + k * dt <= 50.0 + 1e-9 ? 10.0 : -kInfinity;
-}
-
-OcpQp<6, 3> DockingProblem(int N, double dt, const Vec6& x0) {
-  Eigen::Matrix<double, 9, 9> M = Eigen::Matrix<double, 9, 9>::Zero();
-  const double n = 1.0831e-3, mass = 400.0;
-  M.block<3, 3>(0, 3).setIdentity();
-  M(3, 0) = 3.0 * n * n;
-  M(5, 2) = -n * n;
-  M(3, 4) = 2.0 * n;
-  M(4, 3) = -2.0 * n;
-  M.block<3, 3>(3, 6) = Eigen::Matrix3d::Identity() / mass;
-  const Eigen::MatrixXd E = (Eigen::MatrixXd(M) * dt).exp();
-  std::vector<int> rows(N + 1, 14);
-  rows[0] = 0;  // x0 is fixed
-  OcpQp<6, 3> p;
-  p.Resize(N, rows);
-  p.x0 = x0;
-  Vec6 qd;
-  qd << 1, 1, 1, 10, 10, 10;
-  qd *= 1e-2;
-  const double tc = std::tan(40.0 * M_PI / 180.0);
-  const Eigen::Vector3d los = x0.head<3>().normalized();  // keep-out normal, fixed
-  for (int k = 0; k <= N; ++k) {
-    p.Q[k] = (k == N ? 10.0 : 1.0) * Eigen::Matrix<double, 6, 6>(qd.asDiagonal());
-    if (k < N) {
-      p.A[k] = E.block<6, 6>(0, 0);
-      p.B[k] = E.block<6, 3>(0, 6);
-      p.R[k] = 0.1 * Eigen::Matrix3d::Identity();
-      p.u_lower[k].setConstant(-10.0);
-      p.u_upper[k].setConstant(10.0);
-    }
-    if (k == 0) continue;
-    int j = 0;
-    for (int i = 0; i < 3; ++i, ++j) {
-      p.C[k](j, i) = 1.0;
-      p.lower[k](j) = i == 2 ? -60.0 : -100.0;
-      p.upper[k](j) = i == 2 ? 60.0 : 100.0;
-    }
-    for (int axis : {0, 2}) {
-      for (double sign : {1.0, -1.0}) {
-        p.C[k](j, axis) = sign;
-        p.C[k](j, 1) = -tc;
-        p.upper[k](j++) = tc;
-      }
-    }
-    p.C[k].row(j++).head<3>() = los.transpose();  // bounds: SetKeepOut
-    for (int i = 0; i < 3; ++i) {
-      for (double sign : {1.0, -1.0}) {
-        p.C[k](j, 3 + i) = sign;
-        p.upper[k](j++) = 0.3;
-      }
-    }
-  }
-  SetKeepOut(0.0, dt, &p);
-  return p;
-}
 
 Vec6 Center() {
   Vec6 x0;
@@ -128,7 +66,7 @@ constexpr int kRecedingSteps = 150;
 
 Sequence MakeSamples(int N, bool warm) {
   Sequence s;
-  s.problem = DockingProblem(N, 2.0, Center());
+  s.problem = MakeReferenceDockingQp(N, 2.0, Center());
   std::mt19937 rng(2024);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (int i = 0; i < kProblems; ++i) {
@@ -158,7 +96,7 @@ Sequence MakeSamples(int N, bool warm) {
 
 Sequence MakeReceding(int N, bool warm) {
   Sequence s;
-  s.problem = DockingProblem(N, 2.0, Center());
+  s.problem = MakeReferenceDockingQp(N, 2.0, Center());
   RiccatiIpmSolver<6, 3> solver;
   solver.Setup(s.problem, IpmSettings());
   solver.Solve();
@@ -176,14 +114,14 @@ Sequence MakeReceding(int N, bool warm) {
     ShiftSolution(previous, &shifted);
     if (warm) s.guess.push_back(shifted);
     s.problem.x0 = x;
-    SetKeepOut(s.t0.back(), 2.0, &s.problem);
+    SetReferenceKeepOut(s.t0.back(), 2.0, &s.problem);
     solver.UpdateVectors(s.problem);
     solver.WarmStart(shifted);
     solver.Solve();
     previous = solver.solution();
   }
   s.problem.x0 = Center();
-  SetKeepOut(0.0, 2.0, &s.problem);
+  SetReferenceKeepOut(0.0, 2.0, &s.problem);
   return s;
 }
 
@@ -200,7 +138,7 @@ void Run(benchmark::State& state, const Sequence& seq) {
   size_t i = 0;
   for (auto _ : state) {
     problem.x0 = seq.x0[i];
-    SetKeepOut(seq.t0[i], 2.0, &problem);
+    SetReferenceKeepOut(seq.t0[i], 2.0, &problem);
     g_allocations = 0;
     g_count = true;
     const auto start = std::chrono::steady_clock::now();

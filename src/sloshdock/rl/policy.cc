@@ -109,8 +109,8 @@ void Policy::Act(const Eigen::Ref<const Eigen::VectorXd>& observation,
   const float* out = output.data_ptr<float>();
   for (int i = 0; i < impl_->action_dim; ++i) {
     const double mean = out[i];
-    const double squashed = d.squash == "tanh" ? std::tanh(mean) : std::clamp(mean, -1.0, 1.0);
-    action[i] = ScaleAction(squashed, d.action_low[i], d.action_high[i]);
+    action[i] = ScaleAction(SquashAction(mean, d.squash == "tanh"), d.action_low[i],
+                            d.action_high[i]);
   }
 }
 

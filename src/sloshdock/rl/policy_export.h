@@ -4,6 +4,8 @@
 #include <torch/torch.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "sloshdock/rl/linear_stack.h"
@@ -26,6 +28,11 @@ struct PolicyDescription {
 // Writes the policy file atomically.
 void ExportPolicy(const std::string& path, const PolicyDescription& description,
                   const torch::Tensor& actor_parameters);
+
+// Maps a Gaussian sample (or mean) u into [-1, 1]: tanh(u), or u clipped.
+inline double SquashAction(double u, bool tanh_squash) {
+  return tanh_squash ? std::tanh(u) : std::clamp(u, -1.0, 1.0);
+}
 
 // Maps a squashed action in [-1, 1] to the task's bounds.
 inline double ScaleAction(double squashed, double low, double high) {

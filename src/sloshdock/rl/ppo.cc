@@ -109,10 +109,6 @@ void CopyRows(const tasks::RowMatrix& rows, float* out) {
   for (Eigen::Index i = 0; i < n; ++i) out[i] = static_cast<float>(rows.data()[i]);
 }
 
-double Squash(double u, bool tanh_squash) {
-  return tanh_squash ? std::tanh(u) : std::clamp(u, -1.0, 1.0);
-}
-
 }  // namespace
 
 TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const RunOptions& options) {
@@ -263,7 +259,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
             const double sample = m[n * action_dim + i] + s[i] * rng.Normal();
             u[n * action_dim + i] = static_cast<float>(sample);
             env_actions(n, i) =
-                ScaleAction(Squash(sample, tanh_squash), action_low[i], action_high[i]);
+                ScaleAction(SquashAction(sample, tanh_squash), action_low[i], action_high[i]);
           }
         }
         log_probs.narrow(0, row0, n_envs)

@@ -77,11 +77,12 @@ class SacAgent {
   const LinearStackSpec& critic_spec() const { return critic_spec_; }
   const torch::Tensor& actor_parameters() const { return actor_parameters_; }
   RunningNormalizer& normalizer() { return normalizer_; }
+  const RunningNormalizer& normalizer() const { return normalizer_; }
   double alpha() const { return std::exp(log_alpha_); }
 
-  // Squashed actions in [-1, 1] for a batch of raw observations: a sample, or the mean.
-  void Act(const tasks::RowMatrix& observations, Rng& rng, bool deterministic,
-           tasks::RowMatrix* actions) {
+  // Sampled squashed actions in [-1, 1] for a batch of raw observations (the deterministic
+  // action is the exported policy's, rl::Policy::Act).
+  void Act(const tasks::RowMatrix& observations, Rng& rng, tasks::RowMatrix* actions) {
     torch::InferenceMode inference;
     const int rows = static_cast<int>(observations.rows());
     torch::Tensor input = torch::empty({rows, observation_dim_});
@@ -102,8 +103,7 @@ class SacAgent {
         const double mean = out[n * 2 * action_dim_ + i];
         const double raw = out[n * 2 * action_dim_ + action_dim_ + i];
         const double std = (raw > 20.0 ? raw : std::log1p(std::exp(raw))) + args_.min_std;
-        const double u = deterministic ? mean : mean + std * rng.Normal();
-        (*actions)(n, i) = std::tanh(u);
+        (*actions)(n, i) = std::tanh(mean + std * rng.Normal());
       }
     }
   }
@@ -295,7 +295,7 @@ class SacAgent {
 };
 
 PolicyDescription DescribePolicy(const SacAgent& agent, const SacArgs& args,
-                                 const tasks::Task& task, const RunningNormalizer& normalizer) {
+                                 const tasks::Task& task) {
   PolicyDescription d;
   d.algorithm = "sac";
   d.task = task.name();
@@ -304,7 +304,7 @@ PolicyDescription DescribePolicy(const SacAgent& agent, const SacArgs& args,
   d.action_low = task.action_space().low;
   d.action_high = task.action_space().high;
   d.normalize_observations = args.normalize_observations;
-  d.normalizer = normalizer;
+  d.normalizer = agent.normalizer();
   return d;
 }
 
@@ -374,7 +374,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     writer.PutText("has_replay", args.checkpoint_replay_buffer ? "1" : "0");
     if (args.checkpoint_replay_buffer) buffer.Save(writer);
     writer.Save(checkpoint_path);
-    ExportPolicy(policy_path, DescribePolicy(agent, args, prototype, agent.normalizer()),
+    ExportPolicy(policy_path, DescribePolicy(agent, args, prototype),
                  agent.actor_parameters());
   };
 
@@ -394,7 +394,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
         for (int i = 0; i < action_dim; ++i) squashed(n, i) = rng.Uniform(-1.0, 1.0);
       }
     } else {
-      agent.Act(observations, rng, false, &squashed);
+      agent.Act(observations, rng, &squashed);
     }
     for (int n = 0; n < args.num_envs; ++n) {
       for (int i = 0; i < action_dim; ++i) {
@@ -447,7 +447,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
   }
 
   // ---- Final deterministic evaluation of the exported policy.
-  ExportPolicy(policy_path, DescribePolicy(agent, args, prototype, agent.normalizer()),
+  ExportPolicy(policy_path, DescribePolicy(agent, args, prototype),
                agent.actor_parameters());
   return run.Finish(prototype, steps, episodes, args.final_eval_episodes,
                     tasks::DeriveSeed(args.seed, 3));
@@ -477,9 +477,9 @@ SacUpdateProbe::SacUpdateProbe(const SacArgs& args, int observation_dim, int act
   ValidateArgs(args);
   ConfigureTorchRuntime();
   torch::manual_seed(args.seed);
-  impl_ = new Impl(args, observation_dim, action_dim);
+  impl_ = std::make_unique<Impl>(args, observation_dim, action_dim);
 }
-SacUpdateProbe::~SacUpdateProbe() { delete impl_; }
+SacUpdateProbe::~SacUpdateProbe() = default;
 void SacUpdateProbe::Update() {
   const char* diverged = impl_->agent.Update(impl_->buffer, impl_->rng, true);
   SLOSHDOCK_ASSERT(diverged == nullptr, "the probe's update diverged");

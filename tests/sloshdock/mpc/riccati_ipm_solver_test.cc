@@ -4,6 +4,7 @@
 // conditions of random constrained problems checked from the returned primal-dual point.
 // Then bound activation, exact soft penalties, warm starts along receding-horizon sequences,
 // statuses of bad and infeasible problems, determinism and the absence of heap allocation.
+#include "sloshdock/mpc/reference_docking_qp.h"
 #include "sloshdock/mpc/riccati_ipm_solver.h"
 
 #include <gtest/gtest.h>
@@ -16,7 +17,6 @@
 #include <iostream>
 #include <limits>
 #include <random>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
 // Heap-allocation counter for the no-allocation test. malloc is interposed (every C++ and
@@ -135,73 +135,6 @@ OcpQp<2, 1> DoubleIntegrator(int N, const std::vector<int>& rows, double dt = 0.
   }
   for (int k = 0; k <= N; ++k) p.Q[k] = Eigen::Vector2d(1.0, 0.1).asDiagonal();
   p.Q[N] *= 10.0;
-  return p;
-}
-
-// The keep-out row (row 7) holds n'r >= 10 m at the stages whose time t0 + k dt is at most
-// 50 s: an obstacle that the plan must clear during the first 50 s of the approach. Defined on
-// absolute time, it moves with the receding horizon like every other part of the problem.
-void SetKeepOut(double t0, double dt, OcpQp<6, 3>* p) {
-  for (int k = 1; k <= p->horizon; ++k) p->lower[k](7) = t0 + k * dt <= 50.0 + 1e-9 ? 10.0 : -kInfinity;
-}
-
-// The docking QP of reference/qp-bench.md: CW translation (n = 1.0831e-3 rad/s, 400 kg), exact
-// zero-order hold, cost Q = diag(1,1,1,10,10,10) 1e-2, R = 0.1 I, terminal 10 Q, |u_i| <= 10 N;
-// rows at stages 1..N: position box |x|, |y| <= 100, |z| <= 60 m (3 ranged), approach cone
-// |x|, |z| <= tan(40 deg)(y + 1) (4 half-spaces), the keep-out half-space of SetKeepOut along
-// the initial line of sight, and |v_i| <= 0.3 m/s (6 rows).
-OcpQp<6, 3> DockingProblem(int N, double dt, const Eigen::Matrix<double, 6, 1>& x0) {
-  Eigen::Matrix<double, 9, 9> M = Eigen::Matrix<double, 9, 9>::Zero();
-  const double n = 1.0831e-3, mass = 400.0;
-  M.block<3, 3>(0, 3).setIdentity();
-  M(3, 0) = 3.0 * n * n;
-  M(5, 2) = -n * n;
-  M(3, 4) = 2.0 * n;
-  M(4, 3) = -2.0 * n;
-  M.block<3, 3>(3, 6) = Eigen::Matrix3d::Identity() / mass;
-  const MatrixXd E = (MatrixXd(M) * dt).exp();
-  std::vector<int> rows(N + 1, 14);
-  rows[0] = 0;
-  OcpQp<6, 3> p;
-  p.Resize(N, rows);
-  p.x0 = x0;
-  Eigen::Matrix<double, 6, 1> qd;
-  qd << 1, 1, 1, 10, 10, 10;
-  qd *= 1e-2;
-  const double tc = std::tan(40.0 * M_PI / 180.0);
-  const Eigen::Vector3d los = x0.head<3>().normalized();  // keep-out normal, fixed
-  for (int k = 0; k <= N; ++k) {
-    p.Q[k] = (k == N ? 10.0 : 1.0) * Eigen::Matrix<double, 6, 6>(qd.asDiagonal());
-    if (k < N) {
-      p.A[k] = E.block<6, 6>(0, 0);
-      p.B[k] = E.block<6, 3>(0, 6);
-      p.R[k] = 0.1 * Eigen::Matrix3d::Identity();
-      p.u_lower[k].setConstant(-10.0);
-      p.u_upper[k].setConstant(10.0);
-    }
-    if (k == 0) continue;
-    int j = 0;
-    for (int i = 0; i < 3; ++i, ++j) {
-      p.C[k](j, i) = 1.0;
-      p.lower[k](j) = i == 2 ? -60.0 : -100.0;
-      p.upper[k](j) = i == 2 ? 60.0 : 100.0;
-    }
-    for (int axis : {0, 2}) {
-      for (double sign : {1.0, -1.0}) {
-        p.C[k](j, axis) = sign;
-        p.C[k](j, 1) = -tc;
-        p.upper[k](j++) = tc;
-      }
-    }
-    p.C[k].row(j++).head<3>() = los.transpose();  // bounds: SetKeepOut
-    for (int i = 0; i < 3; ++i) {
-      for (double sign : {1.0, -1.0}) {
-        p.C[k](j, 3 + i) = sign;
-        p.upper[k](j++) = 0.3;
-      }
-    }
-  }
-  SetKeepOut(0.0, dt, &p);
   return p;
 }
 
@@ -719,14 +652,14 @@ WarmColdCount RecedingHorizon(OcpQp<NX, NU> p, int steps, double position_noise,
 }
 
 // Step `step` of a docking receding-horizon sequence starts at t0 = 2 s * (step + 1).
-void AdvanceDocking(int step, OcpQp<6, 3>* p) { SetKeepOut(2.0 * (step + 1), 2.0, p); }
+void AdvanceDocking(int step, OcpQp<6, 3>* p) { SetReferenceKeepOut(2.0 * (step + 1), 2.0, p); }
 
 TEST(RiccatiIpmSolver, WarmStartTakesAThirdOfColdIterationsAlongDockingApproach) {
   // The docking QP of reference/qp-bench.md with N = 100 (dt = 2 s), 40 receding-horizon
   // steps; x0 perturbed by 5 cm and 2 mm/s around the previous x1.
   Eigen::Matrix<double, 6, 1> x0;
   x0 << -60.0, 80.0, 20.0, 0.0, 0.0, 0.0;
-  const WarmColdCount c = RecedingHorizon(DockingProblem(100, 2.0, x0), 40, 0.05, 0.002, 11, AdvanceDocking);
+  const WarmColdCount c = RecedingHorizon(MakeReferenceDockingQp(100, 2.0, x0), 40, 0.05, 0.002, 11, AdvanceDocking);
   std::cout << "[ receding horizon docking N=100 ] mean iterations cold " << double(c.cold) / c.solves
             << ", warm " << double(c.warm) / c.solves << ", warm/cold " << c.Ratio() << "\n";
   EXPECT_LE(3 * c.warm, c.cold);
@@ -737,7 +670,7 @@ TEST(RiccatiIpmSolver, WarmStartTakesAThirdOfColdIterationsOnPerturbedSamples) {
   // (0.1 m, 1 mm/s per axis), each solve warm-started from the previous sample's solution.
   Eigen::Matrix<double, 6, 1> center;
   center << -60.0, 80.0, 20.0, 0.0, 0.0, 0.0;
-  OcpQp<6, 3> p = DockingProblem(50, 2.0, center);
+  OcpQp<6, 3> p = MakeReferenceDockingQp(50, 2.0, center);
   RiccatiIpmSolver<6, 3> solver;
   ASSERT_EQ(solver.Setup(p, IpmSettings()).status, QpStatus::kSolved);
   ASSERT_EQ(solver.Solve().status, QpStatus::kSolved);
@@ -773,7 +706,7 @@ TEST(RiccatiIpmSolver, WarmStartPaysOffOnShortHorizons) {
   // gain is smaller there; the numbers are reported, and warm must still save 40 %.
   Eigen::Matrix<double, 6, 1> x0;
   x0 << -60.0, 80.0, 20.0, 0.0, 0.0, 0.0;
-  const WarmColdCount docking = RecedingHorizon(DockingProblem(50, 2.0, x0), 40, 0.05, 0.002, 12, AdvanceDocking);
+  const WarmColdCount docking = RecedingHorizon(MakeReferenceDockingQp(50, 2.0, x0), 40, 0.05, 0.002, 12, AdvanceDocking);
   std::vector<int> rows(41, 2);
   rows[0] = 0;
   OcpQp<2, 1> di = DoubleIntegrator(40, rows);
@@ -916,7 +849,7 @@ TEST(RiccatiIpmSolver, HardInfeasibleRowsArePrimalInfeasible) {
   // at 0.3 m/s.
   Eigen::Matrix<double, 6, 1> x0;
   x0 << -60.0, 80.0, 20.0, 0.0, 0.0, 0.0;
-  OcpQp<6, 3> docking = DockingProblem(50, 2.0, x0);
+  OcpQp<6, 3> docking = MakeReferenceDockingQp(50, 2.0, x0);
   for (int i = 0; i < 3; ++i) docking.lower[50](i) = docking.upper[50](i) = 0.0;
   for (const OcpQp<2, 1>* p : {&reach, &contradict, &fixed}) {
     ASSERT_EQ(solver.Setup(*p, settings).status, QpStatus::kSolved);
@@ -1059,7 +992,7 @@ TEST(RiccatiIpmSolver, UpdatesWarmStartsAndSolvesDoNotAllocate) {
 
   Eigen::Matrix<double, 6, 1> x0;
   x0 << -60.0, 80.0, 20.0, 0.0, 0.0, 0.0;
-  OcpQp<6, 3> p = DockingProblem(50, 2.0, x0);
+  OcpQp<6, 3> p = MakeReferenceDockingQp(50, 2.0, x0);
   RiccatiIpmSolver<6, 3> solver;
   ASSERT_EQ(solver.Setup(p, IpmSettings()).status, QpStatus::kSolved);
   ASSERT_EQ(solver.Solve().status, QpStatus::kSolved);

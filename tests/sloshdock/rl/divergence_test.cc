@@ -62,9 +62,7 @@ TEST_F(Divergence, SacStopsWithAMessageNamingTheLoss) {
   args.actor_hidden = args.critic_hidden = {16};
   args.normalize_observations = false;
   args.final_eval_episodes = 0;
-  RunOptions options;
-  options.out_dir = Folder("sac");
-  options.progress = false;
+  const RunOptions options = train_test::QuietOptions(Folder("sac"));
   try {
     TrainSac(args, OverflowingRewardTask(), options);
     FAIL() << "the run did not stop";
@@ -85,9 +83,7 @@ TEST_F(Divergence, PpoStopsWithAMessageNamingTheGradient) {
   args.target_kl = 0;
   args.actor_hidden = args.critic_hidden = {16};
   args.final_eval_episodes = 0;
-  RunOptions options;
-  options.out_dir = Folder("ppo");
-  options.progress = false;
+  const RunOptions options = train_test::QuietOptions(Folder("ppo"));
   try {
     TrainPpo(args, OverflowingRewardTask(), options);
     FAIL() << "the run did not stop";

@@ -23,17 +23,10 @@ std::string Config(const std::string& name) {
   return std::string(SLOSHDOCK_SOURCE_DIR) + "/configs/rl/" + name;
 }
 
-RunOptions Quiet(const std::string& folder) {
-  RunOptions options;
-  options.out_dir = folder;
-  options.progress = false;
-  return options;
-}
-
 TEST_P(PendulumAcceptance, Sac64x64ReachesMinus200In20kSteps) {
   SacArgs args = LoadArgsFile<SacArgs>(Config("sac_pendulum.yaml"));
   args.seed = GetParam();
-  const TrainSummary s = TrainSac(args, tasks::PendulumTask(), Quiet(Folder("sac")));
+  const TrainSummary s = TrainSac(args, tasks::PendulumTask(), train_test::QuietOptions(Folder("sac")));
   RecordProperty("eval_return_mean", std::to_string(s.eval_return_mean));
   ASSERT_EQ(s.eval_returns.size(), 100u);
   EXPECT_GE(s.eval_return_mean, -200.0);
@@ -42,7 +35,7 @@ TEST_P(PendulumAcceptance, Sac64x64ReachesMinus200In20kSteps) {
 TEST_P(PendulumAcceptance, PpoReachesMinus250Within1MSteps) {
   PpoArgs args = LoadArgsFile<PpoArgs>(Config("ppo_pendulum.yaml"));
   args.seed = GetParam();
-  const TrainSummary s = TrainPpo(args, tasks::PendulumTask(), Quiet(Folder("ppo")));
+  const TrainSummary s = TrainPpo(args, tasks::PendulumTask(), train_test::QuietOptions(Folder("ppo")));
   EXPECT_LE(s.steps, 1000000);
   RecordProperty("eval_return_mean", std::to_string(s.eval_return_mean));
   ASSERT_EQ(s.eval_returns.size(), 100u);
@@ -52,7 +45,7 @@ TEST_P(PendulumAcceptance, PpoReachesMinus250Within1MSteps) {
 TEST_P(PendulumAcceptance, SacWithPaperNetworksReachesMinus250In20kSteps) {
   SacArgs args = LoadArgsFile<SacArgs>(Config("sac_pendulum_paper_net.yaml"));
   args.seed = GetParam();
-  const TrainSummary s = TrainSac(args, tasks::PendulumTask(), Quiet(Folder("sac_paper")));
+  const TrainSummary s = TrainSac(args, tasks::PendulumTask(), train_test::QuietOptions(Folder("sac_paper")));
   RecordProperty("eval_return_mean", std::to_string(s.eval_return_mean));
   ASSERT_EQ(s.eval_returns.size(), 100u);
   EXPECT_GE(s.eval_return_mean, -250.0);

@@ -24,9 +24,7 @@ TEST_F(PendulumLearning, SacWithTheShippedConfigLearnsWithinSixThousandSteps) {
                                        "/configs/rl/sac_pendulum.yaml");
   args.total_steps = 6000;
   args.final_eval_episodes = 20;
-  RunOptions options;
-  options.out_dir = Folder("sac");
-  options.progress = false;
+  const RunOptions options = train_test::QuietOptions(Folder("sac"));
   const TrainSummary summary = TrainSac(args, tasks::PendulumTask(), options);
   RecordProperty("eval_return_mean", std::to_string(summary.eval_return_mean));
   EXPECT_GT(summary.eval_return_mean, -400.0);
@@ -37,9 +35,7 @@ TEST_F(PendulumLearning, PpoWithTheShippedConfigLearnsWithinOneHundredThousandSt
                                        "/configs/rl/ppo_pendulum.yaml");
   args.total_steps = 102400;  // 25 iterations of 8 x 512 steps
   args.final_eval_episodes = 20;
-  RunOptions options;
-  options.out_dir = Folder("ppo");
-  options.progress = false;
+  const RunOptions options = train_test::QuietOptions(Folder("ppo"));
   const TrainSummary summary = TrainPpo(args, tasks::PendulumTask(), options);
   RecordProperty("eval_return_mean", std::to_string(summary.eval_return_mean));
   EXPECT_GT(summary.eval_return_mean, -400.0);

@@ -24,9 +24,9 @@ namespace sloshdock::rl {
 namespace {
 
 using ::testing::HasSubstr;
-using train_test::CsvWithoutTiming;
 using train_test::PolicyActor;
 using train_test::ReadCsv;
+using train_test::QuietOptions;
 using train_test::RunFolderTest;
 namespace fs = std::filesystem;
 
@@ -46,20 +46,9 @@ PpoArgs SmallArgs() {
   return args;
 }
 
-RunOptions Options(const std::string& folder, bool resume = false) {
-  RunOptions options;
-  options.out_dir = folder;
-  options.resume = resume;
-  options.progress = false;
-  return options;
-}
-
-// Both runs produced the same log (apart from timing) and the same final actor, bit for bit.
+// Both runs: same log, actor, and agent parameters (all networks and log_std).
 void ExpectSameRun(const std::string& a, const std::string& b) {
-  EXPECT_EQ(CsvWithoutTiming(a + "/progress.csv"), CsvWithoutTiming(b + "/progress.csv"));
-  EXPECT_TRUE(torch::equal(PolicyActor(a + "/policy.pt"), PolicyActor(b + "/policy.pt")));
-  EXPECT_TRUE(torch::equal(train_test::CheckpointTensor(a + "/checkpoint.pt", "agent"),
-                           train_test::CheckpointTensor(b + "/checkpoint.pt", "agent")));
+  train_test::ExpectSameRun(a, b, {"agent"});
 }
 
 class PpoTrainTest : public RunFolderTest {};
@@ -67,7 +56,7 @@ class PpoTrainTest : public RunFolderTest {};
 TEST_F(PpoTrainTest, SmokeRunWritesFilesWithFiniteLossesAndALoadablePolicy) {
   const std::string folder = Folder("run");
   const PpoArgs args = SmallArgs();
-  const TrainSummary summary = TrainPpo(args, tasks::PendulumTask(), Options(folder));
+  const TrainSummary summary = TrainPpo(args, tasks::PendulumTask(), QuietOptions(folder));
   for (const char* file :
        {"resolved_config.yaml", "progress.csv", "checkpoint.pt", "policy.pt", "summary.json"}) {
     EXPECT_TRUE(fs::exists(folder + "/" + file)) << file;
@@ -106,14 +95,14 @@ TEST_F(PpoTrainTest, SmokeRunWritesFilesWithFiniteLossesAndALoadablePolicy) {
 
 TEST_F(PpoTrainTest, SameArgsGiveBitIdenticalRuns) {
   const PpoArgs args = SmallArgs();
-  const TrainSummary a = TrainPpo(args, tasks::PendulumTask(), Options(Folder("a")));
-  const TrainSummary b = TrainPpo(args, tasks::PendulumTask(), Options(Folder("b")));
+  const TrainSummary a = TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("a")));
+  const TrainSummary b = TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("b")));
   ExpectSameRun(Folder("a"), Folder("b"));
   EXPECT_EQ(a.eval_returns, b.eval_returns);
   // And the seed matters (otherwise the comparison above proves nothing).
   PpoArgs other = args;
   other.seed = 2;
-  TrainPpo(other, tasks::PendulumTask(), Options(Folder("c")));
+  TrainPpo(other, tasks::PendulumTask(), QuietOptions(Folder("c")));
   EXPECT_FALSE(torch::equal(PolicyActor(Folder("a") + "/policy.pt"),
                             PolicyActor(Folder("c") + "/policy.pt")));
 }
@@ -123,21 +112,21 @@ TEST_F(PpoTrainTest, ResultsDoNotDependOnTheNumberOfThreads) {
   args.num_envs = 4;
   args.rollout_steps = 64;
   args.num_threads = 1;
-  TrainPpo(args, tasks::PendulumTask(), Options(Folder("one")));
+  TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("one")));
   args.num_threads = 2;
-  TrainPpo(args, tasks::PendulumTask(), Options(Folder("two")));
+  TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("two")));
   ExpectSameRun(Folder("one"), Folder("two"));
 }
 
 TEST_F(PpoTrainTest, ResumeFromAHalfwayCheckpointReproducesTheUninterruptedRun) {
   const PpoArgs full = SmallArgs();
-  TrainPpo(full, tasks::PendulumTask(), Options(Folder("full")));
+  TrainPpo(full, tasks::PendulumTask(), QuietOptions(Folder("full")));
   PpoArgs half = full;
   half.total_steps = full.total_steps / 2;  // 4 iterations, checkpoint after each
-  TrainPpo(half, tasks::PendulumTask(), Options(Folder("resumed")));
+  TrainPpo(half, tasks::PendulumTask(), QuietOptions(Folder("resumed")));
   ASSERT_EQ(ReadCsv(Folder("resumed") + "/progress.csv").rows.size(), 4u);
   const TrainSummary resumed =
-      TrainPpo(full, tasks::PendulumTask(), Options(Folder("resumed"), /*resume=*/true));
+      TrainPpo(full, tasks::PendulumTask(), QuietOptions(Folder("resumed"), /*resume=*/true));
   EXPECT_EQ(resumed.steps, full.total_steps);
   EXPECT_EQ(resumed.episodes, 10);
   ExpectSameRun(Folder("full"), Folder("resumed"));
@@ -146,12 +135,12 @@ TEST_F(PpoTrainTest, ResumeFromAHalfwayCheckpointReproducesTheUninterruptedRun) 
 TEST_F(PpoTrainTest, ResumeWithADifferentNetworkSaysTheCheckpointDoesNotMatch) {
   PpoArgs args = SmallArgs();
   args.total_steps = 512;
-  TrainPpo(args, tasks::PendulumTask(), Options(Folder("run")));
+  TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("run")));
   PpoArgs other = args;
   other.total_steps = 1024;
   other.actor_hidden = {16};
   try {
-    TrainPpo(other, tasks::PendulumTask(), Options(Folder("run"), true));
+    TrainPpo(other, tasks::PendulumTask(), QuietOptions(Folder("run"), true));
     ADD_FAILURE() << "resumed a checkpoint of another network";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("does not match"));
@@ -162,17 +151,17 @@ TEST_F(PpoTrainTest, ResumeWithADifferentNetworkSaysTheCheckpointDoesNotMatch) {
 TEST_F(PpoTrainTest, ResumeWithAnotherNumberOfEnvsIsAnInputError) {
   PpoArgs args = SmallArgs();
   args.total_steps = 512;
-  TrainPpo(args, tasks::PendulumTask(), Options(Folder("run")));
+  TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("run")));
   PpoArgs other = args;
   other.num_envs = 4;
   other.rollout_steps = 64;
   other.total_steps = 1024;
-  EXPECT_THROW(TrainPpo(other, tasks::PendulumTask(), Options(Folder("run"), true)), InputError);
+  EXPECT_THROW(TrainPpo(other, tasks::PendulumTask(), QuietOptions(Folder("run"), true)), InputError);
 }
 
 TEST_F(PpoTrainTest, ResumeWithoutACheckpointIsAnInputError) {
   try {
-    TrainPpo(SmallArgs(), tasks::PendulumTask(), Options(Folder("empty"), true));
+    TrainPpo(SmallArgs(), tasks::PendulumTask(), QuietOptions(Folder("empty"), true));
     ADD_FAILURE() << "resumed from nothing";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("checkpoint.pt"));
@@ -182,12 +171,12 @@ TEST_F(PpoTrainTest, ResumeWithoutACheckpointIsAnInputError) {
 TEST_F(PpoTrainTest, ResumeFromATruncatedCheckpointIsAnInputError) {
   PpoArgs args = SmallArgs();
   args.total_steps = 512;
-  TrainPpo(args, tasks::PendulumTask(), Options(Folder("run")));
+  TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("run")));
   const std::string checkpoint = Folder("run") + "/checkpoint.pt";
   fs::resize_file(checkpoint, fs::file_size(checkpoint) / 2);
   args.total_steps = 1024;
   try {
-    TrainPpo(args, tasks::PendulumTask(), Options(Folder("run"), true));
+    TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("run"), true));
     ADD_FAILURE() << "resumed a truncated checkpoint";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("checkpoint.pt"));
@@ -197,14 +186,14 @@ TEST_F(PpoTrainTest, ResumeFromATruncatedCheckpointIsAnInputError) {
 TEST_F(PpoTrainTest, SacCannotResumeAPpoCheckpoint) {
   PpoArgs args = SmallArgs();
   args.total_steps = 512;
-  TrainPpo(args, tasks::PendulumTask(), Options(Folder("run")));
+  TrainPpo(args, tasks::PendulumTask(), QuietOptions(Folder("run")));
   SacArgs sac;
   sac.total_steps = 600;
   sac.actor_hidden = {32, 32};
   sac.critic_hidden = {32, 32};
   sac.final_eval_episodes = 0;
   try {
-    TrainSac(sac, tasks::PendulumTask(), Options(Folder("run"), true));
+    TrainSac(sac, tasks::PendulumTask(), QuietOptions(Folder("run"), true));
     ADD_FAILURE() << "SAC resumed a PPO checkpoint";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("ppo"));

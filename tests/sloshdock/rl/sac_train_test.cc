@@ -28,6 +28,7 @@ using ::testing::HasSubstr;
 using train_test::CsvWithoutTiming;
 using train_test::PolicyActor;
 using train_test::ReadCsv;
+using train_test::QuietOptions;
 using train_test::RunFolderTest;
 namespace fs = std::filesystem;
 
@@ -48,23 +49,9 @@ SacArgs SmallArgs() {
   return args;
 }
 
-RunOptions Options(const std::string& folder, bool resume = false) {
-  RunOptions options;
-  options.out_dir = folder;
-  options.resume = resume;
-  options.progress = false;
-  return options;
-}
-
-// Same log (apart from timing), same final actor, critics and target critics, bit for bit.
+// Both runs: same log, actor, critics, target critics and critic optimiser state.
 void ExpectSameRun(const std::string& a, const std::string& b) {
-  EXPECT_EQ(CsvWithoutTiming(a + "/progress.csv"), CsvWithoutTiming(b + "/progress.csv"));
-  EXPECT_TRUE(torch::equal(PolicyActor(a + "/policy.pt"), PolicyActor(b + "/policy.pt")));
-  for (const char* name : {"actor", "critic", "critic_target", "critic.adam_v"}) {
-    EXPECT_TRUE(torch::equal(train_test::CheckpointTensor(a + "/checkpoint.pt", name),
-                             train_test::CheckpointTensor(b + "/checkpoint.pt", name)))
-        << name;
-  }
+  train_test::ExpectSameRun(a, b, {"actor", "critic", "critic_target", "critic.adam_v"});
 }
 
 class SacTrainTest : public RunFolderTest {};
@@ -72,7 +59,7 @@ class SacTrainTest : public RunFolderTest {};
 TEST_F(SacTrainTest, SmokeRunWritesFilesWithFiniteLossesAndALoadablePolicy) {
   const std::string folder = Folder("run");
   const SacArgs args = SmallArgs();
-  const TrainSummary summary = TrainSac(args, tasks::PendulumTask(), Options(folder));
+  const TrainSummary summary = TrainSac(args, tasks::PendulumTask(), QuietOptions(folder));
   for (const char* file :
        {"resolved_config.yaml", "progress.csv", "checkpoint.pt", "policy.pt", "summary.json"}) {
     EXPECT_TRUE(fs::exists(folder + "/" + file)) << file;
@@ -113,13 +100,13 @@ TEST_F(SacTrainTest, SmokeRunWritesFilesWithFiniteLossesAndALoadablePolicy) {
 
 TEST_F(SacTrainTest, SameArgsGiveBitIdenticalRuns) {
   const SacArgs args = SmallArgs();
-  const TrainSummary a = TrainSac(args, tasks::PendulumTask(), Options(Folder("a")));
-  const TrainSummary b = TrainSac(args, tasks::PendulumTask(), Options(Folder("b")));
+  const TrainSummary a = TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("a")));
+  const TrainSummary b = TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("b")));
   ExpectSameRun(Folder("a"), Folder("b"));
   EXPECT_EQ(a.eval_returns, b.eval_returns);
   SacArgs other = args;
   other.seed = 2;
-  TrainSac(other, tasks::PendulumTask(), Options(Folder("c")));
+  TrainSac(other, tasks::PendulumTask(), QuietOptions(Folder("c")));
   EXPECT_FALSE(torch::equal(PolicyActor(Folder("a") + "/policy.pt"),
                             PolicyActor(Folder("c") + "/policy.pt")));
 }
@@ -129,21 +116,21 @@ TEST_F(SacTrainTest, ResultsDoNotDependOnTheNumberOfThreads) {
   args.num_envs = 3;
   args.total_steps = 600;  // 200 steps of 3 copies
   args.num_threads = 1;
-  TrainSac(args, tasks::PendulumTask(), Options(Folder("one")));
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("one")));
   args.num_threads = 2;
-  TrainSac(args, tasks::PendulumTask(), Options(Folder("two")));
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("two")));
   ExpectSameRun(Folder("one"), Folder("two"));
 }
 
 TEST_F(SacTrainTest, ResumeWithTheReplayBufferReproducesTheUninterruptedRun) {
   const SacArgs full = SmallArgs();
-  TrainSac(full, tasks::PendulumTask(), Options(Folder("full")));
+  TrainSac(full, tasks::PendulumTask(), QuietOptions(Folder("full")));
   SacArgs half = full;
   half.total_steps = 300;  // a multiple of checkpoint_every and log_every
-  TrainSac(half, tasks::PendulumTask(), Options(Folder("resumed")));
+  TrainSac(half, tasks::PendulumTask(), QuietOptions(Folder("resumed")));
   ASSERT_EQ(ReadCsv(Folder("resumed") + "/progress.csv").rows.size(), 3u);
   const TrainSummary resumed =
-      TrainSac(full, tasks::PendulumTask(), Options(Folder("resumed"), /*resume=*/true));
+      TrainSac(full, tasks::PendulumTask(), QuietOptions(Folder("resumed"), /*resume=*/true));
   EXPECT_EQ(resumed.steps, 600);
   EXPECT_EQ(resumed.episodes, 3);
   ExpectSameRun(Folder("full"), Folder("resumed"));
@@ -154,11 +141,11 @@ TEST_F(SacTrainTest, ResumeWithoutTheReplayBufferContinuesButDoesNotReproduce) {
   // resume that refills the buffer from scratch trains on other data.
   SacArgs full = SmallArgs();
   full.checkpoint_replay_buffer = false;
-  TrainSac(full, tasks::PendulumTask(), Options(Folder("full")));
+  TrainSac(full, tasks::PendulumTask(), QuietOptions(Folder("full")));
   SacArgs half = full;
   half.total_steps = 300;
-  TrainSac(half, tasks::PendulumTask(), Options(Folder("resumed")));
-  TrainSac(full, tasks::PendulumTask(), Options(Folder("resumed"), true));
+  TrainSac(half, tasks::PendulumTask(), QuietOptions(Folder("resumed")));
+  TrainSac(full, tasks::PendulumTask(), QuietOptions(Folder("resumed"), true));
   const std::vector<std::string> a = CsvWithoutTiming(Folder("full") + "/progress.csv");
   const std::vector<std::string> b = CsvWithoutTiming(Folder("resumed") + "/progress.csv");
   ASSERT_EQ(a.size(), 7u);
@@ -174,12 +161,12 @@ TEST_F(SacTrainTest, ResumeWithADifferentNetworkSaysTheCheckpointDoesNotMatch) {
   SacArgs args = SmallArgs();
   args.total_steps = 300;
   args.final_eval_episodes = 0;
-  TrainSac(args, tasks::PendulumTask(), Options(Folder("run")));
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("run")));
   SacArgs other = args;
   other.total_steps = 600;
   other.actor_hidden = {16};
   try {
-    TrainSac(other, tasks::PendulumTask(), Options(Folder("run"), true));
+    TrainSac(other, tasks::PendulumTask(), QuietOptions(Folder("run"), true));
     ADD_FAILURE() << "resumed a checkpoint of another network";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("does not match"));
@@ -189,15 +176,15 @@ TEST_F(SacTrainTest, ResumeWithADifferentNetworkSaysTheCheckpointDoesNotMatch) {
 
 TEST_F(SacTrainTest, ResumeWithoutACheckpointOrFromATruncatedOneIsAnInputError) {
   SacArgs args = SmallArgs();
-  EXPECT_THROW(TrainSac(args, tasks::PendulumTask(), Options(Folder("empty"), true)), InputError);
+  EXPECT_THROW(TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("empty"), true)), InputError);
   args.total_steps = 300;
   args.final_eval_episodes = 0;
-  TrainSac(args, tasks::PendulumTask(), Options(Folder("run")));
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("run")));
   const std::string checkpoint = Folder("run") + "/checkpoint.pt";
   fs::resize_file(checkpoint, fs::file_size(checkpoint) / 2);
   args.total_steps = 600;
   try {
-    TrainSac(args, tasks::PendulumTask(), Options(Folder("run"), true));
+    TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("run"), true));
     ADD_FAILURE() << "resumed a truncated checkpoint";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("checkpoint.pt"));
@@ -208,7 +195,7 @@ TEST_F(SacTrainTest, PpoCannotResumeASacCheckpoint) {
   SacArgs args = SmallArgs();
   args.total_steps = 300;
   args.final_eval_episodes = 0;
-  TrainSac(args, tasks::PendulumTask(), Options(Folder("run")));
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("run")));
   PpoArgs ppo;
   ppo.num_envs = 1;
   ppo.rollout_steps = 64;
@@ -216,7 +203,7 @@ TEST_F(SacTrainTest, PpoCannotResumeASacCheckpoint) {
   ppo.minibatch_size = 64;
   ppo.final_eval_episodes = 0;
   try {
-    TrainPpo(ppo, tasks::PendulumTask(), Options(Folder("run"), true));
+    TrainPpo(ppo, tasks::PendulumTask(), QuietOptions(Folder("run"), true));
     ADD_FAILURE() << "PPO resumed a SAC checkpoint";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("sac"));

@@ -118,6 +118,28 @@ inline torch::Tensor CheckpointTensor(const std::string& path, const std::string
 }
 
 
+// Options of a test run: the folder, no progress lines, optionally resuming.
+inline RunOptions QuietOptions(const std::string& folder, bool resume = false) {
+  RunOptions options;
+  options.out_dir = folder;
+  options.resume = resume;
+  options.progress = false;
+  return options;
+}
+
+// Both runs produced the same log (apart from timing), the same exported actor and the same
+// named checkpoint tensors, bit for bit.
+inline void ExpectSameRun(const std::string& a, const std::string& b,
+                          const std::vector<std::string>& checkpoint_tensors) {
+  EXPECT_EQ(CsvWithoutTiming(a + "/progress.csv"), CsvWithoutTiming(b + "/progress.csv"));
+  EXPECT_TRUE(torch::equal(PolicyActor(a + "/policy.pt"), PolicyActor(b + "/policy.pt")));
+  for (const std::string& name : checkpoint_tensors) {
+    EXPECT_TRUE(torch::equal(CheckpointTensor(a + "/checkpoint.pt", name),
+                             CheckpointTensor(b + "/checkpoint.pt", name)))
+        << name;
+  }
+}
+
 // Pendulum-v1's worst possible episode: 200 steps of the largest cost pi^2 + 0.1 * 8^2 + 0.001 * 2^2.
 constexpr double kWorstPendulumEpisodeReturn = -200.0 * (M_PI * M_PI + 6.4 + 0.004);
 
