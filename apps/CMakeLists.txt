@@ -7,7 +7,7 @@ if(NOT TARGET sloshdock::rl)
   list(REMOVE_ITEM sloshdock_cli_sources ${sloshdock_cli_rl_sources})
 endif()
 add_executable(sloshdock ${sloshdock_cli_sources})
-target_link_libraries(sloshdock PRIVATE sloshdock::mpc CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(sloshdock PRIVATE sloshdock::tasks CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt)
 if(TARGET sloshdock::rl)
   # Links torch through the rl library; no torch headers are included in apps/.

@@ -10,7 +10,7 @@
 #include <new>
 
 #include "sloshdock/common/rng.h"
-#include "sloshdock/dynamics/planar_platform.h"
+#include "sloshdock/dynamics/planar/planar_platform.h"
 
 // Counts every heap allocation of the program, to show that a step makes none. (GCC 12 takes
 // the malloc/free pair of a replaced operator new/delete for a mismatch once they are inlined.)

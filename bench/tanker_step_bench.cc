@@ -8,7 +8,7 @@
 #include <new>
 
 #include "sloshdock/dynamics/rk4.h"
-#include "sloshdock/dynamics/tanker_step.h"
+#include "sloshdock/dynamics/tanker/tanker_step.h"
 
 // Heap allocations in this program, to show that a step allocates nothing (DESIGN rule 1).
 static std::atomic<long> g_allocations{0};

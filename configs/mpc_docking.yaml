@@ -33,10 +33,14 @@ scenario:
   corridor_half_angle_deg: 20     # approach cone about -S, apex at the port
   speed_limit_base: 0.05          # inside the keep-out radius: v <= base + slope * distance [m/s]
   speed_limit_slope: 0.01         # [1/s]
-  success_position: 0.05          # [m]
-  success_speed: 0.02             # [m/s]
+  # Contact: the chaser port first reaches the target port plane within contact_face_radius
+  # of the port; the tolerances are tested at that instant.
+  contact_face_radius: 1.5        # [m]
+  success_lateral_misalignment: 0.05  # port offset within the plane [m]
+  success_closing_speed: 0.02     # port speed along +S [m/s]
+  success_lateral_speed: 0.01     # port speed within the plane [m/s]
   success_attitude_deg: 0.5       # [deg]
-  success_rate_deg: 0.05          # [deg/s]
+  success_rate_deg: 0.05          # relative to RSW [deg/s]
   time_limit: 10000               # [s]
   start_min: [-60, -100, -10]     # random start box [m, RSW]
   start_max: [60, -20, 10]
@@ -61,6 +65,8 @@ mpc:
   activation_margin: 5      # speed-limit rows within keep-out radius + margin [m]
   constraint_margin: 0.5    # plan this far inside the zone and outside the keep-out sphere [m]
   speed_margin: 0.1         # plan the speed limit this fraction lower
+  contact_speed: 0.01       # target closing speed along +S at the port plane [m/s]
+  contact_overshoot: 0.05   # target position this far beyond the port plane [m]
   initial_rounds: 3         # convexification rounds on the first plan
   solver: riccati           # riccati | ipopt
   solver_tolerance: 1.0e-9

@@ -29,6 +29,11 @@ void RegisterTrainCommand(CLI::App* app);
 // `sloshdock eval-policy --task T --policy FILE [--episodes N] [--seed S] [--out DIR]`:
 // deterministic episodes of an exported policy, mean +- std of the returns.
 void RegisterEvalPolicyCommand(CLI::App* app);
+
+// `sloshdock stabilize --controller mpc|policy [--policy FILE] [--task-config FILE]
+// [--episodes N] [--seed S] [--threads T] [--out DIR]`: test-mode episodes of the planar lab
+// platform (four pushes) with the stabilisation metrics of PHYSICS.md 6.
+void RegisterStabilizeCommand(CLI::App* app);
 #endif
 
 }  // namespace sloshdock::cli

@@ -12,11 +12,20 @@
 #include <thread>
 
 #include "commands.h"
+#include "csv_row.h"
+#include "table_statistics.h"
 #include "docking_setup.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/mpc/mpc_docking_controller.h"
+#if defined(SLOSHDOCK_HAVE_RL)
+#include <chrono>
+#include <filesystem>
+
+#include "sloshdock/rl/policy.h"
+#include "sloshdock/tasks/docking_task.h"
+#endif
 
 namespace sloshdock::cli {
 
@@ -34,6 +43,8 @@ struct DockOptions {
   bool history = false;
   bool initial_state_from_config = false;
   std::string out_dir = "out/dock";
+  std::string policy_path;       // --controller policy
+  std::string task_config_path;  // --controller policy: the task's settings
 };
 
 struct EpisodeRecord {
@@ -45,35 +56,27 @@ struct EpisodeRecord {
 // Writes the per-step history of one episode, with the MPC reference next to the state.
 class HistoryWriter : public dynamics::DockingEpisodeObserver {
  public:
+  // `controller` gives the reference columns (zero without one: a standalone policy).
   explicit HistoryWriter(const mpc::MpcDockingController* controller) : controller_(controller) {
     csv_ = "time,x_rsw,y_rsw,z_rsw,vx_rsw,vy_rsw,vz_rsw,ref_x,ref_y,ref_z,ref_vx,ref_vy,ref_vz,"
            "qx,qy,qz,q4,wx_body,wy_body,wz_body,pendulum_deflection_deg,fs_x,fs_y,fs_z,taus_x,"
            "taus_y,taus_z,real_fx,real_fy,real_fz,real_mx,real_my,real_mz,impulse,"
-           "position_error,speed,attitude_error_deg,rate_deg_s,violation\n";
+           "position_error,speed,attitude_error_deg,rate_deg_s,port_s_gap,lateral_misalignment,"
+           "closing_speed,lateral_speed,violation\n";
   }
   void OnStep(const dynamics::TankerState& s, const dynamics::TankerStepOutput& out,
               const dynamics::DockingErrors& e, const dynamics::DockingViolation& v) override {
-    mpc::Vector6 ref, ref_dot;
-    controller_->planner().Reference(s.time, &ref, &ref_dot);
-    fmt::memory_buffer row;
-    auto put = [&](double x) { fmt::format_to(std::back_inserter(row), "{:.10g},", x); };
-    put(s.time);
-    for (int i = 0; i < 3; ++i) put(s.r_rsw(i));
-    for (int i = 0; i < 3; ++i) put(s.v_rsw(i));
-    for (int i = 0; i < 6; ++i) put(ref(i));
-    for (int i = 0; i < 4; ++i) put(s.q_rsw_body.coeffs()(i));
-    for (int i = 0; i < 3; ++i) put(s.w_body(i));
-    put(std::acos(std::clamp(-s.pendulum_direction_body.x(), -1.0, 1.0)) / kDegree);
-    for (int i = 0; i < 3; ++i) put(out.slosh_mean.force_body(i));
-    for (int i = 0; i < 3; ++i) put(out.slosh_mean.torque_body(i));
-    for (int i = 0; i < 6; ++i) put(out.pwm.realised(i));
-    put(out.pwm.impulse);
-    put(e.position);
-    put(e.speed);
-    put(e.attitude / kDegree);
-    put(e.rate / kDegree);
-    fmt::format_to(std::back_inserter(row), "{:.10g}\n", v.Max());
-    csv_.append(row.data(), row.size());
+    mpc::Vector6 ref = mpc::Vector6::Zero(), ref_dot;
+    if (controller_ != nullptr) controller_->planner().Reference(s.time, &ref, &ref_dot);
+    CsvRow row(&csv_);
+    row.Add(s.time).AddAll(s.r_rsw).AddAll(s.v_rsw).AddAll(ref).AddAll(s.q_rsw_body.coeffs());
+    row.AddAll(s.w_body);
+    row.Add(std::acos(std::clamp(-s.pendulum_direction_body.x(), -1.0, 1.0)) / kDegree);
+    row.AddAll(out.slosh_mean.force_body).AddAll(out.slosh_mean.torque_body);
+    row.AddAll(out.pwm.realised).Add(out.pwm.impulse);
+    row.Add(e.position).Add(e.speed).Add(e.attitude / kDegree).Add(e.rate / kDegree);
+    row.Add(e.port_s_gap).Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
+    row.Add(v.Max());
   }
   const std::string& csv() const { return csv_; }
 
@@ -100,23 +103,99 @@ std::vector<double> ParseFills(const std::string& text, double config_fill) {
   return fills;
 }
 
-struct Aggregate {
-  double mean = 0.0, stddev = 0.0;
-};
-Aggregate MeanStd(const std::vector<double>& values) {
-  Aggregate a;
-  if (values.empty()) return a;
-  for (double v : values) a.mean += v;
-  a.mean /= values.size();
-  for (double v : values) a.stddev += (v - a.mean) * (v - a.mean);
-  a.stddev = values.size() > 1 ? std::sqrt(a.stddev / (values.size() - 1)) : 0.0;
-  return a;
+#if defined(SLOSHDOCK_HAVE_RL)
+// The task a policy flies: its kind from the policy's task name (a policy of another task is
+// refused), its settings from --task-config or the training run's task_config.yaml.
+tasks::DockingTaskSpec PolicyTaskSpec(const DockOptions& options) {
+  const rl::Policy policy = rl::Policy::Load(options.policy_path);
+  const std::string task = policy.task_name();
+  tasks::DockingTaskSpec spec;
+  if (task == "docking") {
+    spec.kind = tasks::DockingTaskKind::kStandalone;
+  } else if (task == "docking_mpc") {
+    spec.kind = tasks::DockingTaskKind::kMpcGuided;
+  } else if (task == "docking_residual") {
+    spec.kind = tasks::DockingTaskKind::kResidual;
+  } else {
+    throw InputError("policy '" + options.policy_path + "' was trained on task '" + task +
+                     "'; `sloshdock dock` flies policies of docking, docking_mpc or "
+                     "docking_residual");
+  }
+  std::string config = options.task_config_path;
+  if (config.empty()) {
+    const std::filesystem::path beside =
+        std::filesystem::path(options.policy_path).parent_path() / "task_config.yaml";
+    if (std::filesystem::exists(beside)) config = beside.string();
+  }
+  if (!config.empty()) {
+    const ConfigNode root = ConfigNode::LoadFile(config);
+    tasks::ReadDockingTaskSpec(root, &spec);
+    root.RequireAllKeysUsed();
+  }
+  spec.mode = tasks::TaskMode::kTest;
+  tasks::DockingTask probe(spec);
+  if (probe.observation_space().dim() != policy.observation_dim() ||
+      probe.action_space().dim() != policy.action_dim()) {
+    throw InputError("policy '" + options.policy_path + "' expects " +
+                     std::to_string(policy.observation_dim()) + " observations, task '" + task +
+                     "' with these settings gives " + std::to_string(probe.observation_space().dim()) +
+                     " (pass the training run's task config with --task-config)");
+  }
+  return spec;
 }
 
+// One deterministic policy episode of the task at `fill` from `seed`, with its metrics.
+void FlyPolicy(const std::string& policy_path, tasks::DockingTaskSpec spec, double fill,
+               std::uint64_t seed, std::string* history, EpisodeRecord* record) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const rl::Policy policy = rl::Policy::Load(policy_path);
+  spec.fill = fill;
+  tasks::DockingTask task(spec);
+  Eigen::VectorXd observation(task.observation_space().dim());
+  Eigen::VectorXd action(task.action_space().dim());
+  Eigen::VectorXd info(task.info_names().size());
+  task.Reset(seed, observation);
+  HistoryWriter writer(task.controller());
+  tasks::StepOutcome outcome;
+  do {
+    policy.Act(observation, action);
+    outcome = task.Step(action, observation, info);
+    if (history != nullptr) {
+      writer.OnStep(task.state(), task.last_step_output(), task.monitor().last_errors(),
+                    task.monitor().last_violation());
+    }
+  } while (!outcome.terminated && !outcome.truncated);
+  record->result.seed = seed;
+  record->result.metrics = task.metrics();
+  record->result.success = task.metrics().outcome == dynamics::DockingOutcome::kDocked;
+  if (task.controller() != nullptr) record->planner = task.controller()->planner().stats();
+  if (history != nullptr) *history = writer.csv();
+  record->result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+#endif
+
 void RunDock(const DockOptions& options) {
-  if (options.controller != "mpc") {
-    throw InputError("option '--controller' = '" + options.controller +
-                     "' is not available yet: allowed mpc");
+  const bool policy_mode = options.controller == "policy";
+#if defined(SLOSHDOCK_HAVE_RL)
+  const char* allowed = "allowed mpc, policy";
+#else
+  const char* allowed = "allowed mpc (policy needs a build with SLOSHDOCK_WITH_TORCH=ON)";
+  if (policy_mode) {
+    throw InputError("option '--controller' = 'policy' is not available in this build: " +
+                     std::string(allowed));
+  }
+#endif
+  if (options.controller != "mpc" && !policy_mode) {
+    throw InputError("option '--controller' = '" + options.controller + "' is not allowed: " +
+                     allowed);
+  }
+  if (policy_mode && options.policy_path.empty()) {
+    throw InputError("option '--controller' = 'policy' needs --policy FILE (a policy.pt of "
+                     "`sloshdock train` on docking, docking_mpc or docking_residual)");
+  }
+  if (!policy_mode && !options.policy_path.empty()) {
+    throw InputError("option '--policy' is only used with --controller policy");
   }
   RequireInRange("--episodes", options.episodes, 1, 1000000);
   RequireInRange("--threads", options.threads, 1, 64);
@@ -125,6 +204,12 @@ void RunDock(const DockOptions& options) {
     throw InputError("option '--initial-state-from-config' needs an initial_state section in " +
                      options.config_path);
   }
+#if defined(SLOSHDOCK_HAVE_RL)
+  // A policy flies its own task (in test mode, at each fill), from the task settings it was
+  // trained with: --task-config, else task_config.yaml beside the policy, else the defaults.
+  std::optional<tasks::DockingTaskSpec> policy_task;
+  if (policy_mode) policy_task = PolicyTaskSpec(options);
+#endif
   const std::vector<double> fills = ParseFills(options.fills, base.tanker.slosh.fill);
   std::vector<dynamics::TankerModel> models;
   for (double fill : fills) {
@@ -143,10 +228,29 @@ void RunDock(const DockOptions& options) {
   std::atomic<int> next{0};
   std::atomic<int> done{0};
   std::mutex print_mutex;
+  auto ReportProgress = [&](const EpisodeRecord& record, double fill, std::uint64_t seed) {
+    const int finished = ++done;
+    std::lock_guard<std::mutex> lock(print_mutex);
+    if (total <= 20 || finished % std::max(1, total / 10) == 0 || finished == total) {
+      std::fprintf(stderr, "dock: %d/%d episodes (fill %.0f %%, seed %llu: %s in %.0f s)\n",
+                   finished, total, 100.0 * fill, static_cast<unsigned long long>(seed),
+                   ToString(record.result.metrics.outcome), record.result.metrics.elapsed_time);
+    }
+  };
   auto worker = [&]() {
     for (int index = next++; index < total; index = next++) {
       const int f = index / options.episodes;
       const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index % options.episodes);
+      EpisodeRecord& record = records[index];
+      record.fill = fills[f];
+#if defined(SLOSHDOCK_HAVE_RL)
+      if (policy_mode) {
+        FlyPolicy(options.policy_path, *policy_task, fills[f], seed,
+                  write_history ? &histories[index] : nullptr, &record);
+        ReportProgress(record, fills[f], seed);
+        continue;
+      }
+#endif
       const dynamics::TankerModel& model = models[f];
       Rng rng(seed);
       const dynamics::TankerState initial =
@@ -155,19 +259,11 @@ void RunDock(const DockOptions& options) {
               : dynamics::SampleDockingInitialState(base.scenario, model.orbit.mean_motion, &rng);
       mpc::MpcDockingController controller(base.mpc, base.attitude, base.scenario, model);
       HistoryWriter history(&controller);
-      EpisodeRecord& record = records[index];
-      record.fill = fills[f];
       record.result = dynamics::RunDockingEpisode(model, base.scenario, &controller, initial, seed,
                                                   write_history ? &history : nullptr);
       record.planner = controller.planner().stats();
       if (write_history) histories[index] = history.csv();
-      const int finished = ++done;
-      std::lock_guard<std::mutex> lock(print_mutex);
-      if (total <= 20 || finished % std::max(1, total / 10) == 0 || finished == total) {
-        std::fprintf(stderr, "dock: %d/%d episodes (fill %.0f %%, seed %llu: %s in %.0f s)\n",
-                     finished, total, 100.0 * fills[f], static_cast<unsigned long long>(seed),
-                     record.result.success ? "docked" : "failed", record.result.time_to_dock);
-      }
+      ReportProgress(record, fills[f], seed);
     }
   };
   // Ipopt's sequential MUMPS is not thread-safe: its episodes run one at a time.
@@ -180,61 +276,89 @@ void RunDock(const DockOptions& options) {
   for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
   for (std::thread& thread : pool) thread.join();
 
-  // Per-episode table.
+  // Per-episode table (failed episodes included, with their reason).
   std::string csv =
-      "fill,seed,success,docked,violated,non_finite,time_to_dock_s,position_error_m,speed_m_s,"
-      "attitude_error_deg,rate_deg_s,control_effort_N_s,slosh_force_rms_N,slosh_torque_rms_N_m,"
-      "peak_zone_violation_m,peak_keep_out_violation_m,peak_speed_violation_m_s,plans,qp_failures,"
-      "mean_qp_iterations,mean_qp_ms,max_slack,wall_time_s\n";
+      "fill,seed,outcome,success,contact,violated,time_to_dock_s,lateral_misalignment_m,"
+      "closing_speed_m_s,lateral_speed_m_s,attitude_error_deg,rate_deg_s,final_port_distance_m,"
+      "control_effort_N_s,slosh_force_rms_N,slosh_torque_rms_N_m,peak_zone_violation_m,"
+      "peak_keep_out_violation_m,peak_speed_violation_m_s,plans,qp_failures,mean_qp_iterations,"
+      "mean_qp_ms,max_slack,wall_time_s\n";
   for (const EpisodeRecord& r : records) {
-    const auto& e = r.result;
+    const dynamics::DockingEpisodeMetrics& m = r.result.metrics;
+    const dynamics::DockingErrors& e = m.final_errors;
     const double solves = std::max(1, r.planner.qp_solves);
-    csv += fmt::format(
-        "{},{},{:d},{:d},{:d},{:d},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
-        "{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{:.4g}\n",
-        r.fill, e.seed, e.success, e.docked, e.violated, e.non_finite, e.time_to_dock,
-        e.final_errors.position, e.final_errors.speed, e.final_errors.attitude / kDegree,
-        e.final_errors.rate / kDegree, e.control_effort, e.slosh_force_rms, e.slosh_torque_rms,
-        e.peak_violation.zone, e.peak_violation.keep_out, e.peak_violation.speed, r.planner.plans,
-        r.planner.failures, r.planner.total_iterations / solves,
-        1e3 * r.planner.total_solve_time_s / solves, r.planner.max_slack, e.wall_time_s);
+    CsvRow row(&csv);
+    row.Add(r.fill).Add(static_cast<unsigned long long>(r.result.seed)).Add(ToString(m.outcome));
+    row.Add(r.result.success).Add(m.contact).Add(m.violated).Add(m.elapsed_time);
+    row.Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
+    row.Add(e.attitude / kDegree).Add(e.rate / kDegree).Add(e.position);
+    row.Add(m.control_effort).Add(m.slosh_force_rms).Add(m.slosh_torque_rms);
+    row.Add(m.peak_violation.zone).Add(m.peak_violation.keep_out).Add(m.peak_violation.speed);
+    row.Add(r.planner.plans).Add(r.planner.failures).Add(r.planner.total_iterations / solves);
+    row.Add(1e3 * r.planner.total_solve_time_s / solves).Add(r.planner.max_slack);
+    row.Add(r.result.wall_time_s);
   }
 
-  // Aggregates per fill (means +- sample standard deviations over all episodes).
+  // Aggregates per fill: the success ratio with its 95 % Wilson interval, failures by reason,
+  // and mean +- sample std of each metric over the successful episodes (PHYSICS.md 5).
   nlohmann::json summary;
   summary["controller"] = options.controller;
   summary["config"] = options.config_path;
+  if (!options.policy_path.empty()) summary["policy"] = options.policy_path;
   summary["episodes_per_fill"] = options.episodes;
   summary["first_seed"] = options.seed;
   std::string table =
-      "| fill | success | position error (m) | attitude error (deg) | control effort (N s) | "
-      "time to dock (s) | slosh force RMS last 100 s (N) | peak violation | constraint-violating episodes |\n"
-      "|---|---|---|---|---|---|---|---|---|\n";
+      "| fill | success (95 % CI) | lateral misalignment (m) | closing speed (m/s) | "
+      "attitude error (deg) | control effort (N s) | time to dock (s) | "
+      "slosh force RMS last 100 s (N) | peak violation | failures |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n";
+  const std::vector<dynamics::DockingOutcome> failure_kinds = {
+      dynamics::DockingOutcome::kContactOutOfTolerance, dynamics::DockingOutcome::kSpeedViolation,
+      dynamics::DockingOutcome::kLeftZone, dynamics::DockingOutcome::kKeepOut,
+      dynamics::DockingOutcome::kTimeLimit, dynamics::DockingOutcome::kNonFinite};
   for (std::size_t f = 0; f < fills.size(); ++f) {
-    std::vector<double> position, attitude, effort, time, slosh, torque, wall;
-    int successes = 0, violating = 0;
+    std::vector<double> lateral, closing, attitude, effort, time, slosh, torque, wall;
+    int successes = 0;
     double peak = 0.0;
+    nlohmann::json failures = nlohmann::json::object();
+    std::string failure_text;
+    for (dynamics::DockingOutcome kind : failure_kinds) failures[ToString(kind)] = 0;
     for (int i = 0; i < options.episodes; ++i) {
-      const dynamics::DockingEpisodeResult& e = records[f * options.episodes + i].result;
-      successes += e.success ? 1 : 0;
-      violating += e.violated ? 1 : 0;
-      peak = std::max(peak, e.peak_violation.Max());
-      position.push_back(e.final_errors.position);
-      attitude.push_back(e.final_errors.attitude / kDegree);
-      effort.push_back(e.control_effort);
-      time.push_back(e.time_to_dock);
-      slosh.push_back(e.slosh_force_rms);
-      torque.push_back(e.slosh_torque_rms);
-      wall.push_back(e.wall_time_s);
+      const EpisodeRecord& r = records[f * options.episodes + i];
+      const dynamics::DockingEpisodeMetrics& m = r.result.metrics;
+      peak = std::max(peak, m.peak_violation.Max());
+      wall.push_back(r.result.wall_time_s);
+      if (!r.result.success) {
+        failures[ToString(m.outcome)] = failures[ToString(m.outcome)].get<int>() + 1;
+        continue;
+      }
+      ++successes;
+      lateral.push_back(m.final_errors.lateral_misalignment);
+      closing.push_back(m.final_errors.closing_speed);
+      attitude.push_back(m.final_errors.attitude / kDegree);
+      effort.push_back(m.control_effort);
+      time.push_back(m.elapsed_time);
+      slosh.push_back(m.slosh_force_rms);
+      torque.push_back(m.slosh_torque_rms);
     }
+    for (dynamics::DockingOutcome kind : failure_kinds) {
+      const int count = failures[ToString(kind)].get<int>();
+      if (count > 0) failure_text += fmt::format("{}{} {}", failure_text.empty() ? "" : ", ", ToString(kind), count);
+    }
+    if (failure_text.empty()) failure_text = "none";
     const double ratio = static_cast<double>(successes) / options.episodes;
-    const Aggregate p = MeanStd(position), a = MeanStd(attitude), u = MeanStd(effort),
-                    t = MeanStd(time), s = MeanStd(slosh), q = MeanStd(torque), w = MeanStd(wall);
+    const auto [low, high] = WilsonInterval(successes, options.episodes);
+    const MeanStd p = ComputeMeanStd(lateral), c = ComputeMeanStd(closing),
+                  a = ComputeMeanStd(attitude), u = ComputeMeanStd(effort),
+                  t = ComputeMeanStd(time), s = ComputeMeanStd(slosh), q = ComputeMeanStd(torque),
+                  w = ComputeMeanStd(wall);
     nlohmann::json entry = {{"fill", fills[f]},
                             {"success_ratio", ratio},
-                            {"constraint_violating_episodes", violating},
+                            {"success_ratio_95ci", {low, high}},
+                            {"failures", failures},
                             {"peak_violation", peak},
-                            {"position_error_m", {p.mean, p.stddev}},
+                            {"lateral_misalignment_m", {p.mean, p.stddev}},
+                            {"closing_speed_m_s", {c.mean, c.stddev}},
                             {"attitude_error_deg", {a.mean, a.stddev}},
                             {"control_effort_N_s", {u.mean, u.stddev}},
                             {"time_to_dock_s", {t.mean, t.stddev}},
@@ -243,15 +367,27 @@ void RunDock(const DockOptions& options) {
                             {"wall_time_per_episode_s", {w.mean, w.stddev}}};
     summary["fills"].push_back(entry);
     table += fmt::format(
-        "| {:.0f} % | {:.1f} % | {:.4f} +- {:.4f} | {:.3f} +- {:.3f} | {:.1f} +- {:.1f} | "
-        "{:.0f} +- {:.0f} | {:.3f} +- {:.3f} | {:.3g} | {} |\n",
-        100.0 * fills[f], 100.0 * ratio, p.mean, p.stddev, a.mean, a.stddev, u.mean, u.stddev,
-        t.mean, t.stddev, s.mean, s.stddev, peak, violating);
+        "| {:.0f} % | {:.1f} % ({:.1f}-{:.1f}) | {:.4f} +- {:.4f} | {:.4f} +- {:.4f} | "
+        "{:.3f} +- {:.3f} | {:.1f} +- {:.1f} | {:.0f} +- {:.0f} | {:.3f} +- {:.3f} | {:.3g} | {} |\n",
+        100.0 * fills[f], 100.0 * ratio, 100.0 * low, 100.0 * high, p.mean, p.stddev, c.mean,
+        c.stddev, a.mean, a.stddev, u.mean, u.stddev, t.mean, t.stddev, s.mean, s.stddev, peak,
+        failure_text);
   }
+  table += "\nMeans +- sample std over the successful episodes; success = contact within every "
+           "tolerance with no constraint violated (PHYSICS.md 5).\n";
   WriteFileAtomically(options.out_dir + "/episodes.csv", csv);
   WriteFileAtomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
   WriteFileAtomically(options.out_dir + "/table.md", table);
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (policy_mode) {
+    WriteFileAtomically(options.out_dir + "/resolved_config.yaml",
+                        tasks::DockingTaskSpecToYaml(*policy_task));
+  } else {
+    WriteFileAtomically(options.out_dir + "/resolved_config.yaml", DockingSetupToYaml(base));
+  }
+#else
   WriteFileAtomically(options.out_dir + "/resolved_config.yaml", DockingSetupToYaml(base));
+#endif
   if (write_history) {
     for (int index = 0; index < total; ++index) {
       const std::string name = total == 1 ? "history.csv"
@@ -273,7 +409,15 @@ void RegisterDockCommand(CLI::App* app) {
   CLI::App* command = app->add_subcommand(
       "dock", "Closed-loop docking episodes on the coupled slosh simulator; writes episodes.csv, "
               "summary.json (means +- std per fill), table.md and, for single episodes, history.csv");
-  command->add_option("--controller", options->controller, "controller: mpc")->capture_default_str();
+  command->add_option("--controller", options->controller,
+                      "controller: mpc (the MPC-only baseline) or policy (a trained policy, --policy)")
+      ->capture_default_str();
+  command->add_option("--policy", options->policy_path,
+                      "--controller policy: a policy.pt trained on docking, docking_mpc or "
+                      "docking_residual");
+  command->add_option("--task-config", options->task_config_path,
+                      "--controller policy: the task settings (default: task_config.yaml beside "
+                      "the policy, else the built-in ones); run in test mode at each --fill");
   command->add_option("--config", options->config_path, "YAML config (vehicle, scenario, mpc, attitude)")
       ->capture_default_str();
   command->add_option("--fill", options->fills,

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "sloshdock/common/config_node.h"
-#include "sloshdock/dynamics/docking_scenario.h"
-#include "sloshdock/dynamics/tanker_config.h"
+#include "sloshdock/dynamics/docking/docking_scenario.h"
+#include "sloshdock/dynamics/tanker/tanker_config.h"
 #include "sloshdock/mpc/mpc_spec.h"
 
 namespace sloshdock::cli {

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
 #if defined(SLOSHDOCK_HAVE_RL)
   sloshdock::cli::RegisterTrainCommand(&app);
   sloshdock::cli::RegisterEvalPolicyCommand(&app);
+  sloshdock::cli::RegisterStabilizeCommand(&app);
 #endif
   try {
     app.parse(argc, argv);

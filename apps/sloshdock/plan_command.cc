@@ -10,7 +10,7 @@
 #include "docking_setup.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
-#include "sloshdock/dynamics/tanker_model.h"
+#include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/mpc/mpc_planner.h"
 
 namespace sloshdock::cli {

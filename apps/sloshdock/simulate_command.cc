@@ -12,12 +12,13 @@
 #include <string>
 
 #include "commands.h"
+#include "csv_row.h"
 #include "sloshdock/common/file_io.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/dynamics/command_schedule.h"
-#include "sloshdock/dynamics/tanker_config.h"
-#include "sloshdock/dynamics/tanker_step.h"
+#include "sloshdock/dynamics/tanker/tanker_config.h"
+#include "sloshdock/dynamics/tanker/tanker_step.h"
 #include "simulate_planar.h"
 
 namespace sloshdock::cli {
@@ -67,28 +68,13 @@ void AppendCsvRow(const TankerModel& model, const TankerState& s, const TankerSt
   const Eigen::Vector3d rel = dynamics::PendulumRelativeRate(s);
   const double deflection =
       std::acos(std::clamp(-s.pendulum_direction_body.x(), -1.0, 1.0)) / kDegree;
-  fmt::memory_buffer row;
-  auto put = [&](double v) { fmt::format_to(std::back_inserter(row), "{:.10g},", v); };
-  auto put3 = [&](const Eigen::Vector3d& v) { put(v.x()); put(v.y()); put(v.z()); };
-  put(s.time);
-  put3(s.r_rsw);
-  put3(s.v_rsw);
-  for (int i = 0; i < 4; ++i) put(s.q_rsw_body.coeffs()(i));
-  put3(s.w_body);
-  put3(s.pendulum_direction_body);
-  put3(rel);
-  put(deflection);
-  put3(out.slosh_mean.force_body);
-  put3(out.slosh_mean.torque_body);
-  for (int i = 0; i < 6; ++i) put(out.pwm.commanded(i));
-  for (int i = 0; i < 6; ++i) put(out.pwm.realised(i));
-  put(out.pwm.saturated ? 1.0 : 0.0);
-  for (int i = 0; i < 12; ++i) put(out.pwm.on_time(i));
-  put(impulse_total);
-  put3(inv.linear_momentum);
-  put3(inv.angular_momentum);
-  fmt::format_to(std::back_inserter(row), "{:.10g}\n", inv.kinetic_energy);
-  csv->append(row.data(), row.size());
+  CsvRow row(csv);
+  row.Add(s.time).AddAll(s.r_rsw).AddAll(s.v_rsw).AddAll(s.q_rsw_body.coeffs()).AddAll(s.w_body);
+  row.AddAll(s.pendulum_direction_body).AddAll(rel).Add(deflection);
+  row.AddAll(out.slosh_mean.force_body).AddAll(out.slosh_mean.torque_body);
+  row.AddAll(out.pwm.commanded).AddAll(out.pwm.realised).Add(out.pwm.saturated);
+  row.AddAll(out.pwm.on_time).Add(impulse_total);
+  row.AddAll(inv.linear_momentum).AddAll(inv.angular_momentum).Add(inv.kinetic_energy);
 }
 
 nlohmann::json Vector3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }

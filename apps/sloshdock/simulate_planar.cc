@@ -1,4 +1,5 @@
 #include "simulate_planar.h"
+#include "csv_row.h"
 
 #include <fmt/format.h>
 
@@ -11,8 +12,8 @@
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/command_schedule.h"
-#include "sloshdock/dynamics/planar_platform_config.h"
-#include "sloshdock/dynamics/planar_platform_yaml.h"
+#include "sloshdock/dynamics/planar/planar_platform_config.h"
+#include "sloshdock/dynamics/planar/planar_platform_yaml.h"
 
 namespace sloshdock::cli {
 
@@ -86,29 +87,14 @@ void RunPlanarSimulation(const std::string& config_path, const std::string& out_
     stable_steps += stable ? 1 : 0;
     left_floor = left_floor || !on_floor;
 
-    fmt::memory_buffer row;
-    auto put = [&](double v) { fmt::format_to(std::back_inserter(row), "{:.10g},", v); };
-    put(state.time);
-    put(state.x(0));
-    put(state.x(1));
-    put(state.x(2) / kDegree);
-    put(state.x(3));
-    put(state.x(4));
-    put(state.x(5) / kDegree);
-    put(measurement.pose(0));
-    put(measurement.pose(1));
-    put(measurement.pose(2) / kDegree);
-    put(measurement.velocity(0));
-    put(measurement.velocity(1));
-    put(measurement.velocity(2) / kDegree);
-    for (int i = 0; i < 3; ++i) put(out.commanded_wrench_body(i));
-    for (int i = 0; i < 3; ++i) put(out.realised_wrench_body(i));
-    put(out.saturated ? 1.0 : 0.0);
-    for (int i = 0; i < 8; ++i) put(out.on_time(i));
-    put(impulse_total);
-    put(stable ? 1.0 : 0.0);
-    fmt::format_to(std::back_inserter(row), "{}\n", on_floor ? 1 : 0);
-    csv.append(row.data(), row.size());
+    CsvRow row(&csv);
+    row.Add(state.time).Add(state.x(0)).Add(state.x(1)).Add(state.x(2) / kDegree);
+    row.Add(state.x(3)).Add(state.x(4)).Add(state.x(5) / kDegree);
+    row.Add(measurement.pose(0)).Add(measurement.pose(1)).Add(measurement.pose(2) / kDegree);
+    row.Add(measurement.velocity(0)).Add(measurement.velocity(1));
+    row.Add(measurement.velocity(2) / kDegree);
+    row.AddAll(out.commanded_wrench_body).AddAll(out.realised_wrench_body).Add(out.saturated);
+    row.AddAll(out.on_time).Add(impulse_total).Add(stable).Add(on_floor);
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/file_io.h"
 #include "sloshdock/rl/args_fields.h"
 #include "sloshdock/rl/train.h"
 #include "sloshdock/tasks/task_registry.h"
@@ -19,6 +20,7 @@ struct TrainOptions {
   std::string task;
   std::string algo;
   std::string config_path;
+  std::string task_config_path;  // empty: the task's defaults
   std::int64_t steps = 0;  // each override applies only when given (the *_given flags)
   std::int64_t seed = 0;
   int threads = 0;
@@ -76,8 +78,9 @@ void PrintSummary(const rl::TrainSummary& summary) {
 template <class Args, class Train>
 void RunAlgorithm(const TrainOptions& options, Train train) {
   const Args args = ResolveArgs<Args>(options);
-  // The task name is checked before anything is printed or written.
-  const std::unique_ptr<tasks::Task> task = tasks::MakeTask(options.task);
+  // The task name and its config are checked before anything is printed or written.
+  const std::unique_ptr<tasks::Task> task =
+      tasks::MakeTaskFromFile(options.task, options.task_config_path);
   if (options.print_config) {
     fmt::print("# sloshdock train --task {} --algo {}: resolved config\n{}", options.task,
                options.algo, rl::ArgsToYaml(args));
@@ -93,6 +96,12 @@ void RunAlgorithm(const TrainOptions& options, Train train) {
     fmt::print(stderr, "train: {} on {}, {} steps, seed {}, into {}{}\n", options.algo,
                options.task, args.total_steps, args.seed, run.out_dir,
                run.resume ? " (resuming)" : "");
+  }
+  // The task's resolved settings beside the run's (a policy is flown on the same task later).
+  const std::string task_yaml = task->ConfigYaml();
+  if (!task_yaml.empty()) {
+    CreateDirectories(run.out_dir);
+    WriteFileAtomically(run.out_dir + "/task_config.yaml", task_yaml);
   }
   PrintSummary(train(args, *task, run));
   fmt::print("  wrote {}/{{progress.csv,resolved_config.yaml,checkpoint.pt,policy.pt,summary.json}}\n",
@@ -127,6 +136,9 @@ void RegisterTrainCommand(CLI::App* app) {
   command->add_option("--config", options->config_path,
                       "YAML file of Args fields (see configs/rl/ and the field list below); "
                       "absent fields keep their defaults");
+  command->add_option("--task-config", options->task_config_path,
+                      "task YAML file (configs/tasks/; default: the task's built-in settings); "
+                      "its resolved copy is written to the run folder as task_config.yaml");
   command->add_option("--steps", options->steps, "override total_steps");
   command->add_option("--seed", options->seed, "override seed");
   command->add_option("--threads", options->threads, "override num_threads");

@@ -69,7 +69,7 @@ TEST_F(PlanDockCommands, DockOneEpisodeWritesMetricsAndHistory) {
   ASSERT_EQ(Run("dock --controller mpc --config " + Config() + " --fill 0.3 --seed 5 --out " +
                 (dir_ / "dock").string()), 0) << Stderr();
   const std::string episodes = ReadFile(dir_ / "dock" / "episodes.csv");
-  EXPECT_THAT(episodes, ::testing::HasSubstr("\n0.3,5,1,1,0,0,"));  // fill, seed, success, docked, no violation
+  EXPECT_THAT(episodes, ::testing::HasSubstr("\n0.3,5,docked,1,1,0,"));  // fill, seed, outcome, success, contact, no violation
   EXPECT_TRUE(fs::exists(dir_ / "dock" / "history.csv"));
   EXPECT_THAT(ReadFile(dir_ / "dock" / "summary.json"), ::testing::HasSubstr("\"success_ratio\": 1.0"));
   // Same seed, same result, whatever the thread count.
@@ -80,7 +80,7 @@ TEST_F(PlanDockCommands, DockOneEpisodeWritesMetricsAndHistory) {
     std::stringstream in(csv.substr(csv.find('\n') + 1));
     std::string cell, kept;
     for (int column = 0; std::getline(in, cell, ','); ++column) {
-      if (column != 20 && column != 22) kept += cell + ",";
+      if (column != 22 && column != 24) kept += cell + ",";
     }
     return kept;
   };

@@ -14,8 +14,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "sloshdock/dynamics/tanker_model.h"
-#include "sloshdock/dynamics/tanker_state.h"
+#include "sloshdock/dynamics/tanker/tanker_model.h"
+#include "sloshdock/dynamics/tanker/tanker_state.h"
 #include "sloshdock/mpc/mpc_spec.h"
 
 namespace sloshdock::mpc {

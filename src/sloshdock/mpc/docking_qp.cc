@@ -15,7 +15,10 @@ DockingQpBuilder::DockingQpBuilder(const MpcSpec& spec,
       scenario_(scenario),
       model_(DiscretizeCw(mean_motion, mass, spec.stage_dt)),
       continuous_(CwContinuousModel(mean_motion, mass)) {
-  target_.head<3>() = dynamics::DockedPosition(scenario);
+  // Fly to contact: aim past the port plane, still closing along +S.
+  target_.head<3>() = dynamics::DockedPosition(scenario) +
+                      Eigen::Vector3d(0.0, spec.contact_overshoot, 0.0);
+  target_(4) = spec.contact_speed;
 }
 
 void DockingQpBuilder::Build(const Vector6& s0, const std::vector<Eigen::Vector3d>& positions,

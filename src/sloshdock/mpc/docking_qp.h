@@ -22,7 +22,7 @@
 
 #include <vector>
 
-#include "sloshdock/dynamics/docking_scenario.h"
+#include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/mpc/cw_discretization.h"
 #include "sloshdock/mpc/mpc_spec.h"
 #include "sloshdock/mpc/ocp_qp.h"

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "sloshdock/common/rng.h"
-#include "sloshdock/dynamics/tanker_step.h"
+#include "sloshdock/dynamics/tanker/tanker_step.h"
 #include "sloshdock/mpc/attitude_tracker.h"
 #include "sloshdock/mpc/mpc_planner.h"
 

@@ -3,7 +3,7 @@
 // thruster PWM (inside StepTanker).
 #pragma once
 
-#include "sloshdock/dynamics/docking_episode.h"
+#include "sloshdock/dynamics/docking/docking_episode.h"
 #include "sloshdock/mpc/attitude_tracker.h"
 #include "sloshdock/mpc/mpc_planner.h"
 
@@ -19,6 +19,11 @@ class MpcDockingController : public dynamics::DockingController {
   dynamics::TankerWrench Act(const dynamics::TankerState& state) override;
 
   const MpcPlanner& planner() const { return *planner_; }
+  const AttitudeTracker& attitude_tracker() const { return attitude_; }
+
+  // The planner's state (the tracker has none), for bit-identical resume.
+  void Save(StateWriter* out) const { planner_->Save(out); }
+  void Load(StateReader* in) { planner_->Load(in); }
 
  private:
   MpcSpec mpc_spec_;

@@ -9,6 +9,108 @@ MpcPlanner::MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec&
                        double mass, double mean_motion)
     : spec_(spec), builder_(spec, scenario, mass, mean_motion) {
   ValidateMpcSpec(spec);
+  const CwContinuous& c = builder_.continuous_model();
+  augmented_.topLeftCorner<6, 6>() = c.A;
+  augmented_.topRightCorner<6, 3>() = c.B;
+}
+
+namespace {
+
+// exp(M) of a fixed-size matrix by scaling and squaring with a Taylor series: no heap
+// allocation, for Reference() in the tasks' Step(). Scaled to a norm below 1/2, 18 terms are
+// below 1e-22 relative.
+Eigen::Matrix<double, 9, 9> FixedSizeExponential(const Eigen::Matrix<double, 9, 9>& m) {
+  const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
+  int squarings = 0;
+  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
+  const Eigen::Matrix<double, 9, 9> scaled = m * std::ldexp(1.0, -squarings);
+  Eigen::Matrix<double, 9, 9> term = Eigen::Matrix<double, 9, 9>::Identity();
+  Eigen::Matrix<double, 9, 9> sum = Eigen::Matrix<double, 9, 9>::Identity();
+  for (int k = 1; k <= 18; ++k) {
+    term = (term * scaled / k).eval();
+    sum += term;
+  }
+  for (int i = 0; i < squarings; ++i) sum = (sum * sum).eval();
+  return sum;
+}
+
+void SaveResult(const QpResult& r, StateWriter* out) {
+  out->Value(r.status);
+  out->Value(r.iterations);
+  out->Value(r.primal_residual);
+  out->Value(r.dual_residual);
+  out->Value(r.objective);
+  out->Value(r.max_slack);
+  out->Value(r.solve_time_s);
+  out->String(r.message);
+}
+
+void LoadResult(StateReader* in, QpResult* r) {
+  r->status = in->Value<QpStatus>("qp status");
+  if (static_cast<int>(r->status) < 0 || static_cast<int>(r->status) > static_cast<int>(QpStatus::kInvalidInput)) {
+    in->Fail("bad qp status");
+  }
+  r->iterations = in->Value<int>("qp iterations");
+  r->primal_residual = in->Value<double>("qp residual");
+  r->dual_residual = in->Value<double>("qp residual");
+  r->objective = in->Value<double>("qp objective");
+  r->max_slack = in->Value<double>("qp slack");
+  r->solve_time_s = in->Value<double>("qp time");
+  r->message = in->String("qp message");
+}
+
+void SaveSolution(const DockingQpSolution& s, StateWriter* out) {
+  out->Matrices(s.x);
+  out->Matrices(s.u);
+  out->Matrices(s.pi);
+  out->Matrices(s.lam_u_lower);
+  out->Matrices(s.lam_u_upper);
+  out->Matrices(s.lam_lower);
+  out->Matrices(s.lam_upper);
+  out->Matrices(s.slack_lower);
+  out->Matrices(s.slack_upper);
+}
+
+void LoadSolution(StateReader* in, DockingQpSolution* s) {
+  in->Matrices("solution x", &s->x);
+  in->Matrices("solution u", &s->u);
+  in->Matrices("solution pi", &s->pi);
+  in->Matrices("solution multipliers", &s->lam_u_lower);
+  in->Matrices("solution multipliers", &s->lam_u_upper);
+  in->Matrices("solution multipliers", &s->lam_lower);
+  in->Matrices("solution multipliers", &s->lam_upper);
+  in->Matrices("solution slacks", &s->slack_lower);
+  in->Matrices("solution slacks", &s->slack_upper);
+}
+
+}  // namespace
+
+void MpcPlanner::Save(StateWriter* out) const {
+  out->Value(plan_.start_time);
+  out->Value(plan_.stage_dt);
+  out->Matrices(plan_.states);
+  out->Matrices(plan_.forces);
+  SaveResult(plan_.result, out);
+  out->Value(plan_.valid);
+  SaveSolution(last_solution_, out);
+  out->Value(stats_);
+  out->Value(last_plan_time_);
+}
+
+void MpcPlanner::Load(StateReader* in) {
+  plan_.start_time = in->Value<double>("plan start");
+  plan_.stage_dt = in->Value<double>("plan stage");
+  in->Matrices("plan states", &plan_.states);
+  in->Matrices("plan forces", &plan_.forces);
+  LoadResult(in, &plan_.result);
+  plan_.valid = in->Value<bool>("plan valid");
+  if (plan_.valid && (static_cast<int>(plan_.states.size()) != spec_.horizon + 1 ||
+                      static_cast<int>(plan_.forces.size()) != spec_.horizon)) {
+    in->Fail("plan length differs from mpc.horizon");
+  }
+  LoadSolution(in, &last_solution_);
+  stats_ = in->Value<MpcPlannerStats>("planner counters");
+  last_plan_time_ = in->Value<double>("last plan time");
 }
 
 bool MpcPlanner::ReplanDue(double t) const {
@@ -86,9 +188,9 @@ const QpResult& MpcPlanner::Plan(double t, const Vector6& s) {
   // Warm start from the previous solution shifted to the new stage times.
   const int shift = first ? 0
                           : static_cast<int>(std::lround((t - plan_.start_time) / spec_.stage_dt));
-  DockingQpSolution accepted = last_solution_;
+  accepted_ = last_solution_;  // copies into existing storage: no allocation after the first plan
   if (!first) {
-    warm_start_ = accepted;
+    warm_start_ = accepted_;
     for (int k = 0; k < shift; ++k) ShiftSolution(warm_start_, &warm_start_);
   }
 
@@ -105,11 +207,11 @@ const QpResult& MpcPlanner::Plan(double t, const Vector6& s) {
     if (!usable) {
       ++stats_.failures;
       // Keep the last accepted plan (it is defined in absolute time) and its solution.
-      last_solution_ = accepted;
+      last_solution_ = accepted_;
       return plan_.result;
     }
     stats_.max_slack = std::max(stats_.max_slack, plan_.result.max_slack);
-    accepted = last_solution_;
+    accepted_ = last_solution_;
     StoreSolution(t, last_solution_);
   }
   last_plan_time_ = t;
@@ -139,12 +241,9 @@ void MpcPlanner::Reference(double t, Vector6* s_hat, Vector6* s_hat_dot) const {
   if (tau <= 0.0) {
     *s_hat = plan_.states[stage];
   } else {
-    // Exact ZOH propagation from the stage start over tau.
-    Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(9, 9);
-    augmented.topLeftCorner(6, 6) = c.A * tau;
-    augmented.topRightCorner(6, 3) = c.B * tau;
-    const Eigen::MatrixXd e = MatrixExponential(augmented);
-    *s_hat = e.topLeftCorner(6, 6) * plan_.states[stage] + e.topRightCorner(6, 3) * u;
+    // Exact ZOH propagation from the stage start over tau (allocation-free).
+    const Eigen::Matrix<double, 9, 9> e = FixedSizeExponential(augmented_ * tau);
+    *s_hat = e.topLeftCorner<6, 6>() * plan_.states[stage] + e.topRightCorner<6, 3>() * u;
   }
   *s_hat_dot = c.A * (*s_hat) + c.B * u;
 }

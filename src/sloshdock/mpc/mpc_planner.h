@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "sloshdock/common/state_archive.h"
 #include "sloshdock/mpc/docking_qp.h"
 #include "sloshdock/mpc/ipopt_qp_solver.h"
 #include "sloshdock/mpc/riccati_ipm_solver.h"
@@ -49,6 +50,11 @@ class MpcPlanner {
   // Reference state and its time derivative at time t (exact CW propagation inside a stage).
   void Reference(double t, Vector6* s_hat, Vector6* s_hat_dot) const;
 
+  // The planner's time-varying state (plan, last solution for the warm start, counters), so a
+  // checkpointed episode resumes bit-identically. Load throws InputError on a foreign string.
+  void Save(StateWriter* out) const;
+  void Load(StateReader* in);
+
   const MpcPlan& plan() const { return plan_; }
   const MpcPlannerStats& stats() const { return stats_; }
   const DockingQp& last_qp() const { return qp_; }
@@ -70,9 +76,12 @@ class MpcPlanner {
   bool solver_ready_ = false;
   MpcPlan plan_;
   DockingQpSolution last_solution_;
+  DockingQpSolution accepted_;  // the last accepted solution during Plan() (scratch)
   MpcPlannerStats stats_;
   double last_plan_time_ = -1e300;
   std::vector<Eigen::Vector3d> positions_;
+  // Continuous CW model augmented with the input, for the exact propagation in Reference().
+  Eigen::Matrix<double, 9, 9> augmented_ = Eigen::Matrix<double, 9, 9>::Zero();
 };
 
 }  // namespace sloshdock::mpc

@@ -36,6 +36,8 @@ void ValidateMpcSpec(const MpcSpec& s) {
   RequireNonNegative("mpc.activation_margin", s.activation_margin);
   RequireInRange("mpc.constraint_margin", s.constraint_margin, 0.0, 10.0);
   RequireInRange("mpc.speed_margin", s.speed_margin, 0.0, 0.9);
+  RequireInRange("mpc.contact_speed", s.contact_speed, 0.0, 0.05);
+  RequireInRange("mpc.contact_overshoot", s.contact_overshoot, 0.0, 5.0);
   RequireInRange("mpc.initial_rounds", s.initial_rounds, 1, 20);
   RequireInRange("mpc.solver_tolerance", s.solver_tolerance, 1e-14, 1e-3);
   RequireInRange("mpc.max_iterations", s.max_iterations, 1, 10000);
@@ -68,6 +70,8 @@ void ReadMpcSpec(const ConfigNode& root, MpcSpec* s) {
     n.Read("activation_margin", &s->activation_margin);
     n.Read("constraint_margin", &s->constraint_margin);
     n.Read("speed_margin", &s->speed_margin);
+    n.Read("contact_speed", &s->contact_speed);
+    n.Read("contact_overshoot", &s->contact_overshoot);
     n.Read("initial_rounds", &s->initial_rounds);
     std::string backend = ToString(s->backend);
     n.ReadChoice("solver", {"riccati", "ipopt"}, &backend);
@@ -108,6 +112,8 @@ std::string MpcSpecToYaml(const MpcSpec& s, const AttitudeTrackerSpec& a) {
       << "  activation_margin: " << s.activation_margin << "\n"
       << "  constraint_margin: " << s.constraint_margin << "\n"
       << "  speed_margin: " << s.speed_margin << "\n"
+      << "  contact_speed: " << s.contact_speed << "\n"
+      << "  contact_overshoot: " << s.contact_overshoot << "\n"
       << "  initial_rounds: " << s.initial_rounds << "\n"
       << "  solver: " << ToString(s.backend) << "\n"
       << "  solver_tolerance: " << s.solver_tolerance << "\n"

@@ -39,6 +39,11 @@ struct MpcSpec {
   // The plan's speed limit near the target is this fraction below the scenario's (the box
   // inscribed in the speed ball touches it at its corners) [-].
   double speed_margin = 0.1;
+  // The planner flies to contact (PHYSICS.md 5): its target state s_f is the docked position
+  // moved contact_overshoot beyond the port plane along +S, with velocity contact_speed along
+  // +S, so the port crosses the plane still closing slowly instead of stopping short of it.
+  double contact_speed = 0.01;         // target closing speed [m/s]
+  double contact_overshoot = 0.05;     // target position beyond the port plane [m]
   int initial_rounds = 3;              // convexification rounds (re-linearise, re-solve) on the first plan
   QpBackend backend = QpBackend::kRiccatiIpm;
   double solver_tolerance = 1e-9;      // QP tolerance

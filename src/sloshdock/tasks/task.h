@@ -42,7 +42,10 @@ class Task {
   virtual const BoxSpace& observation_space() const = 0;
   virtual const BoxSpace& action_space() const = 0;
   // Names of the per-step info values (Gymnasium's info dict with a fixed key set); Step()
-  // writes info_names().size() values into `info`.
+  // writes info_names().size() values into `info`. A task with a success criterion lists
+  // "success": 1 on the step that ends a successful episode, 0 on every other step (training
+  // validation and evaluation count it). Reward terms are listed one by one, named
+  // "reward_<term>", so that a user can see what the agent is paid for.
   virtual const std::vector<std::string>& info_names() const = 0;
   // Episode length limit [steps] after which Step() reports truncated.
   virtual int max_episode_steps() const = 0;
@@ -65,6 +68,10 @@ class Task {
 
   // An independent copy with the same configuration and state.
   virtual std::unique_ptr<Task> Clone() const = 0;
+
+  // The task's resolved configuration as a task YAML file (configs/tasks/), which MakeTask
+  // reads back to the same task; "" for a task without settings.
+  virtual std::string ConfigYaml() const { return ""; }
 };
 
 }  // namespace sloshdock::tasks

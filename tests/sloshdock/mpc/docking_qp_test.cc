@@ -9,7 +9,7 @@
 #include <map>
 
 #include "sloshdock/common/error.h"
-#include "sloshdock/dynamics/tanker_model.h"
+#include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/mpc/docking_qp_samples.h"
 #include "sloshdock/mpc/ipopt_qp_solver.h"
 #include "sloshdock/mpc/riccati_ipm_solver.h"
@@ -33,13 +33,19 @@ void CompareWithIpopt(int horizon) {
   int ipopt_failures = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const DockingQp& qp = samples[i].qp;
+    // Both solvers a decade tighter than the planner's 1e-9: on the contact-targeting QPs (issue 8)
+    // the objective error at 1e-9 reaches 1.1e-6 relative for our solver and 2.3e-6 for Ipopt at
+    // 1e-10 (sample 3, horizon 100: optimum 9.8109051, measured with tolerance 1e-12), which
+    // this 1e-6 comparison cannot resolve.
     RiccatiIpmSolver<6, 3> own;
-    ASSERT_EQ(own.Setup(qp, IpmSettings()).status, QpStatus::kSolved);
+    IpmSettings own_settings;
+    own_settings.tolerance = 1e-10;
+    ASSERT_EQ(own.Setup(qp, own_settings).status, QpStatus::kSolved);
     const QpResult mine = own.Solve();
     ASSERT_EQ(mine.status, QpStatus::kSolved) << "sample " << i << " (" << samples[i].region << ")";
     IpoptOcpQpSolver<6, 3> ipopt;
     IpoptQpSettings settings;
-    settings.tolerance = 1e-10;
+    settings.tolerance = 1e-12;
     ipopt.Setup(qp, settings);
     const QpResult oracle = ipopt.Solve();
     if (oracle.status != QpStatus::kSolved) {

@@ -1,6 +1,7 @@
-// Issue 3 acceptance 3, full size (label "long", `scripts/test --long`): 100 episodes per fill
-// level 10/30/50/70/90 % with fixed seeds; the MPC-only controller must dock in at least 90 % of
-// the episodes at every fill with no constraint violation. The same table is produced by
+// Issue 8 acceptance 2, full size (label "long", `scripts/test --long`): 100 episodes per fill
+// level 10/30/50/70/90 % (seeds 1000-1099); the MPC-only controller flying to contact must dock
+// (contact within every tolerance, PHYSICS.md 5) in at least 99 % of the episodes at every fill
+// with no constraint violation. The same table is produced by
 // `sloshdock dock --controller mpc --fill 0.1,0.3,0.5,0.7,0.9 --episodes 100 --seed 1000`.
 #include <gtest/gtest.h>
 
@@ -13,7 +14,7 @@
 namespace sloshdock::mpc {
 namespace {
 
-TEST(MpcDockingControllerLong, DocksInNinetyPercentOfHundredEpisodesPerFill) {
+TEST(MpcDockingControllerLong, DocksInNinetyNinePercentOfHundredEpisodesPerFill) {
   const dynamics::DockingScenarioSpec scenario;
   for (double fill : {0.1, 0.3, 0.5, 0.7, 0.9}) {
     dynamics::TankerSpec spec;
@@ -33,9 +34,9 @@ TEST(MpcDockingControllerLong, DocksInNinetyPercentOfHundredEpisodesPerFill) {
     int successes = 0, violations = 0;
     for (const auto& r : results) {
       successes += r.success ? 1 : 0;
-      violations += r.violated ? 1 : 0;
+      violations += r.metrics.violated ? 1 : 0;
     }
-    EXPECT_GE(successes, 90) << "fill " << fill;
+    EXPECT_GE(successes, 99) << "fill " << fill;
     EXPECT_EQ(violations, 0) << "fill " << fill;
     RecordProperty("fill_" + std::to_string(static_cast<int>(100 * fill)) + "_successes",
                    std::to_string(successes));

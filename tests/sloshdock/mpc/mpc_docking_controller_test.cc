@@ -23,9 +23,11 @@ TEST(MpcDockingController, DocksAtEveryFillWithoutViolatingConstraints) {
     for (std::uint64_t seed : {11u, 12u}) {
       const testing::SeededEpisode episode = testing::RunSeededMpcEpisode(model, scenario, seed);
       const dynamics::DockingEpisodeResult& r = episode.result;
-      EXPECT_TRUE(r.success) << "fill " << fill << " seed " << seed << ": docked " << r.docked
-                             << ", peak violation " << r.peak_violation.Max() << ", position error "
-                             << r.final_errors.position;
+      EXPECT_TRUE(r.success) << "fill " << fill << " seed " << seed << ": "
+                             << ToString(r.metrics.outcome) << ", peak violation "
+                             << r.metrics.peak_violation.Max() << ", lateral misalignment "
+                             << r.metrics.final_errors.lateral_misalignment << ", closing speed "
+                             << r.metrics.final_errors.closing_speed;
       EXPECT_EQ(episode.planner.failures, 0);
       EXPECT_LT(episode.planner.max_slack, 1e-6);
     }

@@ -14,6 +14,7 @@
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/rng.h"
+#include "allocation_counter.h"
 #include "sloshdock/tasks/pendulum_task.h"
 
 // Counts every operator new while g_count_allocations is set (for the no-allocation test).
@@ -33,6 +34,17 @@ __attribute__((noinline)) void* operator new(std::size_t size) {
 }
 __attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
 __attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace sloshdock::tasks::testing {
+void StartCountingAllocations() {
+  g_allocations = 0;
+  g_count_allocations = true;
+}
+long StopCountingAllocations() {
+  g_count_allocations = false;
+  return g_allocations.load();
+}
+}  // namespace sloshdock::tasks::testing
 
 namespace sloshdock::tasks {
 namespace {

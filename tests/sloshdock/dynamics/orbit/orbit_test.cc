@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "../tanker_test_support.h"
+#include "../tanker/tanker_test_support.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/rk4.h"

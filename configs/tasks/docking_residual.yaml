@@ -1,0 +1,28 @@
+# Task 'docking_residual': residual RL-MPC (beyond the paper): the MPC-only wrench plus the agent's bounded correction, eq. 16.
+# `sloshdock train --task docking_residual --task-config configs/tasks/docking_residual.yaml --algo ppo|sac`.
+# Every key is optional; absent keys keep the defaults shown. The vehicle and scenario sections of
+# configs/mpc_docking.yaml (orbit, tanker, tank, thrusters, simulation, scenario, mpc, attitude)
+# may be added here too (tank.fill is replaced by task.fill or the per-episode draw, and
+# scenario.time_limit by the mode's limit).
+task:
+  mode: train               # train (5000 s episodes) | test (10000 s)
+  fill: 0                   # fixed fill fraction in (0, 1); 0 = uniform in [fill_min, fill_max] per episode
+  fill_min: 0.1
+  fill_max: 0.9
+  train_time_limit: 5000    # [s]
+  test_time_limit: 10000    # [s]
+  observe_slosh_loads: true # last step's slosh force and torque in the observation
+  observe_pendulum: false   # the pendulum's true state in the observation (a real tanker cannot see it)
+  residual_fraction: 0.25   # docking_residual only: correction bound, share of each axis limit
+reward:                     # paper eqs. 15-16, Table IV weights
+  action: [10, 10, 10, 10, 10, 10]  # P on the normalised wrench
+  attitude_bonus: 100       # Psi1
+  position_bonus: 10        # Psi2
+  attitude_steepness: 5     # k0 of the attitude sigmoid [1/rad] (paper silent; see docking_reward.h)
+  position_steepness: 0.03  # k0 of the position sigmoid [1/m] (paper silent; see docking_reward.h)
+  slosh_force: 5            # Phi [1/N^2]
+  slosh_torque: 10          # eta [1/(N m)^2]
+  tracking_position_rate: 1         # M, position rate group [s^2/m^2] (docking_mpc, docking_residual)
+  tracking_velocity_rate: 10        # M, acceleration group [s^4/m^2]
+  tracking_quaternion_rate: 5       # M, quaternion-vector rate group [s^2]
+  tracking_angular_acceleration: 50 # M, angular acceleration group [s^4/rad^2]

@@ -1,0 +1,207 @@
+#include "sloshdock/dynamics/docking/docking_scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/attitude/attitude_kinematics.h"
+#include "sloshdock/math/rotation.h"
+
+namespace sloshdock::dynamics {
+
+namespace {
+constexpr double kDegree = M_PI / 180.0;
+
+void RequireFinite3(const std::string& field, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) RequireFinite(field + "[" + std::to_string(i) + "]", v(i));
+}
+}  // namespace
+
+void ValidateDockingScenarioSpec(const DockingScenarioSpec& s) {
+  RequireFinite3("scenario.target_port", s.target_port);
+  RequireFinite3("scenario.chaser_port", s.chaser_port);
+  RequireFinite3("scenario.zone_min", s.zone_min);
+  RequireFinite3("scenario.zone_max", s.zone_max);
+  RequireFinite3("scenario.start_min", s.start_min);
+  RequireFinite3("scenario.start_max", s.start_max);
+  for (int i = 0; i < 3; ++i) {
+    const std::string index = "[" + std::to_string(i) + "]";
+    if (!(s.zone_max(i) > s.zone_min(i))) {
+      ThrowOutOfRange("scenario.zone_max" + index, s.zone_max(i),
+                      "> scenario.zone_min" + index + " = " + FormatNumber(s.zone_min(i)));
+    }
+    RequireInRange("scenario.start_min" + index, s.start_min(i), s.zone_min(i), s.zone_max(i));
+    RequireInRange("scenario.start_max" + index, s.start_max(i), s.start_min(i), s.zone_max(i));
+  }
+  RequirePositive("scenario.keep_out_radius", s.keep_out_radius);
+  RequireInOpenRange("scenario.corridor_half_angle_deg", s.corridor_half_angle_deg, 0.0, 90.0);
+  RequirePositive("scenario.speed_limit_base", s.speed_limit_base);
+  RequireNonNegative("scenario.speed_limit_slope", s.speed_limit_slope);
+  RequirePositive("scenario.contact_face_radius", s.contact_face_radius);
+  RequirePositive("scenario.success_lateral_misalignment", s.success_lateral_misalignment);
+  RequirePositive("scenario.success_closing_speed", s.success_closing_speed);
+  RequirePositive("scenario.success_lateral_speed", s.success_lateral_speed);
+  RequirePositive("scenario.success_attitude_deg", s.success_attitude_deg);
+  RequirePositive("scenario.success_rate_deg", s.success_rate_deg);
+  RequireInRange("scenario.time_limit", s.time_limit, 1.0, 1e6);
+  RequireNonNegative("scenario.start_speed_per_axis", s.start_speed_per_axis);
+  RequireInRange("scenario.start_attitude_error_deg", s.start_attitude_error_deg, 0.0, 180.0);
+  RequireNonNegative("scenario.start_rate_deg", s.start_rate_deg);
+  RequireInRange("scenario.start_pendulum_deg", s.start_pendulum_deg, 0.0, 180.0);
+}
+
+void ReadDockingScenarioSpec(const ConfigNode& root, DockingScenarioSpec* s) {
+  if (root.Has("scenario")) {
+    const ConfigNode n = root.Child("scenario");
+    n.Read("target_port", &s->target_port);
+    n.Read("chaser_port", &s->chaser_port);
+    n.Read("zone_min", &s->zone_min);
+    n.Read("zone_max", &s->zone_max);
+    n.Read("keep_out_radius", &s->keep_out_radius);
+    n.Read("corridor_half_angle_deg", &s->corridor_half_angle_deg);
+    n.Read("speed_limit_base", &s->speed_limit_base);
+    n.Read("speed_limit_slope", &s->speed_limit_slope);
+    n.Read("contact_face_radius", &s->contact_face_radius);
+    n.Read("success_lateral_misalignment", &s->success_lateral_misalignment);
+    n.Read("success_closing_speed", &s->success_closing_speed);
+    n.Read("success_lateral_speed", &s->success_lateral_speed);
+    n.Read("success_attitude_deg", &s->success_attitude_deg);
+    n.Read("success_rate_deg", &s->success_rate_deg);
+    n.Read("time_limit", &s->time_limit);
+    n.Read("start_min", &s->start_min);
+    n.Read("start_max", &s->start_max);
+    n.Read("start_speed_per_axis", &s->start_speed_per_axis);
+    n.Read("start_attitude_error_deg", &s->start_attitude_error_deg);
+    n.Read("start_rate_deg", &s->start_rate_deg);
+    n.Read("start_pendulum_deg", &s->start_pendulum_deg);
+  }
+  ValidateDockingScenarioSpec(*s);
+}
+
+std::string DockingScenarioSpecToYaml(const DockingScenarioSpec& s) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "scenario:\n"
+      << "  target_port: " << YamlList(s.target_port) << "\n"
+      << "  chaser_port: " << YamlList(s.chaser_port) << "\n"
+      << "  zone_min: " << YamlList(s.zone_min) << "\n"
+      << "  zone_max: " << YamlList(s.zone_max) << "\n"
+      << "  keep_out_radius: " << s.keep_out_radius << "\n"
+      << "  corridor_half_angle_deg: " << s.corridor_half_angle_deg << "\n"
+      << "  speed_limit_base: " << s.speed_limit_base << "\n"
+      << "  speed_limit_slope: " << s.speed_limit_slope << "\n"
+      << "  contact_face_radius: " << s.contact_face_radius << "\n"
+      << "  success_lateral_misalignment: " << s.success_lateral_misalignment << "\n"
+      << "  success_closing_speed: " << s.success_closing_speed << "\n"
+      << "  success_lateral_speed: " << s.success_lateral_speed << "\n"
+      << "  success_attitude_deg: " << s.success_attitude_deg << "\n"
+      << "  success_rate_deg: " << s.success_rate_deg << "\n"
+      << "  time_limit: " << s.time_limit << "\n"
+      << "  start_min: " << YamlList(s.start_min) << "\n"
+      << "  start_max: " << YamlList(s.start_max) << "\n"
+      << "  start_speed_per_axis: " << s.start_speed_per_axis << "\n"
+      << "  start_attitude_error_deg: " << s.start_attitude_error_deg << "\n"
+      << "  start_rate_deg: " << s.start_rate_deg << "\n"
+      << "  start_pendulum_deg: " << s.start_pendulum_deg << "\n";
+  return out.str();
+}
+
+Eigen::Quaterniond DockingAttitude() {
+  // +90 deg about z maps body x to RSW +S and keeps body z along W.
+  return math::QuatFromAxisAngle(Eigen::Vector3d::UnitZ(), M_PI / 2.0);
+}
+
+Eigen::Vector3d DockedPosition(const DockingScenarioSpec& spec) {
+  return spec.target_port - DockingAttitude() * spec.chaser_port;
+}
+
+Eigen::Vector3d ChaserPortPosition(const DockingScenarioSpec& spec, const TankerState& state) {
+  return state.r_rsw + state.q_rsw_body * spec.chaser_port;
+}
+
+bool InsideCorridor(const DockingScenarioSpec& spec, const Eigen::Vector3d& point) {
+  // Axis -S from the apex: depth along the axis and distance from it.
+  const Eigen::Vector3d from_apex = point - spec.target_port;
+  const double depth = -from_apex.y();
+  const double radial = std::hypot(from_apex.x(), from_apex.z());
+  return depth >= 0.0 && radial <= depth * std::tan(spec.corridor_half_angle_deg * kDegree);
+}
+
+DockingViolation ComputeDockingViolation(const DockingScenarioSpec& spec, const TankerState& state) {
+  DockingViolation v;
+  const Eigen::Vector3d& r = state.r_rsw;
+  v.zone = std::max({0.0, (spec.zone_min - r).maxCoeff(), (r - spec.zone_max).maxCoeff()});
+  const double distance = r.norm();
+  if (distance < spec.keep_out_radius && !InsideCorridor(spec, r)) {
+    v.keep_out = spec.keep_out_radius - distance;
+  }
+  if (distance < spec.keep_out_radius) {
+    const double limit = spec.speed_limit_base +
+                         spec.speed_limit_slope * (r - spec.target_port).norm();
+    v.speed = std::max(0.0, state.v_rsw.norm() - limit);
+  }
+  return v;
+}
+
+DockingErrors ComputeDockingErrors(const DockingScenarioSpec& spec, const TankerState& state,
+                                   double mean_motion) {
+  DockingErrors e;
+  e.position = (ChaserPortPosition(spec, state) - spec.target_port).norm();
+  e.speed = state.v_rsw.norm();
+  e.attitude = math::AttitudeErrorAngle(DockingAttitude(), state.q_rsw_body);
+  const Eigen::Matrix3d c_rsw_body = state.q_rsw_body.toRotationMatrix();
+  const Eigen::Vector3d w_rel = BodyRateRelativeToRsw(c_rsw_body, state.w_body, mean_motion);
+  e.rate = w_rel.norm();
+  // The port's position and velocity relative to RSW: v + C (w_rel x p_port).
+  const Eigen::Vector3d port = ChaserPortPosition(spec, state) - spec.target_port;
+  const Eigen::Vector3d port_velocity = state.v_rsw + c_rsw_body * w_rel.cross(spec.chaser_port);
+  e.port_s_gap = -port.y();
+  e.lateral_misalignment = std::hypot(port.x(), port.z());
+  e.closing_speed = port_velocity.y();
+  e.lateral_speed = std::hypot(port_velocity.x(), port_velocity.z());
+  return e;
+}
+
+bool PortPlaneReached(const DockingErrors& e) { return e.port_s_gap <= 0.0; }
+
+bool OnTargetFace(const DockingScenarioSpec& spec, const DockingErrors& e) {
+  return e.lateral_misalignment <= spec.contact_face_radius;
+}
+
+bool ContactWithinTolerances(const DockingScenarioSpec& spec, const DockingErrors& e) {
+  return e.lateral_misalignment <= spec.success_lateral_misalignment &&
+         e.closing_speed <= spec.success_closing_speed &&
+         e.lateral_speed <= spec.success_lateral_speed &&
+         e.attitude <= spec.success_attitude_deg * kDegree &&
+         e.rate <= spec.success_rate_deg * kDegree;
+}
+
+TankerState SampleDockingInitialState(const DockingScenarioSpec& spec, double mean_motion, Rng* rng) {
+  TankerState s;
+  for (int i = 0; i < 3; ++i) s.r_rsw(i) = rng->Uniform(spec.start_min(i), spec.start_max(i));
+  for (int i = 0; i < 3; ++i) {
+    s.v_rsw(i) = rng->Uniform(-spec.start_speed_per_axis, spec.start_speed_per_axis);
+  }
+  // Attitude error about a uniformly random axis, angle uniform up to the limit.
+  Eigen::Vector3d axis(rng->Normal(), rng->Normal(), rng->Normal());
+  if (axis.norm() < 1e-12) axis = Eigen::Vector3d::UnitX();
+  const double angle = rng->Uniform(0.0, spec.start_attitude_error_deg * kDegree);
+  s.q_rsw_body = (DockingAttitude() * math::QuatFromAxisAngle(axis, angle)).normalized();
+  Eigen::Vector3d relative_rate;
+  for (int i = 0; i < 3; ++i) {
+    relative_rate(i) = rng->Uniform(-spec.start_rate_deg, spec.start_rate_deg) * kDegree;
+  }
+  s.w_body = relative_rate + RswHoldingRate(s.q_rsw_body, mean_motion);
+  // Pendulum deflected from body -x by up to the limit, in a random direction, at rest
+  // relative to the tank.
+  Eigen::Vector3d tilt_axis(0.0, rng->Normal(), rng->Normal());
+  if (tilt_axis.norm() < 1e-12) tilt_axis = Eigen::Vector3d::UnitZ();
+  const double tilt = rng->Uniform(0.0, spec.start_pendulum_deg * kDegree);
+  s.pendulum_direction_body = math::QuatFromAxisAngle(tilt_axis, tilt) * Eigen::Vector3d(-1, 0, 0);
+  const Eigen::Vector3d& u = s.pendulum_direction_body;
+  s.pendulum_rate_body = s.w_body - u * u.dot(s.w_body);
+  return s;
+}
+
+}  // namespace sloshdock::dynamics

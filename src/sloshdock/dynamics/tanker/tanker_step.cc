@@ -1,0 +1,91 @@
+#include "sloshdock/dynamics/tanker/tanker_step.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/rk4.h"
+
+namespace sloshdock::dynamics {
+
+namespace {
+
+using Windows = ThrustWindows<6, 12>;
+
+// Phase 1: thrusters. Turns the command into on-times and piecewise-constant thrust windows.
+void ActuateThrusters(const TankerModel& model, const TankerWrench& commanded, Windows* windows,
+                      PwmCommand<6, 12>* pwm) {
+  const double dt = model.spec.integrator.control_step;
+  if (model.spec.actuation == ActuationKind::kIdeal) {
+    *pwm = PwmCommand<6, 12>();
+    pwm->commanded = commanded;
+    pwm->realised = commanded;
+    windows->window_count = 1;
+    windows->start[0] = 0.0;
+    windows->start[1] = dt;
+    windows->wrench[0] = commanded;
+    return;
+  }
+  AllocatePwm(model.thrusters, commanded, dt, pwm);
+  const TankerThrusterLayout::OnTimes no_previous = TankerThrusterLayout::OnTimes::Zero();
+  BuildThrustWindows(model.thrusters, pwm->on_time, no_previous, dt, 0.0, windows);
+}
+
+// Phases 2-3: slosh/hub coupling inside the derivative, RK4 substeps within each window. The
+// slosh loads are sampled at the start of every substep for the step average.
+int IntegrateWindows(const TankerModel& model, const Windows& windows, TankerVector* x,
+                     SloshLoads* mean_loads) {
+  const double dt = model.spec.integrator.control_step;
+  const double max_substep = model.spec.integrator.max_substep;
+  int substeps = 0;
+  mean_loads->force_body.setZero();
+  mean_loads->torque_body.setZero();
+  for (int k = 0; k < windows.window_count; ++k) {
+    const double duration = windows.start[k + 1] - windows.start[k];
+    if (!(duration > 0.0)) continue;
+    const TankerWrench& wrench = windows.wrench[k];
+    const int count = std::max(1, static_cast<int>(std::ceil(duration / max_substep - 1e-9)));
+    const double h = duration / count;
+    for (int i = 0; i < count; ++i) {
+      int stage = 0;
+      SloshLoads loads;
+      Rk4Step(x, h, [&](const TankerVector& state, TankerVector* dx) {
+        TankerDerivative(model, state, wrench, dx, stage == 0 ? &loads : nullptr);
+        ++stage;
+      });
+      ProjectTankerConstraints(model, x);
+      mean_loads->force_body += (h / dt) * loads.force_body;
+      mean_loads->torque_body += (h / dt) * loads.torque_body;
+    }
+    substeps += count;
+  }
+  return substeps;
+}
+
+}  // namespace
+
+TankerWrench TankerWrenchFromAction(const TankerModel& model, const TankerWrench& action) {
+  return WrenchFromAction(model.thrusters, action);
+}
+
+void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, TankerState* state,
+                TankerStepOutput* out) {
+  SLOSHDOCK_ASSERT(commanded_body.allFinite(), "StepTanker: commanded wrench is not finite");
+  Windows windows;
+  ActuateThrusters(model, commanded_body, &windows, &out->pwm);
+
+  TankerVector x = PackTankerState(*state);
+  const TankerVector start = x;
+  out->substeps = IntegrateWindows(model, windows, &x, &out->slosh_mean);
+
+  // Phase 4: derived outputs, or a reported failure that leaves the state untouched.
+  out->state_finite = x.allFinite();
+  if (!out->state_finite) x = start;
+  TankerVector dx;
+  const TankerWrench& last_wrench = windows.wrench[windows.window_count - 1];
+  TankerDerivative(model, x, last_wrench, &dx, &out->slosh_end);
+  UnpackTankerState(x, state);
+  if (out->state_finite) state->time += model.spec.integrator.control_step;
+}
+
+}  // namespace sloshdock::dynamics

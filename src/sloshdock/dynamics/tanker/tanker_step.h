@@ -1,0 +1,30 @@
+// One control step of the tanker: thrusters -> slosh and hub coupling -> integrate -> derived
+// outputs (DESIGN.md rule 2).
+#pragma once
+
+#include "sloshdock/dynamics/tanker/tanker_dynamics.h"
+#include "sloshdock/dynamics/thrusters/pwm_allocation.h"
+
+namespace sloshdock::dynamics {
+
+struct TankerStepOutput {
+  PwmCommand<6, 12> pwm;        // on-times, commanded and realised wrench, impulse [N s]
+  SloshLoads slosh_mean;        // slosh force/torque averaged over the step [N, N m, body]
+  SloshLoads slosh_end;         // slosh force/torque at the end of the step [N, N m, body]
+  int substeps = 0;             // RK4 substeps taken
+  bool state_finite = true;     // false if the state became NaN/inf (then left unchanged)
+};
+
+// Advances `state` by one control step (model.spec.integrator.control_step) under the
+// commanded body wrench [N; N m, about the dry CoM]. With thruster actuation the command is
+// realised by PWM (saturated and flagged if outside the thrusters' wrench set); with ideal
+// actuation it is applied exactly and constantly. A NaN command is a caller bug (asserted).
+// If the integration produces a non-finite state, the state is left at its start value and
+// out->state_finite is false. Allocation-free.
+void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, TankerState* state,
+                TankerStepOutput* out);
+
+// Maps a normalised action in [-1, 1]^6 to the wrench it commands (action .* wrench limits).
+TankerWrench TankerWrenchFromAction(const TankerModel& model, const TankerWrench& action);
+
+}  // namespace sloshdock::dynamics

@@ -1,0 +1,168 @@
+#include "sloshdock/tasks/docking_reward.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/attitude/attitude_kinematics.h"
+#include "sloshdock/math/rotation.h"
+
+namespace sloshdock::tasks {
+
+void ValidateDockingRewardWeights(const DockingRewardWeights& w) {
+  for (int i = 0; i < 6; ++i) {
+    RequireNonNegative("reward.action[" + std::to_string(i) + "]", w.action(i));
+  }
+  RequireNonNegative("reward.attitude_bonus", w.attitude_bonus);
+  RequireNonNegative("reward.position_bonus", w.position_bonus);
+  RequirePositive("reward.attitude_steepness", w.attitude_steepness);
+  RequirePositive("reward.position_steepness", w.position_steepness);
+  RequireNonNegative("reward.slosh_force", w.slosh_force);
+  RequireNonNegative("reward.slosh_torque", w.slosh_torque);
+  RequireNonNegative("reward.tracking_position_rate", w.tracking_position_rate);
+  RequireNonNegative("reward.tracking_velocity_rate", w.tracking_velocity_rate);
+  RequireNonNegative("reward.tracking_quaternion_rate", w.tracking_quaternion_rate);
+  RequireNonNegative("reward.tracking_angular_acceleration", w.tracking_angular_acceleration);
+}
+
+void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
+  if (root.Has("reward")) {
+    const ConfigNode n = root.Child("reward");
+    Eigen::VectorXd action = w->action;
+    n.ReadVector("action", 6, &action);
+    w->action = action;
+    n.Read("attitude_bonus", &w->attitude_bonus);
+    n.Read("position_bonus", &w->position_bonus);
+    n.Read("attitude_steepness", &w->attitude_steepness);
+    n.Read("position_steepness", &w->position_steepness);
+    n.Read("slosh_force", &w->slosh_force);
+    n.Read("slosh_torque", &w->slosh_torque);
+    n.Read("tracking_position_rate", &w->tracking_position_rate);
+    n.Read("tracking_velocity_rate", &w->tracking_velocity_rate);
+    n.Read("tracking_quaternion_rate", &w->tracking_quaternion_rate);
+    n.Read("tracking_angular_acceleration", &w->tracking_angular_acceleration);
+  }
+  ValidateDockingRewardWeights(*w);
+}
+
+std::string DockingRewardWeightsToYaml(const DockingRewardWeights& w) {
+  std::ostringstream out;
+  out << "reward:\n  action: [";
+  for (int i = 0; i < 6; ++i) out << (i ? ", " : "") << FormatNumber(w.action(i));
+  out << "]\n"
+      << "  attitude_bonus: " << FormatNumber(w.attitude_bonus) << "\n"
+      << "  position_bonus: " << FormatNumber(w.position_bonus) << "\n"
+      << "  attitude_steepness: " << FormatNumber(w.attitude_steepness) << "\n"
+      << "  position_steepness: " << FormatNumber(w.position_steepness) << "\n"
+      << "  slosh_force: " << FormatNumber(w.slosh_force) << "\n"
+      << "  slosh_torque: " << FormatNumber(w.slosh_torque) << "\n"
+      << "  tracking_position_rate: " << FormatNumber(w.tracking_position_rate) << "\n"
+      << "  tracking_velocity_rate: " << FormatNumber(w.tracking_velocity_rate) << "\n"
+      << "  tracking_quaternion_rate: " << FormatNumber(w.tracking_quaternion_rate) << "\n"
+      << "  tracking_angular_acceleration: " << FormatNumber(w.tracking_angular_acceleration) << "\n";
+  return out.str();
+}
+
+KinematicSample AgentKinematics(const dynamics::TankerState& state, const Eigen::Quaterniond& q_ref,
+                                double mean_motion) {
+  KinematicSample s;
+  s.position = state.r_rsw;
+  s.velocity = state.v_rsw;
+  s.quaternion_vector = mpc::QuaternionErrorVector(q_ref, state.q_rsw_body);
+  s.relative_rate = dynamics::BodyRateRelativeToRsw(math::RotationMatrix(state.q_rsw_body.normalized()),
+                                                    state.w_body, mean_motion);
+  return s;
+}
+
+KinematicSample ReferenceKinematics(const mpc::Vector6& s_hat, const mpc::AttitudeReferenceSample& attitude) {
+  KinematicSample s;
+  s.position = s_hat.head<3>();
+  s.velocity = s_hat.tail<3>();
+  s.quaternion_vector = attitude.quaternion_vector;
+  s.relative_rate = attitude.theta_dot;
+  return s;
+}
+
+RateGroups MeanRates(const KinematicSample& start, const KinematicSample& end, double dt) {
+  SLOSHDOCK_ASSERT(dt > 0.0, "MeanRates needs a positive step");
+  const double inv = 1.0 / dt;
+  RateGroups r;
+  r.position_rate = (end.position - start.position) * inv;
+  r.velocity_rate = (end.velocity - start.velocity) * inv;
+  r.quaternion_vector_rate = (end.quaternion_vector - start.quaternion_vector) * inv;
+  r.angular_acceleration = (end.relative_rate - start.relative_rate) * inv;
+  return r;
+}
+
+double SigmoidSteepness(double k0, double time_in_episode, double episode_duration) {
+  SLOSHDOCK_ASSERT(episode_duration > 0.0, "the episode duration must be positive");
+  return k0 * (1.0 + time_in_episode / episode_duration);
+}
+
+double SigmoidBonus(double bonus, double steepness, double error) {
+  // 1 / (1 + e^z) = e^-z / (1 + e^-z) for z > 0: no overflow of e^z for large errors.
+  const double z = steepness * error;
+  if (z > 0.0) {
+    const double e = std::exp(-z);
+    return bonus * e / (1.0 + e);
+  }
+  return bonus / (1.0 + std::exp(z));
+}
+
+DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const DockingRewardInputs& in) {
+  DockingRewardTerms t;
+  // Eq. 15: control effort, the two growing-steepness sigmoid bonuses, slosh penalties.
+  t.control = -in.action.cwiseAbs2().dot(w.action);
+  t.attitude = SigmoidBonus(w.attitude_bonus,
+                            SigmoidSteepness(w.attitude_steepness, in.time_in_episode, in.episode_duration),
+                            in.attitude_error);
+  t.position = SigmoidBonus(w.position_bonus,
+                            SigmoidSteepness(w.position_steepness, in.time_in_episode, in.episode_duration),
+                            in.position_error);
+  t.slosh_force = -w.slosh_force * in.slosh_force.squaredNorm();
+  t.slosh_torque = -w.slosh_torque * in.slosh_torque.squaredNorm();
+  // Eq. 16: the weighted error between the reference's and the agent's step-mean rates.
+  if (in.tracking) {
+    t.tracking_position_rate =
+        -w.tracking_position_rate * (in.reference.position_rate - in.agent.position_rate).squaredNorm();
+    t.tracking_velocity_rate =
+        -w.tracking_velocity_rate * (in.reference.velocity_rate - in.agent.velocity_rate).squaredNorm();
+    t.tracking_quaternion_rate = -w.tracking_quaternion_rate *
+        (in.reference.quaternion_vector_rate - in.agent.quaternion_vector_rate).squaredNorm();
+    t.tracking_angular_acceleration = -w.tracking_angular_acceleration *
+        (in.reference.angular_acceleration - in.agent.angular_acceleration).squaredNorm();
+  }
+  t.total = t.control + t.attitude + t.position + t.slosh_force + t.slosh_torque +
+            t.tracking_position_rate + t.tracking_velocity_rate + t.tracking_quaternion_rate +
+            t.tracking_angular_acceleration;
+  return t;
+}
+
+const std::vector<std::string>& DockingRewardTermNames() {
+  static const std::vector<std::string> names = {
+      "reward_control",
+      "reward_attitude",
+      "reward_position",
+      "reward_slosh_force",
+      "reward_slosh_torque",
+      "reward_tracking_position_rate",
+      "reward_tracking_velocity_rate",
+      "reward_tracking_quaternion_rate",
+      "reward_tracking_angular_acceleration",
+  };
+  return names;
+}
+
+void WriteDockingRewardTerms(const DockingRewardTerms& t, double* out) {
+  out[0] = t.control;
+  out[1] = t.attitude;
+  out[2] = t.position;
+  out[3] = t.slosh_force;
+  out[4] = t.slosh_torque;
+  out[5] = t.tracking_position_rate;
+  out[6] = t.tracking_velocity_rate;
+  out[7] = t.tracking_quaternion_rate;
+  out[8] = t.tracking_angular_acceleration;
+}
+
+}  // namespace sloshdock::tasks

@@ -1,0 +1,154 @@
+// Rewards of the 6-DOF docking task (PHYSICS.md section 8).
+//
+// Standalone RL (paper eq. 15):
+//   r = -||u||^2_P + Psi1 / (1 + exp(k_a(t) delta)) + Psi2 / (1 + exp(k_p(t) sigma))
+//       - ||f_s||^2_Phi - ||tau_s||^2_eta
+// with u the normalised action in [-1, 1]^6, delta the rotation error [rad] (angle of q_e),
+// sigma the position error [m] (chaser port to target port), f_s [N] and tau_s [N m] the
+// slosh force and torque (means over the control step, body axes), and the steepness growing
+// through the episode: k(t) = k0 (1 + t / T_episode), with its own k0 for delta and sigma.
+//
+// RL-MPC (paper eq. 16) adds -||s_hat' - s'||^2_M over four groups of three, each weighted by
+// one entry of M = diag(1 x3, 10 x3, 5 x3, 50 x3) (Table IV):
+//   group                     agent s'                          reference s_hat'
+//   position rate [m/s]       d r_rsw / dt (dry CoM, RSW)       MPC plan: d r_hat / dt
+//   velocity rate [m/s^2]     d v_rsw / dt (RSW)                MPC plan: d v_hat / dt
+//   quaternion-vector rate    d vec(q_e) / dt, q_e = q_ref^-1 (x) q, q4 >= 0 (body)
+//                    [1/s]                                      d vec(q_hat_e) / dt (AttitudeReference)
+//   angular acceleration      d w_rel / dt, w_rel = w_body - C_R^B [0, 0, n] (body)
+//                [rad/s^2]                                      theta_hat'' (AttitudeReference)
+// Every derivative, the agent's and the reference's alike, is the MEAN OVER THE CONTROL STEP,
+// (x(t + dt) - x(t)) / dt, from two samples (MeanRates): the agent's state is only known at
+// the step ends, and the mean of an exact derivative over the step is exactly this
+// difference, so agent and reference are compared on the same footing. For the angular
+// acceleration the reference's sample of w_rel is theta_hat' (the rotation-vector rate the
+// AttitudeReference takes as w_rel at its plan time).
+//
+// Everything here is allocation-free except the YAML/config functions.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "sloshdock/common/config_node.h"
+#include "sloshdock/dynamics/tanker/tanker_state.h"
+#include "sloshdock/mpc/attitude_reference.h"
+#include "sloshdock/mpc/cw_discretization.h"
+
+namespace sloshdock::tasks {
+
+// Weights of eqs. 15 and 16; the defaults are Table IV's. Mirrored by the `reward` section of
+// the docking task configs.
+struct DockingRewardWeights {
+  // P, diagonal, on the normalised action [-] (forces R, S, W then torques x, y, z).
+  Eigen::Matrix<double, 6, 1> action = Eigen::Matrix<double, 6, 1>::Constant(10.0);
+  double attitude_bonus = 100.0;  // Psi1, sigmoid of the rotation error [-]
+  double position_bonus = 10.0;   // Psi2, sigmoid of the position error [-]
+  // k0 of the attitude sigmoid [1/rad]; the paper gives none. The bonus peaks at Psi1 / 2 at
+  // delta = 0 and halves at k delta = ln 3. With 5 / rad that is at 0.22 rad (12.6 deg) at the
+  // episode start and 6.3 deg at its end. At the largest start error (30 deg, k delta = 2.6)
+  // the bonus is still 6.8 % of Psi1 with a slope of 32 per rad, so every start attitude sees
+  // a gradient, and the term keeps sharpening toward the 0.5 deg tolerance as k(t) grows.
+  double attitude_steepness = 5.0;
+  // k0 of the position sigmoid [1/m]. Starts are 20-100 m behind the target: port distances
+  // of about 18-117 m. With 0.03 / m (scale 1/k0 = 33 m) they span k sigma in [0.55, 3.5]: the
+  // bonus goes from 37 % of Psi2 at 18 m to 3 % at 117 m, and its slope stays above a fifth
+  // (at 100 m) and a ninth (at 117 m) of its value at the port; a k0 of 0.1 / m would leave
+  // every start beyond 50 m on a plateau (exp(-5)). k(t) doubles it by the episode's end.
+  double position_steepness = 0.03;
+  double slosh_force = 5.0;       // Phi [1/N^2]
+  double slosh_torque = 10.0;     // eta [1/(N m)^2]
+  // M, eq. 16, one weight per group of three (see the table above).
+  double tracking_position_rate = 1.0;          // [s^2/m^2]
+  double tracking_velocity_rate = 10.0;         // [s^4/m^2]
+  double tracking_quaternion_rate = 5.0;        // [s^2]
+  double tracking_angular_acceleration = 50.0;  // [s^4/rad^2]
+};
+
+// Throws InputError naming "reward.<field>" (and "reward.action[i]") and the allowed range:
+// every weight finite and >= 0, the steepnesses > 0.
+void ValidateDockingRewardWeights(const DockingRewardWeights& weights);
+// Reads the `reward` section of `root` when present (action as a list of 6 numbers) and
+// validates (InputError).
+void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* weights);
+// The `reward` section as YAML, every field, round-trip precision.
+std::string DockingRewardWeightsToYaml(const DockingRewardWeights& weights);
+
+// The quantities whose step means the four tracking groups compare.
+struct KinematicSample {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();           // dry CoM [m, RSW]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();           // [m/s, RSW]
+  Eigen::Vector3d quaternion_vector = Eigen::Vector3d::Zero();  // vec(q_e), q4 >= 0 [-, body]
+  Eigen::Vector3d relative_rate = Eigen::Vector3d::Zero();      // w_rel [rad/s, body]
+};
+
+// The agent's sample: q_e relative to q_ref (the docking attitude), w_rel with mean motion n
+// [rad/s].
+KinematicSample AgentKinematics(const dynamics::TankerState& state, const Eigen::Quaterniond& q_ref,
+                                double mean_motion);
+// The reference's sample: s_hat = [r_hat, v_hat] of MpcPlanner::Reference and the attitude
+// reference at the same time (relative_rate = theta_hat').
+KinematicSample ReferenceKinematics(const mpc::Vector6& s_hat, const mpc::AttitudeReferenceSample& attitude);
+
+// Step means of the four groups [m/s, m/s^2, 1/s, rad/s^2].
+struct RateGroups {
+  Eigen::Vector3d position_rate = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_rate = Eigen::Vector3d::Zero();
+  Eigen::Vector3d quaternion_vector_rate = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();
+};
+// (end - start) / dt per group; dt > 0 [s].
+RateGroups MeanRates(const KinematicSample& start, const KinematicSample& end, double dt);
+
+struct DockingRewardInputs {
+  Eigen::Matrix<double, 6, 1> action = Eigen::Matrix<double, 6, 1>::Zero();  // u in [-1, 1]^6
+  double position_error = 0.0;   // sigma [m]
+  double attitude_error = 0.0;   // delta [rad], >= 0
+  double time_in_episode = 0.0;  // t [s]
+  double episode_duration = 1.0; // T_episode [s], > 0
+  Eigen::Vector3d slosh_force = Eigen::Vector3d::Zero();   // step mean [N, body]
+  Eigen::Vector3d slosh_torque = Eigen::Vector3d::Zero();  // step mean [N m, body]
+  bool tracking = false;         // RL-MPC: add eq. 16's tracking terms
+  RateGroups agent;              // the agent's step-mean rates (tracking only)
+  RateGroups reference;          // the reference's step-mean rates (tracking only)
+};
+
+// Each term as it enters the reward (penalties negative, bonuses positive); total is their
+// sum, the step's reward. The tracking terms are 0 when tracking is off.
+struct DockingRewardTerms {
+  double control = 0.0;
+  double attitude = 0.0;
+  double position = 0.0;
+  double slosh_force = 0.0;
+  double slosh_torque = 0.0;
+  double tracking_position_rate = 0.0;
+  double tracking_velocity_rate = 0.0;
+  double tracking_quaternion_rate = 0.0;
+  double tracking_angular_acceleration = 0.0;
+  double total = 0.0;
+};
+
+// k(t) = k0 (1 + t / T) [1/unit of the error].
+double SigmoidSteepness(double k0, double time_in_episode, double episode_duration);
+// Psi / (1 + exp(k e)), evaluated without overflow for any k e.
+double SigmoidBonus(double bonus, double steepness, double error);
+
+// Eq. 15 (and eq. 16 when inputs.tracking). NaN inputs give a NaN total (the task checks its
+// state for NaN before it asks for a reward).
+DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& weights,
+                                        const DockingRewardInputs& inputs);
+
+// Number of values WriteDockingRewardTerms writes: the nine terms, not the total (which is
+// the step's reward itself).
+constexpr int kDockingRewardTermCount = 9;
+// "reward_control", "reward_attitude", "reward_position", "reward_slosh_force",
+// "reward_slosh_torque", "reward_tracking_position_rate", "reward_tracking_velocity_rate",
+// "reward_tracking_quaternion_rate", "reward_tracking_angular_acceleration" (the task's
+// info names, in the struct's order).
+const std::vector<std::string>& DockingRewardTermNames();
+// Writes the nine terms in DockingRewardTermNames() order to out[0..8].
+void WriteDockingRewardTerms(const DockingRewardTerms& terms, double* out);
+
+}  // namespace sloshdock::tasks

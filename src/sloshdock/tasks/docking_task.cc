@@ -1,0 +1,410 @@
+#include "sloshdock/tasks/docking_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/common/state_archive.h"
+#include "sloshdock/dynamics/attitude/attitude_kinematics.h"
+#include "sloshdock/dynamics/tanker/tanker_config.h"
+#include "sloshdock/dynamics/tanker/tanker_step.h"
+
+namespace sloshdock::tasks {
+
+namespace {
+
+constexpr double kDegree = M_PI / 180.0;
+constexpr int kBaseObservation = 25;   // up to and including the slosh loads
+constexpr int kPendulumObservation = 6;
+constexpr int kMpcObservation = 21;
+
+// Info values besides the reward terms, in this order after "success", "outcome" and the
+// reward terms.
+const std::vector<std::string>& MetricInfoNames() {
+  static const std::vector<std::string> names = {
+      "position_error",      "lateral_misalignment", "closing_speed", "lateral_speed",
+      "attitude_error_deg",  "rate_deg_s",           "impulse",       "control_effort",
+      "slosh_force_norm",    "violation",            "fill",          "planner_iterations"};
+  return names;
+}
+
+bool UsesMpc(DockingTaskKind kind) { return kind != DockingTaskKind::kStandalone; }
+
+}  // namespace
+
+const char* TaskName(DockingTaskKind kind) {
+  switch (kind) {
+    case DockingTaskKind::kStandalone: return "docking";
+    case DockingTaskKind::kMpcGuided: return "docking_mpc";
+    case DockingTaskKind::kResidual: return "docking_residual";
+  }
+  return "docking";
+}
+
+const char* ToString(TaskMode mode) { return mode == TaskMode::kTrain ? "train" : "test"; }
+
+void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
+  if (s.fill != 0.0) RequireInOpenRange("task.fill", s.fill, 0.0, 1.0);
+  RequireInOpenRange("task.fill_min", s.fill_min, 0.0, 1.0);
+  RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
+  if (!(s.fill_max < 1.0)) ThrowOutOfRange("task.fill_max", s.fill_max, "[task.fill_min, 1)");
+  RequireInRange("task.train_time_limit", s.train_time_limit, 1.0, 1e6);
+  RequireInRange("task.test_time_limit", s.test_time_limit, 1.0, 1e6);
+  RequireInRange("task.residual_fraction", s.residual_fraction, 0.0, 1.0);
+  ValidateDockingScenarioSpec(s.scenario);
+  mpc::ValidateMpcSpec(s.mpc);
+  mpc::ValidateAttitudeTrackerSpec(s.attitude);
+  ValidateDockingRewardWeights(s.reward);
+  // The vehicle is validated by BuildTankerModel (with the episode's fill).
+  dynamics::TankerSpec probe = s.tanker;
+  probe.slosh.fill = s.fill != 0.0 ? s.fill : s.fill_min;
+  dynamics::BuildTankerModel(probe);
+}
+
+void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s) {
+  if (root.Has("task")) {
+    const ConfigNode n = root.Child("task");
+    std::string mode = ToString(s->mode);
+    n.ReadChoice("mode", {"train", "test"}, &mode);
+    s->mode = mode == "train" ? TaskMode::kTrain : TaskMode::kTest;
+    n.Read("fill", &s->fill);
+    n.Read("fill_min", &s->fill_min);
+    n.Read("fill_max", &s->fill_max);
+    n.Read("train_time_limit", &s->train_time_limit);
+    n.Read("test_time_limit", &s->test_time_limit);
+    n.Read("observe_slosh_loads", &s->observe_slosh_loads);
+    n.Read("observe_pendulum", &s->observe_pendulum);
+    n.Read("residual_fraction", &s->residual_fraction);
+  }
+  dynamics::ReadTankerSpec(root, &s->tanker);
+  dynamics::ReadDockingScenarioSpec(root, &s->scenario);
+  mpc::ReadMpcSpec(root, &s->mpc);
+  mpc::ReadAttitudeTrackerSpec(root, &s->attitude);
+  ReadDockingRewardWeights(root, &s->reward);
+  ValidateDockingTaskSpec(*s);
+}
+
+std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "# " << TaskName(s.kind) << " task, resolved\n"
+      << "task:\n"
+      << "  mode: " << ToString(s.mode) << "\n"
+      << "  fill: " << s.fill << "\n"
+      << "  fill_min: " << s.fill_min << "\n"
+      << "  fill_max: " << s.fill_max << "\n"
+      << "  train_time_limit: " << s.train_time_limit << "\n"
+      << "  test_time_limit: " << s.test_time_limit << "\n"
+      << "  observe_slosh_loads: " << (s.observe_slosh_loads ? "true" : "false") << "\n"
+      << "  observe_pendulum: " << (s.observe_pendulum ? "true" : "false") << "\n"
+      << "  residual_fraction: " << s.residual_fraction << "\n";
+  return out.str() + dynamics::TankerSpecToYaml(s.tanker) +
+         dynamics::DockingScenarioSpecToYaml(s.scenario) + mpc::MpcSpecToYaml(s.mpc, s.attitude) +
+         DockingRewardWeightsToYaml(s.reward);
+}
+
+DockingTask::DockingTask(const DockingTaskSpec& spec)
+    : spec_(spec),
+      attitude_reference_(spec.attitude),
+      monitor_(spec.scenario, 0.0, 1.0, 1.0) {
+  ValidateDockingTaskSpec(spec_);
+  time_limit_ = spec_.mode == TaskMode::kTrain ? spec_.train_time_limit : spec_.test_time_limit;
+  scenario_ = spec_.scenario;
+  scenario_.time_limit = time_limit_;
+  const double dt = spec_.tanker.integrator.control_step;
+  max_episode_steps_ = static_cast<int>(std::ceil(time_limit_ / dt - 1e-9));
+
+  // Spaces and names.
+  observation_dim_ = kBaseObservation + (spec_.observe_pendulum ? kPendulumObservation : 0) +
+                     (UsesMpc(spec_.kind) ? kMpcObservation : 0);
+  const double inf = std::numeric_limits<double>::infinity();
+  observation_space_.low = Eigen::VectorXd::Constant(observation_dim_, -inf);
+  observation_space_.high = Eigen::VectorXd::Constant(observation_dim_, inf);
+  action_space_.low = Eigen::VectorXd::Constant(6, -1.0);
+  action_space_.high = Eigen::VectorXd::Constant(6, 1.0);
+  info_names_ = {"success", "outcome"};
+  for (const std::string& term : DockingRewardTermNames()) info_names_.push_back(term);
+  for (const std::string& metric : MetricInfoNames()) info_names_.push_back(metric);
+
+  // A model and controller exist from the start (for the fixed fill or the lowest one).
+  BuildForFill(spec_.fill != 0.0 ? spec_.fill : spec_.fill_min);
+}
+
+void DockingTask::BuildForFill(double fill) {
+  dynamics::TankerSpec vehicle = spec_.tanker;
+  vehicle.slosh.fill = fill;
+  fill_ = fill;
+  controller_.reset();
+  model_ = std::make_unique<dynamics::TankerModel>(dynamics::BuildTankerModel(vehicle));
+  monitor_ = dynamics::DockingMonitor(scenario_, model_->orbit.mean_motion,
+                                      model_->spec.integrator.control_step, time_limit_);
+  if (UsesMpc(spec_.kind)) {
+    controller_ = std::make_unique<mpc::MpcDockingController>(spec_.mpc, spec_.attitude, scenario_,
+                                                              *model_);
+  }
+}
+
+int DockingTask::InfoIndex(const std::string& info_name) const {
+  const auto it = std::find(info_names_.begin(), info_names_.end(), info_name);
+  SLOSHDOCK_ASSERT(it != info_names_.end(), "unknown docking info name");
+  return static_cast<int>(it - info_names_.begin());
+}
+
+void DockingTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXd> observation) {
+  SLOSHDOCK_ASSERT(observation.size() == observation_dim_, "docking observation size");
+  if (seed.has_value()) rng_ = Rng(*seed);
+  // The start state first (as `sloshdock dock` draws it), then the fill.
+  const dynamics::TankerState start =
+      dynamics::SampleDockingInitialState(scenario_, model_->orbit.mean_motion, &rng_);
+  const double fill = spec_.fill != 0.0 ? spec_.fill : rng_.Uniform(spec_.fill_min, spec_.fill_max);
+  BuildForFill(fill);
+  state_ = start;
+  step_output_ = dynamics::TankerStepOutput();
+  previous_action_.setZero();
+  elapsed_steps_ = 0;
+  episode_running_ = true;
+  monitor_.Reset(state_);
+  attitude_reference_ = mpc::AttitudeReference(spec_.attitude);
+  PrepareReference();
+  WriteObservation(observation);
+}
+
+void DockingTask::PrepareReference() {
+  planner_iterations_ = 0;
+  if (!controller_) return;
+  const bool replan = controller_->planner().ReplanDue(state_.time);
+  const long iterations_before = controller_->planner().stats().total_iterations;
+  mpc_wrench_ = controller_->Act(state_);
+  planner_iterations_ = static_cast<int>(controller_->planner().stats().total_iterations - iterations_before);
+  if (replan) {
+    const Eigen::Quaterniond q_dock = dynamics::DockingAttitude();
+    const Eigen::Vector3d theta = mpc::AttitudeErrorVector(q_dock, state_.q_rsw_body);
+    const Eigen::Vector3d w_rel = dynamics::BodyRateRelativeToRsw(
+        state_.q_rsw_body.toRotationMatrix(), state_.w_body, model_->orbit.mean_motion);
+    attitude_reference_.Plan(state_.time, theta, w_rel);
+  }
+}
+
+StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
+                              Eigen::Ref<Eigen::VectorXd> observation,
+                              Eigen::Ref<Eigen::VectorXd> info) {
+  SLOSHDOCK_ASSERT(action.size() == 6, "docking action must have 6 entries");
+  SLOSHDOCK_ASSERT(observation.size() == observation_dim_, "docking observation size");
+  SLOSHDOCK_ASSERT(info.size() == static_cast<Eigen::Index>(info_names_.size()), "docking info size");
+  SLOSHDOCK_ASSERT(episode_running_, "docking Step() before Reset() or after the episode ended");
+  for (int i = 0; i < 6; ++i) {
+    if (std::isnan(action[i])) {
+      throw InputError("action[" + std::to_string(i) + "] of task '" + name() + "' is NaN");
+    }
+  }
+  const dynamics::TankerModel& model = *model_;
+  const double dt = model.spec.integrator.control_step;
+  const double n = model.orbit.mean_motion;
+  const Eigen::Quaterniond q_dock = dynamics::DockingAttitude();
+
+  // Action -> wrench. Residual: the MPC-only wrench plus the bounded correction; the control
+  // penalty is on the whole applied wrench, normalised (it pays for every newton).
+  const Eigen::Matrix<double, 6, 1> a = action.cwiseMax(-1.0).cwiseMin(1.0);
+  const dynamics::TankerWrench& limits = model.thrusters.wrench_limit;
+  dynamics::TankerWrench command;
+  Eigen::Matrix<double, 6, 1> normalised_command;
+  if (spec_.kind == DockingTaskKind::kResidual) {
+    command = mpc_wrench_ + spec_.residual_fraction * dynamics::TankerWrenchFromAction(model, a);
+    normalised_command = command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0);
+  } else {
+    command = dynamics::TankerWrenchFromAction(model, a);
+    normalised_command = a;
+  }
+
+  // Reference over the step (the plan valid now, at the step's two ends).
+  const KinematicSample agent_before = AgentKinematics(state_, q_dock, n);
+  mpc::Vector6 s_hat_before = mpc::Vector6::Zero(), s_hat_after = mpc::Vector6::Zero(), unused;
+  mpc::AttitudeReferenceSample attitude_before, attitude_after;
+  if (controller_) {
+    controller_->planner().Reference(state_.time, &s_hat_before, &unused);
+    controller_->planner().Reference(state_.time + dt, &s_hat_after, &unused);
+    attitude_reference_.Evaluate(state_.time, &attitude_before);
+    attitude_reference_.Evaluate(state_.time + dt, &attitude_after);
+  }
+
+  // Physics and the judgement.
+  dynamics::StepTanker(model, command, &state_, &step_output_);
+  ++elapsed_steps_;
+  const dynamics::DockingOutcome outcome = monitor_.Update(state_, step_output_);
+  const dynamics::DockingErrors& errors = monitor_.last_errors();
+
+  // Reward (eq. 15, and eq. 16 for the MPC kinds) on the new state.
+  DockingRewardInputs inputs;
+  inputs.action = normalised_command;
+  inputs.position_error = errors.position;
+  inputs.attitude_error = errors.attitude;
+  inputs.time_in_episode = monitor_.metrics().elapsed_time;
+  inputs.episode_duration = time_limit_;
+  inputs.slosh_force = step_output_.slosh_mean.force_body;
+  inputs.slosh_torque = step_output_.slosh_mean.torque_body;
+  if (controller_) {
+    inputs.tracking = true;
+    inputs.agent = MeanRates(agent_before, AgentKinematics(state_, q_dock, n), dt);
+    inputs.reference = MeanRates(ReferenceKinematics(s_hat_before, attitude_before),
+                                 ReferenceKinematics(s_hat_after, attitude_after), dt);
+  }
+  DockingRewardTerms terms = ComputeDockingReward(spec_.reward, inputs);
+  if (outcome == dynamics::DockingOutcome::kNonFinite) terms = DockingRewardTerms();
+
+  StepOutcome result;
+  result.reward = terms.total;
+  result.terminated = dynamics::IsTerminal(outcome);
+  result.truncated = outcome == dynamics::DockingOutcome::kTimeLimit;
+  previous_action_ = a;
+  if (result.terminated || result.truncated) {
+    episode_running_ = false;
+    planner_iterations_ = 0;
+  } else {
+    PrepareReference();
+  }
+
+  // Info, then the observation for the next step.
+  int i = 0;
+  info[i++] = outcome == dynamics::DockingOutcome::kDocked ? 1.0 : 0.0;
+  info[i++] = static_cast<double>(outcome);
+  WriteDockingRewardTerms(terms, info.data() + i);
+  i += kDockingRewardTermCount;
+  info[i++] = errors.position;
+  info[i++] = errors.lateral_misalignment;
+  info[i++] = errors.closing_speed;
+  info[i++] = errors.lateral_speed;
+  info[i++] = errors.attitude / kDegree;
+  info[i++] = errors.rate / kDegree;
+  info[i++] = step_output_.pwm.impulse;
+  info[i++] = monitor_.metrics().control_effort;
+  info[i++] = step_output_.slosh_mean.force_body.norm();
+  info[i++] = monitor_.last_violation().Max();
+  info[i++] = fill_;
+  info[i++] = planner_iterations_;
+  WriteObservation(observation);
+  return result;
+}
+
+void DockingTask::WriteObservation(Eigen::Ref<Eigen::VectorXd> o) const {
+  const dynamics::TankerModel& model = *model_;
+  const Eigen::Quaterniond q_dock = dynamics::DockingAttitude();
+  const Eigen::Matrix3d c_rsw_body = state_.q_rsw_body.toRotationMatrix();
+  const Eigen::Vector3d theta = mpc::AttitudeErrorVector(q_dock, state_.q_rsw_body);
+  int i = 0;
+  o.segment<3>(i) = state_.r_rsw - dynamics::DockedPosition(scenario_);
+  i += 3;
+  o.segment<3>(i) = state_.v_rsw;
+  i += 3;
+  o.segment<3>(i) = theta;
+  i += 3;
+  o.segment<3>(i) = dynamics::BodyRateRelativeToRsw(c_rsw_body, state_.w_body, model.orbit.mean_motion);
+  i += 3;
+  o[i++] = fill_;
+  o.segment<6>(i) = previous_action_;
+  i += 6;
+  if (spec_.observe_slosh_loads) {
+    o.segment<3>(i) = step_output_.slosh_mean.force_body;
+    o.segment<3>(i + 3) = step_output_.slosh_mean.torque_body;
+  } else {
+    o.segment<6>(i).setZero();
+  }
+  i += 6;
+  if (spec_.observe_pendulum) {
+    o.segment<3>(i) = state_.pendulum_direction_body;
+    o.segment<3>(i + 3) = dynamics::PendulumRelativeRate(state_);
+    i += 6;
+  }
+  if (controller_) {
+    mpc::Vector6 s_hat, s_hat_dot;
+    controller_->planner().Reference(state_.time, &s_hat, &s_hat_dot);
+    mpc::AttitudeReferenceSample attitude;
+    attitude_reference_.Evaluate(state_.time, &attitude);
+    o.segment<3>(i) = state_.r_rsw - s_hat.head<3>();
+    o.segment<3>(i + 3) = state_.v_rsw - s_hat.tail<3>();
+    o.segment<3>(i + 6) = theta - attitude.theta;
+    o.segment<3>(i + 9) = c_rsw_body.transpose() * s_hat_dot.tail<3>();
+    o.segment<3>(i + 12) = attitude.theta;
+    o.segment<6>(i + 15) = mpc_wrench_.cwiseQuotient(model.thrusters.wrench_limit);
+    i += kMpcObservation;
+  }
+  SLOSHDOCK_ASSERT(i == observation_dim_, "docking observation layout");
+}
+
+namespace {
+constexpr char kStateTagPrefix[] = "docking-task-state:";
+}
+
+std::string DockingTask::SaveState() const {
+  StateWriter out(std::string(kStateTagPrefix) + name());
+  out.String(rng_.SaveState());
+  out.Value(fill_);
+  out.Value(state_.time);
+  out.Matrix(state_.r_rsw);
+  out.Matrix(state_.v_rsw);
+  out.Quaternion(state_.q_rsw_body);
+  out.Matrix(state_.w_body);
+  out.Matrix(state_.pendulum_direction_body);
+  out.Matrix(state_.pendulum_rate_body);
+  out.Matrix(step_output_.slosh_mean.force_body);
+  out.Matrix(step_output_.slosh_mean.torque_body);
+  out.Value(step_output_.pwm.impulse);
+  out.Matrix(previous_action_);
+  out.Matrix(mpc_wrench_);
+  out.Value(planner_iterations_);
+  out.Value(elapsed_steps_);
+  out.Value(episode_running_);
+  monitor_.Save(&out);
+  attitude_reference_.Save(&out);
+  out.Value(controller_ != nullptr);
+  if (controller_) controller_->Save(&out);
+  return out.bytes();
+}
+
+void DockingTask::LoadState(const std::string& bytes) {
+  // Load into a fresh task and move it in, so that a bad string leaves this one unchanged.
+  DockingTask loaded(spec_);
+  StateReader in(bytes, std::string(kStateTagPrefix) + name());
+  Rng rng(0);
+  try {
+    rng.LoadState(in.String("random generator"));
+  } catch (const InputError&) {
+    in.Fail("bad random generator state");
+  }
+  const double fill = in.Value<double>("fill");
+  if (!(fill > 0.0 && fill < 1.0)) in.Fail("fill out of range");
+  loaded.BuildForFill(fill);
+  loaded.rng_ = rng;
+  dynamics::TankerState& s = loaded.state_;
+  s.time = in.Value<double>("time");
+  in.Matrix("position", &s.r_rsw);
+  in.Matrix("velocity", &s.v_rsw);
+  s.q_rsw_body = in.Quaternion("attitude");
+  in.Matrix("body rate", &s.w_body);
+  in.Matrix("pendulum direction", &s.pendulum_direction_body);
+  in.Matrix("pendulum rate", &s.pendulum_rate_body);
+  in.Matrix("slosh force", &loaded.step_output_.slosh_mean.force_body);
+  in.Matrix("slosh torque", &loaded.step_output_.slosh_mean.torque_body);
+  loaded.step_output_.pwm.impulse = in.Value<double>("impulse");
+  in.Matrix("previous action", &loaded.previous_action_);
+  in.Matrix("mpc wrench", &loaded.mpc_wrench_);
+  loaded.planner_iterations_ = in.Value<int>("planner iterations");
+  loaded.elapsed_steps_ = in.Value<int>("step count");
+  loaded.episode_running_ = in.Value<bool>("running");
+  loaded.monitor_.Load(&in);
+  loaded.attitude_reference_.Load(&in);
+  const bool has_controller = in.Value<bool>("controller flag");
+  if (has_controller != (loaded.controller_ != nullptr)) in.Fail("controller presence differs");
+  if (loaded.controller_) loaded.controller_->Load(&in);
+  in.Finish();
+  *this = std::move(loaded);
+}
+
+std::unique_ptr<Task> DockingTask::Clone() const {
+  auto copy = std::make_unique<DockingTask>(spec_);
+  copy->LoadState(SaveState());
+  return copy;
+}
+
+}  // namespace sloshdock::tasks

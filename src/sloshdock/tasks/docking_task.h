@@ -1,0 +1,162 @@
+// The 6-DOF docking tasks of the paper (sections IV.C and V), behind the Task interface:
+//
+//   docking           standalone RL: the agent commands the normalised body wrench through the
+//                     thruster PWM; reward eq. 15 (Table IV weights).
+//   docking_mpc       RL-MPC: the same vehicle, with the MPC planner re-planned from the
+//                     current state every mpc.replan_period providing the reference s_hat(t),
+//                     s_hat'(t) (and an attitude reference, mpc/attitude_reference.h); reward
+//                     eq. 16; the observation adds the tracking error and the reference's
+//                     feed-forward.
+//   docking_residual  beyond the paper: the MPC-only controller's wrench plus the agent's
+//                     bounded correction (residual_fraction of each axis limit); reward eq. 16.
+//
+// Each control step (1 s): action -> wrench -> StepTanker (coupled slosh, PWM) -> the
+// DockingMonitor's judgement (contact, zone, keep-out, time limit; PHYSICS.md 5) -> reward ->
+// observation. An episode starts from the random state of PHYSICS.md 5 drawn from the task's
+// generator (Rng(seed) then SampleDockingInitialState, exactly as `sloshdock dock` draws it, so
+// every controller flies the same episode for a seed), then the fill: task.fill when it is
+// set, else uniform in [fill_min, fill_max].
+//
+// Observation (all in SI units; the RL layer normalises it by running mean and std):
+//   [0, 3)   dry-CoM position error to the docked position [m, RSW]
+//   [3, 6)   velocity relative to RSW [m/s, RSW] (the docking state is at rest up to the
+//            small closing speed)
+//   [6, 9)   attitude error: rotation vector of q_e = q_dock^-1 (x) q [rad, body]
+//   [9, 12)  body rate relative to RSW [rad/s, body]
+//   12       fill fraction [-]
+//   [13, 19) previous action [-]
+//   [19, 25) slosh force and torque of the last step [N, N m, body] (observe_slosh_loads; what
+//            a tanker can estimate from its accelerometers and its commanded thrust)
+//   then     the pendulum's direction and relative rate [-, rad/s, body] (observe_pendulum,
+//            off by default: a real tanker cannot measure them)
+//   then, for docking_mpc and docking_residual:
+//            tracking error to the reference: r - r_hat, v - v_hat [m, m/s, RSW] (6), and
+//            theta - theta_hat [rad, body] (3); feed-forward: the reference's acceleration
+//            [m/s^2, body] (3), its attitude theta_hat [rad, body] (3), and the MPC-only
+//            controller's wrench for this step, normalised [-] (6).
+//
+// Info: "success", "outcome" (the DockingOutcome as a number, ToString for its name), the
+// nine reward terms of docking_reward.h, the contact metrics, the step impulse, the running
+// control effort, the slosh force magnitude, the largest constraint violation, the fill, and
+// the planner's iterations in this step (0 for docking).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sloshdock/common/config_node.h"
+#include "sloshdock/common/rng.h"
+#include "sloshdock/dynamics/docking/docking_monitor.h"
+#include "sloshdock/dynamics/tanker/tanker_model.h"
+#include "sloshdock/mpc/attitude_reference.h"
+#include "sloshdock/mpc/mpc_docking_controller.h"
+#include "sloshdock/tasks/docking_reward.h"
+#include "sloshdock/tasks/task.h"
+
+namespace sloshdock::tasks {
+
+enum class DockingTaskKind {
+  kStandalone,  // "docking"
+  kMpcGuided,   // "docking_mpc"
+  kResidual,    // "docking_residual"
+};
+const char* TaskName(DockingTaskKind kind);
+
+// Episode length: training 5000 s, tests 10000 s (PHYSICS.md 5).
+enum class TaskMode { kTrain, kTest };
+const char* ToString(TaskMode mode);
+
+struct DockingTaskSpec {
+  DockingTaskKind kind = DockingTaskKind::kStandalone;
+  TaskMode mode = TaskMode::kTrain;
+  dynamics::TankerSpec tanker;            // vehicle; tank.fill is replaced by the episode's fill
+  dynamics::DockingScenarioSpec scenario; // its time_limit is replaced by the mode's
+  mpc::MpcSpec mpc;                       // planner (docking_mpc, docking_residual)
+  mpc::AttitudeTrackerSpec attitude;      // MPC-only attitude loop and the attitude reference
+  DockingRewardWeights reward;
+  double fill = 0.0;                      // fixed fill in (0, 1); 0 = drawn per episode [-]
+  double fill_min = 0.1;                  // per-episode fill range [-]
+  double fill_max = 0.9;
+  double train_time_limit = 5000.0;       // [s]
+  double test_time_limit = 10000.0;       // [s]
+  bool observe_slosh_loads = true;        // last step's slosh force and torque in the observation
+  bool observe_pendulum = false;          // the pendulum's true state in the observation
+  double residual_fraction = 0.25;        // docking_residual: correction bound per axis [-]
+};
+
+// Reads the sections of a docking task file (task, orbit, tanker, tank, thrusters, simulation,
+// scenario, mpc, attitude, reward) into `spec` and validates it; InputError names the field.
+// Does not check for unknown keys (the caller does, with RequireAllKeysUsed).
+void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* spec);
+void ValidateDockingTaskSpec(const DockingTaskSpec& spec);
+// The whole resolved spec as YAML (itself a valid task file).
+std::string DockingTaskSpecToYaml(const DockingTaskSpec& spec);
+
+class DockingTask : public Task {
+ public:
+  // Validates the spec (InputError naming the field).
+  explicit DockingTask(const DockingTaskSpec& spec);
+
+  std::string name() const override { return TaskName(spec_.kind); }
+  const BoxSpace& observation_space() const override { return observation_space_; }
+  const BoxSpace& action_space() const override { return action_space_; }
+  const std::vector<std::string>& info_names() const override { return info_names_; }
+  int max_episode_steps() const override { return max_episode_steps_; }
+
+  void Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXd> observation) override;
+  StepOutcome Step(const Eigen::Ref<const Eigen::VectorXd>& action,
+                   Eigen::Ref<Eigen::VectorXd> observation,
+                   Eigen::Ref<Eigen::VectorXd> info) override;
+  std::string SaveState() const override;
+  void LoadState(const std::string& state) override;
+  std::unique_ptr<Task> Clone() const override;
+  std::string ConfigYaml() const override { return DockingTaskSpecToYaml(spec_); }
+
+  const DockingTaskSpec& spec() const { return spec_; }
+  const dynamics::TankerModel& model() const { return *model_; }
+  const dynamics::TankerState& state() const { return state_; }
+  double fill() const { return fill_; }
+  // The episode's judgement so far (the final metrics once Step reported an end).
+  const dynamics::DockingEpisodeMetrics& metrics() const { return monitor_.metrics(); }
+  const dynamics::TankerStepOutput& last_step_output() const { return step_output_; }
+  const dynamics::DockingMonitor& monitor() const { return monitor_; }
+  // The planner (docking_mpc, docking_residual; null for docking).
+  const mpc::MpcDockingController* controller() const { return controller_.get(); }
+  // Index of an info value by name (asserts that it exists).
+  int InfoIndex(const std::string& info_name) const;
+
+ private:
+  // (Re)builds the model for `fill` and, for the MPC kinds, a fresh controller on it.
+  void BuildForFill(double fill);
+  // MPC kinds: re-plans when due (translation and attitude reference) and caches the MPC-only
+  // wrench for the coming step.
+  void PrepareReference();
+  void WriteObservation(Eigen::Ref<Eigen::VectorXd> observation) const;
+
+  DockingTaskSpec spec_;
+  dynamics::DockingScenarioSpec scenario_;  // with the mode's time limit
+  double time_limit_ = 0.0;
+  int max_episode_steps_ = 0;
+  BoxSpace observation_space_;
+  BoxSpace action_space_;
+  std::vector<std::string> info_names_;
+  int observation_dim_ = 0;
+
+  // Episode state.
+  Rng rng_{0};
+  double fill_ = 0.0;
+  std::unique_ptr<dynamics::TankerModel> model_;  // stable address: the controller refers to it
+  std::unique_ptr<mpc::MpcDockingController> controller_;
+  mpc::AttitudeReference attitude_reference_;
+  dynamics::DockingMonitor monitor_;
+  dynamics::TankerState state_;
+  dynamics::TankerStepOutput step_output_;
+  Eigen::Matrix<double, 6, 1> previous_action_ = Eigen::Matrix<double, 6, 1>::Zero();
+  dynamics::TankerWrench mpc_wrench_ = dynamics::TankerWrench::Zero();  // for the coming step
+  int planner_iterations_ = 0;  // QP iterations of the last PrepareReference
+  int elapsed_steps_ = 0;
+  bool episode_running_ = false;
+};
+
+}  // namespace sloshdock::tasks

@@ -1,0 +1,79 @@
+#include "sloshdock/tasks/planar_lab_reward.h"
+
+#include <cmath>
+#include <string>
+
+#include "sloshdock/common/error.h"
+
+namespace sloshdock::tasks {
+
+namespace {
+
+// Largest k0 accepted: beyond it the sigmoid is a step at the tolerance scale of 1 mm / 0.06 deg.
+constexpr double kMaxSharpness = 1e3;
+
+// Psi / (1 + exp(k e)) written so that a large k e underflows to 0 instead of overflowing.
+double Sigmoid(double psi, double k, double error) {
+  const double z = k * error;
+  if (z > 0.0) {
+    const double e = std::exp(-z);
+    return psi * e / (1.0 + e);
+  }
+  return psi / (1.0 + std::exp(z));
+}
+
+}  // namespace
+
+void ValidatePlanarRewardSpec(const PlanarRewardSpec& s) {
+  const char* axis[3] = {"[0]", "[1]", "[2]"};
+  for (int i = 0; i < 3; ++i) {
+    RequireNonNegative(std::string("reward.control_weights") + axis[i], s.control_weights(i));
+    RequireNonNegative(std::string("reward.tracking_weights") + axis[i], s.tracking_weights(i));
+  }
+  RequireNonNegative("reward.psi_rotation", s.psi_rotation);
+  RequireNonNegative("reward.psi_position", s.psi_position);
+  RequireInOpenRange("reward.k0_rotation", s.k0_rotation, 0.0, kMaxSharpness);
+  RequireInOpenRange("reward.k0_position", s.k0_position, 0.0, kMaxSharpness);
+}
+
+void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* s) {
+  if (root.Has("reward")) {
+    const ConfigNode n = root.Child("reward");
+    n.Read("control_weights", &s->control_weights);
+    n.Read("psi_rotation", &s->psi_rotation);
+    n.Read("psi_position", &s->psi_position);
+    n.Read("k0_rotation", &s->k0_rotation);
+    n.Read("k0_position", &s->k0_position);
+    n.Read("tracking_weights", &s->tracking_weights);
+  }
+  ValidatePlanarRewardSpec(*s);
+}
+
+double PlanarSharpness(double k0, double t, double episode_duration) {
+  return k0 * (1.0 + t / episode_duration);
+}
+
+PlanarRewardTerms PlanarReward(const PlanarRewardSpec& spec, const Eigen::Vector3d& action,
+                               double rotation_error, double position_error, double t,
+                               double episode_duration) {
+  PlanarRewardTerms terms;
+  terms.control = -(spec.control_weights.cwiseProduct(action.cwiseAbs2())).sum();
+  terms.rotation = Sigmoid(spec.psi_rotation,
+                           PlanarSharpness(spec.k0_rotation, t, episode_duration), rotation_error);
+  terms.position = Sigmoid(spec.psi_position,
+                           PlanarSharpness(spec.k0_position, t, episode_duration), position_error);
+  terms.total = terms.control + terms.rotation + terms.position;
+  return terms;
+}
+
+double PlanarTrackingTerm(const PlanarRewardSpec& spec, const dynamics::PlanarVector& reference_rate,
+                          const dynamics::PlanarVector& agent_rate) {
+  const dynamics::PlanarVector e = reference_rate - agent_rate;
+  const double position_rate = e(0) * e(0) + e(1) * e(1);  // (xdot, ydot)
+  const double velocity_rate = e(3) * e(3) + e(4) * e(4);  // (xddot, yddot)
+  const double attitude_rates = e(2) * e(2) + e(5) * e(5); // (thetadot, thetaddot)
+  return -(spec.tracking_weights(0) * position_rate + spec.tracking_weights(1) * velocity_rate +
+           spec.tracking_weights(2) * attitude_rates);
+}
+
+}  // namespace sloshdock::tasks

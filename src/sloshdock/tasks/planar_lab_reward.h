@@ -1,0 +1,76 @@
+// Rewards of the planar lab tasks (PHYSICS.md 8; paper eqs. 15 and 16 without the slosh terms,
+// Table II weights):
+//
+//   planar_lab      r = -||u||^2_P + Psi1 / (1 + exp(k_rot(t) delta)) + Psi2 / (1 + exp(k_pos(t) sigma))
+//   planar_lab_mpc  r = (the same) - ||x_hat' - x'||^2_M
+//
+// u: the normalised action in [-1, 1]^3 (after clipping); P = diag(10, 10, 10).
+// delta: rotation error |wrap(theta)| [rad]; sigma: position error sqrt(x^2 + y^2) [m]; both of
+// the true state at the end of the step. Psi1 = 100 (rotation), Psi2 = 10 (position).
+// k(t) = k0 (1 + t / T_episode), t the time at the end of the step [s], T_episode the episode
+// length [s]. The paper gives no k0; the defaults (k0_rotation = 4 /rad, k0_position = 3 /m) make
+// k0 times the largest start error (45 deg = 0.785 rad, 1 m) about 3: there the sigmoid still has
+// 4.5 % (rotation 2.4: 8 %) of its largest slope, so the agent is paid for moving towards the
+// target from anywhere in the start region, while near the target the term pays k/4 Psi per unit
+// error, and doubles its sharpness by the episode's end, so that holding the pose inside the
+// stability thresholds (5 deg, 0.05 m) is rewarded more and more precisely as the episode goes on.
+// With k0 = 3 /m, a 0.05 m error already costs 0.37 of the 5 at the start and 0.74 at the end.
+//
+// Tracking term (eq. 16), the mapping of M = diag(1, 10, 5) onto the planar state (the PHYSICS.md 8
+// assumption): the derivative of x = [x, y, theta, vx, vy, omega] has three groups,
+//   position rate   (xdot, ydot)          [m/s]      weight M1 = 1
+//   velocity rate   (xddot, yddot)        [m/s^2]    weight M2 = 10
+//   attitude rates  (thetadot, thetaddot) [rad/s, rad/s^2]  weight M3 = 5
+// and ||e||^2_M = M1 |e_pos|^2 + M2 |e_vel|^2 + M3 |e_att|^2. Both derivatives are the mean over
+// the control step dt: the agent's (x(t + dt) - x(t)) / dt on the true state, the reference's
+// (x_hat(t + dt) - x_hat(t)) / dt on the MPC plan valid during the step. The mean derivative is
+// what one control step can change and is not affected by the thrust's pulse shape inside it.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "sloshdock/common/config_node.h"
+#include "sloshdock/dynamics/planar/planar_platform.h"
+
+namespace sloshdock::tasks {
+
+struct PlanarRewardSpec {
+  Eigen::Vector3d control_weights{10.0, 10.0, 10.0};  // diagonal of P on the normalised action [-]
+  double psi_rotation = 100.0;     // Psi1, weight of the rotation sigmoid [-]
+  double psi_position = 10.0;      // Psi2, weight of the position sigmoid [-]
+  double k0_rotation = 4.0;        // k0 of the rotation sigmoid [1/rad]
+  double k0_position = 3.0;        // k0 of the position sigmoid [1/m]
+  // Diagonal of M on the groups (position rate, velocity rate, attitude rates) [SI-1 squared].
+  Eigen::Vector3d tracking_weights{1.0, 10.0, 5.0};
+};
+
+// Throws InputError naming the field ("reward.k0_position") with its value and range.
+void ValidatePlanarRewardSpec(const PlanarRewardSpec& spec);
+// Reads the `reward` section of `root` when present (keys = the field names; the weight
+// vectors as 3-element lists) and validates.
+void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* spec);
+
+// The reward terms of one step; total = control + rotation + position + tracking.
+struct PlanarRewardTerms {
+  double control = 0.0;    // -||u||^2_P
+  double rotation = 0.0;   // Psi1 / (1 + exp(k_rot delta))
+  double position = 0.0;   // Psi2 / (1 + exp(k_pos sigma))
+  double tracking = 0.0;   // -||x_hat' - x'||^2_M (0 for planar_lab)
+  double total = 0.0;
+};
+
+// k(t) = k0 (1 + t / episode_duration).
+double PlanarSharpness(double k0, double t, double episode_duration);
+
+// Eq. 15 terms. action: clipped, normalised [-]; rotation_error [rad] >= 0; position_error
+// [m] >= 0; t: time at the end of the step [s]; episode_duration [s].
+PlanarRewardTerms PlanarReward(const PlanarRewardSpec& spec, const Eigen::Vector3d& action,
+                               double rotation_error, double position_error, double t,
+                               double episode_duration);
+
+// The tracking term -||reference_rate - agent_rate||^2_M for mean derivatives of the state
+// [m/s, m/s, rad/s, m/s^2, m/s^2, rad/s^2] (the grouping of the header comment).
+double PlanarTrackingTerm(const PlanarRewardSpec& spec, const dynamics::PlanarVector& reference_rate,
+                          const dynamics::PlanarVector& agent_rate);
+
+}  // namespace sloshdock::tasks

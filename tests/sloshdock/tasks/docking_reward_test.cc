@@ -1,0 +1,309 @@
+// The docking rewards (paper eqs. 15 and 16, PHYSICS.md section 8): every term against a hand
+// computation on a fixed state, the growing sigmoid steepness, the tracking terms and the
+// step-mean rates they compare, the weights' validation and their YAML round trip.
+#include "sloshdock/tasks/docking_reward.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/attitude/attitude_kinematics.h"
+#include "sloshdock/dynamics/docking/docking_scenario.h"
+#include "sloshdock/math/rotation.h"
+#include "sloshdock/mpc/attitude_reference.h"
+
+namespace sloshdock::tasks {
+namespace {
+
+// A fixed mid-episode state with every term non-zero.
+DockingRewardInputs FixedInputs() {
+  DockingRewardInputs in;
+  in.action << 0.5, -0.2, 0.0, 1.0, -1.0, 0.3;
+  in.attitude_error = 0.2;      // [rad]
+  in.position_error = 40.0;     // [m]
+  in.time_in_episode = 1000.0;  // [s]
+  in.episode_duration = 5000.0; // [s]
+  in.slosh_force = Eigen::Vector3d(0.3, -0.4, 0.0);   // [N]
+  in.slosh_torque = Eigen::Vector3d(0.1, 0.2, -0.2);  // [N m]
+  in.tracking = true;
+  in.reference.position_rate = Eigen::Vector3d(0.05, 0.02, -0.01);
+  in.agent.position_rate = in.reference.position_rate - Eigen::Vector3d(0.01, 0.0, -0.02);
+  in.reference.velocity_rate = Eigen::Vector3d(1e-3, 0.0, 0.0);
+  in.agent.velocity_rate = in.reference.velocity_rate - Eigen::Vector3d(1e-3, 2e-3, 0.0);
+  in.reference.quaternion_vector_rate = Eigen::Vector3d(-0.001, 0.002, 0.0);
+  in.agent.quaternion_vector_rate = in.reference.quaternion_vector_rate - Eigen::Vector3d(0.003, 0.0, 0.004);
+  in.reference.angular_acceleration = Eigen::Vector3d(0.0, 1e-4, 0.0);
+  in.agent.angular_acceleration = in.reference.angular_acceleration - Eigen::Vector3d(2e-4, 0.0, 0.0);
+  return in;
+}
+
+TEST(DockingReward, EveryTermEqualsTheHandComputation) {
+  const DockingRewardWeights weights;  // Table IV, k0 = 5 / rad and 0.03 / m
+  const DockingRewardTerms t = ComputeDockingReward(weights, FixedInputs());
+  // -10 (0.25 + 0.04 + 0 + 1 + 1 + 0.09)
+  EXPECT_NEAR(t.control, -23.8, 1e-12);
+  // k = 5 (1 + 1000 / 5000) = 6, 100 / (1 + exp(6 * 0.2)) = 100 / (1 + 3.3201169227365472)
+  EXPECT_NEAR(t.attitude, 23.14752165009823, 1e-12);
+  // k = 0.03 * 1.2 = 0.036, 10 / (1 + exp(0.036 * 40)) = 10 / (1 + 4.2206958170950950)
+  EXPECT_NEAR(t.position, 1.915453485614675, 1e-12);
+  // -5 (0.09 + 0.16), -10 (0.01 + 0.04 + 0.04)
+  EXPECT_NEAR(t.slosh_force, -1.25, 1e-12);
+  EXPECT_NEAR(t.slosh_torque, -0.9, 1e-12);
+  // -1 (1e-4 + 4e-4), -10 (1e-6 + 4e-6), -5 (9e-6 + 16e-6), -50 (4e-8)
+  EXPECT_NEAR(t.tracking_position_rate, -5e-4, 1e-15);
+  EXPECT_NEAR(t.tracking_velocity_rate, -5e-5, 1e-16);
+  EXPECT_NEAR(t.tracking_quaternion_rate, -1.25e-4, 1e-16);
+  EXPECT_NEAR(t.tracking_angular_acceleration, -2e-6, 1e-18);
+  const double total = -23.8 + 23.14752165009823 + 1.915453485614675 - 1.25 - 0.9 - 5e-4 - 5e-5 -
+                       1.25e-4 - 2e-6;
+  EXPECT_NEAR(t.total, total, 1e-12);
+
+  // Standalone RL (eq. 15): the same state without tracking drops exactly the four terms.
+  DockingRewardInputs standalone = FixedInputs();
+  standalone.tracking = false;
+  const DockingRewardTerms s = ComputeDockingReward(weights, standalone);
+  EXPECT_EQ(s.tracking_position_rate, 0.0);
+  EXPECT_EQ(s.tracking_velocity_rate, 0.0);
+  EXPECT_EQ(s.tracking_quaternion_rate, 0.0);
+  EXPECT_EQ(s.tracking_angular_acceleration, 0.0);
+  EXPECT_NEAR(s.total, -23.8 + 23.14752165009823 + 1.915453485614675 - 1.25 - 0.9, 1e-12);
+
+  // Non-uniform P: each action component has its own weight.
+  DockingRewardWeights uneven = weights;
+  uneven.action << 1.0, 2.0, 3.0, 4.0, 5.0, 6.0;
+  // -(0.25 + 2 * 0.04 + 0 + 4 + 5 + 6 * 0.09)
+  EXPECT_NEAR(ComputeDockingReward(uneven, FixedInputs()).control, -9.87, 1e-12);
+}
+
+TEST(DockingReward, SteepnessGrowsThroughTheEpisode) {
+  EXPECT_DOUBLE_EQ(SigmoidSteepness(5.0, 0.0, 5000.0), 5.0);
+  EXPECT_DOUBLE_EQ(SigmoidSteepness(5.0, 2500.0, 5000.0), 7.5);
+  EXPECT_DOUBLE_EQ(SigmoidSteepness(5.0, 5000.0, 5000.0), 10.0);
+  // The same error earns less later (the sigmoid sharpens); a zero error always earns Psi / 2.
+  const DockingRewardWeights weights;
+  DockingRewardInputs in;
+  in.episode_duration = 5000.0;
+  in.attitude_error = 0.2;
+  in.position_error = 40.0;
+  double previous_attitude = 1e300, previous_position = 1e300;
+  for (double t : {0.0, 1000.0, 2500.0, 4999.0}) {
+    in.time_in_episode = t;
+    const DockingRewardTerms terms = ComputeDockingReward(weights, in);
+    EXPECT_LT(terms.attitude, previous_attitude);
+    EXPECT_LT(terms.position, previous_position);
+    previous_attitude = terms.attitude;
+    previous_position = terms.position;
+  }
+  // At t = 0: 100 / (1 + e^1) and at t = T: 100 / (1 + e^2).
+  in.time_in_episode = 0.0;
+  EXPECT_NEAR(ComputeDockingReward(weights, in).attitude, 26.894142136999513, 1e-12);
+  in.time_in_episode = 5000.0;
+  EXPECT_NEAR(ComputeDockingReward(weights, in).attitude, 11.920292202211755, 1e-12);
+  in.attitude_error = 0.0;
+  in.position_error = 0.0;
+  const DockingRewardTerms at_goal = ComputeDockingReward(weights, in);
+  EXPECT_DOUBLE_EQ(at_goal.attitude, 50.0);
+  EXPECT_DOUBLE_EQ(at_goal.position, 5.0);
+  // Far errors give a bonus that vanishes without overflow.
+  EXPECT_EQ(SigmoidBonus(10.0, 0.06, 1e6), 0.0);
+  EXPECT_GT(SigmoidBonus(10.0, 0.03, 117.0), 0.25);  // the farthest start still sees the bonus
+}
+
+TEST(DockingReward, TrackingTermsVanishWhenTheAgentFollowsTheReference) {
+  DockingRewardInputs in = FixedInputs();
+  in.agent = in.reference;
+  const DockingRewardTerms t = ComputeDockingReward(DockingRewardWeights(), in);
+  EXPECT_EQ(t.tracking_position_rate, 0.0);
+  EXPECT_EQ(t.tracking_velocity_rate, 0.0);
+  EXPECT_EQ(t.tracking_quaternion_rate, 0.0);
+  EXPECT_EQ(t.tracking_angular_acceleration, 0.0);
+  // And each group is penalised on its own: a deviation in one group moves only its term.
+  in.agent.angular_acceleration.x() += 1e-3;
+  const DockingRewardTerms one = ComputeDockingReward(DockingRewardWeights(), in);
+  EXPECT_EQ(one.tracking_position_rate, 0.0);
+  EXPECT_EQ(one.tracking_quaternion_rate, 0.0);
+  EXPECT_NEAR(one.tracking_angular_acceleration, -50.0 * 1e-6, 1e-18);
+}
+
+TEST(DockingReward, MeanRatesAreStepDifferences) {
+  KinematicSample a, b;
+  a.position = Eigen::Vector3d(10.0, -50.0, 2.0);
+  b.position = Eigen::Vector3d(10.2, -49.0, 2.0);
+  a.velocity = Eigen::Vector3d(0.02, 0.1, 0.0);
+  b.velocity = Eigen::Vector3d(0.02, 0.1, -0.01);
+  a.quaternion_vector = Eigen::Vector3d(0.1, 0.0, 0.0);
+  b.quaternion_vector = Eigen::Vector3d(0.09, 0.01, 0.0);
+  a.relative_rate = Eigen::Vector3d(0.0, 0.0, 0.002);
+  b.relative_rate = Eigen::Vector3d(0.001, 0.0, 0.0);
+  const RateGroups r = MeanRates(a, b, 10.0);
+  EXPECT_LT((r.position_rate - Eigen::Vector3d(0.02, 0.1, 0.0)).norm(), 1e-15);
+  EXPECT_LT((r.velocity_rate - Eigen::Vector3d(0.0, 0.0, -1e-3)).norm(), 1e-17);
+  EXPECT_LT((r.quaternion_vector_rate - Eigen::Vector3d(-1e-3, 1e-3, 0.0)).norm(), 1e-17);
+  EXPECT_LT((r.angular_acceleration - Eigen::Vector3d(1e-4, 0.0, -2e-4)).norm(), 1e-18);
+}
+
+TEST(DockingReward, ReferenceStepMeansAreMeansOfTheExactDerivatives) {
+  // The attitude reference's step mean (two samples) equals the time average of its analytic
+  // derivative over the step (Simpson quadrature on a fine grid): the mapping of eq. 16.
+  mpc::AttitudeReference attitude{mpc::AttitudeTrackerSpec()};
+  attitude.Plan(0.0, Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(0.004, 0.0, -0.003));
+  mpc::Vector6 s_hat = mpc::Vector6::Zero();
+  const double t0 = 4.0, dt = 1.0;
+  const RateGroups mean = MeanRates(ReferenceKinematics(s_hat, attitude.Evaluate(t0)),
+                                    ReferenceKinematics(s_hat, attitude.Evaluate(t0 + dt)), dt);
+  const int n = 200;
+  Eigen::Vector3d qvec_rate = Eigen::Vector3d::Zero(), accel = Eigen::Vector3d::Zero();
+  for (int i = 0; i <= n; ++i) {
+    const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    const mpc::AttitudeReferenceSample s = attitude.Evaluate(t0 + dt * i / n);
+    qvec_rate += w * s.quaternion_vector_rate;
+    accel += w * s.theta_ddot;
+  }
+  qvec_rate /= 3.0 * n;
+  accel /= 3.0 * n;
+  EXPECT_LT((mean.quaternion_vector_rate - qvec_rate).norm(), 1e-12);
+  EXPECT_LT((mean.angular_acceleration - accel).norm(), 1e-12);
+}
+
+TEST(DockingReward, KinematicSamplesFollowTheFrameConventions) {
+  const double n = 1.0831e-3;
+  const Eigen::Quaterniond q_ref = dynamics::DockingAttitude();
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.0, 0.6, 0.8);
+  dynamics::TankerState state;
+  state.r_rsw = Eigen::Vector3d(5.0, -40.0, 1.0);
+  state.v_rsw = Eigen::Vector3d(0.0, 0.03, 0.0);
+  state.q_rsw_body = q_ref * math::QuatFromAxisAngle(axis, 0.1);
+  // Holding the attitude in RSW plus a small relative spin about body x.
+  state.w_body = dynamics::RswHoldingRate(state.q_rsw_body, n) + Eigen::Vector3d(1e-3, 0.0, 0.0);
+  const KinematicSample s = AgentKinematics(state, q_ref, n);
+  EXPECT_EQ(s.position, state.r_rsw);
+  EXPECT_EQ(s.velocity, state.v_rsw);
+  EXPECT_LT((s.quaternion_vector - std::sin(0.05) * axis).norm(), 1e-15);
+  EXPECT_LT((s.relative_rate - Eigen::Vector3d(1e-3, 0.0, 0.0)).norm(), 1e-15);
+  // The reference side: position and velocity from s_hat, w_rel from theta_hat'.
+  mpc::Vector6 s_hat;
+  s_hat << 1.0, 2.0, 3.0, 0.1, 0.2, 0.3;
+  mpc::AttitudeReferenceSample a;
+  a.quaternion_vector = Eigen::Vector3d(0.01, 0.02, 0.03);
+  a.theta_dot = Eigen::Vector3d(-1e-3, 0.0, 2e-3);
+  const KinematicSample r = ReferenceKinematics(s_hat, a);
+  EXPECT_EQ(r.position, Eigen::Vector3d(1.0, 2.0, 3.0));
+  EXPECT_EQ(r.velocity, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(r.quaternion_vector, a.quaternion_vector);
+  EXPECT_EQ(r.relative_rate, a.theta_dot);
+}
+
+TEST(DockingReward, TermNamesMatchTheWrittenOrder) {
+  const std::vector<std::string>& names = DockingRewardTermNames();
+  ASSERT_EQ(static_cast<int>(names.size()), kDockingRewardTermCount);
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  for (const std::string& name : names) EXPECT_EQ(name.rfind("reward_", 0), 0u) << name;
+  const DockingRewardTerms t = ComputeDockingReward(DockingRewardWeights(), FixedInputs());
+  double out[kDockingRewardTermCount];
+  WriteDockingRewardTerms(t, out);
+  const double expected[] = {t.control, t.attitude, t.position, t.slosh_force, t.slosh_torque,
+                             t.tracking_position_rate, t.tracking_velocity_rate,
+                             t.tracking_quaternion_rate, t.tracking_angular_acceleration};
+  const char* expected_names[] = {"reward_control", "reward_attitude", "reward_position",
+                                  "reward_slosh_force", "reward_slosh_torque",
+                                  "reward_tracking_position_rate", "reward_tracking_velocity_rate",
+                                  "reward_tracking_quaternion_rate",
+                                  "reward_tracking_angular_acceleration"};
+  double sum = 0.0;
+  for (int i = 0; i < kDockingRewardTermCount; ++i) {
+    EXPECT_EQ(out[i], expected[i]) << i;
+    EXPECT_EQ(names[i], expected_names[i]);
+    sum += out[i];
+  }
+  EXPECT_NEAR(sum, t.total, 1e-12);
+}
+
+// The InputError message of ValidateDockingRewardWeights for `weights`, or "" if valid.
+std::string ValidationMessage(const DockingRewardWeights& weights) {
+  try {
+    ValidateDockingRewardWeights(weights);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DockingReward, ValidationNamesTheFieldAndTheRange) {
+  EXPECT_EQ(ValidationMessage(DockingRewardWeights()), "");
+  DockingRewardWeights w;
+  w.action(3) = -1.0;
+  EXPECT_EQ(ValidationMessage(w), "field 'reward.action[3]' = -1 is out of range: allowed >= 0");
+  w = DockingRewardWeights();
+  w.attitude_steepness = 0.0;
+  EXPECT_EQ(ValidationMessage(w), "field 'reward.attitude_steepness' = 0 is out of range: allowed > 0");
+  w = DockingRewardWeights();
+  w.position_steepness = -0.1;
+  EXPECT_NE(ValidationMessage(w).find("reward.position_steepness"), std::string::npos);
+  w = DockingRewardWeights();
+  w.slosh_torque = std::nan("");
+  EXPECT_EQ(ValidationMessage(w), "field 'reward.slosh_torque' = nan is out of range: allowed >= 0");
+  w = DockingRewardWeights();
+  w.tracking_angular_acceleration = -50.0;
+  EXPECT_NE(ValidationMessage(w).find("reward.tracking_angular_acceleration"), std::string::npos);
+  w = DockingRewardWeights();
+  w.attitude_bonus = -100.0;
+  EXPECT_NE(ValidationMessage(w).find("reward.attitude_bonus"), std::string::npos);
+}
+
+TEST(DockingReward, YamlRoundTripsEveryField) {
+  DockingRewardWeights w;
+  w.action << 1.0 / 3.0, 2.5, 0.0, 1e-7, 10.0, 7.25;
+  w.attitude_bonus = 90.1;
+  w.position_bonus = 0.1 + 0.2;
+  w.attitude_steepness = 4.75;
+  w.position_steepness = 0.0375;
+  w.slosh_force = 2.0 / 7.0;
+  w.slosh_torque = 11.0;
+  w.tracking_position_rate = 1.5;
+  w.tracking_velocity_rate = 9.0;
+  w.tracking_quaternion_rate = 6.0;
+  w.tracking_angular_acceleration = 49.5;
+  const std::string yaml = DockingRewardWeightsToYaml(w);
+  const ConfigNode root = ConfigNode::Parse(yaml, "test");
+  DockingRewardWeights back;
+  ReadDockingRewardWeights(root, &back);
+  root.RequireAllKeysUsed();
+  EXPECT_EQ(back.action, w.action);
+  EXPECT_EQ(back.attitude_bonus, w.attitude_bonus);
+  EXPECT_EQ(back.position_bonus, w.position_bonus);
+  EXPECT_EQ(back.attitude_steepness, w.attitude_steepness);
+  EXPECT_EQ(back.position_steepness, w.position_steepness);
+  EXPECT_EQ(back.slosh_force, w.slosh_force);
+  EXPECT_EQ(back.slosh_torque, w.slosh_torque);
+  EXPECT_EQ(back.tracking_position_rate, w.tracking_position_rate);
+  EXPECT_EQ(back.tracking_velocity_rate, w.tracking_velocity_rate);
+  EXPECT_EQ(back.tracking_quaternion_rate, w.tracking_quaternion_rate);
+  EXPECT_EQ(back.tracking_angular_acceleration, w.tracking_angular_acceleration);
+  EXPECT_EQ(DockingRewardWeightsToYaml(back), yaml);
+}
+
+TEST(DockingReward, ConfigReadingKeepsDefaultsAndRejectsBadValues) {
+  // Absent section: Table IV defaults.
+  DockingRewardWeights w;
+  ReadDockingRewardWeights(ConfigNode::Parse("other: 1\n", "test"), &w);
+  EXPECT_EQ(w.action, (Eigen::Matrix<double, 6, 1>::Constant(10.0)));
+  EXPECT_EQ(w.slosh_force, 5.0);
+  // Partial section: only the given keys change.
+  ReadDockingRewardWeights(ConfigNode::Parse("reward:\n  slosh_force: 2\n", "test"), &w);
+  EXPECT_EQ(w.slosh_force, 2.0);
+  EXPECT_EQ(w.slosh_torque, 10.0);
+  // A wrong-length action and an out-of-range value name their field.
+  try {
+    ReadDockingRewardWeights(ConfigNode::Parse("reward:\n  action: [1, 2, 3]\n", "test"), &w);
+    ADD_FAILURE() << "no error for a 3-entry action";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("reward.action"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ReadDockingRewardWeights(ConfigNode::Parse("reward:\n  position_steepness: 0\n", "test"), &w),
+               InputError);
+}
+
+}  // namespace
+}  // namespace sloshdock::tasks

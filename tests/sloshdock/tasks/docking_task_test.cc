@@ -1,0 +1,256 @@
+// The three docking tasks (issue 8, acceptance 4): determinism from the seed, bit-identical
+// save/load mid-episode, no allocation in Step(), the same start as `sloshdock dock`, the
+// residual's MPC base wrench, the reward terms in info, and one-line errors for bad configs.
+#include "sloshdock/tasks/docking_task.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "allocation_counter.h"
+#include "sloshdock/common/error.h"
+#include "sloshdock/tasks/task_registry.h"
+
+namespace sloshdock::tasks {
+namespace {
+
+using ::testing::HasSubstr;
+
+const DockingTaskKind kKinds[] = {DockingTaskKind::kStandalone, DockingTaskKind::kMpcGuided,
+                                  DockingTaskKind::kResidual};
+
+DockingTaskSpec SpecOf(DockingTaskKind kind) {
+  DockingTaskSpec spec;
+  spec.kind = kind;
+  return spec;
+}
+
+// A fixed, state-dependent action sequence (so that episodes differ when states differ).
+Eigen::VectorXd ActionAt(int k, const Eigen::VectorXd& observation) {
+  Eigen::VectorXd a(6);
+  for (int i = 0; i < 6; ++i) a[i] = std::sin(0.37 * k + i) * 0.8 - 0.01 * observation[i % 3];
+  return a;
+}
+
+struct Trace {
+  std::vector<Eigen::VectorXd> observations, infos;
+  std::vector<double> rewards;
+  bool ended = false;
+};
+
+Trace RunSteps(Task* task, int steps, std::optional<std::uint64_t> seed, bool reset = true) {
+  Trace t;
+  // Without a reset the first action sees a zero observation (the same for every copy).
+  Eigen::VectorXd obs = Eigen::VectorXd::Zero(task->observation_space().dim());
+  Eigen::VectorXd info(task->info_names().size());
+  if (reset) task->Reset(seed, obs);
+  for (int k = 0; k < steps; ++k) {
+    const StepOutcome o = task->Step(ActionAt(k, obs), obs, info);
+    t.observations.push_back(obs);
+    t.infos.push_back(info);
+    t.rewards.push_back(o.reward);
+    if (o.terminated || o.truncated) {
+      t.ended = true;
+      break;
+    }
+  }
+  return t;
+}
+
+void ExpectIdentical(const Trace& a, const Trace& b) {
+  ASSERT_EQ(a.rewards.size(), b.rewards.size());
+  for (std::size_t k = 0; k < a.rewards.size(); ++k) {
+    EXPECT_EQ(a.rewards[k], b.rewards[k]) << "step " << k;
+    EXPECT_EQ(a.observations[k], b.observations[k]) << "step " << k;
+    EXPECT_EQ(a.infos[k], b.infos[k]) << "step " << k;
+  }
+}
+
+TEST(DockingTask, NamesSpacesAndInfo) {
+  for (DockingTaskKind kind : kKinds) {
+    DockingTask task(SpecOf(kind));
+    EXPECT_EQ(task.name(), TaskName(kind));
+    EXPECT_EQ(task.action_space().dim(), 6);
+    EXPECT_EQ(task.observation_space().dim(), kind == DockingTaskKind::kStandalone ? 25 : 46);
+    EXPECT_EQ(task.max_episode_steps(), 5000);  // training: 5000 s at 1 s
+    EXPECT_EQ(task.info_names()[0], "success");
+    EXPECT_EQ(task.info_names()[2], "reward_control");
+    EXPECT_GE(task.InfoIndex("reward_tracking_angular_acceleration"), 0);
+  }
+  DockingTaskSpec test = SpecOf(DockingTaskKind::kStandalone);
+  test.mode = TaskMode::kTest;
+  test.observe_pendulum = true;
+  DockingTask task(test);
+  EXPECT_EQ(task.max_episode_steps(), 10000);
+  EXPECT_EQ(task.observation_space().dim(), 31);
+}
+
+TEST(DockingTask, SameSeedSameEpisodeAndTheDockCommandsStart) {
+  for (DockingTaskKind kind : kKinds) {
+    DockingTask a(SpecOf(kind)), b(SpecOf(kind));
+    const Trace ta = RunSteps(&a, 40, 1234), tb = RunSteps(&b, 40, 1234);
+    ExpectIdentical(ta, tb);
+    // Another seed gives another episode.
+    DockingTask c(SpecOf(kind));
+    const Trace tc = RunSteps(&c, 1, 1235);
+    EXPECT_NE(tc.observations[0], ta.observations[0]);
+  }
+  // The start is the one `sloshdock dock` draws for the seed, and a fixed fill is kept.
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kStandalone);
+  spec.fill = 0.3;
+  DockingTask task(spec);
+  Eigen::VectorXd obs(task.observation_space().dim());
+  task.Reset(77, obs);
+  Rng rng(77);
+  const dynamics::TankerState start =
+      dynamics::SampleDockingInitialState(task.spec().scenario, task.model().orbit.mean_motion, &rng);
+  EXPECT_EQ(task.state().r_rsw, start.r_rsw);
+  EXPECT_EQ(task.state().w_body, start.w_body);
+  EXPECT_EQ(task.fill(), 0.3);
+  EXPECT_EQ(obs[12], 0.3);
+}
+
+TEST(DockingTask, FillIsDrawnPerEpisodeInItsRange) {
+  DockingTask task(SpecOf(DockingTaskKind::kStandalone));
+  Eigen::VectorXd obs(task.observation_space().dim());
+  double low = 1.0, high = 0.0;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    task.Reset(seed, obs);
+    low = std::min(low, task.fill());
+    high = std::max(high, task.fill());
+    EXPECT_NEAR(task.model().slosh.liquid_mass,
+                900.0 * task.fill() * 4.0 / 3.0 * M_PI * 0.125, 1e-9);
+  }
+  EXPECT_GE(low, 0.1);
+  EXPECT_LE(high, 0.9);
+  EXPECT_LT(low, 0.3);
+  EXPECT_GT(high, 0.7);
+}
+
+TEST(DockingTask, SaveAndLoadMidEpisodeContinueBitIdentically) {
+  for (DockingTaskKind kind : kKinds) {
+    DockingTask a(SpecOf(kind));
+    RunSteps(&a, 25, 99);
+    const std::string saved = a.SaveState();
+    DockingTask b(SpecOf(kind));
+    b.LoadState(saved);
+    EXPECT_EQ(b.SaveState(), saved);
+    const std::unique_ptr<Task> c = a.Clone();
+    const Trace ta = RunSteps(&a, 30, std::nullopt, false);
+    const Trace tb = RunSteps(&b, 30, std::nullopt, false);
+    const Trace tc = RunSteps(c.get(), 30, std::nullopt, false);
+    ExpectIdentical(ta, tb);
+    ExpectIdentical(ta, tc);
+  }
+}
+
+TEST(DockingTask, LoadStateRejectsOtherStrings) {
+  DockingTask task(SpecOf(DockingTaskKind::kMpcGuided));
+  const std::string saved = task.SaveState();
+  EXPECT_THROW(task.LoadState(""), InputError);
+  EXPECT_THROW(task.LoadState(saved.substr(0, saved.size() / 2)), InputError);
+  EXPECT_THROW(task.LoadState(saved + "x"), InputError);
+  DockingTask standalone(SpecOf(DockingTaskKind::kStandalone));
+  EXPECT_THAT([&] { task.LoadState(standalone.SaveState()); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("docking_mpc")));
+  EXPECT_EQ(task.SaveState(), saved);  // unchanged by the failures
+}
+
+TEST(DockingTask, StepAllocatesNothing) {
+  for (DockingTaskKind kind : kKinds) {
+    DockingTask task(SpecOf(kind));
+    Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+    task.Reset(5, obs);
+    // Warm up past the first re-plans.
+    for (int k = 0; k < 5; ++k) task.Step(ActionAt(k, obs), obs, info);
+    const Eigen::VectorXd action = ActionAt(0, obs);
+    testing::StartCountingAllocations();
+    for (int k = 0; k < 20; ++k) task.Step(action, obs, info);
+    EXPECT_EQ(testing::StopCountingAllocations(), 0) << TaskName(kind);
+  }
+}
+
+TEST(DockingTask, RewardTermsAddUpToTheRewardAndTrackingOnlyWithMpc) {
+  for (DockingTaskKind kind : kKinds) {
+    DockingTask task(SpecOf(kind));
+    Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+    task.Reset(3, obs);
+    const StepOutcome o = task.Step(ActionAt(0, obs), obs, info);
+    double sum = 0.0;
+    for (int i = 0; i < kDockingRewardTermCount; ++i) sum += info[2 + i];
+    EXPECT_NEAR(sum, o.reward, 1e-9 * std::max(1.0, std::fabs(o.reward)));
+    const double tracking = info[task.InfoIndex("reward_tracking_velocity_rate")];
+    if (kind == DockingTaskKind::kStandalone) {
+      EXPECT_EQ(tracking, 0.0);
+    } else {
+      EXPECT_LT(tracking, 0.0);
+      // Re-planned after the second step (mpc.replan_period 2 s), not after the first.
+      EXPECT_EQ(info[task.InfoIndex("planner_iterations")], 0.0);
+      task.Step(ActionAt(1, obs), obs, info);
+      EXPECT_GT(info[task.InfoIndex("planner_iterations")], 0.0);
+    }
+    EXPECT_GT(info[task.InfoIndex("impulse")], 0.0);
+  }
+}
+
+TEST(DockingTask, ResidualWithZeroCorrectionFliesTheMpcOnlyController) {
+  // With a zero action the residual task applies exactly the MPC-only wrench: its episode is the
+  // one `sloshdock dock --controller mpc` flies, to contact.
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kResidual);
+  spec.fill = 0.5;
+  spec.mode = TaskMode::kTest;
+  DockingTask task(spec);
+  Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+  task.Reset(1003, obs);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  StepOutcome o;
+  do {
+    o = task.Step(zero, obs, info);
+  } while (!o.terminated && !o.truncated);
+  mpc::MpcDockingController controller(spec.mpc, spec.attitude, task.spec().scenario, task.model());
+  Rng rng(1003);
+  dynamics::DockingScenarioSpec scenario = spec.scenario;
+  scenario.time_limit = spec.test_time_limit;
+  const dynamics::TankerState start =
+      dynamics::SampleDockingInitialState(scenario, task.model().orbit.mean_motion, &rng);
+  const dynamics::DockingEpisodeResult mpc_only =
+      dynamics::RunDockingEpisode(task.model(), scenario, &controller, start, 1003, nullptr);
+  EXPECT_EQ(task.metrics().outcome, mpc_only.metrics.outcome);
+  EXPECT_EQ(task.metrics().steps, mpc_only.metrics.steps);
+  EXPECT_EQ(task.metrics().control_effort, mpc_only.metrics.control_effort);
+  EXPECT_EQ(task.metrics().outcome, dynamics::DockingOutcome::kDocked);
+  EXPECT_TRUE(o.terminated);
+  EXPECT_EQ(info[0], 1.0);  // success
+}
+
+TEST(DockingTask, BadConfigValuesNameTheField) {
+  const ConfigNode fill = ConfigNode::Parse("task:\n  fill: 1.2\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking", &fill); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.fill")));
+  const ConfigNode range = ConfigNode::Parse("task:\n  fill_min: 0.5\n  fill_max: 0.4\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking_mpc", &range); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.fill_max")));
+  const ConfigNode residual = ConfigNode::Parse("task:\n  residual_fraction: -0.1\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking_residual", &residual); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.residual_fraction")));
+  const ConfigNode unknown = ConfigNode::Parse("task:\n  fil: 0.3\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking", &unknown); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.fil")));
+  const ConfigNode weight = ConfigNode::Parse("reward:\n  slosh_force: -1\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking", &weight); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("reward.slosh_force")));
+  // The resolved YAML reads back to the same spec.
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kResidual);
+  spec.fill = 0.7;
+  spec.residual_fraction = 0.1;
+  const ConfigNode root = ConfigNode::Parse(DockingTaskSpecToYaml(spec), "resolved");
+  DockingTaskSpec back;
+  back.kind = DockingTaskKind::kResidual;
+  ReadDockingTaskSpec(root, &back);
+  EXPECT_NO_THROW(root.RequireAllKeysUsed());
+  EXPECT_EQ(DockingTaskSpecToYaml(back), DockingTaskSpecToYaml(spec));
+}
+
+}  // namespace
+}  // namespace sloshdock::tasks
