@@ -31,3 +31,6 @@ log_std_init: 0  # initial log standard deviation of the Gaussian policy (state-
 action_squash: clip  # map Gaussian samples to [-1, 1] by clipping or by tanh (with its log-det)
 checkpoint_every: 10  # iterations between checkpoints (and at the end)
 final_eval_episodes: 100  # deterministic evaluation episodes after training (0 = none)
+validation_every: 0  # environment steps between validations of the deterministic policy, logged in progress.csv (0 = none)
+validation_episodes: 10  # episodes per validation
+validation_seed: 777  # episode k of every validation starts from seed DeriveSeed(validation_seed, k)

@@ -30,3 +30,6 @@ checkpoint_replay_buffer: true  # store the replay buffer in checkpoints (needed
 checkpoint_every: 10000  # environment steps between checkpoints (and at the end)
 log_every: 1000  # environment steps between log rows
 final_eval_episodes: 100  # deterministic evaluation episodes after training (0 = none)
+validation_every: 0  # environment steps between validations of the deterministic policy, logged in progress.csv (0 = none)
+validation_episodes: 10  # episodes per validation
+validation_seed: 777  # episode k of every validation starts from seed DeriveSeed(validation_seed, k)

@@ -99,6 +99,20 @@ void VisitRunFields(Visitor& v, std::uint64_t* seed, std::int64_t* total_steps, 
         "worker threads of the vector env (results do not depend on it)");
 }
 
+// The periodic-validation fields every algorithm's run has (validation.h): how often, how many
+// episodes and from which seed.
+template <class Visitor>
+void VisitValidationFields(Visitor& v, std::int64_t* every, int* episodes, std::uint64_t* seed) {
+  v.Int("validation_every", every, 0, 1e12,
+        "environment steps between validations of the deterministic policy, logged in "
+        "progress.csv (0 = none)");
+  v.Int("validation_episodes", episodes, 1, 1e7, "episodes per validation");
+  std::int64_t seed_value = static_cast<std::int64_t>(*seed);
+  v.Int("validation_seed", &seed_value, 0, 9.0e15,
+        "episode k of every validation starts from seed DeriveSeed(validation_seed, k)");
+  *seed = static_cast<std::uint64_t>(seed_value);
+}
+
 // Loads an Args struct from a YAML file: defaults, then the file's keys (a top-level map of
 // field names); unknown keys and out-of-range values throw InputError.
 template <class Args>

@@ -6,6 +6,7 @@
 #include "sloshdock/common/error.h"
 #include "sloshdock/rl/checkpoint.h"
 #include "sloshdock/rl/policy_export.h"
+#include "sloshdock/rl/validation.h"
 #include "sloshdock/tasks/vector_env.h"
 
 namespace sloshdock::rl {
@@ -124,26 +125,14 @@ EvaluationResult EvaluatePolicy(const Policy& policy, const tasks::Task& prototy
                      std::to_string(prototype.observation_space().dim()) + ", action " +
                      std::to_string(prototype.action_space().dim()) + ")");
   }
-  if (episodes < 1) ThrowOutOfRange("episodes", episodes, "[1, inf)");
+  // The episode loop is the one of the training validation (validation.h).
+  const EpisodeBatch batch = RunDeterministicEpisodes(
+      [&policy](const Eigen::Ref<const Eigen::VectorXd>& observation,
+                Eigen::Ref<Eigen::VectorXd> action) { policy.Act(observation, action); },
+      prototype, episodes, seed);
   EvaluationResult result;
-  std::unique_ptr<tasks::Task> task = prototype.Clone();
-  Eigen::VectorXd observation(policy.observation_dim());
-  Eigen::VectorXd action(policy.action_dim());
-  Eigen::VectorXd info(static_cast<Eigen::Index>(task->info_names().size()));
-  for (int k = 0; k < episodes; ++k) {
-    task->Reset(tasks::DeriveSeed(seed, static_cast<std::uint64_t>(k)), observation);
-    double episode_return = 0.0;
-    int length = 0;
-    for (;;) {
-      policy.Act(observation, action);
-      const tasks::StepOutcome outcome = task->Step(action, observation, info);
-      episode_return += outcome.reward;
-      ++length;
-      if (outcome.terminated || outcome.truncated) break;
-    }
-    result.returns.push_back(episode_return);
-    result.lengths.push_back(length);
-  }
+  result.returns = batch.returns;
+  result.lengths = batch.lengths;
   const Eigen::Map<const Eigen::VectorXd> r(result.returns.data(), episodes);
   result.mean = r.mean();
   result.std = std::sqrt((r.array() - result.mean).square().mean());

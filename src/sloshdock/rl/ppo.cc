@@ -1,6 +1,7 @@
 // Proximal policy optimisation (paper eqs. 6-10), read top to bottom as CleanRL's
 // ppo_continuous_action: args -> setup (networks, optimiser, vector env) -> rollout -> GAE ->
-// minibatch epochs with the clipped surrogate -> logging, checkpoints and the policy export.
+// minibatch epochs with the clipped surrogate -> periodic validation, logging, checkpoints and
+// the policy export.
 //
 // Policy: u ~ N(mean(s), exp(log_std)) with a state-independent log_std; the task receives
 // clip(u, -1, 1) or tanh(u), scaled to its action bounds. The ratio of eq. 7 is taken on the
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -32,6 +34,7 @@
 #include "sloshdock/rl/running_normalizer.h"
 #include "sloshdock/rl/torch_runtime.h"
 #include "sloshdock/rl/train.h"
+#include "sloshdock/rl/validation.h"
 #include "sloshdock/tasks/vector_env.h"
 
 namespace sloshdock::rl {
@@ -137,11 +140,13 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   Eigen::VectorXd running_returns = Eigen::VectorXd::Zero(n_envs);  // for reward scaling
   Rng rng(tasks::DeriveSeed(args.seed, 2));
   EpisodeWindow episodes;
-  ProgressLog log(run.FilePath("progress.csv"),
-                  {"iteration", "steps", "episodes", "return_mean", "return_min", "return_max",
-                   "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction",
-                   "explained_variance", "epochs", "learning_rate", "steps_per_second",
-                   "wall_seconds"});
+  std::vector<std::string> columns = {"iteration", "steps", "episodes", "return_mean",
+                                      "return_min", "return_max", "policy_loss", "value_loss",
+                                      "entropy", "approx_kl", "clip_fraction",
+                                      "explained_variance", "epochs", "learning_rate"};
+  columns.insert(columns.end(), ValidationColumns().begin(), ValidationColumns().end());
+  columns.insert(columns.end(), {"steps_per_second", "wall_seconds"});
+  ProgressLog log(run.FilePath("progress.csv"), columns);
   std::int64_t iteration = 0;
   env.Reset();
 
@@ -226,6 +231,23 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
     observation_normalizer.Update(env.observations());
   }
   normalize_rows(env.observations(), &normalized);
+
+  // The deterministic policy as exported (the mean action through the normaliser, which it does
+  // not update), played by the validation episodes.
+  auto act_deterministic = [&](const Eigen::Ref<const Eigen::VectorXd>& observation,
+                               Eigen::Ref<Eigen::VectorXd> action) {
+    Eigen::VectorXd x = observation;
+    if (args.normalize_observations) observation_normalizer.Normalize(observation, x);
+    torch::InferenceMode inference;
+    torch::Tensor input = torch::empty({1, observation_dim});
+    float* in = input.data_ptr<float>();
+    for (int i = 0; i < observation_dim; ++i) in[i] = static_cast<float>(x[i]);
+    const torch::Tensor mean = agent.Mean(input);
+    for (int i = 0; i < action_dim; ++i) {
+      action[i] = ScaleAction(SquashAction(mean.data_ptr<float>()[i], tanh_squash), action_low[i],
+                              action_high[i]);
+    }
+  };
 
   tasks::RowMatrix env_actions(n_envs, action_dim);
   tasks::RowMatrix final_normalized(1, observation_dim);
@@ -386,7 +408,19 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
       if (!kl_stop) ++epochs_done;
     }
 
-    // ---- Log row: losses, KL, clip fraction, explained variance, speed.
+    // This iteration's time for its speed (rollout and update, not the validation below).
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                         iteration_start).count();
+
+    // ---- Validation every validation_every steps: the deterministic policy on fixed seeds.
+    std::optional<ValidationResult> validation;
+    if (ValidationDue((iteration - 1) * batch, iteration * batch, args.validation_every)) {
+      validation = Validate(act_deterministic, prototype, args.validation_episodes,
+                            args.validation_seed, iteration * batch);
+      if (options.progress) PrintValidation("ppo", *validation);
+    }
+
+    // ---- Log row: losses, KL, clip fraction, explained variance, validation, speed.
     double explained_variance;
     {
       torch::NoGradGuard no_grad;
@@ -397,16 +431,17 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double mb = minibatches > 0 ? minibatches : nan;
-    const auto now = std::chrono::steady_clock::now();
-    const double seconds = std::chrono::duration<double>(now - iteration_start).count();
     double mean, min, max;
     episodes.TakeWindow(&mean, &min, &max);
-    log.Append({static_cast<double>(iteration), static_cast<double>(iteration * batch),
-                static_cast<double>(episodes.total_episodes()), mean, min, max,
-                policy_loss_sum / mb, value_loss_sum / mb, entropy_sum / mb, kl_sum / mb,
-                clip_sum / mb, explained_variance, static_cast<double>(epochs_done),
-                agent.optimizer().learning_rate(), seconds > 0 ? batch / seconds : 0.0,
-                run.WallSeconds()});
+    std::vector<std::optional<double>> row = {
+        static_cast<double>(iteration), static_cast<double>(iteration * batch),
+        static_cast<double>(episodes.total_episodes()), mean, min, max, policy_loss_sum / mb,
+        value_loss_sum / mb, entropy_sum / mb, kl_sum / mb, clip_sum / mb, explained_variance,
+        static_cast<double>(epochs_done), agent.optimizer().learning_rate()};
+    const std::vector<std::optional<double>> validation_cells = ValidationCells(validation);
+    row.insert(row.end(), validation_cells.begin(), validation_cells.end());
+    row.insert(row.end(), {seconds > 0 ? batch / seconds : 0.0, run.WallSeconds()});
+    log.Append(row);
     if (options.progress) {
       std::fprintf(stderr,
                    "ppo  iteration %lld/%lld  step %lld  return %.1f (last 10)  kl %.2g  "

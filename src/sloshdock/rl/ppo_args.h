@@ -41,6 +41,9 @@ struct PpoArgs {
   std::string action_squash = "clip";
   int checkpoint_every = 10;
   int final_eval_episodes = 100;
+  std::int64_t validation_every = 0;
+  int validation_episodes = 10;
+  std::uint64_t validation_seed = 777;
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
@@ -78,6 +81,7 @@ struct PpoArgs {
           "iterations between checkpoints (and at the end)");
     v.Int("final_eval_episodes", &final_eval_episodes, 0, 1e7,
           "deterministic evaluation episodes after training (0 = none)");
+    VisitValidationFields(v, &validation_every, &validation_episodes, &validation_seed);
   }
 };
 

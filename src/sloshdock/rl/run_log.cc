@@ -20,11 +20,12 @@ ProgressLog::ProgressLog(std::string path, const std::vector<std::string>& colum
   text_ += '\n';
 }
 
-void ProgressLog::Append(const std::vector<double>& row) {
+void ProgressLog::Append(const std::vector<std::optional<double>>& row) {
   SLOSHDOCK_ASSERT(row.size() == columns_, "progress row width");
   fmt::memory_buffer line;
   for (std::size_t i = 0; i < row.size(); ++i) {
-    fmt::format_to(std::back_inserter(line), "{}{:.9g}", i ? "," : "", row[i]);
+    if (i) line.push_back(',');
+    if (row[i]) fmt::format_to(std::back_inserter(line), "{:.9g}", *row[i]);
   }
   text_.append(line.data(), line.size());
   text_ += '\n';

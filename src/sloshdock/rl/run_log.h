@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,12 +17,13 @@ namespace sloshdock::rl {
 
 // A CSV file rewritten atomically after every row, so that a killed run keeps every row it
 // logged; its text is also stored in checkpoints, so a resumed run continues the same file
-// without the rows logged after the checkpoint.
+// without the rows logged after the checkpoint. A cell without a value (std::nullopt, e.g. the
+// validation columns on a row where no validation ran) is written empty; NaN is written "nan".
 class ProgressLog {
  public:
   ProgressLog(std::string path, const std::vector<std::string>& columns);
   // Appends one row (same length as the columns) and rewrites the file.
-  void Append(const std::vector<double>& row);
+  void Append(const std::vector<std::optional<double>>& row);
   const std::string& text() const { return text_; }
   // Restores the text stored in a checkpoint (and rewrites the file).
   void Restore(const std::string& text);

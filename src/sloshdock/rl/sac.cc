@@ -1,6 +1,6 @@
 // Soft actor-critic (paper eqs. 11-14), read top to bottom as CleanRL's sac_continuous_action:
-// args -> setup (networks, optimisers, replay buffer, env) -> collect/update loop -> logging,
-// checkpoints and the policy export.
+// args -> setup (networks, optimisers, replay buffer, env) -> collect/update loop -> periodic
+// validation, logging, checkpoints and the policy export.
 //
 // Actor: a squashed Gaussian, a = tanh(u), u ~ N(mean(s), std(s)), with linear means and
 // softplus standard deviations (Table I). Critics: two Q networks evaluated as one ensemble, each
@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -31,6 +32,7 @@
 #include "sloshdock/rl/running_normalizer.h"
 #include "sloshdock/rl/torch_runtime.h"
 #include "sloshdock/rl/train.h"
+#include "sloshdock/rl/validation.h"
 #include "sloshdock/tasks/vector_env.h"
 
 namespace sloshdock::rl {
@@ -106,6 +108,21 @@ class SacAgent {
         (*actions)(n, i) = std::tanh(mean + std * rng.Normal());
       }
     }
+  }
+
+  // The deterministic squashed action tanh(mean) in [-1, 1] for one raw observation (what
+  // rl::Policy::Act gives before scaling); the normaliser is not updated.
+  void ActDeterministic(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                        Eigen::Ref<Eigen::VectorXd> squashed) const {
+    Eigen::VectorXd normalized = observation;
+    if (args_.normalize_observations) normalizer_.Normalize(observation, normalized);
+    torch::InferenceMode inference;
+    torch::Tensor input = torch::empty({1, observation_dim_});
+    for (int i = 0; i < observation_dim_; ++i) {
+      input.data_ptr<float>()[i] = static_cast<float>(normalized[i]);
+    }
+    const torch::Tensor output = actor_.Forward(input);
+    for (int i = 0; i < action_dim_; ++i) squashed[i] = std::tanh(output.data_ptr<float>()[i]);
   }
 
   // One gradient step of the critics, optionally of the actor and alpha, then the Polyak step.
@@ -330,10 +347,12 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
                       observation_dim, action_dim);
   Rng rng(tasks::DeriveSeed(args.seed, 2));
   EpisodeWindow episodes;
-  ProgressLog log(run.FilePath("progress.csv"),
-                  {"steps", "episodes", "return_mean", "return_min", "return_max", "critic_loss",
-                   "actor_loss", "alpha", "alpha_loss", "entropy", "q_mean", "steps_per_second",
-                   "wall_seconds"});
+  std::vector<std::string> columns = {"steps", "episodes", "return_mean", "return_min",
+                                      "return_max", "critic_loss", "actor_loss", "alpha",
+                                      "alpha_loss", "entropy", "q_mean"};
+  columns.insert(columns.end(), ValidationColumns().begin(), ValidationColumns().end());
+  columns.insert(columns.end(), {"steps_per_second", "wall_seconds"});
+  ProgressLog log(run.FilePath("progress.csv"), columns);
   std::int64_t steps = 0;
   std::int64_t updates = 0;
   env.Reset();
@@ -378,6 +397,15 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
                  agent.actor_parameters());
   };
 
+  // The deterministic policy as exported, played by the validation episodes.
+  auto act_deterministic = [&](const Eigen::Ref<const Eigen::VectorXd>& observation,
+                               Eigen::Ref<Eigen::VectorXd> action) {
+    agent.ActDeterministic(observation, action);
+    for (int i = 0; i < action_dim; ++i) {
+      action[i] = ScaleAction(action[i], action_low[i], action_high[i]);
+    }
+  };
+
   // ---- Collect and learn.
   tasks::RowMatrix observations = env.observations();
   tasks::RowMatrix squashed(args.num_envs, action_dim);
@@ -418,20 +446,32 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
       }
     }
 
-    // A log row (and progress line) every log_every steps and at the end.
-    if (steps >= next_log || steps >= args.total_steps) {
-      next_log += args.log_every;
+    // A log row (and progress line) every log_every steps, at each validation (every
+    // validation_every steps: the deterministic policy on fixed seeds) and at the end.
+    const bool validate = ValidationDue(steps - args.num_envs, steps, args.validation_every);
+    if (validate || steps >= next_log || steps >= args.total_steps) {
+      if (steps >= next_log) next_log += args.log_every;
       const auto now = std::chrono::steady_clock::now();
       const double interval = std::chrono::duration<double>(now - last_log_time).count();
       const double rate = interval > 0 ? (steps - steps_at_last_log) / interval : 0.0;
       steps_at_last_log = steps;
-      last_log_time = now;
+      std::optional<ValidationResult> validation;
+      if (validate) {
+        validation = Validate(act_deterministic, prototype, args.validation_episodes,
+                              args.validation_seed, steps);
+        if (options.progress) PrintValidation("sac", *validation);
+      }
+      last_log_time = std::chrono::steady_clock::now();  // the rate leaves validations out
       double mean, min, max;
       episodes.TakeWindow(&mean, &min, &max);
-      log.Append({static_cast<double>(steps), static_cast<double>(episodes.total_episodes()), mean,
-                  min, max, agent.last_critic_loss(), agent.last_actor_loss(), agent.alpha(),
-                  agent.last_alpha_loss(), agent.last_entropy(), agent.last_q_mean(), rate,
-                  run.WallSeconds()});
+      std::vector<std::optional<double>> row = {
+          static_cast<double>(steps), static_cast<double>(episodes.total_episodes()), mean, min,
+          max, agent.last_critic_loss(), agent.last_actor_loss(), agent.alpha(),
+          agent.last_alpha_loss(), agent.last_entropy(), agent.last_q_mean()};
+      const std::vector<std::optional<double>> validation_cells = ValidationCells(validation);
+      row.insert(row.end(), validation_cells.begin(), validation_cells.end());
+      row.insert(row.end(), {rate, run.WallSeconds()});
+      log.Append(row);
       if (options.progress) {
         std::fprintf(stderr,
                      "sac  step %lld/%lld  return %.1f (last 10)  critic %.3g  alpha %.3g  "

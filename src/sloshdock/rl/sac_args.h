@@ -41,6 +41,9 @@ struct SacArgs {
   std::int64_t checkpoint_every = 10000;
   std::int64_t log_every = 1000;
   int final_eval_episodes = 100;
+  std::int64_t validation_every = 0;
+  int validation_episodes = 10;
+  std::uint64_t validation_seed = 777;
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
@@ -77,6 +80,7 @@ struct SacArgs {
     v.Int("log_every", &log_every, 1, 1e12, "environment steps between log rows");
     v.Int("final_eval_episodes", &final_eval_episodes, 0, 1e7,
           "deterministic evaluation episodes after training (0 = none)");
+    VisitValidationFields(v, &validation_every, &validation_episodes, &validation_seed);
   }
 };
 

@@ -3,7 +3,9 @@
 //
 // A run writes into its folder:
 //   resolved_config.yaml  every Args field as used (loadable with --config)
-//   progress.csv          one row per iteration (PPO) or per log_every steps (SAC)
+//   progress.csv          one row per iteration (PPO) or per log_every steps (SAC), with the
+//                         periodic validation's columns (validation_every; empty cells on
+//                         rows without one; SAC adds a row per validation off its log grid)
 //   checkpoint.pt         networks, optimisers, normaliser, RNG, env state, step counter
 //                         (and the replay buffer for SAC), written atomically
 //   policy.pt             the exported actor, loadable by rl::Policy / `sloshdock eval-policy`

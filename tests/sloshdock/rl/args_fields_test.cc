@@ -108,6 +108,9 @@ PpoArgs NonDefaultPpo() {
   a.action_squash = "tanh";
   a.checkpoint_every = 3;
   a.final_eval_episodes = 0;
+  a.validation_every = 4096;
+  a.validation_episodes = 3;
+  a.validation_seed = 8999999999999998ULL;
   return a;
 }
 
@@ -140,6 +143,9 @@ SacArgs NonDefaultSac() {
   a.checkpoint_every = 777;
   a.log_every = 50;
   a.final_eval_episodes = 7;
+  a.validation_every = 500;
+  a.validation_episodes = 1;
+  a.validation_seed = 0;
   return a;
 }
 
