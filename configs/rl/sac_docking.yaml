@@ -1,0 +1,12 @@
+# SAC (SAC-MPC, residual SAC-MPC) on the docking tasks: the paper's settings (sac_paper.yaml:
+# Table I networks, Table IV hyper-parameters) plus what the paper does not give:
+#   total_steps 200 000: 40 full training episodes; at the paper's network size one update per
+#     step costs about 7 ms (README, rl_bench) and a docking_mpc step about 2 ms
+#     (task_step_bench), so about 30 minutes, inside issue 9's 90-minute budget (an estimate);
+#   validation every 10 000 steps on 10 fixed episodes; final evaluation on 20 episodes.
+# Use: sloshdock train --task docking_mpc --algo sac --config configs/rl/sac_docking.yaml
+total_steps: 200000
+validation_every: 10000
+validation_episodes: 10
+checkpoint_every: 10000
+final_eval_episodes: 20
