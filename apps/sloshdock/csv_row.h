@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <iterator>
 #include <string>
 
@@ -40,6 +41,12 @@ class CsvRow {
     return *this;
   }
   CsvRow& Add(const char* text) { return Add(std::string(text)); }
+  // A value that may be missing: an empty cell when it is not finite.
+  CsvRow& AddOptional(double value) {
+    if (std::isfinite(value)) return Add(value);
+    Separate();
+    return *this;
+  }
   // Every entry of a vector or matrix, in storage order.
   template <class Derived>
   CsvRow& AddAll(const Eigen::DenseBase<Derived>& values) {

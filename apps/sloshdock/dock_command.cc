@@ -199,7 +199,9 @@ void RunDock(const DockOptions& options) {
   }
   RequireInRange("--episodes", options.episodes, 1, 1000000);
   RequireInRange("--threads", options.threads, 1, 64);
-  const DockingSetup base = LoadDockingSetup(options.config_path, std::nullopt);
+  // The MPC-only controller's settings (a policy flies its own task's settings instead).
+  DockingSetup base;
+  if (!policy_mode) base = LoadDockingSetup(options.config_path, std::nullopt);
   if (options.initial_state_from_config && !base.has_initial_state) {
     throw InputError("option '--initial-state-from-config' needs an initial_state section in " +
                      options.config_path);
@@ -210,7 +212,14 @@ void RunDock(const DockOptions& options) {
   std::optional<tasks::DockingTaskSpec> policy_task;
   if (policy_mode) policy_task = PolicyTaskSpec(options);
 #endif
-  const std::vector<double> fills = ParseFills(options.fills, base.tanker.slosh.fill);
+#if defined(SLOSHDOCK_HAVE_RL)
+  const double default_fill = policy_task ? (policy_task->fill != 0.0 ? policy_task->fill
+                                                                       : policy_task->tanker.slosh.fill)
+                                          : base.tanker.slosh.fill;
+#else
+  const double default_fill = base.tanker.slosh.fill;
+#endif
+  const std::vector<double> fills = ParseFills(options.fills, default_fill);
   std::vector<dynamics::TankerModel> models;
   for (double fill : fills) {
     dynamics::TankerSpec spec = base.tanker;
@@ -418,7 +427,8 @@ void RegisterDockCommand(CLI::App* app) {
   command->add_option("--task-config", options->task_config_path,
                       "--controller policy: the task settings (default: task_config.yaml beside "
                       "the policy, else the built-in ones); run in test mode at each --fill");
-  command->add_option("--config", options->config_path, "YAML config (vehicle, scenario, mpc, attitude)")
+  command->add_option("--config", options->config_path,
+                      "--controller mpc: YAML config (vehicle, scenario, mpc, attitude)")
       ->capture_default_str();
   command->add_option("--fill", options->fills,
                       "fill fraction(s) in (0, 1), comma-separated (default: the config's tank.fill)");

@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "csv_row.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -224,13 +225,12 @@ void RunStabilize(const StabilizeOptions& options) {
   for (int p = 1; p <= pushes; ++p) csv += fmt::format(",push{}_time_s,push{}_restabilise_s", p, p);
   csv += ",first_stable_s,mean_position_error_m,mean_rotation_error_deg,impulse_N_s,return,steps,"
          "wall_time_s\n";
-  const auto g = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); };
   for (const StabilizeRecord& r : records) {
-    csv += fmt::format("{},{:d},{:d}", r.seed, r.success, r.terminated);
-    for (int p = 0; p < pushes; ++p) csv += "," + g(r.push_time[p]) + "," + g(r.restabilise_time[p]);
-    csv += fmt::format(",{},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.4g}\n", g(r.first_stable_time),
-                       r.mean_position_error, r.mean_rotation_error, r.impulse, r.episode_return,
-                       r.steps, r.wall_time_s);
+    CsvRow row(&csv);
+    row.Add(static_cast<unsigned long long>(r.seed)).Add(r.success).Add(r.terminated);
+    for (int p = 0; p < pushes; ++p) row.AddOptional(r.push_time[p]).AddOptional(r.restabilise_time[p]);
+    row.AddOptional(r.first_stable_time).Add(r.mean_position_error).Add(r.mean_rotation_error);
+    row.Add(r.impulse).Add(r.episode_return).Add(r.steps).Add(r.wall_time_s);
   }
 
   // Aggregates: means +- sample standard deviations over episodes; re-stabilisation times over

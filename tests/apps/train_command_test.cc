@@ -242,4 +242,41 @@ TEST_F(TrainCommand, SacSmokeRunAndEvalPolicy) {
   EXPECT_THAT(Stdout(), HasSubstr("sac policy"));
 }
 
+// The learning tasks from the command line (issue 8): a task config, its resolved copy beside the
+// run, a docking policy flown by `dock --controller policy`, and one-line errors.
+TEST_F(TrainCommand, DockingTaskTrainsAndItsPolicyFliesTheDockingEpisodes) {
+  const std::string task_config = WriteConfig("task.yaml", "task:\n  test_time_limit: 60\n");
+  ASSERT_EQ(Run("train --task docking_mpc --algo ppo --task-config " + task_config +
+                " --steps 512 --quiet --out " + Out("run") +
+                " --config " + WriteConfig("ppo.yaml", "num_envs: 2\nrollout_steps: 128\n"
+                                                        "minibatch_size: 64\nfinal_eval_episodes: 0\n")),
+            0)
+      << Stderr();
+  EXPECT_THAT(ReadFile(dir_ / "run" / "task_config.yaml"), HasSubstr("test_time_limit: 60"));
+  // The policy flies its own task (settings from task_config.yaml beside it) in test mode.
+  ASSERT_EQ(Run("dock --controller policy --policy " + Out("run/policy.pt") +
+                " --fill 0.3 --episodes 2 --seed 1000 --out " + Out("dock")),
+            0)
+      << Stderr();
+  const std::string episodes = ReadFile(dir_ / "dock" / "episodes.csv");
+  EXPECT_THAT(episodes, HasSubstr("\n0.3,1000,"));
+  EXPECT_THAT(episodes, HasSubstr("\n0.3,1001,"));
+  EXPECT_THAT(ReadFile(dir_ / "dock" / "resolved_config.yaml"), HasSubstr("mode: test"));
+  EXPECT_THAT(ReadFile(dir_ / "dock" / "table.md"), HasSubstr("| 30 % |"));
+}
+
+TEST_F(TrainCommand, LearningTaskInputErrorsAreOneLine) {
+  ExpectOneLineError("train --task docking --algo sac --task-config " +
+                         WriteConfig("bad.yaml", "task:\n  fill: 1.5\n") + " --out " + Out("r"),
+                     {"task.fill", "1.5"});
+  ExpectOneLineError("train --task docking --algo sac --task-config " + Out("missing.yaml") +
+                         " --out " + Out("r"),
+                     {"missing.yaml"});
+  ExpectOneLineError("dock --controller policy --out " + Out("d"), {"--policy"});
+  ExpectOneLineError("dock --controller policy --policy " + std::string(SLOSHDOCK_SOURCE_DIR) +
+                         "/models/pendulum/sac_pendulum_seed1/policy.pt --out " + Out("d"),
+                     {"trained on task 'pendulum'"});
+  ExpectOneLineError("dock --controller mpc --policy x.pt --out " + Out("d"), {"--policy"});
+}
+
 }  // namespace

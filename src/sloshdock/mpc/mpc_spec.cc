@@ -15,15 +15,20 @@ const char* ToString(QpBackend backend) {
   return backend == QpBackend::kRiccatiIpm ? "riccati" : "ipopt";
 }
 
-void ValidateMpcSpec(const MpcSpec& s) {
-  RequireInRange("mpc.horizon", s.horizon, 2, 1000);
-  RequireInRange("mpc.stage_dt", s.stage_dt, 0.01, 100.0);
-  RequireInRange("mpc.replan_period", s.replan_period, s.stage_dt, s.stage_dt * s.horizon);
-  const double ratio = s.replan_period / s.stage_dt;
+void ValidateHorizonTiming(int horizon, double stage_dt, double replan_period,
+                           double min_stage_dt, double max_stage_dt) {
+  RequireInRange("mpc.horizon", horizon, 2, 1000);
+  RequireInRange("mpc.stage_dt", stage_dt, min_stage_dt, max_stage_dt);
+  RequireInRange("mpc.replan_period", replan_period, stage_dt, stage_dt * horizon);
+  const double ratio = replan_period / stage_dt;
   if (std::fabs(ratio - std::round(ratio)) > 1e-9) {
-    ThrowOutOfRange("mpc.replan_period", s.replan_period,
-                    "a whole multiple of mpc.stage_dt = " + FormatNumber(s.stage_dt));
+    ThrowOutOfRange("mpc.replan_period", replan_period,
+                    "a whole multiple of mpc.stage_dt = " + FormatNumber(stage_dt));
   }
+}
+
+void ValidateMpcSpec(const MpcSpec& s) {
+  ValidateHorizonTiming(s.horizon, s.stage_dt, s.replan_period, 0.01, 100.0);
   RequirePositive("mpc.docking_time", s.docking_time);
   RequirePositive("mpc.max_force", s.max_force);
   RequirePositive("mpc.position_weight", s.position_weight);

@@ -60,6 +60,11 @@ struct AttitudeTrackerSpec {
 void ReadMpcSpec(const ConfigNode& root, MpcSpec* spec);
 void ReadAttitudeTrackerSpec(const ConfigNode& root, AttitudeTrackerSpec* spec);
 void ValidateMpcSpec(const MpcSpec& spec);
+// The horizon checks every planner shares (InputError naming the field): mpc.horizon in
+// [2, 1000], mpc.stage_dt in [min_stage_dt, max_stage_dt] [s], and mpc.replan_period [s] a whole
+// multiple of the stage length within the horizon.
+void ValidateHorizonTiming(int horizon, double stage_dt, double replan_period,
+                           double min_stage_dt, double max_stage_dt);
 void ValidateAttitudeTrackerSpec(const AttitudeTrackerSpec& spec);
 std::string MpcSpecToYaml(const MpcSpec& spec, const AttitudeTrackerSpec& attitude);
 

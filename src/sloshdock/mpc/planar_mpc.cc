@@ -61,14 +61,7 @@ void ReadSolution(StateReader* r, PlanarQpSolution* s) {
 }  // namespace
 
 void ValidatePlanarMpcSpec(const PlanarMpcSpec& s) {
-  RequireInRange("mpc.horizon", s.horizon, 2, 1000);
-  RequireInRange("mpc.stage_dt", s.stage_dt, 1e-3, 10.0);
-  RequireInRange("mpc.replan_period", s.replan_period, s.stage_dt, s.stage_dt * s.horizon);
-  const double ratio = s.replan_period / s.stage_dt;
-  if (std::fabs(ratio - std::round(ratio)) > 1e-9) {
-    ThrowOutOfRange("mpc.replan_period", s.replan_period,
-                    "a whole multiple of mpc.stage_dt = " + FormatNumber(s.stage_dt));
-  }
+  ValidateHorizonTiming(s.horizon, s.stage_dt, s.replan_period, 1e-3, 10.0);
   RequirePositive("mpc.position_weight", s.position_weight);
   RequireNonNegative("mpc.velocity_weight", s.velocity_weight);
   RequirePositive("mpc.angle_weight", s.angle_weight);

@@ -48,6 +48,7 @@
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/state_archive.h"
 #include "sloshdock/dynamics/planar/planar_platform.h"
+#include "sloshdock/mpc/mpc_spec.h"
 #include "sloshdock/mpc/ocp_qp.h"
 #include "sloshdock/mpc/riccati_ipm_solver.h"
 

@@ -30,21 +30,7 @@ using train_test::QuietOptions;
 using train_test::RunFolderTest;
 namespace fs = std::filesystem;
 
-PpoArgs SmallArgs() {
-  PpoArgs args;
-  args.num_envs = 2;
-  args.num_threads = 1;
-  args.rollout_steps = 128;
-  args.total_steps = 2048;  // 8 iterations of 256 steps
-  args.minibatch_size = 64;
-  args.update_epochs = 2;
-  args.learning_rate = 1e-3;
-  args.actor_hidden = {32, 32};
-  args.critic_hidden = {32, 32};
-  args.checkpoint_every = 1;
-  args.final_eval_episodes = 2;
-  return args;
-}
+PpoArgs SmallArgs() { return train_test::SmallPpoArgs(); }
 
 // Both runs: same log, actor, and agent parameters (all networks and log_std).
 void ExpectSameRun(const std::string& a, const std::string& b) {

@@ -32,22 +32,7 @@ using train_test::QuietOptions;
 using train_test::RunFolderTest;
 namespace fs = std::filesystem;
 
-SacArgs SmallArgs() {
-  SacArgs args;
-  args.total_steps = 600;
-  args.learning_starts = 200;
-  args.batch_size = 64;
-  args.log_every = 100;
-  args.checkpoint_every = 300;
-  args.final_eval_episodes = 2;
-  args.actor_lr = 1e-3;
-  args.critic_lr = 1e-3;
-  args.alpha_lr = 1e-3;
-  args.actor_hidden = {32, 32};
-  args.critic_hidden = {32, 32};
-  args.checkpoint_replay_buffer = true;
-  return args;
-}
+SacArgs SmallArgs() { return train_test::SmallSacArgs(); }
 
 // Both runs: same log, actor, critics, target critics and critic optimiser state.
 void ExpectSameRun(const std::string& a, const std::string& b) {

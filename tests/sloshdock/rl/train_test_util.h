@@ -39,6 +39,40 @@ class RunFolderTest : public ::testing::Test {
   fs::path root_;
 };
 
+// Small, fast runs of the training tests: 32-32 networks and a high learning rate on Pendulum.
+inline PpoArgs SmallPpoArgs() {
+  PpoArgs args;
+  args.num_envs = 2;
+  args.num_threads = 1;
+  args.rollout_steps = 128;
+  args.total_steps = 2048;  // 8 iterations of 256 steps
+  args.minibatch_size = 64;
+  args.update_epochs = 2;
+  args.learning_rate = 1e-3;
+  args.actor_hidden = {32, 32};
+  args.critic_hidden = {32, 32};
+  args.checkpoint_every = 1;
+  args.final_eval_episodes = 2;
+  return args;
+}
+
+inline SacArgs SmallSacArgs() {
+  SacArgs args;
+  args.total_steps = 600;
+  args.learning_starts = 200;
+  args.batch_size = 64;
+  args.log_every = 100;
+  args.checkpoint_every = 300;
+  args.final_eval_episodes = 2;
+  args.actor_lr = 1e-3;
+  args.critic_lr = 1e-3;
+  args.alpha_lr = 1e-3;
+  args.actor_hidden = {32, 32};
+  args.critic_hidden = {32, 32};
+  args.checkpoint_replay_buffer = true;
+  return args;
+}
+
 // progress.csv: the header and the rows as numbers (nan parsed as NaN).
 struct Csv {
   std::vector<std::string> columns;

@@ -260,34 +260,14 @@ int ExpectPendulumValidationRows(const TextCsv& csv, std::int64_t every) {
 }
 
 PpoArgs SmallPpo() {
-  PpoArgs args;
-  args.num_envs = 2;
-  args.num_threads = 1;
-  args.rollout_steps = 128;
-  args.total_steps = 2048;  // 8 iterations of 256 steps
-  args.minibatch_size = 64;
-  args.update_epochs = 2;
-  args.learning_rate = 1e-3;
-  args.actor_hidden = {32, 32};
-  args.critic_hidden = {32, 32};
-  args.checkpoint_every = 1;
+  PpoArgs args = train_test::SmallPpoArgs();
   args.final_eval_episodes = 0;
   return args;
 }
 
 SacArgs SmallSac() {
-  SacArgs args;
-  args.total_steps = 600;
-  args.learning_starts = 200;
-  args.batch_size = 64;
-  args.log_every = 100;
-  args.checkpoint_every = 300;
+  SacArgs args = train_test::SmallSacArgs();
   args.final_eval_episodes = 0;
-  args.actor_lr = 1e-3;
-  args.critic_lr = 1e-3;
-  args.alpha_lr = 1e-3;
-  args.actor_hidden = {32, 32};
-  args.critic_hidden = {32, 32};
   return args;
 }
 
