@@ -6,7 +6,8 @@
 // Step() applies one action and reports the reward and the two ways an episode can end:
 // `terminated` (the task's own end: success, crash; the value of the next state is zero) and
 // `truncated` (a time limit; the episode was cut, the next state still has a value). Nothing
-// allocates inside Reset() or Step().
+// allocates inside Step(); Reset() may (a docking task rebuilds its vehicle model and planner
+// for the episode's fill).
 #pragma once
 
 #include <Eigen/Core>

@@ -5,7 +5,8 @@
 // random stream, so the results do not depend on the number of worker threads: copy i is always
 // stepped by the same code on the same data, whichever thread runs it. With num_threads > 1 a
 // persistent pool of worker threads steps contiguous blocks of copies; with 1 everything runs on
-// the calling thread. Nothing allocates inside Step().
+// the calling thread. Nothing allocates inside Step() except the tasks' own Reset() when a copy is
+// autoreset (see task.h).
 //
 // Autoreset (Gymnasium 0.26+ "same-step" style): when copy i terminates or is truncated in
 // Step(), its final observation is stored in final_observations().row(i) and observations().row(i)
