@@ -220,8 +220,9 @@ void RunDock(const DockOptions& options) {
   const double default_fill = base.tanker.slosh.fill;
 #endif
   const std::vector<double> fills = ParseFills(options.fills, default_fill);
+  // The MPC-only episodes' vehicles, one per fill (a policy's task builds its own).
   std::vector<dynamics::TankerModel> models;
-  for (double fill : fills) {
+  for (double fill : policy_mode ? std::vector<double>() : fills) {
     dynamics::TankerSpec spec = base.tanker;
     spec.slosh.fill = fill;
     models.push_back(dynamics::BuildTankerModel(spec));
