@@ -15,23 +15,6 @@ CwContinuous CwContinuousModel(double n, double mass) {
   return model;
 }
 
-Eigen::MatrixXd MatrixExponential(const Eigen::MatrixXd& m) {
-  // Scale so that ||M / 2^s|| <= 0.5, sum the series to machine precision, square back.
-  const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
-  int squarings = 0;
-  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
-  const Eigen::MatrixXd scaled = m / std::ldexp(1.0, squarings);
-  Eigen::MatrixXd result = Eigen::MatrixXd::Identity(m.rows(), m.cols());
-  Eigen::MatrixXd term = result;
-  for (int k = 1; k <= 30; ++k) {
-    term = term * scaled / static_cast<double>(k);
-    result += term;
-    if (term.cwiseAbs().maxCoeff() <= 1e-18 * result.cwiseAbs().maxCoeff()) break;
-  }
-  for (int i = 0; i < squarings; ++i) result = result * result;
-  return result;
-}
-
 CwDiscrete DiscretizeCw(double n, double mass, double dt) {
   const CwContinuous c = CwContinuousModel(n, mass);
   Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(9, 9);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace sloshdock::mpc {
 
@@ -27,7 +28,24 @@ struct CwDiscrete {
 };
 CwDiscrete DiscretizeCw(double mean_motion, double mass, double dt);
 
-// exp(M) of a small square matrix by scaling and squaring of a Taylor series.
-Eigen::MatrixXd MatrixExponential(const Eigen::MatrixXd& m);
+// exp(M) of a small square matrix by scaling and squaring of a Taylor series. For a fixed-size
+// matrix type nothing is allocated (MpcPlanner::Reference in the tasks' Step()).
+template <class Matrix>
+Matrix MatrixExponential(const Matrix& m) {
+  // Scale so that ||M / 2^s|| <= 0.5, sum the series to machine precision, square back.
+  const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
+  int squarings = 0;
+  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
+  const Matrix scaled = m / std::ldexp(1.0, squarings);
+  Matrix result = Matrix::Identity(m.rows(), m.cols());
+  Matrix term = result;
+  for (int k = 1; k <= 30; ++k) {
+    term = term * scaled / static_cast<double>(k);
+    result += term;
+    if (term.cwiseAbs().maxCoeff() <= 1e-18 * result.cwiseAbs().maxCoeff()) break;
+  }
+  for (int i = 0; i < squarings; ++i) result = result * result;
+  return result;
+}
 
 }  // namespace sloshdock::mpc

@@ -16,24 +16,6 @@ MpcPlanner::MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec&
 
 namespace {
 
-// exp(M) of a fixed-size matrix by scaling and squaring with a Taylor series: no heap
-// allocation, for Reference() in the tasks' Step(). Scaled to a norm below 1/2, 18 terms are
-// below 1e-22 relative.
-Eigen::Matrix<double, 9, 9> FixedSizeExponential(const Eigen::Matrix<double, 9, 9>& m) {
-  const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
-  int squarings = 0;
-  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
-  const Eigen::Matrix<double, 9, 9> scaled = m * std::ldexp(1.0, -squarings);
-  Eigen::Matrix<double, 9, 9> term = Eigen::Matrix<double, 9, 9>::Identity();
-  Eigen::Matrix<double, 9, 9> sum = Eigen::Matrix<double, 9, 9>::Identity();
-  for (int k = 1; k <= 18; ++k) {
-    term = (term * scaled / k).eval();
-    sum += term;
-  }
-  for (int i = 0; i < squarings; ++i) sum = (sum * sum).eval();
-  return sum;
-}
-
 void SaveResult(const QpResult& r, StateWriter* out) {
   out->Value(r.status);
   out->Value(r.iterations);
@@ -242,7 +224,8 @@ void MpcPlanner::Reference(double t, Vector6* s_hat, Vector6* s_hat_dot) const {
     *s_hat = plan_.states[stage];
   } else {
     // Exact ZOH propagation from the stage start over tau (allocation-free).
-    const Eigen::Matrix<double, 9, 9> e = FixedSizeExponential(augmented_ * tau);
+    using Matrix9 = Eigen::Matrix<double, 9, 9>;
+    const Matrix9 e = MatrixExponential<Matrix9>(augmented_ * tau);
     *s_hat = e.topLeftCorner<6, 6>() * plan_.states[stage] + e.topRightCorner<6, 3>() * u;
   }
   *s_hat_dot = c.A * (*s_hat) + c.B * u;
