@@ -25,6 +25,7 @@
 
 #include "commands.h"
 #include "csv_row.h"
+#include "table_statistics.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -63,23 +64,6 @@ struct StabilizeRecord {
   int steps = 0;
   double wall_time_s = 0.0;
 };
-
-struct Stats {
-  double mean = kNaN, stddev = kNaN;
-  int count = 0;
-};
-Stats MeanStd(const std::vector<double>& values) {
-  Stats s;
-  s.count = static_cast<int>(values.size());
-  if (values.empty()) return s;
-  s.mean = 0.0;
-  for (double v : values) s.mean += v;
-  s.mean /= values.size();
-  double sum = 0.0;
-  for (double v : values) sum += (v - s.mean) * (v - s.mean);
-  s.stddev = values.size() > 1 ? std::sqrt(sum / (values.size() - 1)) : 0.0;
-  return s;
-}
 
 // JSON has no NaN: missing values become null.
 nlohmann::json Number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
@@ -255,8 +239,8 @@ void RunStabilize(const StabilizeOptions& options) {
     }
   }
   const double fraction = static_cast<double>(successes) / total;
-  const Stats pos = MeanStd(position), rot = MeanStd(rotation), imp = MeanStd(impulse),
-              wt = MeanStd(wall_times);
+  const MeanStd pos = ComputeMeanStd(position), rot = ComputeMeanStd(rotation), imp = ComputeMeanStd(impulse),
+              wt = ComputeMeanStd(wall_times);
   nlohmann::json summary;
   summary["controller"] = options.controller;
   summary["algorithm"] = algorithm;
@@ -267,7 +251,7 @@ void RunStabilize(const StabilizeOptions& options) {
   summary["first_seed"] = options.seed;
   summary["stable_after_every_push"] = {{"episodes", successes}, {"fraction", fraction}};
   for (int p = 0; p < pushes; ++p) {
-    const Stats s = MeanStd(restabilise[p]);
+    const MeanStd s = ComputeMeanStd(restabilise[p]);
     summary["restabilise_time_s"].push_back({{"push", p + 1},
                                              {"recovered", recovered[p]},
                                              {"mean", Number(s.mean)},
@@ -285,7 +269,7 @@ void RunStabilize(const StabilizeOptions& options) {
                                 options.controller == "mpc" ? "mpc" : algorithm + " (" + task_name + ")",
                                 total, 100.0 * fraction, successes, total);
   for (int p = 0; p < pushes; ++p) {
-    const Stats s = MeanStd(restabilise[p]);
+    const MeanStd s = ComputeMeanStd(restabilise[p]);
     header += fmt::format(" re-stabilise push {} (s) |", p + 1);
     rule += "---|";
     row += s.count > 0 ? fmt::format(" {:.1f} +- {:.1f} ({}/{}) |", s.mean, s.stddev, s.count, total)

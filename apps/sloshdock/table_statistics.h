@@ -3,14 +3,17 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
 namespace sloshdock::cli {
 
+// NaN mean and std for no values (JSON writes them as null, tables as nan): a metric over no
+// successful episode is missing, not zero.
 struct MeanStd {
-  double mean = 0.0;
-  double stddev = 0.0;  // sample standard deviation (0 for fewer than two values)
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double stddev = std::numeric_limits<double>::quiet_NaN();  // sample std (0 for one value)
   int count = 0;
 };
 
@@ -18,10 +21,12 @@ inline MeanStd ComputeMeanStd(const std::vector<double>& values) {
   MeanStd a;
   a.count = static_cast<int>(values.size());
   if (values.empty()) return a;
+  a.mean = 0.0;
   for (double v : values) a.mean += v;
   a.mean /= values.size();
-  for (double v : values) a.stddev += (v - a.mean) * (v - a.mean);
-  a.stddev = values.size() > 1 ? std::sqrt(a.stddev / (values.size() - 1)) : 0.0;
+  double squares = 0.0;
+  for (double v : values) squares += (v - a.mean) * (v - a.mean);
+  a.stddev = values.size() > 1 ? std::sqrt(squares / (values.size() - 1)) : 0.0;
   return a;
 }
 
