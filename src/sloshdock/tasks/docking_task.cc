@@ -133,6 +133,11 @@ DockingTask::DockingTask(const DockingTaskSpec& spec)
 }
 
 void DockingTask::BuildForFill(double fill) {
+  // The same fill (a fixed-fill task): the model stays; the controller starts a fresh plan.
+  if (model_ && fill == fill_) {
+    if (controller_) controller_->Reset(state_);
+    return;
+  }
   dynamics::TankerSpec vehicle = spec_.tanker;
   vehicle.slosh.fill = fill;
   fill_ = fill;

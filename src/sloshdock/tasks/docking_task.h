@@ -127,7 +127,8 @@ class DockingTask : public Task {
   int InfoIndex(const std::string& info_name) const;
 
  private:
-  // (Re)builds the model for `fill` and, for the MPC kinds, a fresh controller on it.
+  // (Re)builds the model for `fill` (kept when the fill is the current one) and, for the MPC
+  // kinds, starts the controller afresh on it.
   void BuildForFill(double fill);
   // MPC kinds: re-plans when due (translation and attitude reference) and caches the MPC-only
   // wrench for the coming step.
