@@ -10,6 +10,7 @@ num_threads: 1  # worker threads of the vector env (results do not depend on it)
 buffer_size: 1000000  # replay buffer capacity [transitions]
 batch_size: 256  # transitions per gradient step
 gamma: 0.99  # discount factor
+reward_scale: 1  # factor on every reward in the Bellman target (the logged returns stay unscaled)
 tau: 0.005  # Polyak factor of the target critics (eq. 14)
 actor_lr: 1e-04  # Adam step size of the actor
 critic_lr: 1e-04  # Adam step size of the critics

@@ -14,7 +14,8 @@ task:
   observe_slosh_loads: true # last step's slosh force and torque in the observation
   observe_pendulum: false   # the pendulum's true state in the observation (a real tanker cannot see it)
   residual_fraction: 0.25   # docking_residual only: correction bound, share of each axis limit
-reward:                     # paper eqs. 15-16, Table IV weights
+  residual_taper_distance: 10 # docking_residual only: the bound shrinks linearly to 0 at the port inside this [m] (0 = no taper)
+reward:                     # paper eqs. 15-16, Table IV weights, plus the scales and end terms below
   action: [10, 10, 10, 10, 10, 10]  # P on the normalised wrench
   attitude_bonus: 100       # Psi1
   position_bonus: 10        # Psi2
@@ -26,3 +27,13 @@ reward:                     # paper eqs. 15-16, Table IV weights
   tracking_velocity_rate: 10        # M, acceleration group [s^4/m^2]
   tracking_quaternion_rate: 5       # M, quaternion-vector rate group [s^2]
   tracking_angular_acceleration: 50 # M, angular acceleration group [s^4/rad^2]
+  # Each tracking group's error is divided by its scale before M weighs it (paper silent; in SI
+  # units the tracking terms were below 1e-3 of the return; see docking_reward.h). 1 = literal.
+  tracking_scale_position_rate: 0.05        # [m/s]
+  tracking_scale_velocity_rate: 0.04        # [m/s^2]
+  tracking_scale_quaternion_rate: 0.005     # [1/s]
+  tracking_scale_angular_acceleration: 0.05 # [rad/s^2]
+  # Episode ends (paper silent; without them not docking pays best; see docking_reward.h).
+  # 0 and 0 restore the paper's eqs. 15-16.
+  docking_bonus: 10000      # added on a successful contact
+  failure_penalty: 10000    # subtracted on a failed end (not on the time limit)

@@ -151,7 +151,7 @@ class SacAgent {
       const torch::Tensor next_q =
           std::get<0>(target_.Forward(torch::cat({next_observations, torch::tanh(next_u)}, 1))
                           .min(0));
-      target = rewards + args_.gamma * (1.0 - terminated) *
+      target = args_.reward_scale * rewards + args_.gamma * (1.0 - terminated) *
                              (next_q - alpha * next_log_prob.unsqueeze(1));
     }
 

@@ -21,6 +21,7 @@ struct SacArgs {
   std::int64_t buffer_size = 1000000;
   int batch_size = 256;
   double gamma = 0.99;
+  double reward_scale = 1.0;
   double tau = 0.005;
   double actor_lr = 1e-4;
   double critic_lr = 1e-4;
@@ -51,6 +52,8 @@ struct SacArgs {
     v.Int("buffer_size", &buffer_size, 1, 1e9, "replay buffer capacity [transitions]");
     v.Int("batch_size", &batch_size, 1, 1e7, "transitions per gradient step");
     v.Real("gamma", &gamma, 0, 1, "discount factor");
+    v.Real("reward_scale", &reward_scale, 1e-12, 1e12,
+           "factor on every reward in the Bellman target (the logged returns stay unscaled)");
     v.Real("tau", &tau, 0, 1, "Polyak factor of the target critics (eq. 14)");
     v.Real("actor_lr", &actor_lr, 1e-10, 1, "Adam step size of the actor");
     v.Real("critic_lr", &critic_lr, 1e-10, 1, "Adam step size of the critics");

@@ -23,6 +23,12 @@ void ValidateDockingRewardWeights(const DockingRewardWeights& w) {
   RequireNonNegative("reward.tracking_velocity_rate", w.tracking_velocity_rate);
   RequireNonNegative("reward.tracking_quaternion_rate", w.tracking_quaternion_rate);
   RequireNonNegative("reward.tracking_angular_acceleration", w.tracking_angular_acceleration);
+  RequirePositive("reward.tracking_scale_position_rate", w.tracking_scale_position_rate);
+  RequirePositive("reward.tracking_scale_velocity_rate", w.tracking_scale_velocity_rate);
+  RequirePositive("reward.tracking_scale_quaternion_rate", w.tracking_scale_quaternion_rate);
+  RequirePositive("reward.tracking_scale_angular_acceleration", w.tracking_scale_angular_acceleration);
+  RequireNonNegative("reward.docking_bonus", w.docking_bonus);
+  RequireNonNegative("reward.failure_penalty", w.failure_penalty);
 }
 
 void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
@@ -41,6 +47,12 @@ void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
     n.Read("tracking_velocity_rate", &w->tracking_velocity_rate);
     n.Read("tracking_quaternion_rate", &w->tracking_quaternion_rate);
     n.Read("tracking_angular_acceleration", &w->tracking_angular_acceleration);
+    n.Read("tracking_scale_position_rate", &w->tracking_scale_position_rate);
+    n.Read("tracking_scale_velocity_rate", &w->tracking_scale_velocity_rate);
+    n.Read("tracking_scale_quaternion_rate", &w->tracking_scale_quaternion_rate);
+    n.Read("tracking_scale_angular_acceleration", &w->tracking_scale_angular_acceleration);
+    n.Read("docking_bonus", &w->docking_bonus);
+    n.Read("failure_penalty", &w->failure_penalty);
   }
   ValidateDockingRewardWeights(*w);
 }
@@ -59,7 +71,14 @@ std::string DockingRewardWeightsToYaml(const DockingRewardWeights& w) {
       << "  tracking_position_rate: " << FormatNumber(w.tracking_position_rate) << "\n"
       << "  tracking_velocity_rate: " << FormatNumber(w.tracking_velocity_rate) << "\n"
       << "  tracking_quaternion_rate: " << FormatNumber(w.tracking_quaternion_rate) << "\n"
-      << "  tracking_angular_acceleration: " << FormatNumber(w.tracking_angular_acceleration) << "\n";
+      << "  tracking_angular_acceleration: " << FormatNumber(w.tracking_angular_acceleration) << "\n"
+      << "  tracking_scale_position_rate: " << FormatNumber(w.tracking_scale_position_rate) << "\n"
+      << "  tracking_scale_velocity_rate: " << FormatNumber(w.tracking_scale_velocity_rate) << "\n"
+      << "  tracking_scale_quaternion_rate: " << FormatNumber(w.tracking_scale_quaternion_rate) << "\n"
+      << "  tracking_scale_angular_acceleration: "
+      << FormatNumber(w.tracking_scale_angular_acceleration) << "\n"
+      << "  docking_bonus: " << FormatNumber(w.docking_bonus) << "\n"
+      << "  failure_penalty: " << FormatNumber(w.failure_penalty) << "\n";
   return out.str();
 }
 
@@ -109,6 +128,11 @@ double SigmoidBonus(double bonus, double steepness, double error) {
   return bonus / (1.0 + std::exp(z));
 }
 
+double TrackingPenalty(double scaled_error) {
+  const double e = std::fabs(scaled_error);
+  return e <= 1.0 ? e * e : 2.0 * e - 1.0;
+}
+
 DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const DockingRewardInputs& in) {
   DockingRewardTerms t;
   // Eq. 15: control effort, the two growing-steepness sigmoid bonuses, slosh penalties.
@@ -121,20 +145,30 @@ DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const Doc
                             in.position_error);
   t.slosh_force = -w.slosh_force * in.slosh_force.squaredNorm();
   t.slosh_torque = -w.slosh_torque * in.slosh_torque.squaredNorm();
-  // Eq. 16: the weighted error between the reference's and the agent's step-mean rates.
+  // Eq. 16: the weighted error between the reference's and the agent's step-mean rates, each
+  // group divided by its scale.
   if (in.tracking) {
-    t.tracking_position_rate =
-        -w.tracking_position_rate * (in.reference.position_rate - in.agent.position_rate).squaredNorm();
-    t.tracking_velocity_rate =
-        -w.tracking_velocity_rate * (in.reference.velocity_rate - in.agent.velocity_rate).squaredNorm();
+    const auto scaled = [](const Eigen::Vector3d& reference, const Eigen::Vector3d& agent, double scale) {
+      double sum = 0.0;
+      for (int i = 0; i < 3; ++i) sum += TrackingPenalty((reference[i] - agent[i]) / scale);
+      return sum;
+    };
+    t.tracking_position_rate = -w.tracking_position_rate *
+        scaled(in.reference.position_rate, in.agent.position_rate, w.tracking_scale_position_rate);
+    t.tracking_velocity_rate = -w.tracking_velocity_rate *
+        scaled(in.reference.velocity_rate, in.agent.velocity_rate, w.tracking_scale_velocity_rate);
     t.tracking_quaternion_rate = -w.tracking_quaternion_rate *
-        (in.reference.quaternion_vector_rate - in.agent.quaternion_vector_rate).squaredNorm();
+        scaled(in.reference.quaternion_vector_rate, in.agent.quaternion_vector_rate,
+               w.tracking_scale_quaternion_rate);
     t.tracking_angular_acceleration = -w.tracking_angular_acceleration *
-        (in.reference.angular_acceleration - in.agent.angular_acceleration).squaredNorm();
+        scaled(in.reference.angular_acceleration, in.agent.angular_acceleration,
+               w.tracking_scale_angular_acceleration);
   }
+  if (in.end == DockingStepEnd::kDocked) t.terminal = w.docking_bonus;
+  if (in.end == DockingStepEnd::kFailed) t.terminal = -w.failure_penalty;
   t.total = t.control + t.attitude + t.position + t.slosh_force + t.slosh_torque +
             t.tracking_position_rate + t.tracking_velocity_rate + t.tracking_quaternion_rate +
-            t.tracking_angular_acceleration;
+            t.tracking_angular_acceleration + t.terminal;
   return t;
 }
 
@@ -149,6 +183,7 @@ const std::vector<std::string>& DockingRewardTermNames() {
       "reward_tracking_velocity_rate",
       "reward_tracking_quaternion_rate",
       "reward_tracking_angular_acceleration",
+      "reward_terminal",
   };
   return names;
 }
@@ -163,6 +198,7 @@ void WriteDockingRewardTerms(const DockingRewardTerms& t, double* out) {
   out[6] = t.tracking_velocity_rate;
   out[7] = t.tracking_quaternion_rate;
   out[8] = t.tracking_angular_acceleration;
+  out[9] = t.terminal;
 }
 
 }  // namespace sloshdock::tasks

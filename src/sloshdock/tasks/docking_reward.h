@@ -8,8 +8,9 @@
 // slosh force and torque (means over the control step, body axes), and the steepness growing
 // through the episode: k(t) = k0 (1 + t / T_episode), with its own k0 for delta and sigma.
 //
-// RL-MPC (paper eq. 16) adds -||s_hat' - s'||^2_M over four groups of three, each weighted by
-// one entry of M = diag(1 x3, 10 x3, 5 x3, 50 x3) (Table IV):
+// RL-MPC (paper eq. 16) adds -||(s_hat' - s') / scale||^2_M over four groups of three, each
+// weighted by one entry of M = diag(1 x3, 10 x3, 5 x3, 50 x3) (Table IV) and divided by the
+// group's characteristic scale (below; the paper gives no units for M):
 //   group                     agent s'                          reference s_hat'
 //   position rate [m/s]       d r_rsw / dt (dry CoM, RSW)       MPC plan: d r_hat / dt
 //   velocity rate [m/s^2]     d v_rsw / dt (RSW)                MPC plan: d v_hat / dt
@@ -23,6 +24,27 @@
 // difference, so agent and reference are compared on the same footing. For the angular
 // acceleration the reference's sample of w_rel is theta_hat' (the rotation-vector rate the
 // AttitudeReference takes as w_rel at its plan time).
+//
+// Tracking scales [assumption]: in SI units the rates of a 250-700 kg tanker are tiny (an
+// acceleration error of 0.01 m/s^2 costs 10 * 1e-4 = 1e-3 per step against an attitude bonus
+// of 50), so the literal eq. 16 leaves tracking without any pull: measured on MPC-only
+// episodes it was below 1e-3 of the return. Each group's error is therefore divided by a
+// scale of the vehicle's authority before M weighs it: 0.05 m/s (the approach speed limit of
+// PHYSICS.md 5), 0.04 m/s^2 (20 N over a 500 kg tanker), 0.005 1/s (half of 0.5 deg/s, a
+// quaternion-vector rate) and 0.05 rad/s^2 (10 N m over 150 kg m^2, rounded down). A scale of
+// 1 restores the literal SI reading. Beyond one scale unit the penalty grows linearly instead
+// of quadratically (TrackingPenalty, a Huber function): a tumbling start (rates of tens of deg/s
+// while the reference holds still) otherwise cost up to -3e4 per step, against +55 for flying
+// well, and a 20 000-step SAC probe on docking_mpc never got its critic below a loss of 1e6.
+//
+// Episode ends [assumption, paper silent]: eq. 15 pays up to Psi1/2 + Psi2/2 = 55 per step for
+// holding attitude and approaching, so an agent that never docks earns more than one that
+// docks (ending the stream): measured on MPC-only episodes, docking after ~600 s returned about
+// +26 000 where loitering for the 5000 s episode would return ~250 000. A terminal
+// docking_bonus on a successful contact and a failure_penalty on every failed end
+// (out-of-tolerance contact, zone exit, keep-out entry, non-finite state) make docking the
+// best end: both exceed the discounted stream, 55 / (1 - gamma) = 5 500 at gamma 0.99. The time
+// limit is a truncation and costs nothing. Setting both to 0 restores the paper's eq. 15/16.
 //
 // Everything here is allocation-free except the YAML/config functions.
 #pragma once
@@ -65,10 +87,18 @@ struct DockingRewardWeights {
   double tracking_velocity_rate = 10.0;         // [s^4/m^2]
   double tracking_quaternion_rate = 5.0;        // [s^2]
   double tracking_angular_acceleration = 50.0;  // [s^4/rad^2]
+  // The scale dividing each group's error (see above) [m/s, m/s^2, 1/s, rad/s^2].
+  double tracking_scale_position_rate = 0.05;
+  double tracking_scale_velocity_rate = 0.04;
+  double tracking_scale_quaternion_rate = 0.005;
+  double tracking_scale_angular_acceleration = 0.05;
+  // Terminal terms (see above) [-].
+  double docking_bonus = 10000.0;    // added on a successful contact
+  double failure_penalty = 10000.0;  // subtracted on a failed end (not the time limit)
 };
 
 // Throws InputError naming "reward.<field>" (and "reward.action[i]") and the allowed range:
-// every weight finite and >= 0, the steepnesses > 0.
+// every weight finite and >= 0, the steepnesses and tracking scales > 0.
 void ValidateDockingRewardWeights(const DockingRewardWeights& weights);
 // Reads the `reward` section of `root` when present (action as a list of 6 numbers) and
 // validates (InputError).
@@ -102,6 +132,13 @@ struct RateGroups {
 // (end - start) / dt per group; dt > 0 [s].
 RateGroups MeanRates(const KinematicSample& start, const KinematicSample& end, double dt);
 
+// How the step ended the episode, for the terminal terms.
+enum class DockingStepEnd {
+  kRunning,  // no end, or the time limit (a truncation)
+  kDocked,   // successful contact
+  kFailed,   // every other end
+};
+
 struct DockingRewardInputs {
   Eigen::Matrix<double, 6, 1> action = Eigen::Matrix<double, 6, 1>::Zero();  // u in [-1, 1]^6
   double position_error = 0.0;   // sigma [m]
@@ -113,6 +150,7 @@ struct DockingRewardInputs {
   bool tracking = false;         // RL-MPC: add eq. 16's tracking terms
   RateGroups agent;              // the agent's step-mean rates (tracking only)
   RateGroups reference;          // the reference's step-mean rates (tracking only)
+  DockingStepEnd end = DockingStepEnd::kRunning;
 };
 
 // Each term as it enters the reward (penalties negative, bonuses positive); total is their
@@ -127,28 +165,33 @@ struct DockingRewardTerms {
   double tracking_velocity_rate = 0.0;
   double tracking_quaternion_rate = 0.0;
   double tracking_angular_acceleration = 0.0;
+  double terminal = 0.0;  // +docking_bonus, -failure_penalty or 0
   double total = 0.0;
 };
+
+// The penalty of one scaled tracking error component e: e^2 for |e| <= 1, 2 |e| - 1 beyond
+// (continuous with its slope).
+double TrackingPenalty(double scaled_error);
 
 // k(t) = k0 (1 + t / T) [1/unit of the error].
 double SigmoidSteepness(double k0, double time_in_episode, double episode_duration);
 // Psi / (1 + exp(k e)), evaluated without overflow for any k e.
 double SigmoidBonus(double bonus, double steepness, double error);
 
-// Eq. 15 (and eq. 16 when inputs.tracking). NaN inputs give a NaN total (the task checks its
+// Eq. 15 (and eq. 16 when inputs.tracking), plus the terminal term. NaN inputs give a NaN total (the task checks its
 // state for NaN before it asks for a reward).
 DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& weights,
                                         const DockingRewardInputs& inputs);
 
-// Number of values WriteDockingRewardTerms writes: the nine terms, not the total (which is
+// Number of values WriteDockingRewardTerms writes: the ten terms, not the total (which is
 // the step's reward itself).
-constexpr int kDockingRewardTermCount = 9;
+constexpr int kDockingRewardTermCount = 10;
 // "reward_control", "reward_attitude", "reward_position", "reward_slosh_force",
 // "reward_slosh_torque", "reward_tracking_position_rate", "reward_tracking_velocity_rate",
-// "reward_tracking_quaternion_rate", "reward_tracking_angular_acceleration" (the task's
-// info names, in the struct's order).
+// "reward_tracking_quaternion_rate", "reward_tracking_angular_acceleration",
+// "reward_terminal" (the task's info names, in the struct's order).
 const std::vector<std::string>& DockingRewardTermNames();
-// Writes the nine terms in DockingRewardTermNames() order to out[0..8].
+// Writes the ten terms in DockingRewardTermNames() order to out[0..8].
 void WriteDockingRewardTerms(const DockingRewardTerms& terms, double* out);
 
 }  // namespace sloshdock::tasks

@@ -45,6 +45,11 @@ const char* TaskName(DockingTaskKind kind) {
 
 const char* ToString(TaskMode mode) { return mode == TaskMode::kTrain ? "train" : "test"; }
 
+double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
+  if (!(spec.residual_taper_distance > 0.0)) return spec.residual_fraction;
+  return spec.residual_fraction * std::clamp(port_distance / spec.residual_taper_distance, 0.0, 1.0);
+}
+
 void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   if (s.fill != 0.0) RequireInOpenRange("task.fill", s.fill, 0.0, 1.0);
   RequireInOpenRange("task.fill_min", s.fill_min, 0.0, 1.0);
@@ -53,6 +58,7 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   RequireInRange("task.train_time_limit", s.train_time_limit, 1.0, 1e6);
   RequireInRange("task.test_time_limit", s.test_time_limit, 1.0, 1e6);
   RequireInRange("task.residual_fraction", s.residual_fraction, 0.0, 1.0);
+  RequireInRange("task.residual_taper_distance", s.residual_taper_distance, 0.0, 1e4);
   ValidateDockingScenarioSpec(s.scenario);
   mpc::ValidateMpcSpec(s.mpc);
   mpc::ValidateAttitudeTrackerSpec(s.attitude);
@@ -77,6 +83,7 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s) {
     n.Read("observe_slosh_loads", &s->observe_slosh_loads);
     n.Read("observe_pendulum", &s->observe_pendulum);
     n.Read("residual_fraction", &s->residual_fraction);
+    n.Read("residual_taper_distance", &s->residual_taper_distance);
   }
   dynamics::ReadTankerSpec(root, &s->tanker);
   dynamics::ReadDockingScenarioSpec(root, &s->scenario);
@@ -99,7 +106,8 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
       << "  test_time_limit: " << s.test_time_limit << "\n"
       << "  observe_slosh_loads: " << (s.observe_slosh_loads ? "true" : "false") << "\n"
       << "  observe_pendulum: " << (s.observe_pendulum ? "true" : "false") << "\n"
-      << "  residual_fraction: " << s.residual_fraction << "\n";
+      << "  residual_fraction: " << s.residual_fraction << "\n"
+      << "  residual_taper_distance: " << s.residual_taper_distance << "\n";
   return out.str() + dynamics::TankerSpecToYaml(s.tanker) +
          dynamics::DockingScenarioSpecToYaml(s.scenario) + mpc::MpcSpecToYaml(s.mpc, s.attitude) +
          DockingRewardWeightsToYaml(s.reward);
@@ -216,7 +224,8 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   dynamics::TankerWrench command;
   Eigen::Matrix<double, 6, 1> normalised_command;
   if (spec_.kind == DockingTaskKind::kResidual) {
-    command = mpc_wrench_ + spec_.residual_fraction * dynamics::TankerWrenchFromAction(model, a);
+    command = mpc_wrench_ + ResidualBound(spec_, monitor_.last_errors().position) *
+                                dynamics::TankerWrenchFromAction(model, a);
     normalised_command = command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0);
   } else {
     command = dynamics::TankerWrenchFromAction(model, a);
@@ -255,8 +264,17 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
     inputs.reference = MeanRates(ReferenceKinematics(s_hat_before, attitude_before),
                                  ReferenceKinematics(s_hat_after, attitude_after), dt);
   }
+  if (outcome == dynamics::DockingOutcome::kDocked) {
+    inputs.end = DockingStepEnd::kDocked;
+  } else if (dynamics::IsTerminal(outcome)) {
+    inputs.end = DockingStepEnd::kFailed;
+  }
   DockingRewardTerms terms = ComputeDockingReward(spec_.reward, inputs);
-  if (outcome == dynamics::DockingOutcome::kNonFinite) terms = DockingRewardTerms();
+  if (outcome == dynamics::DockingOutcome::kNonFinite) {
+    // No term of a non-finite state is meaningful; only the failure is charged.
+    terms = DockingRewardTerms();
+    terms.terminal = terms.total = -spec_.reward.failure_penalty;
+  }
 
   StepOutcome result;
   result.reward = terms.total;

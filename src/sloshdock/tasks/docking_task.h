@@ -8,7 +8,8 @@
 //                     eq. 16; the observation adds the tracking error and the reference's
 //                     feed-forward.
 //   docking_residual  beyond the paper: the MPC-only controller's wrench plus the agent's
-//                     bounded correction (residual_fraction of each axis limit); reward eq. 16.
+//                     bounded correction (residual_fraction of each axis limit, tapered to
+//                     zero at the port, see ResidualBound); reward eq. 16.
 //
 // Each control step (1 s): action -> wrench -> StepTanker (coupled slosh, PWM) -> the
 // DockingMonitor's judgement (contact, zone, keep-out, time limit; PHYSICS.md 5) -> reward ->
@@ -83,7 +84,17 @@ struct DockingTaskSpec {
   bool observe_slosh_loads = true;        // last step's slosh force and torque in the observation
   bool observe_pendulum = false;          // the pendulum's true state in the observation
   double residual_fraction = 0.25;        // docking_residual: correction bound per axis [-]
+  double residual_taper_distance = 10.0;  // docking_residual: the bound tapers inside this [m]
 };
+
+// The residual correction's bound, a share of each axis limit: residual_fraction, scaled down
+// linearly with the port distance inside residual_taper_distance (0 = no taper) so that the
+// correction vanishes at contact. Why: the contact tolerances (0.05 deg/s rate, 0.5 deg) are
+// finer than any exploring correction; measured with uniformly random corrections of only 5 %
+// of the limits, 4 of 4 episodes made contact at 0.24-0.38 deg/s, where the MPC-only wrench
+// docks every one. With the taper, the final approach is the MPC's and the agent shapes the
+// rest of the flight (fuel, slosh).
+double ResidualBound(const DockingTaskSpec& spec, double port_distance);
 
 // Reads the sections of a docking task file (task, orbit, tanker, tank, thrusters, simulation,
 // scenario, mpc, attitude, reward) into `spec` and validates it; InputError names the field.

@@ -51,14 +51,27 @@ TEST(DockingReward, EveryTermEqualsTheHandComputation) {
   // -5 (0.09 + 0.16), -10 (0.01 + 0.04 + 0.04)
   EXPECT_NEAR(t.slosh_force, -1.25, 1e-12);
   EXPECT_NEAR(t.slosh_torque, -0.9, 1e-12);
-  // -1 (1e-4 + 4e-4), -10 (1e-6 + 4e-6), -5 (9e-6 + 16e-6), -50 (4e-8)
-  EXPECT_NEAR(t.tracking_position_rate, -5e-4, 1e-15);
-  EXPECT_NEAR(t.tracking_velocity_rate, -5e-5, 1e-16);
-  EXPECT_NEAR(t.tracking_quaternion_rate, -1.25e-4, 1e-16);
-  EXPECT_NEAR(t.tracking_angular_acceleration, -2e-6, 1e-18);
-  const double total = -23.8 + 23.14752165009823 + 1.915453485614675 - 1.25 - 0.9 - 5e-4 - 5e-5 -
-                       1.25e-4 - 2e-6;
+  // Each group's error over its scale (0.05 m/s, 0.04 m/s^2, 0.005 1/s, 0.05 rad/s^2), squared:
+  // -1 (0.2^2 + 0.4^2), -10 (0.025^2 + 0.05^2), -5 (0.6^2 + 0.8^2), -50 (0.004^2)
+  EXPECT_NEAR(t.tracking_position_rate, -0.2, 1e-12);
+  EXPECT_NEAR(t.tracking_velocity_rate, -0.03125, 1e-13);
+  EXPECT_NEAR(t.tracking_quaternion_rate, -5.0, 1e-12);
+  EXPECT_NEAR(t.tracking_angular_acceleration, -8e-4, 1e-15);
+  EXPECT_EQ(t.terminal, 0.0);
+  const double total = -23.8 + 23.14752165009823 + 1.915453485614675 - 1.25 - 0.9 - 0.2 - 0.03125 -
+                       5.0 - 8e-4;
   EXPECT_NEAR(t.total, total, 1e-12);
+
+  // Scales of 1: the literal SI reading of eq. 16,
+  // -1 (1e-4 + 4e-4), -10 (1e-6 + 4e-6), -5 (9e-6 + 16e-6), -50 (4e-8).
+  DockingRewardWeights literal = weights;
+  literal.tracking_scale_position_rate = literal.tracking_scale_velocity_rate = 1.0;
+  literal.tracking_scale_quaternion_rate = literal.tracking_scale_angular_acceleration = 1.0;
+  const DockingRewardTerms si = ComputeDockingReward(literal, FixedInputs());
+  EXPECT_NEAR(si.tracking_position_rate, -5e-4, 1e-15);
+  EXPECT_NEAR(si.tracking_velocity_rate, -5e-5, 1e-16);
+  EXPECT_NEAR(si.tracking_quaternion_rate, -1.25e-4, 1e-16);
+  EXPECT_NEAR(si.tracking_angular_acceleration, -2e-6, 1e-18);
 
   // Standalone RL (eq. 15): the same state without tracking drops exactly the four terms.
   DockingRewardInputs standalone = FixedInputs();
@@ -124,7 +137,47 @@ TEST(DockingReward, TrackingTermsVanishWhenTheAgentFollowsTheReference) {
   const DockingRewardTerms one = ComputeDockingReward(DockingRewardWeights(), in);
   EXPECT_EQ(one.tracking_position_rate, 0.0);
   EXPECT_EQ(one.tracking_quaternion_rate, 0.0);
-  EXPECT_NEAR(one.tracking_angular_acceleration, -50.0 * 1e-6, 1e-18);
+  // -50 (1e-3 / 0.05)^2
+  EXPECT_NEAR(one.tracking_angular_acceleration, -50.0 * 4e-4, 1e-15);
+}
+
+TEST(DockingReward, TrackingPenaltyIsQuadraticThenLinear) {
+  EXPECT_EQ(TrackingPenalty(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(TrackingPenalty(0.5), 0.25);
+  EXPECT_DOUBLE_EQ(TrackingPenalty(-1.0), 1.0);
+  EXPECT_DOUBLE_EQ(TrackingPenalty(3.0), 5.0);
+  EXPECT_DOUBLE_EQ(TrackingPenalty(-30.0), 59.0);
+  // Continuous slope at the joint: (f(1 + h) - f(1 - h)) / 2h = 2.
+  const double h = 1e-6;
+  EXPECT_NEAR((TrackingPenalty(1.0 + h) - TrackingPenalty(1.0 - h)) / (2.0 * h), 2.0, 1e-6);
+  // In the reward: a quaternion-vector rate error of 0.05 / s is 10 scale units: 5 (2 * 10 - 1).
+  DockingRewardInputs in = FixedInputs();
+  in.agent = in.reference;
+  in.agent.quaternion_vector_rate.y() += 0.05;
+  EXPECT_NEAR(ComputeDockingReward(DockingRewardWeights(), in).tracking_quaternion_rate, -95.0, 1e-9);
+}
+
+TEST(DockingReward, EpisodeEndsAddTheBonusOrThePenalty) {
+  const DockingRewardWeights weights;
+  DockingRewardInputs in = FixedInputs();
+  const DockingRewardTerms running = ComputeDockingReward(weights, in);
+  in.end = DockingStepEnd::kDocked;
+  const DockingRewardTerms docked = ComputeDockingReward(weights, in);
+  EXPECT_EQ(docked.terminal, 10000.0);
+  EXPECT_NEAR(docked.total, running.total + 10000.0, 1e-9);
+  in.end = DockingStepEnd::kFailed;
+  const DockingRewardTerms failed = ComputeDockingReward(weights, in);
+  EXPECT_EQ(failed.terminal, -10000.0);
+  EXPECT_NEAR(failed.total, running.total - 10000.0, 1e-9);
+  // Zero end terms give the paper's eqs. 15-16 exactly.
+  DockingRewardWeights paper = weights;
+  paper.docking_bonus = paper.failure_penalty = 0.0;
+  EXPECT_EQ(ComputeDockingReward(paper, in).total, running.total);
+  // Both outweigh the discounted stream of the largest per-step bonus, Psi1/2 + Psi2/2, at
+  // gamma 0.99: docking beats loitering and every failure is worse than both.
+  const double stream = (weights.attitude_bonus + weights.position_bonus) / 2.0 / (1.0 - 0.99);
+  EXPECT_GT(weights.docking_bonus, stream);
+  EXPECT_GT(weights.failure_penalty, stream);
 }
 
 TEST(DockingReward, MeanRatesAreStepDifferences) {
@@ -205,12 +258,13 @@ TEST(DockingReward, TermNamesMatchTheWrittenOrder) {
   WriteDockingRewardTerms(t, out);
   const double expected[] = {t.control, t.attitude, t.position, t.slosh_force, t.slosh_torque,
                              t.tracking_position_rate, t.tracking_velocity_rate,
-                             t.tracking_quaternion_rate, t.tracking_angular_acceleration};
+                             t.tracking_quaternion_rate, t.tracking_angular_acceleration,
+                             t.terminal};
   const char* expected_names[] = {"reward_control", "reward_attitude", "reward_position",
                                   "reward_slosh_force", "reward_slosh_torque",
                                   "reward_tracking_position_rate", "reward_tracking_velocity_rate",
                                   "reward_tracking_quaternion_rate",
-                                  "reward_tracking_angular_acceleration"};
+                                  "reward_tracking_angular_acceleration", "reward_terminal"};
   double sum = 0.0;
   for (int i = 0; i < kDockingRewardTermCount; ++i) {
     EXPECT_EQ(out[i], expected[i]) << i;
@@ -250,6 +304,13 @@ TEST(DockingReward, ValidationNamesTheFieldAndTheRange) {
   w = DockingRewardWeights();
   w.attitude_bonus = -100.0;
   EXPECT_NE(ValidationMessage(w).find("reward.attitude_bonus"), std::string::npos);
+  w = DockingRewardWeights();
+  w.tracking_scale_quaternion_rate = 0.0;
+  EXPECT_EQ(ValidationMessage(w),
+            "field 'reward.tracking_scale_quaternion_rate' = 0 is out of range: allowed > 0");
+  w = DockingRewardWeights();
+  w.failure_penalty = -1.0;
+  EXPECT_EQ(ValidationMessage(w), "field 'reward.failure_penalty' = -1 is out of range: allowed >= 0");
 }
 
 TEST(DockingReward, YamlRoundTripsEveryField) {
@@ -265,6 +326,12 @@ TEST(DockingReward, YamlRoundTripsEveryField) {
   w.tracking_velocity_rate = 9.0;
   w.tracking_quaternion_rate = 6.0;
   w.tracking_angular_acceleration = 49.5;
+  w.tracking_scale_position_rate = 0.1 / 3.0;
+  w.tracking_scale_velocity_rate = 1e-3;
+  w.tracking_scale_quaternion_rate = 2.0;
+  w.tracking_scale_angular_acceleration = 0.07;
+  w.docking_bonus = 1234.5;
+  w.failure_penalty = 0.0;
   const std::string yaml = DockingRewardWeightsToYaml(w);
   const ConfigNode root = ConfigNode::Parse(yaml, "test");
   DockingRewardWeights back;
@@ -281,6 +348,12 @@ TEST(DockingReward, YamlRoundTripsEveryField) {
   EXPECT_EQ(back.tracking_velocity_rate, w.tracking_velocity_rate);
   EXPECT_EQ(back.tracking_quaternion_rate, w.tracking_quaternion_rate);
   EXPECT_EQ(back.tracking_angular_acceleration, w.tracking_angular_acceleration);
+  EXPECT_EQ(back.tracking_scale_position_rate, w.tracking_scale_position_rate);
+  EXPECT_EQ(back.tracking_scale_velocity_rate, w.tracking_scale_velocity_rate);
+  EXPECT_EQ(back.tracking_scale_quaternion_rate, w.tracking_scale_quaternion_rate);
+  EXPECT_EQ(back.tracking_scale_angular_acceleration, w.tracking_scale_angular_acceleration);
+  EXPECT_EQ(back.docking_bonus, w.docking_bonus);
+  EXPECT_EQ(back.failure_penalty, w.failure_penalty);
   EXPECT_EQ(DockingRewardWeightsToYaml(back), yaml);
 }
 

@@ -222,6 +222,29 @@ TEST(DockingTask, ResidualWithZeroCorrectionFliesTheMpcOnlyController) {
   EXPECT_EQ(task.metrics().outcome, dynamics::DockingOutcome::kDocked);
   EXPECT_TRUE(o.terminated);
   EXPECT_EQ(info[0], 1.0);  // success
+  EXPECT_EQ(info[task.InfoIndex("reward_terminal")], spec.reward.docking_bonus);
+}
+
+TEST(DockingTask, AFailedEndIsCharged) {
+  // Zero thrust on the standalone task drifts out of the zone; the last step carries the
+  // failure penalty and no step before it has a terminal term.
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kStandalone);
+  DockingTask task(spec);
+  Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  for (std::uint64_t seed = 1;; ++seed) {
+    ASSERT_LT(seed, 50u) << "no seed drifted out of the zone";
+    task.Reset(seed, obs);
+    StepOutcome o;
+    do {
+      o = task.Step(zero, obs, info);
+      if (!o.terminated && !o.truncated) ASSERT_EQ(info[task.InfoIndex("reward_terminal")], 0.0);
+    } while (!o.terminated && !o.truncated);
+    if (task.metrics().outcome != dynamics::DockingOutcome::kLeftZone) continue;
+    EXPECT_TRUE(o.terminated);
+    EXPECT_EQ(info[task.InfoIndex("reward_terminal")], -spec.reward.failure_penalty);
+    break;
+  }
 }
 
 TEST(DockingTask, BadConfigValuesNameTheField) {
