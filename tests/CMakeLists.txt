@@ -20,7 +20,7 @@ function(sloshdock_folder_tests folder)
   endif()
   # The train and eval-policy commands exist only in builds with the torch-based RL layer.
   if(NOT SLOSHDOCK_WITH_TORCH)
-    list(FILTER sources EXCLUDE REGEX "(train_command|eval_policy_command)_test\\.cc$")
+    list(FILTER sources EXCLUDE REGEX "(train_command|eval_policy_command|shipped_models)_test\\.cc$")
   endif()
   get_filename_component(name ${folder} NAME)
   set(SLOSHDOCK_TEST_LIBRARIES ${ARGN})

@@ -30,6 +30,9 @@ reward:                          # eq. 15 without slosh terms, Table II
   k0_position: 3.0               # the same for the position [1/m]
   tracking_weights: [1.0, 10.0, 5.0]  # M (eq. 16, planar_lab_mpc only): position rate,
                                  # velocity rate, attitude rates
+  tracking_scales: [0.02, 0.05, 0.02, 0.5]  # each tracking error is divided by its scale first
+                                 # (paper silent; see planar_lab_reward.h): position rate [m/s],
+                                 # velocity rate [m/s^2], heading rate [rad/s], turn accel. [rad/s^2]
 
 platform:
   mass: 10.0                     # platform mass [kg]

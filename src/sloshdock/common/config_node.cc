@@ -217,8 +217,10 @@ void ConfigNode::RequireAllKeysUsed() const {
   }
 }
 
-std::string YamlList(const Eigen::Vector3d& v) {
-  return "[" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + "]";
+std::string YamlList(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatNumber(v[i]);
+  return out + "]";
 }
 
 }  // namespace sloshdock

@@ -68,6 +68,6 @@ class ConfigNode {
 };
 
 // Formats a vector as a YAML flow list with round-trip precision: "[1, -0.5, 2]".
-std::string YamlList(const Eigen::Vector3d& v);
+std::string YamlList(const Eigen::Ref<const Eigen::VectorXd>& v);
 
 }  // namespace sloshdock

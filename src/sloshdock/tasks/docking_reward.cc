@@ -128,11 +128,6 @@ double SigmoidBonus(double bonus, double steepness, double error) {
   return bonus / (1.0 + std::exp(z));
 }
 
-double TrackingPenalty(double scaled_error) {
-  const double e = std::fabs(scaled_error);
-  return e <= 1.0 ? e * e : 2.0 * e - 1.0;
-}
-
 DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const DockingRewardInputs& in) {
   DockingRewardTerms t;
   // Eq. 15: control effort, the two growing-steepness sigmoid bonuses, slosh penalties.

@@ -33,7 +33,7 @@
 // PHYSICS.md 5), 0.04 m/s^2 (20 N over a 500 kg tanker), 0.005 1/s (half of 0.5 deg/s, a
 // quaternion-vector rate) and 0.05 rad/s^2 (10 N m over 150 kg m^2, rounded down). A scale of
 // 1 restores the literal SI reading. Beyond one scale unit the penalty grows linearly instead
-// of quadratically (TrackingPenalty, a Huber function): a tumbling start (rates of tens of deg/s
+// of quadratically (TrackingPenalty, tracking_penalty.h): a tumbling start (rates of tens of deg/s
 // while the reference holds still) otherwise cost up to -3e4 per step, against +55 for flying
 // well, and a 20 000-step SAC probe on docking_mpc never got its critic below a loss of 1e6.
 //
@@ -43,8 +43,11 @@
 // +26 000 where loitering for the 5000 s episode would return ~250 000. A terminal
 // docking_bonus on a successful contact and a failure_penalty on every failed end
 // (out-of-tolerance contact, zone exit, keep-out entry, non-finite state) make docking the
-// best end: both exceed the discounted stream, 55 / (1 - gamma) = 5 500 at gamma 0.99. The time
-// limit is a truncation and costs nothing. Setting both to 0 restores the paper's eq. 15/16.
+// best end: both exceed the discounted stream, 55 / (1 - gamma) = 5 500 at gamma 0.99. The task
+// charges the penalty once, at the step that decided the failure: a breach of the speed limit
+// inside the keep-out radius is charged when it happens (the episode flies on, but can only
+// end as a failure), not hundreds of steps later at contact. The time limit is a truncation
+// and costs nothing. Setting both to 0 restores the paper's eq. 15/16.
 //
 // Everything here is allocation-free except the YAML/config functions.
 #pragma once
@@ -58,6 +61,7 @@
 #include "sloshdock/dynamics/tanker/tanker_state.h"
 #include "sloshdock/mpc/attitude_reference.h"
 #include "sloshdock/mpc/cw_discretization.h"
+#include "sloshdock/tasks/tracking_penalty.h"
 
 namespace sloshdock::tasks {
 
@@ -168,10 +172,6 @@ struct DockingRewardTerms {
   double terminal = 0.0;  // +docking_bonus, -failure_penalty or 0
   double total = 0.0;
 };
-
-// The penalty of one scaled tracking error component e: e^2 for |e| <= 1, 2 |e| - 1 beyond
-// (continuous with its slope).
-double TrackingPenalty(double scaled_error);
 
 // k(t) = k0 (1 + t / T) [1/unit of the error].
 double SigmoidSteepness(double k0, double time_in_episode, double episode_duration);

@@ -246,6 +246,7 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   // Physics and the judgement.
   dynamics::StepTanker(model, command, &state_, &step_output_);
   ++elapsed_steps_;
+  const bool violated_before = monitor_.metrics().violated;
   const dynamics::DockingOutcome outcome = monitor_.Update(state_, step_output_);
   const dynamics::DockingErrors& errors = monitor_.last_errors();
 
@@ -264,9 +265,12 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
     inputs.reference = MeanRates(ReferenceKinematics(s_hat_before, attitude_before),
                                  ReferenceKinematics(s_hat_after, attitude_after), dt);
   }
+  // The failure penalty is charged once, at the step that made the episode a failure: the
+  // first constraint violation (a speed-limit breach lets the episode go on, but it can no
+  // longer succeed), else the failed end.
   if (outcome == dynamics::DockingOutcome::kDocked) {
     inputs.end = DockingStepEnd::kDocked;
-  } else if (dynamics::IsTerminal(outcome)) {
+  } else if (!violated_before && (dynamics::IsTerminal(outcome) || monitor_.metrics().violated)) {
     inputs.end = DockingStepEnd::kFailed;
   }
   DockingRewardTerms terms = ComputeDockingReward(spec_.reward, inputs);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/tasks/tracking_penalty.h"
 
 namespace sloshdock::tasks {
 
@@ -30,6 +31,9 @@ void ValidatePlanarRewardSpec(const PlanarRewardSpec& s) {
     RequireNonNegative(std::string("reward.control_weights") + axis[i], s.control_weights(i));
     RequireNonNegative(std::string("reward.tracking_weights") + axis[i], s.tracking_weights(i));
   }
+  for (int i = 0; i < 4; ++i) {
+    RequirePositive("reward.tracking_scales[" + std::to_string(i) + "]", s.tracking_scales(i));
+  }
   RequireNonNegative("reward.psi_rotation", s.psi_rotation);
   RequireNonNegative("reward.psi_position", s.psi_position);
   RequireInOpenRange("reward.k0_rotation", s.k0_rotation, 0.0, kMaxSharpness);
@@ -45,6 +49,9 @@ void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* s) {
     n.Read("k0_rotation", &s->k0_rotation);
     n.Read("k0_position", &s->k0_position);
     n.Read("tracking_weights", &s->tracking_weights);
+    Eigen::VectorXd scales = s->tracking_scales;
+    n.ReadVector("tracking_scales", 4, &scales);
+    s->tracking_scales = scales;
   }
   ValidatePlanarRewardSpec(*s);
 }
@@ -69,9 +76,11 @@ PlanarRewardTerms PlanarReward(const PlanarRewardSpec& spec, const Eigen::Vector
 double PlanarTrackingTerm(const PlanarRewardSpec& spec, const dynamics::PlanarVector& reference_rate,
                           const dynamics::PlanarVector& agent_rate) {
   const dynamics::PlanarVector e = reference_rate - agent_rate;
-  const double position_rate = e(0) * e(0) + e(1) * e(1);  // (xdot, ydot)
-  const double velocity_rate = e(3) * e(3) + e(4) * e(4);  // (xddot, yddot)
-  const double attitude_rates = e(2) * e(2) + e(5) * e(5); // (thetadot, thetaddot)
+  const Eigen::Vector4d& scale = spec.tracking_scales;
+  const double position_rate = TrackingPenalty(e(0) / scale(0)) + TrackingPenalty(e(1) / scale(0));  // (xdot, ydot)
+  const double velocity_rate = TrackingPenalty(e(3) / scale(1)) + TrackingPenalty(e(4) / scale(1));  // (xddot, yddot)
+  const double attitude_rates =
+      TrackingPenalty(e(2) / scale(2)) + TrackingPenalty(e(5) / scale(3));  // (thetadot, thetaddot)
   return -(spec.tracking_weights(0) * position_rate + spec.tracking_weights(1) * velocity_rate +
            spec.tracking_weights(2) * attitude_rates);
 }

@@ -21,7 +21,15 @@
 //   position rate   (xdot, ydot)          [m/s]      weight M1 = 1
 //   velocity rate   (xddot, yddot)        [m/s^2]    weight M2 = 10
 //   attitude rates  (thetadot, thetaddot) [rad/s, rad/s^2]  weight M3 = 5
-// and ||e||^2_M = M1 |e_pos|^2 + M2 |e_vel|^2 + M3 |e_att|^2. Both derivatives are the mean over
+// and ||e||^2_M = M1 |e_pos|^2 + M2 |e_vel|^2 + M3 |e_att|^2, where each component is first
+// divided by its scale (tracking_scales [assumption, the paper gives no units]: 0.02 m/s,
+// 0.05 m/s^2, 0.02 rad/s, 0.5 rad/s^2, about a fifth of the platform's authority in one 0.1 s
+// step) and enters through TrackingPenalty (tracking_penalty.h: squared up to one scale unit,
+// linear beyond). Why: in SI units the force channel was nearly free, M2 * (0.28 m/s^2)^2 = 0.8
+// per step for ignoring the MPC's force entirely against a rotation bonus of 50, and PPO-MPC
+// after 1 000 000 steps held the heading to 0.3 deg but the position only to 0.10 m (stable
+// after every push in 2 of 50 test episodes, using 65 N s where the MPC uses 17). Scales of 1
+// and errors below 1 give the literal eq. 16. Both derivatives are the mean over
 // the control step dt: the agent's (x(t + dt) - x(t)) / dt on the true state, the reference's
 // (x_hat(t + dt) - x_hat(t)) / dt on the MPC plan valid during the step. The mean derivative is
 // what one control step can change and is not affected by the thrust's pulse shape inside it.
@@ -42,6 +50,9 @@ struct PlanarRewardSpec {
   double k0_position = 3.0;        // k0 of the position sigmoid [1/m]
   // Diagonal of M on the groups (position rate, velocity rate, attitude rates) [SI-1 squared].
   Eigen::Vector3d tracking_weights{1.0, 10.0, 5.0};
+  // Scales dividing the tracking error components: position rate [m/s], velocity rate
+  // [m/s^2], heading rate [rad/s], turn acceleration [rad/s^2] (see above).
+  Eigen::Vector4d tracking_scales{0.02, 0.05, 0.02, 0.5};
 };
 
 // Throws InputError naming the field ("reward.k0_position") with its value and range.
@@ -68,7 +79,8 @@ PlanarRewardTerms PlanarReward(const PlanarRewardSpec& spec, const Eigen::Vector
                                double rotation_error, double position_error, double t,
                                double episode_duration);
 
-// The tracking term -||reference_rate - agent_rate||^2_M for mean derivatives of the state
+// The tracking term -||(reference_rate - agent_rate) / scales||^2_M (with TrackingPenalty for
+// the squares) for mean derivatives of the state
 // [m/s, m/s, rad/s, m/s^2, m/s^2, rad/s^2] (the grouping of the header comment).
 double PlanarTrackingTerm(const PlanarRewardSpec& spec, const dynamics::PlanarVector& reference_rate,
                           const dynamics::PlanarVector& agent_rate);

@@ -455,6 +455,7 @@ std::string PlanarLabTaskSpecToYaml(const tasks::PlanarLabTaskSpec& s, bool with
       << "  k0_rotation: " << s.reward.k0_rotation << "\n"
       << "  k0_position: " << s.reward.k0_position << "\n"
       << "  tracking_weights: " << list(s.reward.tracking_weights) << "\n"
+      << "  tracking_scales: " << YamlList(s.reward.tracking_scales) << "\n"
       << dynamics::PlanarPlatformSpecToYaml(s.platform);
   if (with_mpc) out << mpc::PlanarMpcSpecToYaml(s.mpc);
   return out.str();

@@ -247,6 +247,40 @@ TEST(DockingTask, AFailedEndIsCharged) {
   }
 }
 
+TEST(DockingTask, TheFailurePenaltyIsChargedOnceWhenTheFailureIsDecided) {
+  // Full thrust along body +x (about +S, toward the target) from random starts: the chaser runs
+  // into the keep-out sphere (an immediate end) or, inside the corridor, breaks the speed limit
+  // and flies on to contact. Each failed episode is charged exactly once, at the step of its
+  // first violation.
+  DockingTask task(SpecOf(DockingTaskKind::kStandalone));
+  Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+  Eigen::VectorXd push = Eigen::VectorXd::Zero(6);
+  push[0] = 1.0;
+  const int terminal = task.InfoIndex("reward_terminal");
+  int charged_before_the_end = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    task.Reset(seed, obs);
+    int charges = 0, charge_step = -1, first_violation_step = -1, step = 0;
+    StepOutcome o;
+    do {
+      o = task.Step(push, obs, info);
+      if (first_violation_step < 0 && task.metrics().violated) first_violation_step = step;
+      if (info[terminal] != 0.0) {
+        EXPECT_EQ(info[terminal], -task.spec().reward.failure_penalty);
+        ++charges;
+        charge_step = step;
+      }
+      ++step;
+    } while (!o.terminated && !o.truncated);
+    if (task.metrics().outcome == dynamics::DockingOutcome::kDocked) continue;
+    if (!task.metrics().violated && task.metrics().outcome == dynamics::DockingOutcome::kTimeLimit) continue;
+    EXPECT_EQ(charges, 1) << "seed " << seed;
+    if (first_violation_step >= 0) EXPECT_EQ(charge_step, first_violation_step) << "seed " << seed;
+    if (charge_step < step - 1) ++charged_before_the_end;
+  }
+  EXPECT_GT(charged_before_the_end, 0) << "no episode broke the speed limit before its end";
+}
+
 TEST(DockingTask, BadConfigValuesNameTheField) {
   const ConfigNode fill = ConfigNode::Parse("task:\n  fill: 1.2\n", "t.yaml");
   EXPECT_THAT([&] { MakeTask("docking", &fill); },

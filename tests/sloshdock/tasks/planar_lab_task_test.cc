@@ -281,12 +281,17 @@ TEST(PlanarLabReward, TermsMatchTheFormulasWorkedByHand) {
   EXPECT_DOUBLE_EQ(PlanarSharpness(3.0, 60.0, 60.0), 6.0);
 
   // Tracking: e = ref - agent = (-0.02, 0.05, 0.2, -0.02, 0.03, -0.1); groups (x', y') weight 1,
-  // (x'', y'') weight 10, (theta', theta'') weight 5:
-  // -(0.0029 + 10 * 0.0013 + 5 * 0.05) = -0.2659.
+  // (x'', y'') weight 10, (theta', theta'') weight 5. Scales of 1 (the literal SI reading, every
+  // error below 1): -(0.0029 + 10 * 0.0013 + 5 * 0.05) = -0.2659.
   PlanarVector ref, agent;
   ref << 0.1, -0.2, 0.3, 0.01, 0.02, -0.5;
   agent << 0.12, -0.25, 0.1, 0.03, -0.01, -0.4;
-  EXPECT_NEAR(PlanarTrackingTerm(spec, ref, agent), -0.2659, 1e-15);
+  PlanarRewardSpec literal = spec;
+  literal.tracking_scales.setOnes();
+  EXPECT_NEAR(PlanarTrackingTerm(literal, ref, agent), -0.2659, 1e-15);
+  // Default scales (0.02, 0.05, 0.02, 0.5): scaled errors (-1, 2.5 | -0.4, 0.6 | 10 | -0.2);
+  // squared up to 1, 2|e| - 1 beyond: (1 + 4) + 10 (0.16 + 0.36) + 5 (19 + 0.04) = 5 + 5.2 + 95.2.
+  EXPECT_NEAR(PlanarTrackingTerm(spec, ref, agent), -105.4, 1e-12);
 }
 
 TEST(PlanarLabTask, StepRewardTermsMatchAHandComputationOnAFixedState) {

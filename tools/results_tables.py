@@ -1,0 +1,268 @@
+#!/usr/bin/env python3
+"""Markdown result tables of issue 9 from the output folders of `sloshdock dock`,
+`sloshdock stabilize` and `sloshdock train` (tools/make_results calls it).
+
+Usage:
+  tools/results_tables.py docking  WORK_DIR COMMAND_FILE > results/docking_table_v.md
+  tools/results_tables.py planar   WORK_DIR COMMAND_FILE > results/planar_lab.md
+  tools/results_tables.py training MODELS_DIR COMMAND_FILE > results/training.md
+
+WORK_DIR/dock/<method>/summary.json (docking) and WORK_DIR/stabilize/<method>/summary.json
+(planar) are the evaluation outputs; MODELS_DIR/<task>/<method>/ are the shipped run folders
+(summary.json, progress.csv). COMMAND_FILE holds the command that made the table; it is
+printed above the table.
+"""
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+DOCKING_METHODS = [
+    ("mpc", "MPC-only"),
+    ("ppo", "PPO"),
+    ("sac", "SAC"),
+    ("ppo_mpc", "PPO-MPC"),
+    ("sac_mpc", "SAC-MPC"),
+    ("residual_sac_mpc", "residual SAC-MPC (ours)"),
+]
+PLANAR_METHODS = [
+    ("mpc", "MPC-only"),
+    ("ppo", "PPO"),
+    ("ppo_mpc", "PPO-MPC"),
+    ("sac_mpc", "SAC-MPC"),
+]
+# PHYSICS.md section 9 (the paper's Table V, 1000 Monte Carlo runs, fills pooled).
+PAPER_TABLE_V = {
+    "ppo": {"success": "78", "position": "0.06 +- 0.03", "attitude": "0.5 +- 0.2", "effort": "115 +- 15"},
+    "sac": {"success": "81", "position": "0.05 +- 0.02", "attitude": "0.5 +- 0.15", "effort": "114 +- 10"},
+    "ppo_mpc": {"success": "92", "position": "0.03 +- 0.01", "attitude": "0.3 +- 0.1", "effort": "86 +- 8"},
+    "sac_mpc": {"success": "96", "position": "0.02 +- 0.01", "attitude": "0.2 +- 0.08", "effort": "79 +- 5"},
+}
+
+
+def fail(message):
+    sys.exit(f"results_tables: {message}")
+
+
+def read_json(path):
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError) as error:
+        fail(f"cannot read {path}: {error}")
+
+
+def mean_std(pair, digits):
+    if pair is None or pair[0] is None:
+        return "-"
+    mean, std = pair
+    if std is None or (isinstance(std, float) and math.isnan(std)):
+        return f"{mean:.{digits}f}"
+    return f"{mean:.{digits}f} +- {std:.{digits}f}"
+
+
+def percent(ratio, interval=None):
+    text = f"{100.0 * ratio:.1f} %"
+    if interval:
+        text += f" ({100.0 * interval[0]:.1f}-{100.0 * interval[1]:.1f})"
+    return text
+
+
+def failures_text(failures):
+    parts = [f"{name} {count}" for name, count in sorted(failures.items()) if count]
+    return ", ".join(parts) if parts else "none"
+
+
+def episode_rows(folder):
+    path = Path(folder) / "episodes.csv"
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except OSError as error:
+        fail(f"cannot read {path}: {error}")
+
+
+def pooled(rows):
+    """Success ratio, Wilson interval and means +- std over successful episodes, all fills."""
+    n = len(rows)
+    ok = [r for r in rows if r["success"] == "1"]
+    k = len(ok)
+    z = 1.959963984540054
+    p = k / n if n else float("nan")
+    if n:
+        centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+        half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+        interval = (max(0.0, centre - half), min(1.0, centre + half))
+    else:
+        interval = None
+
+    def stat(column):
+        values = [float(r[column]) for r in ok]
+        if not values:
+            return None
+        m = sum(values) / len(values)
+        s = math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1)) if len(values) > 1 else float("nan")
+        return (m, s)
+
+    return p, interval, stat
+
+
+def docking(work, command):
+    work = Path(work)
+    present = [(m, label) for m, label in DOCKING_METHODS if (work / "dock" / m / "summary.json").exists()]
+    if not present:
+        fail(f"no dock results under {work}/dock/<method>/")
+    summaries = {m: read_json(work / "dock" / m / "summary.json") for m, _ in present}
+    mpc_effort = {}
+    if "mpc" in summaries:
+        for f in summaries["mpc"]["fills"]:
+            mpc_effort[f["fill"]] = f["control_effort_N_s"][0]
+    episodes = summaries[present[0][0]]["episodes_per_fill"]
+    print("# Docking: the paper's Table V, measured\n")
+    print(f"{episodes} test episodes per fill level (10000 s limit), seeds from "
+          f"{summaries[present[0][0]].get('first_seed', 5000)}, every method on the same seeds and "
+          "start states; success = contact within every tolerance with no constraint violated "
+          "(PHYSICS.md 5). Means +- sample std over the successful episodes. Made by:\n")
+    print("```sh\n" + command.strip() + "\n```\n")
+
+    print("## All fills pooled, beside the paper\n")
+    print("| method | success (95 % CI) | paper | lateral misalignment (m) | paper | attitude error (deg) "
+          "| paper | control effort (N s) | paper | closing speed (m/s) | time to dock (s) "
+          "| slosh force RMS (N) | failures |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for m, label in present:
+        rows = episode_rows(work / "dock" / m)
+        p, interval, stat = pooled(rows)
+        paper = PAPER_TABLE_V.get(m, {})
+        failures = {}
+        for r in rows:
+            if r["success"] != "1":
+                failures[r["outcome"]] = failures.get(r["outcome"], 0) + 1
+        print(f"| {label} | {percent(p, interval)} | {paper.get('success', '-')}"
+              f"{' %' if 'success' in paper else ''} | {mean_std(stat('lateral_misalignment_m'), 4)} | "
+              f"{paper.get('position', '-')} | {mean_std(stat('attitude_error_deg'), 3)} | "
+              f"{paper.get('attitude', '-')} | {mean_std(stat('control_effort_N_s'), 1)} | "
+              f"{paper.get('effort', '-')} | {mean_std(stat('closing_speed_m_s'), 4)} | "
+              f"{mean_std(stat('time_to_dock_s'), 0)} | {mean_std(stat('slosh_force_rms_N'), 4)} | "
+              f"{failures_text(failures)} |")
+    print()
+
+    print("## Per fill level\n")
+    print("Effort ratio: the method's mean control effort over MPC-only's at the same fill.\n")
+    print("| method | fill | success (95 % CI) | lateral misalignment (m) | attitude error (deg) "
+          "| control effort (N s) | effort / MPC-only | closing speed (m/s) | time to dock (s) "
+          "| slosh force RMS (N) | failures |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for m, label in present:
+        for f in summaries[m]["fills"]:
+            effort = f["control_effort_N_s"]
+            ratio = "-"
+            if effort and effort[0] is not None and f["fill"] in mpc_effort and mpc_effort[f["fill"]]:
+                ratio = f"{effort[0] / mpc_effort[f['fill']]:.3f}"
+            print(f"| {label} | {100 * f['fill']:.0f} % | {percent(f['success_ratio'], f['success_ratio_95ci'])} | "
+                  f"{mean_std(f['lateral_misalignment_m'], 4)} | {mean_std(f['attitude_error_deg'], 3)} | "
+                  f"{mean_std(effort, 1)} | {ratio} | {mean_std(f['closing_speed_m_s'], 4)} | "
+                  f"{mean_std(f['time_to_dock_s'], 0)} | {mean_std(f['slosh_force_rms_N'], 4)} | "
+                  f"{failures_text(f['failures'])} |")
+    print()
+    print("The paper's numbers are its Table V (1000 Monte Carlo runs per method, fills pooled; "
+          "PHYSICS.md 9). Its vehicle, thrusters and tolerances are not all given, so the effort "
+          "columns compare orders of magnitude, not values.")
+
+
+def planar(work, command):
+    work = Path(work)
+    present = [(m, label) for m, label in PLANAR_METHODS if (work / "stabilize" / m / "summary.json").exists()]
+    if not present:
+        fail(f"no stabilize results under {work}/stabilize/<method>/")
+    summaries = {m: read_json(work / "stabilize" / m / "summary.json") for m, _ in present}
+    first = summaries[present[0][0]]
+    print("# Planar lab: push recovery (the paper's Figs. 5-7)\n")
+    print(f"{first['episodes']} test episodes of 100 s from seed {first['first_seed']}, each with four "
+          "random pushes (up to 0.3 m/s and 20 deg/s), every method on the same seeds. Stable after "
+          "every push: after each push the true state is inside the PHYSICS.md 6 thresholds at some "
+          "control instant before the next push (or the end). Made by:\n")
+    print("```sh\n" + command.strip() + "\n```\n")
+    print("| method | stable after every push | re-stabilise push 1-4 (s) | mean position error (m) "
+          "| mean rotation error (deg) | impulse (N s) | paper |")
+    print("|---|---|---|---|---|---|---|")
+    paper = {"ppo": "PPO-only: 0.15 m, 10 deg", "ppo_mpc": "re-stabilised after every push"}
+    for m, label in present:
+        s = summaries[m]
+        stable = s["stable_after_every_push"]
+        times = " / ".join(f"{t['mean']:.1f}" if t["recovered"] else "-" for t in s["restabilise_time_s"])
+        print(f"| {label} | {percent(stable['fraction'])} ({round(stable['fraction'] * stable['episodes'])}"
+              f"/{stable['episodes']}) | {times} | {mean_std(s['mean_position_error_m'], 3)} | "
+              f"{mean_std(s['mean_rotation_error_deg'], 2)} | {mean_std(s['impulse_N_s'], 1)} | "
+              f"{paper.get(m, '-')} |")
+
+
+def steps_to_criterion(progress, docking_task):
+    """Environment steps to 90 % validation success (docking) or to 90 % of the final return."""
+    try:
+        with open(progress, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError:
+        return "-"
+    if docking_task:
+        for r in rows:
+            v = r.get("validation_success_ratio", "")
+            if v not in ("", None) and float(v) >= 0.9:
+                return r["validation_step"]
+        return "not reached"
+    returns = [(int(r["step"]), float(r["return_mean"])) for r in rows
+               if r.get("return_mean") not in ("", None) and r["return_mean"].lower() != "nan"]
+    if not returns:
+        return "-"
+    final = returns[-1][1]
+    threshold = final - 0.1 * abs(final)
+    for step, value in returns:
+        if value >= threshold:
+            return str(step)
+    return "-"
+
+
+def training(models, command):
+    models = Path(models)
+    print("# Training of the shipped models\n")
+    print("Every model was trained by `sloshdock train` through tools/train_all (its seed, resolved "
+          "configs, progress.csv and summary.json are in its folder). Steps to criterion: the first "
+          "validation (docking: 10 fixed episodes, deterministic policy) with at least 90 % success, "
+          "or, planar, the first log row whose training return reached 90 % of the final one. Made by:\n")
+    print("```sh\n" + command.strip() + "\n```\n")
+    print("| model | task | algorithm | steps | wall time (min) | steps/s | final validation success "
+          "| steps to criterion |")
+    print("|---|---|---|---|---|---|---|---|")
+    for group, methods in (("docking", DOCKING_METHODS), ("planar_lab", PLANAR_METHODS)):
+        for m, label in methods:
+            folder = models / group / m
+            if not (folder / "summary.json").exists():
+                continue
+            s = read_json(folder / "summary.json")
+            final_success = "-"
+            try:
+                with open(folder / "progress.csv", newline="") as f:
+                    vals = [r["validation_success_ratio"] for r in csv.DictReader(f)
+                            if r.get("validation_success_ratio") not in ("", None)]
+                if vals:
+                    final_success = percent(float(vals[-1]))
+            except OSError:
+                pass
+            print(f"| {group}/{m} | {s['task']} | {s['algorithm']} | {s['steps']} | "
+                  f"{s['wall_seconds'] / 60:.1f} | {s['steps'] / s['wall_seconds']:.0f} | {final_success} | "
+                  f"{steps_to_criterion(folder / 'progress.csv', group == 'docking')} |")
+
+
+def main(argv):
+    if len(argv) != 3 or argv[0] not in ("docking", "planar", "training"):
+        sys.exit(__doc__)
+    kind, folder, command_file = argv
+    try:
+        command = Path(command_file).read_text()
+    except OSError as error:
+        fail(f"cannot read {command_file}: {error}")
+    {"docking": docking, "planar": planar, "training": training}[kind](folder, command)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
