@@ -191,8 +191,7 @@ def planar(work, command):
         s = summaries[m]
         stable = s["stable_after_every_push"]
         times = " / ".join(f"{t['mean']:.1f}" if t["recovered"] else "-" for t in s["restabilise_time_s"])
-        print(f"| {label} | {percent(stable['fraction'])} ({round(stable['fraction'] * stable['episodes'])}"
-              f"/{stable['episodes']}) | {times} | {mean_std(s['mean_position_error_m'], 3)} | "
+        print(f"| {label} | {percent(stable['fraction'])} ({stable['episodes']}/{s['episodes']}) | {times} | {mean_std(s['mean_position_error_m'], 3)} | "
               f"{mean_std(s['mean_rotation_error_deg'], 2)} | {mean_std(s['impulse_N_s'], 1)} | "
               f"{paper.get(m, '-')} |")
 

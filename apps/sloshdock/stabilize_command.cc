@@ -8,6 +8,7 @@
 // eval-policy it exists only in builds with the RL layer (SLOSHDOCK_HAVE_RL).
 #if defined(SLOSHDOCK_HAVE_RL)
 
+#include <filesystem>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -155,9 +156,17 @@ void RunStabilize(const StabilizeOptions& options) {
     throw InputError("option '--policy' needs '--controller policy'");
   }
   const bool with_mpc = task_name == "planar_lab_mpc";
-  tasks::PlanarLabTaskSpec spec;
-  if (!options.task_config.empty()) {
-    const ConfigNode root = ConfigNode::LoadFile(options.task_config);
+  tasks::PlanarLabTaskSpec spec = tasks::DefaultPlanarLabTaskSpec(with_mpc);
+  // The settings the policy was trained with: --task-config, else task_config.yaml beside the
+  // policy, else the defaults.
+  std::string task_config = options.task_config;
+  if (task_config.empty() && options.controller == "policy") {
+    const std::filesystem::path beside =
+        std::filesystem::path(options.policy_path).parent_path() / "task_config.yaml";
+    if (std::filesystem::exists(beside)) task_config = beside.string();
+  }
+  if (!task_config.empty()) {
+    const ConfigNode root = ConfigNode::LoadFile(task_config);
     tasks::ReadPlanarLabTaskSpec(root, with_mpc, &spec);
     root.RequireAllKeysUsed();
   }
@@ -246,7 +255,7 @@ void RunStabilize(const StabilizeOptions& options) {
   summary["algorithm"] = algorithm;
   summary["policy"] = options.policy_path;
   summary["task"] = task_name;
-  summary["task_config"] = options.task_config;
+  summary["task_config"] = task_config;
   summary["episodes"] = total;
   summary["first_seed"] = options.seed;
   summary["stable_after_every_push"] = {{"episodes", successes}, {"fraction", fraction}};
@@ -305,7 +314,8 @@ void RegisterStabilizeCommand(CLI::App* app) {
   command->add_option("--policy", options->policy_path,
                       "exported policy (policy.pt) of task planar_lab or planar_lab_mpc");
   command->add_option("--task-config", options->task_config,
-                      "task YAML (configs/tasks/planar_lab[_mpc].yaml; default: the defaults); "
+                      "task YAML (configs/tasks/planar_lab[_mpc].yaml; default: task_config.yaml beside "
+                      "the policy, else the defaults); "
                       "task.mode is always test");
   command->add_option("--episodes", options->episodes, "episodes")->capture_default_str();
   command->add_option("--seed", options->seed, "seed of the first episode; episode i uses seed + i")

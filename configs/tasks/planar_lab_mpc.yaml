@@ -33,6 +33,8 @@ reward:                          # eq. 15 without slosh terms, Table II
   tracking_scales: [0.02, 0.05, 0.02, 0.5]  # each tracking error is divided by its scale first
                                  # (paper silent; see planar_lab_reward.h): position rate [m/s],
                                  # velocity rate [m/s^2], heading rate [rad/s], turn accel. [rad/s^2]
+  failure_penalty: 10000.0       # charged when an episode ends off the floor (paper silent; see
+                                 # planar_lab_reward.h)
 
 platform:
   mass: 10.0                     # platform mass [kg]

@@ -34,6 +34,7 @@ void ValidatePlanarRewardSpec(const PlanarRewardSpec& s) {
   for (int i = 0; i < 4; ++i) {
     RequirePositive("reward.tracking_scales[" + std::to_string(i) + "]", s.tracking_scales(i));
   }
+  RequireNonNegative("reward.failure_penalty", s.failure_penalty);
   RequireNonNegative("reward.psi_rotation", s.psi_rotation);
   RequireNonNegative("reward.psi_position", s.psi_position);
   RequireInOpenRange("reward.k0_rotation", s.k0_rotation, 0.0, kMaxSharpness);
@@ -49,6 +50,7 @@ void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* s) {
     n.Read("k0_rotation", &s->k0_rotation);
     n.Read("k0_position", &s->k0_position);
     n.Read("tracking_weights", &s->tracking_weights);
+    n.Read("failure_penalty", &s->failure_penalty);
     Eigen::VectorXd scales = s->tracking_scales;
     n.ReadVector("tracking_scales", 4, &scales);
     s->tracking_scales = scales;

@@ -53,6 +53,16 @@ struct PlanarRewardSpec {
   // Scales dividing the tracking error components: position rate [m/s], velocity rate
   // [m/s^2], heading rate [rad/s], turn acceleration [rad/s^2] (see above).
   Eigen::Vector4d tracking_scales{0.02, 0.05, 0.02, 0.5};
+  // Charged on the step that ends an episode as a failure (off the floor, non-finite state)
+  // [assumption, paper silent]; 0 here, 10 000 in planar_lab_mpc's defaults
+  // (DefaultPlanarLabTaskSpec). Why there: with the scaled tracking term a poor policy earns
+  // about -100 per step, and an episode that ends early stops that stream, so without a price
+  // on leaving the floor leaving it pays (measured: with zero thrust 2 of 3 training episodes
+  // drifted off the floor, after 39 and 44 s); 10 000 exceeds the discounted stream of the worst
+  // steps, 100 / (1 - 0.98) = 5 000. planar_lab's stream is positive (bonuses up to 55 per
+  // step, control at most -30), so leaving early never paid there, and a penalty only slowed
+  // its learning (CI check: 204 800 PPO steps reached -7 162 with it, 29 981 without).
+  double failure_penalty = 0.0;
 };
 
 // Throws InputError naming the field ("reward.k0_position") with its value and range.
@@ -61,12 +71,13 @@ void ValidatePlanarRewardSpec(const PlanarRewardSpec& spec);
 // vectors as 3-element lists) and validates.
 void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* spec);
 
-// The reward terms of one step; total = control + rotation + position + tracking.
+// The reward terms of one step; total = control + rotation + position + tracking + failure.
 struct PlanarRewardTerms {
   double control = 0.0;    // -||u||^2_P
   double rotation = 0.0;   // Psi1 / (1 + exp(k_rot delta))
   double position = 0.0;   // Psi2 / (1 + exp(k_pos sigma))
   double tracking = 0.0;   // -||x_hat' - x'||^2_M (0 for planar_lab)
+  double failure = 0.0;    // -failure_penalty on a failed end, else 0
   double total = 0.0;
 };
 

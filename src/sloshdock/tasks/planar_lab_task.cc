@@ -46,6 +46,12 @@ void ReadPushes(const ConfigNode& n, PlanarPushSpec* s) {
 
 const char* ToString(PlanarLabMode mode) { return mode == PlanarLabMode::kTrain ? "train" : "test"; }
 
+PlanarLabTaskSpec DefaultPlanarLabTaskSpec(bool with_mpc) {
+  PlanarLabTaskSpec spec;
+  if (with_mpc) spec.reward.failure_penalty = 10000.0;
+  return spec;
+}
+
 void ReadPlanarLabTaskSpec(const ConfigNode& root, bool with_mpc, PlanarLabTaskSpec* spec) {
   SLOSHDOCK_ASSERT(spec != nullptr, "ReadPlanarLabTaskSpec needs a spec");
   if (root.Has("task")) {
@@ -133,6 +139,7 @@ PlanarLabTask::PlanarLabTask(const PlanarLabTaskSpec& spec, bool with_mpc)
 
   info_names_ = {"reward_control", "reward_rotation", "reward_position"};
   if (with_mpc_) info_names_.push_back("reward_tracking");
+  info_names_.push_back("reward_failure");
   for (const char* name : {"success", "stable", "push", "impulse", "position_error",
                            "rotation_error_deg", "speed", "rate_deg", "time", "saturated"}) {
     info_names_.push_back(name);
@@ -278,7 +285,12 @@ StepOutcome PlanarLabTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
                   : !push_missed_ && !awaiting_stable_ &&
                         next_push_ == static_cast<int>(push_steps_.size());
   }
-  outcome.reward = finite ? terms.total : 0.0;
+  if (outcome.terminated) {
+    if (!finite) terms = PlanarRewardTerms();
+    terms.failure = -spec_.reward.failure_penalty;
+    terms.total += terms.failure;
+  }
+  outcome.reward = terms.total;
 
   // Measure, plan, observe. The tracking error is taken against the plan valid during the step.
   previous_action_ = a;
@@ -300,6 +312,7 @@ StepOutcome PlanarLabTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   info[k++] = terms.rotation;
   info[k++] = terms.position;
   if (planner_) info[k++] = terms.tracking;
+  info[k++] = terms.failure;
   info[k++] = success ? 1.0 : 0.0;
   info[k++] = stable ? 1.0 : 0.0;
   info[k++] = pushed ? 1.0 : 0.0;
@@ -456,6 +469,7 @@ std::string PlanarLabTaskSpecToYaml(const tasks::PlanarLabTaskSpec& s, bool with
       << "  k0_position: " << s.reward.k0_position << "\n"
       << "  tracking_weights: " << list(s.reward.tracking_weights) << "\n"
       << "  tracking_scales: " << YamlList(s.reward.tracking_scales) << "\n"
+      << "  failure_penalty: " << s.reward.failure_penalty << "\n"
       << dynamics::PlanarPlatformSpecToYaml(s.platform);
   if (with_mpc) out << mpc::PlanarMpcSpecToYaml(s.mpc);
   return out.str();

@@ -55,7 +55,8 @@
 //            measured heading, normalised by wrench_limit [-] (what the MPC-only controller
 //            commands; MpcAction()).
 //
-// Info values: reward_control, reward_rotation, reward_position, (reward_tracking), success,
+// Info values: reward_control, reward_rotation, reward_position, (reward_tracking),
+// reward_failure (-failure_penalty on the step that leaves the floor), success,
 // stable (the true state after the step and any push), push (1 on the step ending at a push),
 // impulse (thruster impulse of the step [N s]), position_error [m], rotation_error_deg [deg],
 // speed [m/s], rate_deg [deg/s] (of the true state at the end of the step, after any push), time
@@ -116,6 +117,10 @@ struct PlanarLabTaskSpec {
   // The planner of planar_lab_mpc (section mpc; not read for planar_lab).
   mpc::PlanarMpcSpec mpc;
 };
+
+// The defaults of planar_lab (with_mpc false: the struct's) or planar_lab_mpc (a failure
+// penalty of 10 000, planar_lab_reward.h).
+PlanarLabTaskSpec DefaultPlanarLabTaskSpec(bool with_mpc);
 
 // Reads the sections task (mode, actuation, train_duration, test_duration, start, pushes),
 // reward, platform, thrusters, lab_effects and, when `with_mpc`, mpc; keys absent keep the

@@ -30,7 +30,7 @@ Factory DockingFactory(DockingTaskKind kind) {
 // A planar lab task, with or without the MPC reference, from its defaults or a task file.
 Factory PlanarFactory(bool with_mpc) {
   return [with_mpc](const ConfigNode* config) -> std::unique_ptr<Task> {
-    PlanarLabTaskSpec spec;
+    PlanarLabTaskSpec spec = DefaultPlanarLabTaskSpec(with_mpc);
     if (config != nullptr) {
       ReadPlanarLabTaskSpec(*config, with_mpc, &spec);
       config->RequireAllKeysUsed();

@@ -100,13 +100,15 @@ TEST(PlanarLabTask, ShippedConfigsAreTheDefaultsAndEveryKeyIsRead) {
     auto* planar = dynamic_cast<PlanarLabTask*>(task.get());
     ASSERT_NE(planar, nullptr);
     EXPECT_EQ(task->name(), name);
-    const PlanarLabTaskSpec defaults;
+    const PlanarLabTaskSpec defaults = DefaultPlanarLabTaskSpec(name == "planar_lab_mpc");
     const PlanarLabTaskSpec& s = planar->spec();
     EXPECT_EQ(s.mode, defaults.mode);
     EXPECT_EQ(s.train_duration, defaults.train_duration);
     EXPECT_EQ(s.pushes.period, defaults.pushes.period);
     EXPECT_EQ(s.reward.k0_position, defaults.reward.k0_position);
     EXPECT_EQ(s.reward.tracking_weights, defaults.reward.tracking_weights);
+    EXPECT_EQ(s.reward.tracking_scales, defaults.reward.tracking_scales);
+    EXPECT_EQ(s.reward.failure_penalty, defaults.reward.failure_penalty);
     EXPECT_EQ(s.platform.lab_effects.delay, defaults.platform.lab_effects.delay);
     EXPECT_EQ(s.mpc.force_weight, defaults.mpc.force_weight);
     EXPECT_EQ(task->max_episode_steps(), 600);
@@ -365,6 +367,35 @@ TEST(PlanarLabTask, TrackingTermIsTheGroupedDerivativeErrorAndVanishesForTheMpcW
   EXPECT_GT(worst, -1e-3);
   EXPECT_LT(perturbed_best, -1e-3);  // 0.3 of 2.83 N on 10 kg: 10 * 0.085^2 = 0.072
   EXPECT_TRUE(stable_at_end);        // train-mode success from the MPC-only controller
+}
+
+TEST(PlanarLabTask, LeavingTheFloorIsChargedTheFailurePenalty) {
+  // Full thrust along body x runs off the floor; only that last step carries the penalty, and
+  // the step's reward is its terms' sum.
+  for (bool with_mpc : {false, true}) {
+    PlanarLabTaskSpec spec;
+    spec.reward.failure_penalty = 1234.0;
+    PlanarLabTask task(spec, with_mpc);
+    Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+    task.Reset(3, obs);
+    const int failure = task.InfoIndex("reward_failure");
+    StepOutcome o;
+    int steps = 0;
+    do {
+      o = task.Step(Eigen::Vector3d(1.0, 0.0, 0.0), obs, info);
+      ++steps;
+      if (!o.terminated) ASSERT_EQ(info[failure], 0.0);
+    } while (!o.terminated && !o.truncated);
+    ASSERT_TRUE(o.terminated) << "full thrust stayed on the floor for " << steps << " steps";
+    EXPECT_EQ(info[failure], -spec.reward.failure_penalty);
+    double sum = info[task.InfoIndex("reward_control")] + info[task.InfoIndex("reward_rotation")] +
+                 info[task.InfoIndex("reward_position")] + info[failure];
+    if (with_mpc) sum += info[task.InfoIndex("reward_tracking")];
+    EXPECT_NEAR(o.reward, sum, 1e-9 * std::fabs(sum));
+    EXPECT_EQ(info[task.InfoIndex("success")], 0.0);
+  }
+  EXPECT_EQ(DefaultPlanarLabTaskSpec(false).reward.failure_penalty, 0.0);
+  EXPECT_EQ(DefaultPlanarLabTaskSpec(true).reward.failure_penalty, 10000.0);
 }
 
 TEST(PlanarLabTask, TestModePushesFollowTheScheduleAndSuccessCountsRecoveries) {
