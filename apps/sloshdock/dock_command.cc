@@ -111,11 +111,11 @@ tasks::DockingTaskSpec PolicyTaskSpec(const DockOptions& options) {
   const std::string task = policy.task_name();
   tasks::DockingTaskSpec spec;
   if (task == "docking") {
-    spec.kind = tasks::DockingTaskKind::kStandalone;
+    spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kStandalone);
   } else if (task == "docking_mpc") {
-    spec.kind = tasks::DockingTaskKind::kMpcGuided;
+    spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kMpcGuided);
   } else if (task == "docking_residual") {
-    spec.kind = tasks::DockingTaskKind::kResidual;
+    spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kResidual);
   } else {
     throw InputError("policy '" + options.policy_path + "' was trained on task '" + task +
                      "'; `sloshdock dock` flies policies of docking, docking_mpc or "

@@ -37,3 +37,4 @@ reward:                     # paper eqs. 15-16, Table IV weights, plus the scale
   # 0 and 0 restore the paper's eqs. 15-16.
   docking_bonus: 10000      # added on a successful contact
   failure_penalty: 10000    # subtracted on a failed end (not on the time limit)
+  penalty_saturation: 0    # the step's penalties enter as -S tanh(-P / S) (0 = off; paper silent; see docking_reward.h)

@@ -29,6 +29,7 @@ void ValidateDockingRewardWeights(const DockingRewardWeights& w) {
   RequirePositive("reward.tracking_scale_angular_acceleration", w.tracking_scale_angular_acceleration);
   RequireNonNegative("reward.docking_bonus", w.docking_bonus);
   RequireNonNegative("reward.failure_penalty", w.failure_penalty);
+  RequireNonNegative("reward.penalty_saturation", w.penalty_saturation);
 }
 
 void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
@@ -53,6 +54,7 @@ void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
     n.Read("tracking_scale_angular_acceleration", &w->tracking_scale_angular_acceleration);
     n.Read("docking_bonus", &w->docking_bonus);
     n.Read("failure_penalty", &w->failure_penalty);
+    n.Read("penalty_saturation", &w->penalty_saturation);
   }
   ValidateDockingRewardWeights(*w);
 }
@@ -78,7 +80,8 @@ std::string DockingRewardWeightsToYaml(const DockingRewardWeights& w) {
       << "  tracking_scale_angular_acceleration: "
       << FormatNumber(w.tracking_scale_angular_acceleration) << "\n"
       << "  docking_bonus: " << FormatNumber(w.docking_bonus) << "\n"
-      << "  failure_penalty: " << FormatNumber(w.failure_penalty) << "\n";
+      << "  failure_penalty: " << FormatNumber(w.failure_penalty) << "\n"
+      << "  penalty_saturation: " << FormatNumber(w.penalty_saturation) << "\n";
   return out.str();
 }
 
@@ -159,11 +162,18 @@ DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const Doc
         scaled(in.reference.angular_acceleration, in.agent.angular_acceleration,
                w.tracking_scale_angular_acceleration);
   }
+  if (w.penalty_saturation > 0.0) {
+    const double penalties = t.control + t.slosh_force + t.slosh_torque + t.tracking_position_rate +
+                             t.tracking_velocity_rate + t.tracking_quaternion_rate +
+                             t.tracking_angular_acceleration;
+    const double s = w.penalty_saturation;
+    t.saturation = -s * std::tanh(-penalties / s) - penalties;
+  }
   if (in.end == DockingStepEnd::kDocked) t.terminal = w.docking_bonus;
   if (in.end == DockingStepEnd::kFailed) t.terminal = -w.failure_penalty;
   t.total = t.control + t.attitude + t.position + t.slosh_force + t.slosh_torque +
             t.tracking_position_rate + t.tracking_velocity_rate + t.tracking_quaternion_rate +
-            t.tracking_angular_acceleration + t.terminal;
+            t.tracking_angular_acceleration + t.terminal + t.saturation;
   return t;
 }
 
@@ -179,6 +189,7 @@ const std::vector<std::string>& DockingRewardTermNames() {
       "reward_tracking_quaternion_rate",
       "reward_tracking_angular_acceleration",
       "reward_terminal",
+      "reward_saturation",
   };
   return names;
 }
@@ -194,6 +205,7 @@ void WriteDockingRewardTerms(const DockingRewardTerms& t, double* out) {
   out[7] = t.tracking_quaternion_rate;
   out[8] = t.tracking_angular_acceleration;
   out[9] = t.terminal;
+  out[10] = t.saturation;
 }
 
 }  // namespace sloshdock::tasks

@@ -49,6 +49,18 @@
 // end as a failure), not hundreds of steps later at contact. The time limit is a truncation
 // and costs nothing. Setting both to 0 restores the paper's eq. 15/16.
 //
+// Penalty saturation [assumption, paper silent]: with penalty_saturation S > 0 the step's
+// penalties (control, slosh, tracking; P <= 0) enter as -S tanh(-P / S): unchanged while small
+// (an agent near the MPC pays 2-5 per step), bounded by S far away. Why: a tumbling, thrashing
+// start pays about -1 000 to -2 500 per step (measured with uniformly random actions on
+// docking_mpc), far more than the failure penalty spread over the discount horizon, so leaving
+// the zone at once was the best thing a poor policy could do, and a 20 000-step SAC-MPC probe
+// learned exactly that (validation episodes of 160-350 steps ending in left_zone). With S = 50
+// the worst stream is 50 / (1 - 0.99) = 5 000 < failure_penalty. The defaults set S = 50 for
+// docking and docking_mpc and leave it off for docking_residual, whose bounded correction keeps
+// its penalties small (DefaultDockingTaskSpec). The removed part is its own term, saturation
+// (>= 0), so that the terms still add up to the reward.
+//
 // Everything here is allocation-free except the YAML/config functions.
 #pragma once
 
@@ -99,6 +111,7 @@ struct DockingRewardWeights {
   // Terminal terms (see above) [-].
   double docking_bonus = 10000.0;    // added on a successful contact
   double failure_penalty = 10000.0;  // subtracted on a failed end (not the time limit)
+  double penalty_saturation = 0.0;   // S of the penalty saturation (see above); 0 = off [-]
 };
 
 // Throws InputError naming "reward.<field>" (and "reward.action[i]") and the allowed range:
@@ -170,6 +183,7 @@ struct DockingRewardTerms {
   double tracking_quaternion_rate = 0.0;
   double tracking_angular_acceleration = 0.0;
   double terminal = 0.0;  // +docking_bonus, -failure_penalty or 0
+  double saturation = 0.0;  // the penalties' part removed by the saturation (>= 0)
   double total = 0.0;
 };
 
@@ -183,15 +197,15 @@ double SigmoidBonus(double bonus, double steepness, double error);
 DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& weights,
                                         const DockingRewardInputs& inputs);
 
-// Number of values WriteDockingRewardTerms writes: the ten terms, not the total (which is
+// Number of values WriteDockingRewardTerms writes: the eleven terms, not the total (which is
 // the step's reward itself).
-constexpr int kDockingRewardTermCount = 10;
+constexpr int kDockingRewardTermCount = 11;
 // "reward_control", "reward_attitude", "reward_position", "reward_slosh_force",
 // "reward_slosh_torque", "reward_tracking_position_rate", "reward_tracking_velocity_rate",
 // "reward_tracking_quaternion_rate", "reward_tracking_angular_acceleration",
-// "reward_terminal" (the task's info names, in the struct's order).
+// "reward_terminal", "reward_saturation" (the task's info names, in the struct's order).
 const std::vector<std::string>& DockingRewardTermNames();
-// Writes the ten terms in DockingRewardTermNames() order to out[0..8].
+// Writes the eleven terms in DockingRewardTermNames() order to out[0..8].
 void WriteDockingRewardTerms(const DockingRewardTerms& terms, double* out);
 
 }  // namespace sloshdock::tasks

@@ -45,6 +45,13 @@ const char* TaskName(DockingTaskKind kind) {
 
 const char* ToString(TaskMode mode) { return mode == TaskMode::kTrain ? "train" : "test"; }
 
+DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
+  DockingTaskSpec spec;
+  spec.kind = kind;
+  if (kind != DockingTaskKind::kResidual) spec.reward.penalty_saturation = 50.0;
+  return spec;
+}
+
 double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
   if (!(spec.residual_taper_distance > 0.0)) return spec.residual_fraction;
   return spec.residual_fraction * std::clamp(port_distance / spec.residual_taper_distance, 0.0, 1.0);

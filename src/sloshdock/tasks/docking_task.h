@@ -96,6 +96,10 @@ struct DockingTaskSpec {
 // rest of the flight (fuel, slosh).
 double ResidualBound(const DockingTaskSpec& spec, double port_distance);
 
+// The defaults of a docking task of `kind`: the struct's, with the penalty saturation of
+// docking_reward.h at 50 for docking and docking_mpc (off for docking_residual).
+DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind);
+
 // Reads the sections of a docking task file (task, orbit, tanker, tank, thrusters, simulation,
 // scenario, mpc, attitude, reward) into `spec` and validates it; InputError names the field.
 // Does not check for unknown keys (the caller does, with RequireAllKeysUsed).

@@ -17,8 +17,7 @@ using Factory = std::function<std::unique_ptr<Task>(const ConfigNode*)>;
 // A docking task of `kind`, from its defaults or a task file.
 Factory DockingFactory(DockingTaskKind kind) {
   return [kind](const ConfigNode* config) -> std::unique_ptr<Task> {
-    DockingTaskSpec spec;
-    spec.kind = kind;
+    DockingTaskSpec spec = DefaultDockingTaskSpec(kind);
     if (config != nullptr) {
       ReadDockingTaskSpec(*config, &spec);
       config->RequireAllKeysUsed();

@@ -157,6 +157,35 @@ TEST(DockingReward, TrackingPenaltyIsQuadraticThenLinear) {
   EXPECT_NEAR(ComputeDockingReward(DockingRewardWeights(), in).tracking_quaternion_rate, -95.0, 1e-9);
 }
 
+TEST(DockingReward, PenaltySaturationBoundsTheStepPenalties) {
+  DockingRewardWeights w;
+  w.penalty_saturation = 50.0;
+  const DockingRewardInputs in = FixedInputs();
+  const DockingRewardTerms raw = ComputeDockingReward(DockingRewardWeights(), in);
+  const DockingRewardTerms t = ComputeDockingReward(w, in);
+  EXPECT_EQ(raw.saturation, 0.0);
+  // Penalties P = -23.8 - 1.25 - 0.9 - 0.2 - 0.03125 - 5 - 8e-4 = -31.18205; -50 tanh(P / -50).
+  const double p = -23.8 - 1.25 - 0.9 - 0.2 - 0.03125 - 5.0 - 8e-4;
+  const double saturated = -50.0 * std::tanh(-p / 50.0);
+  EXPECT_NEAR(t.saturation, saturated - p, 1e-12);
+  EXPECT_GT(t.saturation, 0.0);
+  EXPECT_NEAR(t.total, raw.total + saturated - p, 1e-12);
+  // The raw terms are reported as they are; the bonuses and the end terms are not saturated.
+  EXPECT_EQ(t.control, raw.control);
+  EXPECT_EQ(t.attitude, raw.attitude);
+  // A thrashing step: a huge penalty is held above -50.
+  DockingRewardInputs wild = in;
+  wild.slosh_force = Eigen::Vector3d(30.0, 0.0, 0.0);  // -4 500
+  const DockingRewardTerms bounded = ComputeDockingReward(w, wild);
+  const double penalties = bounded.control + bounded.slosh_force + bounded.slosh_torque +
+                           bounded.tracking_position_rate + bounded.tracking_velocity_rate +
+                           bounded.tracking_quaternion_rate + bounded.tracking_angular_acceleration;
+  EXPECT_LT(penalties, -4500.0);
+  EXPECT_GE(penalties + bounded.saturation, -50.0);
+  // Small penalties pass nearly unchanged: -1 -> -0.99987.
+  EXPECT_NEAR(-50.0 * std::tanh(1.0 / 50.0), -1.0, 2e-4);
+}
+
 TEST(DockingReward, EpisodeEndsAddTheBonusOrThePenalty) {
   const DockingRewardWeights weights;
   DockingRewardInputs in = FixedInputs();
@@ -259,12 +288,13 @@ TEST(DockingReward, TermNamesMatchTheWrittenOrder) {
   const double expected[] = {t.control, t.attitude, t.position, t.slosh_force, t.slosh_torque,
                              t.tracking_position_rate, t.tracking_velocity_rate,
                              t.tracking_quaternion_rate, t.tracking_angular_acceleration,
-                             t.terminal};
+                             t.terminal, t.saturation};
   const char* expected_names[] = {"reward_control", "reward_attitude", "reward_position",
                                   "reward_slosh_force", "reward_slosh_torque",
                                   "reward_tracking_position_rate", "reward_tracking_velocity_rate",
                                   "reward_tracking_quaternion_rate",
-                                  "reward_tracking_angular_acceleration", "reward_terminal"};
+                                  "reward_tracking_angular_acceleration", "reward_terminal",
+                                  "reward_saturation"};
   double sum = 0.0;
   for (int i = 0; i < kDockingRewardTermCount; ++i) {
     EXPECT_EQ(out[i], expected[i]) << i;
@@ -332,6 +362,7 @@ TEST(DockingReward, YamlRoundTripsEveryField) {
   w.tracking_scale_angular_acceleration = 0.07;
   w.docking_bonus = 1234.5;
   w.failure_penalty = 0.0;
+  w.penalty_saturation = 12.5;
   const std::string yaml = DockingRewardWeightsToYaml(w);
   const ConfigNode root = ConfigNode::Parse(yaml, "test");
   DockingRewardWeights back;
@@ -354,6 +385,7 @@ TEST(DockingReward, YamlRoundTripsEveryField) {
   EXPECT_EQ(back.tracking_scale_angular_acceleration, w.tracking_scale_angular_acceleration);
   EXPECT_EQ(back.docking_bonus, w.docking_bonus);
   EXPECT_EQ(back.failure_penalty, w.failure_penalty);
+  EXPECT_EQ(back.penalty_saturation, w.penalty_saturation);
   EXPECT_EQ(DockingRewardWeightsToYaml(back), yaml);
 }
 

@@ -20,11 +20,7 @@ using ::testing::HasSubstr;
 const DockingTaskKind kKinds[] = {DockingTaskKind::kStandalone, DockingTaskKind::kMpcGuided,
                                   DockingTaskKind::kResidual};
 
-DockingTaskSpec SpecOf(DockingTaskKind kind) {
-  DockingTaskSpec spec;
-  spec.kind = kind;
-  return spec;
-}
+DockingTaskSpec SpecOf(DockingTaskKind kind) { return DefaultDockingTaskSpec(kind); }
 
 // A fixed, state-dependent action sequence (so that episodes differ when states differ).
 Eigen::VectorXd ActionAt(int k, const Eigen::VectorXd& observation) {
@@ -279,6 +275,30 @@ TEST(DockingTask, TheFailurePenaltyIsChargedOnceWhenTheFailureIsDecided) {
     if (charge_step < step - 1) ++charged_before_the_end;
   }
   EXPECT_GT(charged_before_the_end, 0) << "no episode broke the speed limit before its end";
+}
+
+TEST(DockingTask, DefaultsSaturateThePenaltiesExceptForTheResidual) {
+  EXPECT_EQ(DefaultDockingTaskSpec(DockingTaskKind::kStandalone).reward.penalty_saturation, 50.0);
+  EXPECT_EQ(DefaultDockingTaskSpec(DockingTaskKind::kMpcGuided).reward.penalty_saturation, 50.0);
+  EXPECT_EQ(DefaultDockingTaskSpec(DockingTaskKind::kResidual).reward.penalty_saturation, 0.0);
+  EXPECT_EQ(DefaultDockingTaskSpec(DockingTaskKind::kMpcGuided).kind, DockingTaskKind::kMpcGuided);
+  // Thrashing with full random actions: no step's penalties fall below -50 with the saturation.
+  DockingTask task(SpecOf(DockingTaskKind::kMpcGuided));
+  Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+  task.Reset(5, obs);
+  Rng rng(11);
+  Eigen::VectorXd action(6);
+  double raw_worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    for (int i = 0; i < 6; ++i) action[i] = rng.Uniform(-1.0, 1.0);
+    const StepOutcome o = task.Step(action, obs, info);
+    const double bonuses = info[task.InfoIndex("reward_attitude")] + info[task.InfoIndex("reward_position")];
+    const double end = info[task.InfoIndex("reward_terminal")];
+    EXPECT_GE(o.reward - bonuses - end, -50.0 - 1e-9) << "step " << k;
+    raw_worst = std::min(raw_worst, o.reward - bonuses - end - info[task.InfoIndex("reward_saturation")]);
+    if (o.terminated || o.truncated) break;
+  }
+  EXPECT_LT(raw_worst, -50.0) << "the random actions never thrashed enough to test the bound";
 }
 
 TEST(DockingTask, BadConfigValuesNameTheField) {
