@@ -14,7 +14,8 @@ task:
   observe_slosh_loads: true # last step's slosh force and torque in the observation
   observe_pendulum: false   # the pendulum's true state in the observation (a real tanker cannot see it)
   residual_fraction: 0.25   # docking_residual only: correction bound, share of each axis limit
-  residual_taper_distance: 10 # docking_residual only: the bound shrinks linearly to 0 at the port inside this [m] (0 = no taper)
+  residual_taper_distance: 10 # docking_residual only: the bound shrinks linearly inside this [m] (0 = no taper)
+  residual_off_distance: 3  # docking_residual only: ... to 0 at this port distance, and stays 0 inside it [m]
 reward:                     # paper eqs. 15-16, Table IV weights, plus the scales and end terms below
   action: [10, 10, 10, 10, 10, 10]  # P on the normalised wrench
   attitude_bonus: 100       # Psi1

@@ -54,7 +54,9 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
 
 double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
   if (!(spec.residual_taper_distance > 0.0)) return spec.residual_fraction;
-  return spec.residual_fraction * std::clamp(port_distance / spec.residual_taper_distance, 0.0, 1.0);
+  const double span = spec.residual_taper_distance - spec.residual_off_distance;
+  return spec.residual_fraction *
+         std::clamp((port_distance - spec.residual_off_distance) / span, 0.0, 1.0);
 }
 
 void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
@@ -66,6 +68,14 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   RequireInRange("task.test_time_limit", s.test_time_limit, 1.0, 1e6);
   RequireInRange("task.residual_fraction", s.residual_fraction, 0.0, 1.0);
   RequireInRange("task.residual_taper_distance", s.residual_taper_distance, 0.0, 1e4);
+  if (s.residual_taper_distance > 0.0) {
+    RequireInRange("task.residual_off_distance", s.residual_off_distance, 0.0,
+                   s.residual_taper_distance);
+    if (!(s.residual_off_distance < s.residual_taper_distance)) {
+      ThrowOutOfRange("task.residual_off_distance", s.residual_off_distance,
+                      "[0, task.residual_taper_distance)");
+    }
+  }
   ValidateDockingScenarioSpec(s.scenario);
   mpc::ValidateMpcSpec(s.mpc);
   mpc::ValidateAttitudeTrackerSpec(s.attitude);
@@ -91,6 +101,7 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s) {
     n.Read("observe_pendulum", &s->observe_pendulum);
     n.Read("residual_fraction", &s->residual_fraction);
     n.Read("residual_taper_distance", &s->residual_taper_distance);
+    n.Read("residual_off_distance", &s->residual_off_distance);
   }
   dynamics::ReadTankerSpec(root, &s->tanker);
   dynamics::ReadDockingScenarioSpec(root, &s->scenario);
@@ -114,7 +125,8 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
       << "  observe_slosh_loads: " << (s.observe_slosh_loads ? "true" : "false") << "\n"
       << "  observe_pendulum: " << (s.observe_pendulum ? "true" : "false") << "\n"
       << "  residual_fraction: " << s.residual_fraction << "\n"
-      << "  residual_taper_distance: " << s.residual_taper_distance << "\n";
+      << "  residual_taper_distance: " << s.residual_taper_distance << "\n"
+      << "  residual_off_distance: " << s.residual_off_distance << "\n";
   return out.str() + dynamics::TankerSpecToYaml(s.tanker) +
          dynamics::DockingScenarioSpecToYaml(s.scenario) + mpc::MpcSpecToYaml(s.mpc, s.attitude) +
          DockingRewardWeightsToYaml(s.reward);

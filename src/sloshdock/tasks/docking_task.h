@@ -85,15 +85,20 @@ struct DockingTaskSpec {
   bool observe_pendulum = false;          // the pendulum's true state in the observation
   double residual_fraction = 0.25;        // docking_residual: correction bound per axis [-]
   double residual_taper_distance = 10.0;  // docking_residual: the bound tapers inside this [m]
+  double residual_off_distance = 3.0;     // docking_residual: and is zero inside this [m]
 };
 
-// The residual correction's bound, a share of each axis limit: residual_fraction, scaled down
-// linearly with the port distance inside residual_taper_distance (0 = no taper) so that the
-// correction vanishes at contact. Why: the contact tolerances (0.05 deg/s rate, 0.5 deg) are
-// finer than any exploring correction; measured with uniformly random corrections of only 5 %
-// of the limits, 4 of 4 episodes made contact at 0.24-0.38 deg/s, where the MPC-only wrench
-// docks every one. With the taper, the final approach is the MPC's and the agent shapes the
-// rest of the flight (fuel, slosh).
+// The residual correction's bound, a share of each axis limit: residual_fraction beyond
+// residual_taper_distance from the port, falling linearly to zero at residual_off_distance and
+// zero inside it (a taper distance of 0 = no taper), so that the final approach is the MPC's
+// alone. Why: the contact tolerances (0.05 deg/s rate, 0.5 deg, 0.05 m, 0.01 m/s lateral) are
+// finer than any exploring correction: with uniformly random corrections of only 5 % of the
+// limits, 4 of 4 episodes made contact at 0.24-0.38 deg/s where the MPC-only wrench docks every
+// one. And the MPC has no integral action: a correction still acting near the port is a
+// constant disturbance it leaves an offset to; with a taper to zero at the port itself, a
+// constant lateral correction of 25 % gave contact misalignments of 0.053-0.10 m (9 of 9
+// episodes out of tolerance). Inside residual_off_distance the MPC has about 100 s to remove
+// what the agent left.
 double ResidualBound(const DockingTaskSpec& spec, double port_distance);
 
 // The defaults of a docking task of `kind`: the struct's, with the penalty saturation of

@@ -221,6 +221,38 @@ TEST(DockingTask, ResidualWithZeroCorrectionFliesTheMpcOnlyController) {
   EXPECT_EQ(info[task.InfoIndex("reward_terminal")], spec.reward.docking_bonus);
 }
 
+TEST(DockingTask, ResidualBoundTapersToZeroBeforeThePort) {
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kResidual);  // 25 %, taper 10 m, off 3 m
+  EXPECT_DOUBLE_EQ(ResidualBound(spec, 50.0), 0.25);
+  EXPECT_DOUBLE_EQ(ResidualBound(spec, 10.0), 0.25);
+  EXPECT_DOUBLE_EQ(ResidualBound(spec, 6.5), 0.125);
+  EXPECT_DOUBLE_EQ(ResidualBound(spec, 3.0), 0.0);
+  EXPECT_DOUBLE_EQ(ResidualBound(spec, 0.5), 0.0);
+  spec.residual_taper_distance = 0.0;  // no taper
+  EXPECT_DOUBLE_EQ(ResidualBound(spec, 0.5), 0.25);
+}
+
+TEST(DockingTask, ResidualWithAConstantFullCorrectionStillDocks) {
+  // The MPC has no integral action, so a correction still acting near the port would leave an
+  // offset at contact; with the bound at zero inside 3 m, the largest constant correction on
+  // any axis, either sign, still ends docked.
+  DockingTask task(SpecOf(DockingTaskKind::kResidual));
+  Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+  for (int axis = 0; axis < 6; ++axis) {
+    for (double sign : {1.0, -1.0}) {
+      Eigen::VectorXd action = Eigen::VectorXd::Zero(6);
+      action[axis] = sign;
+      task.Reset(2, obs);
+      StepOutcome o;
+      do {
+        o = task.Step(action, obs, info);
+      } while (!o.terminated && !o.truncated);
+      EXPECT_EQ(task.metrics().outcome, dynamics::DockingOutcome::kDocked)
+          << "axis " << axis << " sign " << sign << ": " << dynamics::ToString(task.metrics().outcome);
+    }
+  }
+}
+
 TEST(DockingTask, AFailedEndIsCharged) {
   // Zero thrust on the standalone task drifts out of the zone; the last step carries the
   // failure penalty and no step before it has a terminal term.
@@ -308,6 +340,9 @@ TEST(DockingTask, BadConfigValuesNameTheField) {
   const ConfigNode range = ConfigNode::Parse("task:\n  fill_min: 0.5\n  fill_max: 0.4\n", "t.yaml");
   EXPECT_THAT([&] { MakeTask("docking_mpc", &range); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("task.fill_max")));
+  const ConfigNode off = ConfigNode::Parse("task:\n  residual_off_distance: 10\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking_residual", &off); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.residual_off_distance")));
   const ConfigNode residual = ConfigNode::Parse("task:\n  residual_fraction: -0.1\n", "t.yaml");
   EXPECT_THAT([&] { MakeTask("docking_residual", &residual); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("task.residual_fraction")));
