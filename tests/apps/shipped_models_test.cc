@@ -2,7 +2,7 @@
 // in results/shipped_episodes.csv by tools/make_results: 3 per docking model (seed 5000 at 10,
 // 50 and 90 % fill) and 2 per planar model (seeds 6000 and 6001). Each must end with the
 // recorded outcome and every metric within 1e-6 relative (timing columns excepted), and every
-// shipped model must have its recorded episodes.
+// shipped model (a finished run: summary.json beside policy.pt) must have its recorded episodes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -112,7 +112,8 @@ TEST_F(ShippedModels, EveryShippedModelHasItsRecordedEpisodes) {
        {std::tuple<std::string, std::string, int>{"docking", "docking", 3}, {"planar_lab", "planar", 2}}) {
     if (!fs::exists(kSource / "models" / group)) continue;
     for (const fs::directory_entry& entry : fs::directory_iterator(kSource / "models" / group)) {
-      if (!fs::exists(entry.path() / "policy.pt")) continue;
+      // A finished run has its summary.json (an unfinished one only checkpoints).
+      if (!fs::exists(entry.path() / "summary.json")) continue;
       ++models;
       EXPECT_EQ(count[kind + "/" + entry.path().filename().string()], expected)
           << entry.path() << ": re-run tools/make_results";
