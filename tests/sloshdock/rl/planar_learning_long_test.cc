@@ -1,9 +1,14 @@
 // The planar lab tasks at their real training length (label "long", `scripts/test --long`;
-// issue 8, acceptance 5): PPO and PPO-MPC with configs/rl/ppo_planar_lab.yaml (1 000 000 steps)
-// must beat the one-iteration policy on the same 20 evaluation seeds by at least the CI check's
-// margin, and record their wall time and last validation success ratio (issue 9's budget is 30
-// minutes per planar policy; no timing is asserted).
+// issues 8 and 9): PPO and PPO-MPC with configs/rl/ppo_planar_lab.yaml (3 000 000 steps, the
+// shipped models' run) must beat the one-iteration policy on the same 20 evaluation seeds by at
+// least the CI check's margin, and PPO-MPC must end with a validation success of at least 0.8
+// (the shipped run, models/planar_lab/ppo_mpc: 0.95 at each of its last three validations;
+// PPO alone stays at 0: it holds the heading but not the position). Wall time and the last
+// validation success ratio are recorded (issue 9's budget is 30 minutes per planar policy; no
+// timing is asserted).
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "sloshdock/rl/args_fields.h"
 #include "sloshdock/rl/policy.h"
@@ -48,6 +53,7 @@ TEST_F(PlanarLearningLong, PpoAndPpoMpcLearnWithinTheirTrainingLength) {
     const Outcome untrained = Train(name, 2048, std::string(name) + "_one_iteration");
     const Outcome trained = Train(name, 0, std::string(name) + "_trained");
     EXPECT_GT(trained.return_mean, untrained.return_mean + 5000.0) << name;
+    if (std::string(name) == "planar_lab_mpc") EXPECT_GE(trained.last_success_ratio, 0.8);
   }
 }
 
