@@ -53,7 +53,9 @@ TEST_F(PlanarLearningLong, PpoAndPpoMpcLearnWithinTheirTrainingLength) {
     const Outcome untrained = Train(name, 2048, std::string(name) + "_one_iteration");
     const Outcome trained = Train(name, 0, std::string(name) + "_trained");
     EXPECT_GT(trained.return_mean, untrained.return_mean + 5000.0) << name;
-    if (std::string(name) == "planar_lab_mpc") EXPECT_GE(trained.last_success_ratio, 0.8);
+    if (std::string(name) == "planar_lab_mpc") {
+      EXPECT_GE(trained.last_success_ratio, 0.8);
+    }
   }
 }
 
