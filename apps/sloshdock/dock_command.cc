@@ -376,12 +376,11 @@ void RunDock(const DockOptions& options) {
                             {"slosh_torque_rms_N_m", {q.mean, q.stddev}},
                             {"wall_time_per_episode_s", {w.mean, w.stddev}}};
     summary["fills"].push_back(entry);
-    table += fmt::format(
-        "| {:.0f} % | {:.1f} % ({:.1f}-{:.1f}) | {:.4f} +- {:.4f} | {:.4f} +- {:.4f} | "
-        "{:.3f} +- {:.3f} | {:.1f} +- {:.1f} | {:.0f} +- {:.0f} | {:.3f} +- {:.3f} | {:.3g} | {} |\n",
-        100.0 * fills[f], 100.0 * ratio, 100.0 * low, 100.0 * high, p.mean, p.stddev, c.mean,
-        c.stddev, a.mean, a.stddev, u.mean, u.stddev, t.mean, t.stddev, s.mean, s.stddev, peak,
-        failure_text);
+    table += fmt::format("| {:.0f} % | {:.1f} % ({:.1f}-{:.1f}) | {} | {} | {} | {} | {} | {} | {:.3g} | {} |\n",
+                         100.0 * fills[f], 100.0 * ratio, 100.0 * low, 100.0 * high,
+                         FormatMeanStd(p, 4), FormatMeanStd(c, 4), FormatMeanStd(a, 3),
+                         FormatMeanStd(u, 1), FormatMeanStd(t, 0), FormatMeanStd(s, 3), peak,
+                         failure_text);
   }
   table += "\nMeans +- sample std over the successful episodes; success = contact within every "
            "tolerance with no constraint violated (PHYSICS.md 5).\n";

@@ -286,8 +286,7 @@ void RunStabilize(const StabilizeOptions& options) {
   }
   header += " position error (m) | rotation error (deg) | impulse (N s) |\n";
   rule += "---|---|---|\n";
-  row += fmt::format(" {:.4f} +- {:.4f} | {:.3f} +- {:.3f} | {:.1f} +- {:.1f} |\n", pos.mean,
-                     pos.stddev, rot.mean, rot.stddev, imp.mean, imp.stddev);
+  row += fmt::format(" {} | {} | {} |\n", FormatMeanStd(pos, 4), FormatMeanStd(rot, 3), FormatMeanStd(imp, 1));
   const std::string table = header + rule + row;
 
   WriteFileAtomically(options.out_dir + "/episodes.csv", csv);

@@ -2,14 +2,17 @@
 // success ratio's 95 % Wilson score interval.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace sloshdock::cli {
 
-// NaN mean and std for no values (JSON writes them as null, tables as nan): a metric over no
+// NaN mean and std for no values (JSON writes them as null, tables as "-"): a metric over no
 // successful episode is missing, not zero.
 struct MeanStd {
   double mean = std::numeric_limits<double>::quiet_NaN();
@@ -28,6 +31,12 @@ inline MeanStd ComputeMeanStd(const std::vector<double>& values) {
   for (double v : values) squares += (v - a.mean) * (v - a.mean);
   a.stddev = values.size() > 1 ? std::sqrt(squares / (values.size() - 1)) : 0.0;
   return a;
+}
+
+// "mean +- std" with `digits` decimals, or "-" for a metric over no values.
+inline std::string FormatMeanStd(const MeanStd& a, int digits) {
+  if (a.count == 0) return "-";
+  return fmt::format("{:.{}f} +- {:.{}f}", a.mean, digits, a.stddev, digits);
 }
 
 // 95 % Wilson score interval [low, high] of a ratio of `successes` in `trials` (> 0).
