@@ -196,21 +196,23 @@ def planar(work, command):
               f"{paper.get(m, '-')} |")
 
 
-def steps_to_criterion(progress, docking_task):
-    """Environment steps to 90 % validation success (docking) or to 90 % of the final return."""
+def steps_to_criterion(progress, by_success):
+    """Environment steps to the first validation with at least 90 % success (by_success) or to the
+    first validation whose return reached 90 % of the last validation's."""
     try:
         with open(progress, newline="") as f:
             rows = list(csv.DictReader(f))
     except OSError:
         return "-"
-    if docking_task:
+    if by_success:
         for r in rows:
             v = r.get("validation_success_ratio", "")
             if v not in ("", None) and float(v) >= 0.9:
                 return r["validation_step"]
         return "not reached"
-    returns = [(int(r["step"]), float(r["return_mean"])) for r in rows
-               if r.get("return_mean") not in ("", None) and r["return_mean"].lower() != "nan"]
+    returns = [(int(r["validation_step"]), float(r["validation_return_mean"])) for r in rows
+               if r.get("validation_return_mean") not in ("", None)
+               and r["validation_return_mean"].lower() != "nan"]
     if not returns:
         return "-"
     final = returns[-1][1]
@@ -225,13 +227,13 @@ def training(models, command):
     models = Path(models)
     print("# Training of the shipped models\n")
     print("Every model was trained by `sloshdock train` through tools/train_all (its seed, resolved "
-          "configs, progress.csv and summary.json are in its folder). Steps to criterion: the first "
-          "validation (docking: 10 fixed episodes, deterministic policy) with at least 90 % success, "
-          "or, planar, the first log row whose training return reached 90 % of the final one. Made by:\n")
+          "configs, progress.csv and summary.json are in its folder). Validations fly the deterministic "
+          "policy on fixed episodes (docking 10, planar 20); the issue's criterion is the first "
+          "column of steps for docking and the second for planar. Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
     print("| model | task | algorithm | steps | wall time (min) | steps/s | final validation success "
-          "| steps to criterion |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| steps to 90 % validation success | steps to 90 % of the final validation return |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for group, methods in (("docking", DOCKING_METHODS), ("planar_lab", PLANAR_METHODS)):
         for m, label in methods:
             folder = models / group / m
@@ -249,7 +251,8 @@ def training(models, command):
                 pass
             print(f"| {group}/{m} | {s['task']} | {s['algorithm']} | {s['steps']} | "
                   f"{s['wall_seconds'] / 60:.1f} | {s['steps'] / s['wall_seconds']:.0f} | {final_success} | "
-                  f"{steps_to_criterion(folder / 'progress.csv', group == 'docking')} |")
+                  f"{steps_to_criterion(folder / 'progress.csv', True)} | "
+                  f"{steps_to_criterion(folder / 'progress.csv', False)} |")
 
 
 def main(argv):
