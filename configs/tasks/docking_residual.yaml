@@ -39,3 +39,4 @@ reward:                     # paper eqs. 15-16, Table IV weights, plus the scale
   docking_bonus: 10000      # added on a successful contact
   failure_penalty: 10000    # subtracted on a failed end (not on the time limit)
   penalty_saturation: 0    # the step's penalties enter as -S tanh(-P / S) (0 = off; paper silent; see docking_reward.h)
+  impulse: 0                # fuel: penalty per N s of thruster impulse in the step (0 = off; beyond the paper; see docking_reward.h)

@@ -30,6 +30,7 @@ void ValidateDockingRewardWeights(const DockingRewardWeights& w) {
   RequireNonNegative("reward.docking_bonus", w.docking_bonus);
   RequireNonNegative("reward.failure_penalty", w.failure_penalty);
   RequireNonNegative("reward.penalty_saturation", w.penalty_saturation);
+  RequireNonNegative("reward.impulse", w.impulse);
 }
 
 void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
@@ -55,6 +56,7 @@ void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
     n.Read("docking_bonus", &w->docking_bonus);
     n.Read("failure_penalty", &w->failure_penalty);
     n.Read("penalty_saturation", &w->penalty_saturation);
+    n.Read("impulse", &w->impulse);
   }
   ValidateDockingRewardWeights(*w);
 }
@@ -81,7 +83,8 @@ std::string DockingRewardWeightsToYaml(const DockingRewardWeights& w) {
       << FormatNumber(w.tracking_scale_angular_acceleration) << "\n"
       << "  docking_bonus: " << FormatNumber(w.docking_bonus) << "\n"
       << "  failure_penalty: " << FormatNumber(w.failure_penalty) << "\n"
-      << "  penalty_saturation: " << FormatNumber(w.penalty_saturation) << "\n";
+      << "  penalty_saturation: " << FormatNumber(w.penalty_saturation) << "\n"
+      << "  impulse: " << FormatNumber(w.impulse) << "\n";
   return out.str();
 }
 
@@ -135,6 +138,7 @@ DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const Doc
   DockingRewardTerms t;
   // Eq. 15: control effort, the two growing-steepness sigmoid bonuses, slosh penalties.
   t.control = -in.action.cwiseAbs2().dot(w.action);
+  t.impulse = -w.impulse * in.impulse;
   t.attitude = SigmoidBonus(w.attitude_bonus,
                             SigmoidSteepness(w.attitude_steepness, in.time_in_episode, in.episode_duration),
                             in.attitude_error);
@@ -163,7 +167,7 @@ DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const Doc
                w.tracking_scale_angular_acceleration);
   }
   if (w.penalty_saturation > 0.0) {
-    const double penalties = t.control + t.slosh_force + t.slosh_torque + t.tracking_position_rate +
+    const double penalties = t.control + t.impulse + t.slosh_force + t.slosh_torque + t.tracking_position_rate +
                              t.tracking_velocity_rate + t.tracking_quaternion_rate +
                              t.tracking_angular_acceleration;
     const double s = w.penalty_saturation;
@@ -171,7 +175,7 @@ DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const Doc
   }
   if (in.end == DockingStepEnd::kDocked) t.terminal = w.docking_bonus;
   if (in.end == DockingStepEnd::kFailed) t.terminal = -w.failure_penalty;
-  t.total = t.control + t.attitude + t.position + t.slosh_force + t.slosh_torque +
+  t.total = t.control + t.impulse + t.attitude + t.position + t.slosh_force + t.slosh_torque +
             t.tracking_position_rate + t.tracking_velocity_rate + t.tracking_quaternion_rate +
             t.tracking_angular_acceleration + t.terminal + t.saturation;
   return t;
@@ -180,6 +184,7 @@ DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const Doc
 const std::vector<std::string>& DockingRewardTermNames() {
   static const std::vector<std::string> names = {
       "reward_control",
+      "reward_impulse",
       "reward_attitude",
       "reward_position",
       "reward_slosh_force",
@@ -196,16 +201,17 @@ const std::vector<std::string>& DockingRewardTermNames() {
 
 void WriteDockingRewardTerms(const DockingRewardTerms& t, double* out) {
   out[0] = t.control;
-  out[1] = t.attitude;
-  out[2] = t.position;
-  out[3] = t.slosh_force;
-  out[4] = t.slosh_torque;
-  out[5] = t.tracking_position_rate;
-  out[6] = t.tracking_velocity_rate;
-  out[7] = t.tracking_quaternion_rate;
-  out[8] = t.tracking_angular_acceleration;
-  out[9] = t.terminal;
-  out[10] = t.saturation;
+  out[1] = t.impulse;
+  out[2] = t.attitude;
+  out[3] = t.position;
+  out[4] = t.slosh_force;
+  out[5] = t.slosh_torque;
+  out[6] = t.tracking_position_rate;
+  out[7] = t.tracking_velocity_rate;
+  out[8] = t.tracking_quaternion_rate;
+  out[9] = t.tracking_angular_acceleration;
+  out[10] = t.terminal;
+  out[11] = t.saturation;
 }
 
 }  // namespace sloshdock::tasks

@@ -50,7 +50,7 @@
 // and costs nothing. Setting both to 0 restores the paper's eq. 15/16.
 //
 // Penalty saturation [assumption, paper silent]: with penalty_saturation S > 0 the step's
-// penalties (control, slosh, tracking; P <= 0) enter as -S tanh(-P / S): unchanged while small
+// penalties (control, impulse, slosh, tracking; P <= 0) enter as -S tanh(-P / S): unchanged while small
 // (an agent near the MPC pays 2-5 per step), bounded by S far away. Why: a tumbling, thrashing
 // start pays about -1 000 to -2 500 per step (measured with uniformly random actions on
 // docking_mpc), far more than the failure penalty spread over the discount horizon, so leaving
@@ -112,6 +112,13 @@ struct DockingRewardWeights {
   double docking_bonus = 10000.0;    // added on a successful contact
   double failure_penalty = 10000.0;  // subtracted on a failed end (not the time limit)
   double penalty_saturation = 0.0;   // S of the penalty saturation (see above); 0 = off [-]
+  // Fuel [assumption, beyond the paper]: a penalty per newton-second of thruster impulse spent in
+  // the step (the control-effort metric of Table V) [1/(N s)]; 0 = off (the default). Why:
+  // eq. 15's -||u||^2_P is quadratic in the normalised wrench, so the small wrenches of a
+  // docking approach cost almost nothing, and torques made by crossed thrusters cost impulse
+  // without showing in it: the first residual SAC-MPC (models/docking/residual_sac_mpc)
+  // docked every test episode but spent 1.5-4 times the MPC's impulse.
+  double impulse = 0.0;
 };
 
 // Throws InputError naming "reward.<field>" (and "reward.action[i]") and the allowed range:
@@ -158,6 +165,7 @@ enum class DockingStepEnd {
 
 struct DockingRewardInputs {
   Eigen::Matrix<double, 6, 1> action = Eigen::Matrix<double, 6, 1>::Zero();  // u in [-1, 1]^6
+  double impulse = 0.0;          // thruster impulse of the step [N s]
   double position_error = 0.0;   // sigma [m]
   double attitude_error = 0.0;   // delta [rad], >= 0
   double time_in_episode = 0.0;  // t [s]
@@ -174,6 +182,7 @@ struct DockingRewardInputs {
 // sum, the step's reward. The tracking terms are 0 when tracking is off.
 struct DockingRewardTerms {
   double control = 0.0;
+  double impulse = 0.0;
   double attitude = 0.0;
   double position = 0.0;
   double slosh_force = 0.0;
@@ -197,15 +206,15 @@ double SigmoidBonus(double bonus, double steepness, double error);
 DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& weights,
                                         const DockingRewardInputs& inputs);
 
-// Number of values WriteDockingRewardTerms writes: the eleven terms, not the total (which is
+// Number of values WriteDockingRewardTerms writes: the twelve terms, not the total (which is
 // the step's reward itself).
-constexpr int kDockingRewardTermCount = 11;
-// "reward_control", "reward_attitude", "reward_position", "reward_slosh_force",
+constexpr int kDockingRewardTermCount = 12;
+// "reward_control", "reward_impulse", "reward_attitude", "reward_position", "reward_slosh_force",
 // "reward_slosh_torque", "reward_tracking_position_rate", "reward_tracking_velocity_rate",
 // "reward_tracking_quaternion_rate", "reward_tracking_angular_acceleration",
 // "reward_terminal", "reward_saturation" (the task's info names, in the struct's order).
 const std::vector<std::string>& DockingRewardTermNames();
-// Writes the eleven terms in DockingRewardTermNames() order to out[0..8].
+// Writes the twelve terms in DockingRewardTermNames() order to out[0..8].
 void WriteDockingRewardTerms(const DockingRewardTerms& terms, double* out);
 
 }  // namespace sloshdock::tasks

@@ -272,6 +272,7 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   // Reward (eq. 15, and eq. 16 for the MPC kinds) on the new state.
   DockingRewardInputs inputs;
   inputs.action = normalised_command;
+  inputs.impulse = step_output_.pwm.impulse;
   inputs.position_error = errors.position;
   inputs.attitude_error = errors.attitude;
   inputs.time_in_episode = monitor_.metrics().elapsed_time;

@@ -157,6 +157,17 @@ TEST(DockingReward, TrackingPenaltyIsQuadraticThenLinear) {
   EXPECT_NEAR(ComputeDockingReward(DockingRewardWeights(), in).tracking_quaternion_rate, -95.0, 1e-9);
 }
 
+TEST(DockingReward, ImpulseIsChargedPerNewtonSecond) {
+  DockingRewardInputs in = FixedInputs();
+  in.impulse = 3.5;  // [N s]
+  EXPECT_EQ(ComputeDockingReward(DockingRewardWeights(), in).impulse, 0.0);  // off by default
+  DockingRewardWeights w;
+  w.impulse = 2.0;
+  const DockingRewardTerms t = ComputeDockingReward(w, in);
+  EXPECT_DOUBLE_EQ(t.impulse, -7.0);
+  EXPECT_NEAR(t.total, ComputeDockingReward(DockingRewardWeights(), in).total - 7.0, 1e-12);
+}
+
 TEST(DockingReward, PenaltySaturationBoundsTheStepPenalties) {
   DockingRewardWeights w;
   w.penalty_saturation = 50.0;
@@ -285,11 +296,11 @@ TEST(DockingReward, TermNamesMatchTheWrittenOrder) {
   const DockingRewardTerms t = ComputeDockingReward(DockingRewardWeights(), FixedInputs());
   double out[kDockingRewardTermCount];
   WriteDockingRewardTerms(t, out);
-  const double expected[] = {t.control, t.attitude, t.position, t.slosh_force, t.slosh_torque,
+  const double expected[] = {t.control, t.impulse, t.attitude, t.position, t.slosh_force, t.slosh_torque,
                              t.tracking_position_rate, t.tracking_velocity_rate,
                              t.tracking_quaternion_rate, t.tracking_angular_acceleration,
                              t.terminal, t.saturation};
-  const char* expected_names[] = {"reward_control", "reward_attitude", "reward_position",
+  const char* expected_names[] = {"reward_control", "reward_impulse", "reward_attitude", "reward_position",
                                   "reward_slosh_force", "reward_slosh_torque",
                                   "reward_tracking_position_rate", "reward_tracking_velocity_rate",
                                   "reward_tracking_quaternion_rate",
@@ -363,6 +374,7 @@ TEST(DockingReward, YamlRoundTripsEveryField) {
   w.docking_bonus = 1234.5;
   w.failure_penalty = 0.0;
   w.penalty_saturation = 12.5;
+  w.impulse = 0.75;
   const std::string yaml = DockingRewardWeightsToYaml(w);
   const ConfigNode root = ConfigNode::Parse(yaml, "test");
   DockingRewardWeights back;
@@ -386,6 +398,7 @@ TEST(DockingReward, YamlRoundTripsEveryField) {
   EXPECT_EQ(back.docking_bonus, w.docking_bonus);
   EXPECT_EQ(back.failure_penalty, w.failure_penalty);
   EXPECT_EQ(back.penalty_saturation, w.penalty_saturation);
+  EXPECT_EQ(back.impulse, w.impulse);
   EXPECT_EQ(DockingRewardWeightsToYaml(back), yaml);
 }
 

@@ -221,6 +221,19 @@ TEST(DockingTask, ResidualWithZeroCorrectionFliesTheMpcOnlyController) {
   EXPECT_EQ(info[task.InfoIndex("reward_terminal")], spec.reward.docking_bonus);
 }
 
+TEST(DockingTask, TheImpulseTermChargesTheStepsThrusterImpulse) {
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kResidual);
+  spec.reward.impulse = 3.0;
+  DockingTask task(spec);
+  Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+  task.Reset(4, obs);
+  for (int k = 0; k < 5; ++k) {
+    task.Step(ActionAt(k, obs), obs, info);
+    EXPECT_GT(info[task.InfoIndex("impulse")], 0.0);
+    EXPECT_DOUBLE_EQ(info[task.InfoIndex("reward_impulse")], -3.0 * info[task.InfoIndex("impulse")]);
+  }
+}
+
 TEST(DockingTask, ResidualBoundTapersToZeroBeforeThePort) {
   DockingTaskSpec spec = SpecOf(DockingTaskKind::kResidual);  // 25 %, taper 10 m, off 3 m
   EXPECT_DOUBLE_EQ(ResidualBound(spec, 50.0), 0.25);
