@@ -93,7 +93,8 @@ void ExpectSameEpisode(const std::string& header, const std::string& recorded, c
       EXPECT_EQ(got[c], want[c]) << what << ", column " << names[c];
       continue;
     }
-    EXPECT_NEAR(b, a, 1e-6 * std::max(std::fabs(a), 1e-9)) << what << ", column " << names[c];
+    // 1e-6 relative; solver residues of order 1e-13 (max_slack) get an absolute 1e-12.
+    EXPECT_NEAR(b, a, std::max(1e-6 * std::fabs(a), 1e-12)) << what << ", column " << names[c];
   }
 }
 
