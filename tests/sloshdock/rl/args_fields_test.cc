@@ -123,6 +123,7 @@ SacArgs NonDefaultSac() {
   a.buffer_size = 20000;
   a.batch_size = 128;
   a.gamma = 0.995;
+  a.reward_scale = 0.25;
   a.tau = 0.01;
   a.actor_lr = 3e-4;
   a.critic_lr = 1e-3;

@@ -96,6 +96,34 @@ TEST_F(SacTrainTest, SameArgsGiveBitIdenticalRuns) {
                             PolicyActor(Folder("c") + "/policy.pt")));
 }
 
+TEST_F(SacTrainTest, RewardScaleScalesTheCriticsTargets) {
+  // Pendulum pays about -1 to -16 per step, so the critics' mean Q after 600 steps is clearly
+  // negative; with the rewards scaled by 1e-6 only the entropy bonus is left in the targets and
+  // the critics stay near zero. The logged returns are the task's own, unscaled.
+  SacArgs args = SmallArgs();
+  args.autotune_entropy = false;
+  args.initial_alpha = 1e-3;
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("plain")));
+  args.reward_scale = 1e-6;
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("scaled")));
+  const train_test::Csv plain = train_test::ReadCsv(Folder("plain") + "/progress.csv");
+  const train_test::Csv scaled = train_test::ReadCsv(Folder("scaled") + "/progress.csv");
+  const double q_plain = plain.rows.back()[plain.Column("q_mean")];
+  const double q_scaled = scaled.rows.back()[scaled.Column("q_mean")];
+  EXPECT_LT(q_plain, -1.0);
+  EXPECT_LT(std::fabs(q_scaled), 0.05 * std::fabs(q_plain)) << q_scaled << " vs " << q_plain;
+  // The row at step 200 (the first finished episode, flown with the random actions before
+  // learning starts) logs the same, unscaled return in both runs.
+  const auto return_at_200 = [](const train_test::Csv& csv) {
+    for (const std::vector<double>& row : csv.rows) {
+      if (row[csv.Column("steps")] == 200.0) return row[csv.Column("return_mean")];
+    }
+    return std::nan("");
+  };
+  EXPECT_LT(return_at_200(plain), -100.0);
+  EXPECT_EQ(return_at_200(plain), return_at_200(scaled));
+}
+
 TEST_F(SacTrainTest, ResultsDoNotDependOnTheNumberOfThreads) {
   SacArgs args = SmallArgs();
   args.num_envs = 3;
