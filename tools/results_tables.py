@@ -107,12 +107,17 @@ def pooled(rows):
     return p, interval, stat
 
 
+def evaluated(work, folder, methods):
+    """The (method, label) pairs with WORK/folder/<method>/summary.json, and those summaries."""
+    present = [(m, label) for m, label in methods if (work / folder / m / "summary.json").exists()]
+    if not present:
+        fail(f"no {folder} results under {work}/{folder}/<method>/")
+    return present, {m: read_json(work / folder / m / "summary.json") for m, _ in present}
+
+
 def docking(work, command):
     work = Path(work)
-    present = [(m, label) for m, label in DOCKING_METHODS if (work / "dock" / m / "summary.json").exists()]
-    if not present:
-        fail(f"no dock results under {work}/dock/<method>/")
-    summaries = {m: read_json(work / "dock" / m / "summary.json") for m, _ in present}
+    present, summaries = evaluated(work, "dock", DOCKING_METHODS)
     mpc_effort = {}
     if "mpc" in summaries:
         for f in summaries["mpc"]["fills"]:
@@ -172,10 +177,7 @@ def docking(work, command):
 
 def planar(work, command):
     work = Path(work)
-    present = [(m, label) for m, label in PLANAR_METHODS if (work / "stabilize" / m / "summary.json").exists()]
-    if not present:
-        fail(f"no stabilize results under {work}/stabilize/<method>/")
-    summaries = {m: read_json(work / "stabilize" / m / "summary.json") for m, _ in present}
+    present, summaries = evaluated(work, "stabilize", PLANAR_METHODS)
     first = summaries[present[0][0]]
     print("# Planar lab: push recovery (the paper's Figs. 5-7)\n")
     print(f"{first['episodes']} test episodes of 100 s from seed {first['first_seed']}, each with four "
