@@ -13,6 +13,7 @@
 
 #include "commands.h"
 #include "csv_row.h"
+#include "policy_task_config.h"
 #include "table_statistics.h"
 #include "docking_setup.h"
 #include "sloshdock/common/error.h"
@@ -21,7 +22,6 @@
 #include "sloshdock/mpc/mpc_docking_controller.h"
 #if defined(SLOSHDOCK_HAVE_RL)
 #include <chrono>
-#include <filesystem>
 
 #include "sloshdock/rl/policy.h"
 #include "sloshdock/tasks/docking_task.h"
@@ -109,24 +109,20 @@ std::vector<double> ParseFills(const std::string& text, double config_fill) {
 tasks::DockingTaskSpec PolicyTaskSpec(const DockOptions& options) {
   const rl::Policy policy = rl::Policy::Load(options.policy_path);
   const std::string task = policy.task_name();
-  tasks::DockingTaskSpec spec;
-  if (task == "docking") {
-    spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kStandalone);
-  } else if (task == "docking_mpc") {
-    spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kMpcGuided);
-  } else if (task == "docking_residual") {
-    spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kResidual);
-  } else {
+  const tasks::DockingTaskKind* kind = nullptr;
+  static constexpr tasks::DockingTaskKind kKinds[] = {tasks::DockingTaskKind::kStandalone,
+                                                      tasks::DockingTaskKind::kMpcGuided,
+                                                      tasks::DockingTaskKind::kResidual};
+  for (const tasks::DockingTaskKind& k : kKinds) {
+    if (task == tasks::TaskName(k)) kind = &k;
+  }
+  if (kind == nullptr) {
     throw InputError("policy '" + options.policy_path + "' was trained on task '" + task +
                      "'; `sloshdock dock` flies policies of docking, docking_mpc or "
                      "docking_residual");
   }
-  std::string config = options.task_config_path;
-  if (config.empty()) {
-    const std::filesystem::path beside =
-        std::filesystem::path(options.policy_path).parent_path() / "task_config.yaml";
-    if (std::filesystem::exists(beside)) config = beside.string();
-  }
+  tasks::DockingTaskSpec spec = tasks::DefaultDockingTaskSpec(*kind);
+  const std::string config = PolicyTaskConfigPath(options.task_config_path, options.policy_path);
   if (!config.empty()) {
     const ConfigNode root = ConfigNode::LoadFile(config);
     tasks::ReadDockingTaskSpec(root, &spec);

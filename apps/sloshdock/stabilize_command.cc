@@ -8,7 +8,6 @@
 // eval-policy it exists only in builds with the RL layer (SLOSHDOCK_HAVE_RL).
 #if defined(SLOSHDOCK_HAVE_RL)
 
-#include <filesystem>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -26,6 +25,7 @@
 
 #include "commands.h"
 #include "csv_row.h"
+#include "policy_task_config.h"
 #include "table_statistics.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
@@ -159,12 +159,9 @@ void RunStabilize(const StabilizeOptions& options) {
   tasks::PlanarLabTaskSpec spec = tasks::DefaultPlanarLabTaskSpec(with_mpc);
   // The settings the policy was trained with: --task-config, else task_config.yaml beside the
   // policy, else the defaults.
-  std::string task_config = options.task_config;
-  if (task_config.empty() && options.controller == "policy") {
-    const std::filesystem::path beside =
-        std::filesystem::path(options.policy_path).parent_path() / "task_config.yaml";
-    if (std::filesystem::exists(beside)) task_config = beside.string();
-  }
+  const std::string task_config = options.controller == "policy"
+                                      ? PolicyTaskConfigPath(options.task_config, options.policy_path)
+                                      : options.task_config;
   if (!task_config.empty()) {
     const ConfigNode root = ConfigNode::LoadFile(task_config);
     tasks::ReadPlanarLabTaskSpec(root, with_mpc, &spec);

@@ -214,7 +214,7 @@ constexpr int kDockingRewardTermCount = 12;
 // "reward_tracking_quaternion_rate", "reward_tracking_angular_acceleration",
 // "reward_terminal", "reward_saturation" (the task's info names, in the struct's order).
 const std::vector<std::string>& DockingRewardTermNames();
-// Writes the twelve terms in DockingRewardTermNames() order to out[0..8].
+// Writes the twelve terms in DockingRewardTermNames() order to out[0..11].
 void WriteDockingRewardTerms(const DockingRewardTerms& terms, double* out);
 
 }  // namespace sloshdock::tasks

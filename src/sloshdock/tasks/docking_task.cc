@@ -68,13 +68,10 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   RequireInRange("task.test_time_limit", s.test_time_limit, 1.0, 1e6);
   RequireInRange("task.residual_fraction", s.residual_fraction, 0.0, 1.0);
   RequireInRange("task.residual_taper_distance", s.residual_taper_distance, 0.0, 1e4);
-  if (s.residual_taper_distance > 0.0) {
-    RequireInRange("task.residual_off_distance", s.residual_off_distance, 0.0,
-                   s.residual_taper_distance);
-    if (!(s.residual_off_distance < s.residual_taper_distance)) {
-      ThrowOutOfRange("task.residual_off_distance", s.residual_off_distance,
-                      "[0, task.residual_taper_distance)");
-    }
+  if (s.residual_taper_distance > 0.0 &&
+      !(s.residual_off_distance >= 0.0 && s.residual_off_distance < s.residual_taper_distance)) {
+    ThrowOutOfRange("task.residual_off_distance", s.residual_off_distance,
+                    "[0, task.residual_taper_distance)");
   }
   ValidateDockingScenarioSpec(s.scenario);
   mpc::ValidateMpcSpec(s.mpc);

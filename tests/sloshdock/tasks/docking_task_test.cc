@@ -279,7 +279,9 @@ TEST(DockingTask, AFailedEndIsCharged) {
     StepOutcome o;
     do {
       o = task.Step(zero, obs, info);
-      if (!o.terminated && !o.truncated) ASSERT_EQ(info[task.InfoIndex("reward_terminal")], 0.0);
+      if (!o.terminated && !o.truncated) {
+        ASSERT_EQ(info[task.InfoIndex("reward_terminal")], 0.0);
+      }
     } while (!o.terminated && !o.truncated);
     if (task.metrics().outcome != dynamics::DockingOutcome::kLeftZone) continue;
     EXPECT_TRUE(o.terminated);
@@ -316,7 +318,9 @@ TEST(DockingTask, TheFailurePenaltyIsChargedOnceWhenTheFailureIsDecided) {
     if (task.metrics().outcome == dynamics::DockingOutcome::kDocked) continue;
     if (!task.metrics().violated && task.metrics().outcome == dynamics::DockingOutcome::kTimeLimit) continue;
     EXPECT_EQ(charges, 1) << "seed " << seed;
-    if (first_violation_step >= 0) EXPECT_EQ(charge_step, first_violation_step) << "seed " << seed;
+    if (first_violation_step >= 0) {
+      EXPECT_EQ(charge_step, first_violation_step) << "seed " << seed;
+    }
     if (charge_step < step - 1) ++charged_before_the_end;
   }
   EXPECT_GT(charged_before_the_end, 0) << "no episode broke the speed limit before its end";

@@ -384,7 +384,9 @@ TEST(PlanarLabTask, LeavingTheFloorIsChargedTheFailurePenalty) {
     do {
       o = task.Step(Eigen::Vector3d(1.0, 0.0, 0.0), obs, info);
       ++steps;
-      if (!o.terminated) ASSERT_EQ(info[failure], 0.0);
+      if (!o.terminated) {
+        ASSERT_EQ(info[failure], 0.0);
+      }
     } while (!o.terminated && !o.truncated);
     ASSERT_TRUE(o.terminated) << "full thrust stayed on the floor for " << steps << " steps";
     EXPECT_EQ(info[failure], -spec.reward.failure_penalty);
