@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <algorithm>
 #include <numeric>
 #include <optional>
 
@@ -134,6 +135,13 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   const bool tanh_squash = args.action_squash == "tanh";
   const Eigen::VectorXd action_low = prototype.action_space().low;
   const Eigen::VectorXd action_high = prototype.action_space().high;
+  const int guide_offset = prototype.guide_action_offset();
+  const bool guided = args.guide_pretrain_steps > 0 || args.guide_bc_weight > 0.0;
+  if (guided && guide_offset < 0) {
+    throw InputError("ppo: guide_pretrain_steps and guide_bc_weight need a task whose "
+                     "observation carries a guide action (docking_mpc, planar_lab_mpc); task '" +
+                     prototype.name() + "' has none");
+  }
   PpoAgent agent(args, observation_dim, action_dim);
   RunningNormalizer observation_normalizer(observation_dim, args.observation_clip);
   RunningNormalizer return_normalizer(1, args.observation_clip);
@@ -144,6 +152,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
                                       "return_min", "return_max", "policy_loss", "value_loss",
                                       "entropy", "approx_kl", "clip_fraction",
                                       "explained_variance", "epochs", "learning_rate"};
+  if (args.guide_bc_weight > 0.0) columns.push_back("guide_loss");
   columns.insert(columns.end(), ValidationColumns().begin(), ValidationColumns().end());
   columns.insert(columns.end(), {"steps_per_second", "wall_seconds"});
   ProgressLog log(run.FilePath("progress.csv"), columns);
@@ -158,7 +167,23 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   torch::Tensor values = torch::zeros({batch});
   torch::Tensor advantages = torch::zeros({batch});
   torch::Tensor returns = torch::zeros({batch});
+  torch::Tensor guides = torch::zeros({args.guide_bc_weight > 0.0 ? batch : 0, action_dim});
   std::vector<std::uint8_t> ended(batch, 0);
+  // The guide action of `raw` rows, squashed to [-1, 1], into `out` (rows x action_dim).
+  auto write_guides = [&](const tasks::RowMatrix& raw, float* out) {
+    for (int n = 0; n < raw.rows(); ++n) {
+      for (int i = 0; i < action_dim; ++i) {
+        const double squashed = (raw(n, guide_offset + i) - 0.5 * (action_low[i] + action_high[i])) *
+                                2.0 / (action_high[i] - action_low[i]);
+        out[n * action_dim + i] = static_cast<float>(std::clamp(squashed, -1.0, 1.0));
+      }
+    }
+  };
+  // The cloning loss: mean squared distance of the squashed mean to the guide ("clip": the
+  // mean itself, so that the gradient does not vanish outside [-1, 1]).
+  auto cloning_loss = [&](const torch::Tensor& mean, const torch::Tensor& guide) {
+    return ((tanh_squash ? torch::tanh(mean) : mean) - guide).pow(2).mean();
+  };
 
   // ---- Resume.
   if (options.resume) {
@@ -232,6 +257,65 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   }
   normalize_rows(env.observations(), &normalized);
 
+  // ---- Guide pre-training (a fresh run only): fly the guide action plus noise, then fit the
+  // actor's mean to the guide on the flown states.
+  if (args.guide_pretrain_steps > 0 && iteration == 0) {
+    const std::int64_t rows_per_step = n_envs;
+    const std::int64_t steps_per_copy = (args.guide_pretrain_steps + n_envs - 1) / n_envs;
+    const std::int64_t rows = steps_per_copy * rows_per_step;
+    tasks::RowMatrix flown(rows, observation_dim);
+    torch::Tensor pretrain_guides = torch::zeros({rows, action_dim});
+    tasks::RowMatrix pretrain_actions(n_envs, action_dim);
+    for (std::int64_t t = 0; t < steps_per_copy; ++t) {
+      const tasks::RowMatrix& current = env.observations();
+      flown.middleRows(t * n_envs, n_envs) = current;
+      float* g = pretrain_guides.data_ptr<float>() + t * n_envs * action_dim;
+      write_guides(current, g);
+      for (int n = 0; n < n_envs; ++n) {
+        for (int i = 0; i < action_dim; ++i) {
+          const double squashed = std::clamp(g[n * action_dim + i] + args.guide_noise * rng.Normal(),
+                                             -1.0, 1.0);
+          pretrain_actions(n, i) = ScaleAction(squashed, action_low[i], action_high[i]);
+        }
+      }
+      env.Step(pretrain_actions);
+      if (args.normalize_observations) observation_normalizer.Update(env.observations());
+    }
+    tasks::RowMatrix flown_normalized(rows, observation_dim);
+    normalize_rows(flown, &flown_normalized);
+    torch::Tensor inputs = torch::empty({rows, observation_dim});
+    CopyRows(flown_normalized, inputs.data_ptr<float>());
+    std::vector<std::int64_t> shuffled(rows);
+    double loss_sum = 0.0;
+    int loss_count = 0;
+    for (int epoch = 0; epoch < args.guide_pretrain_epochs; ++epoch) {
+      std::iota(shuffled.begin(), shuffled.end(), 0);
+      for (std::int64_t i = rows - 1; i > 0; --i) {
+        std::swap(shuffled[i], shuffled[static_cast<std::int64_t>(rng.NextU64() % (i + 1))]);
+      }
+      loss_sum = 0.0;
+      loss_count = 0;
+      for (std::int64_t start = 0; start < rows; start += args.minibatch_size) {
+        const std::int64_t size = std::min<std::int64_t>(args.minibatch_size, rows - start);
+        const torch::Tensor index = torch::from_blob(shuffled.data() + start, {size}, torch::kInt64);
+        const torch::Tensor loss = cloning_loss(agent.Mean(inputs.index_select(0, index)),
+                                                pretrain_guides.index_select(0, index));
+        agent.gradients().zero_();
+        loss.backward();
+        ClipGradientNorm(agent.gradients(), args.max_grad_norm);
+        agent.optimizer().Step();
+        loss_sum += loss.item<double>();
+        ++loss_count;
+      }
+    }
+    normalize_rows(env.observations(), &normalized);
+    if (options.progress) {
+      std::fprintf(stderr, "ppo  guide pre-training: %lld steps flown, cloning loss %.3g after %d epochs\n",
+                   static_cast<long long>(rows), loss_count > 0 ? loss_sum / loss_count : 0.0,
+                   args.guide_pretrain_epochs);
+    }
+  }
+
   // The deterministic policy as exported (the mean action through the normaliser, which it does
   // not update), played by the validation episodes.
   auto act_deterministic = [&](const Eigen::Ref<const Eigen::VectorXd>& observation,
@@ -268,6 +352,9 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
       const std::int64_t row0 = static_cast<std::int64_t>(t) * n_envs;
       CopyRows(normalized, step_input.data_ptr<float>());
       observations.narrow(0, row0, n_envs).copy_(step_input);
+      if (args.guide_bc_weight > 0.0) {
+        write_guides(env.observations(), guides.data_ptr<float>() + row0 * action_dim);
+      }
       {
         torch::InferenceMode inference;
         const torch::Tensor mean = agent.Mean(step_input);
@@ -337,6 +424,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
 
     // ---- Minibatch epochs on the clipped surrogate (eqs. 7, 8, 10), with KL early stop.
     double policy_loss_sum = 0, value_loss_sum = 0, entropy_sum = 0, kl_sum = 0, clip_sum = 0;
+    double guide_loss_sum = 0;
     int minibatches = 0;
     int epochs_done = 0;
     bool kl_stop = false;
@@ -387,8 +475,13 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
           value_loss = 0.5 * (new_values - mb_returns).pow(2).mean();
         }
         const torch::Tensor entropy = GaussianEntropy(agent.log_std());
-        const torch::Tensor loss =
+        torch::Tensor loss =
             policy_loss - args.entropy_coef * entropy + args.value_coef * value_loss;
+        if (args.guide_bc_weight > 0.0) {
+          const torch::Tensor cloning = cloning_loss(mean, guides.index_select(0, index));
+          loss = loss + args.guide_bc_weight * cloning;
+          guide_loss_sum += cloning.item<double>();
+        }
         agent.gradients().zero_();
         loss.backward();
         const double gradient_norm = ClipGradientNorm(agent.gradients(), args.max_grad_norm);
@@ -438,6 +531,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
         static_cast<double>(episodes.total_episodes()), mean, min, max, policy_loss_sum / mb,
         value_loss_sum / mb, entropy_sum / mb, kl_sum / mb, clip_sum / mb, explained_variance,
         static_cast<double>(epochs_done), agent.optimizer().learning_rate()};
+    if (args.guide_bc_weight > 0.0) row.push_back(guide_loss_sum / mb);
     const std::vector<std::optional<double>> validation_cells = ValidationCells(validation);
     row.insert(row.end(), validation_cells.begin(), validation_cells.end());
     row.insert(row.end(), {seconds > 0 ? batch / seconds : 0.0, run.WallSeconds()});

@@ -39,6 +39,12 @@ struct PpoArgs {
   std::string activation = "tanh";
   double log_std_init = 0.0;
   std::string action_squash = "clip";
+  // MPC guidance [beyond the paper]: for a task whose observation carries a guide action
+  // (Task::guide_action_offset: the MPC-only wrench of docking_mpc and planar_lab_mpc).
+  std::int64_t guide_pretrain_steps = 0;
+  int guide_pretrain_epochs = 10;
+  double guide_noise = 0.1;
+  double guide_bc_weight = 0.0;
   int checkpoint_every = 10;
   int final_eval_episodes = 100;
   std::int64_t validation_every = 0;
@@ -77,6 +83,16 @@ struct PpoArgs {
            "initial log standard deviation of the Gaussian policy (state-independent)");
     v.Choice("action_squash", &action_squash, {"clip", "tanh"},
              "map Gaussian samples to [-1, 1] by clipping or by tanh (with its log-det)");
+    v.Int("guide_pretrain_steps", &guide_pretrain_steps, 0, 1e9,
+          "before the first rollout, fly this many steps with the task's guide action plus "
+          "noise and fit the actor's mean to the guide on them (0 = off)");
+    v.Int("guide_pretrain_epochs", &guide_pretrain_epochs, 1, 1e6,
+          "passes of the cloning fit over the guide_pretrain_steps transitions");
+    v.Real("guide_noise", &guide_noise, 0, 2,
+           "std of the Gaussian noise on the guide action while pre-training [-]");
+    v.Real("guide_bc_weight", &guide_bc_weight, 0, 1e6,
+           "weight of the behaviour-cloning term (mean squared distance of the squashed mean "
+           "to the guide action on the rollout's states) in the loss (0 = off)");
     v.Int("checkpoint_every", &checkpoint_every, 1, 1e9,
           "iterations between checkpoints (and at the end)");
     v.Int("final_eval_episodes", &final_eval_episodes, 0, 1e7,

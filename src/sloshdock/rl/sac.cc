@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,8 +45,15 @@ constexpr const char* kCheckpointFormat = "sloshdock-checkpoint-v1";
 // The networks, optimisers and per-update scratch of one SAC agent.
 class SacAgent {
  public:
-  SacAgent(const SacArgs& args, int observation_dim, int action_dim)
-      : args_(args), observation_dim_(observation_dim), action_dim_(action_dim) {
+  // `guide_offset`: Task::guide_action_offset (-1: none); `action_low`/`action_high`: the
+  // task's action bounds, which map the guide action to the squashed [-1, 1].
+  SacAgent(const SacArgs& args, int observation_dim, int action_dim, int guide_offset = -1,
+           const Eigen::VectorXd& action_low = Eigen::VectorXd(),
+           const Eigen::VectorXd& action_high = Eigen::VectorXd())
+      : args_(args),
+        observation_dim_(observation_dim),
+        action_dim_(action_dim),
+        guide_offset_(guide_offset) {
     const Activation activation = ParseActivation(args.activation);
     // The actor outputs the means and the raw (pre-softplus) standard deviations.
     actor_spec_ = {1, observation_dim, args.actor_hidden, 2 * action_dim, activation};
@@ -73,6 +81,15 @@ class SacAgent {
     policy_noise_ = torch::zeros({args.batch_size, action_dim});
     next_noise_log_density_ = torch::zeros({args.batch_size});
     policy_noise_log_density_ = torch::zeros({args.batch_size});
+    if (guide_offset_ >= 0) {
+      guide_mid_ = torch::empty({1, action_dim});
+      guide_inverse_half_ = torch::empty({1, action_dim});
+      for (int i = 0; i < action_dim; ++i) {
+        guide_mid_.data_ptr<float>()[i] = static_cast<float>(0.5 * (action_low[i] + action_high[i]));
+        guide_inverse_half_.data_ptr<float>()[i] =
+            static_cast<float>(2.0 / (action_high[i] - action_low[i]));
+      }
+    }
   }
 
   const LinearStackSpec& actor_spec() const { return actor_spec_; }
@@ -126,14 +143,17 @@ class SacAgent {
   }
 
   // One gradient step of the critics, optionally of the actor and alpha, then the Polyak step.
-  // Returns the name of the first loss that is not finite (and leaves the networks untouched
-  // by it), or nullptr.
-  const char* Update(const ReplayBuffer& buffer, Rng& rng, bool update_actor) {
+  // `guide_weight` > 0 adds the cloning term toward the guide action to the actor's loss
+  // (needs a guide_offset). Returns the name of the first loss that is not finite (and leaves
+  // the networks untouched by it), or nullptr.
+  const char* Update(const ReplayBuffer& buffer, Rng& rng, bool update_actor,
+                     double guide_weight = 0.0) {
     // Sample a batch and the two noise draws from the run's generator.
     buffer.SampleIndices(rng, indices_);
     FillNormal(rng, next_noise_, next_noise_log_density_);
     FillNormal(rng, policy_noise_, policy_noise_log_density_);
-    torch::Tensor observations = Normalize(buffer.observations().index_select(0, indices_));
+    const torch::Tensor raw_observations = buffer.observations().index_select(0, indices_);
+    torch::Tensor observations = Normalize(raw_observations);
     torch::Tensor next_observations =
         Normalize(buffer.next_observations().index_select(0, indices_));
     const torch::Tensor actions = buffer.actions().index_select(0, indices_);
@@ -167,12 +187,25 @@ class SacAgent {
 
     // Actor step (eq. 13) through the (not trained here) critics, then alpha.
     if (update_actor) {
-      torch::Tensor u, log_prob;
-      SampleActor(observations, policy_noise_, policy_noise_log_density_, &u, &log_prob);
+      torch::Tensor u, log_prob, mean;
+      SampleActor(observations, policy_noise_, policy_noise_log_density_, &u, &log_prob, &mean);
       const torch::Tensor q_pi =
           std::get<0>(critic_constant_.Forward(torch::cat({observations, torch::tanh(u)}, 1))
                           .min(0));
-      const torch::Tensor actor_loss = (alpha * log_prob - q_pi.squeeze(1)).mean();
+      torch::Tensor actor_loss = (alpha * log_prob - q_pi.squeeze(1)).mean();
+      // Cloning toward the guide (as TD3+BC: weighted by the critics' mean |Q| so that the
+      // weight does not depend on the reward scale, with a floor of 1 that keeps cloning alive
+      // while the critics are still near zero): mean squared error of tanh(mean).
+      if (guide_weight > 0.0) {
+        const torch::Tensor guide =
+            ((raw_observations.narrow(1, guide_offset_, action_dim_) - guide_mid_) *
+             guide_inverse_half_)
+                .clamp(-1.0, 1.0);
+        const torch::Tensor cloning = (torch::tanh(mean) - guide).pow(2).mean();
+        last_guide_loss_ = cloning.item<double>();
+        const double q_scale = std::max(1.0, q_pi.abs().mean().item<double>());
+        actor_loss = actor_loss + guide_weight * q_scale * cloning;
+      }
       last_actor_loss_ = actor_loss.item<double>();
       if (!std::isfinite(last_actor_loss_)) return "actor loss";
       actor_gradients_.zero_();
@@ -196,6 +229,7 @@ class SacAgent {
   double last_alpha_loss() const { return last_alpha_loss_; }
   double last_entropy() const { return last_entropy_; }
   double last_q_mean() const { return last_q_mean_; }
+  double last_guide_loss() const { return last_guide_loss_; }
 
   void Save(CheckpointWriter& writer) {
     SaveNetwork(writer, "actor", actor_parameters_, &actor_optimizer_);
@@ -260,11 +294,13 @@ class SacAgent {
   // z = (u - mean) / std = noise, the Gaussian part is sum(-noise^2 / 2 - log(2 pi) / 2 - log std);
   // its first term is a constant per draw (zero total gradient), precomputed by FillNormal.
   // Equals SquashedGaussianLogProb(u, mean, std) with fewer tensor operations.
+  // `mean_out`, when given, receives the means.
   void SampleActor(const torch::Tensor& observations, const torch::Tensor& noise,
                    const torch::Tensor& noise_log_density, torch::Tensor* u,
-                   torch::Tensor* log_prob) const {
+                   torch::Tensor* log_prob, torch::Tensor* mean_out = nullptr) const {
     const torch::Tensor output = actor_.Forward(observations);
     const torch::Tensor mean = output.narrow(1, 0, action_dim_);
+    if (mean_out != nullptr) *mean_out = mean;
     const torch::Tensor std = SoftplusStd(output.narrow(1, action_dim_, action_dim_),
                                           args_.min_std);
     *u = torch::addcmul(mean, std, noise);
@@ -291,6 +327,8 @@ class SacAgent {
   SacArgs args_;
   int observation_dim_;
   int action_dim_;
+  int guide_offset_ = -1;
+  torch::Tensor guide_mid_, guide_inverse_half_;  // action units -> squashed, {1, action_dim}
   LinearStackSpec actor_spec_;
   LinearStackSpec critic_spec_;
   torch::Tensor actor_parameters_, actor_gradients_;
@@ -309,6 +347,7 @@ class SacAgent {
   double last_alpha_loss_ = std::numeric_limits<double>::quiet_NaN();
   double last_entropy_ = std::numeric_limits<double>::quiet_NaN();
   double last_q_mean_ = std::numeric_limits<double>::quiet_NaN();
+  double last_guide_loss_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 PolicyDescription DescribePolicy(const SacAgent& agent, const SacArgs& args,
@@ -342,7 +381,15 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
   const int action_dim = env.action_dim();
   const Eigen::VectorXd action_low = prototype.action_space().low;
   const Eigen::VectorXd action_high = prototype.action_space().high;
-  SacAgent agent(args, observation_dim, action_dim);
+  const bool guided = args.guide_warmup || args.guide_bc_weight > 0.0;
+  const int guide_offset = prototype.guide_action_offset();
+  if (guided && guide_offset < 0) {
+    throw InputError("sac: guide_warmup and guide_bc_weight need a task whose observation "
+                     "carries a guide action (docking_mpc, planar_lab_mpc); task '" +
+                     prototype.name() + "' has none");
+  }
+  SacAgent agent(args, observation_dim, action_dim, guided ? guide_offset : -1, action_low,
+                 action_high);
   ReplayBuffer buffer(std::min<std::int64_t>(args.buffer_size, args.total_steps + args.num_envs),
                       observation_dim, action_dim);
   Rng rng(tasks::DeriveSeed(args.seed, 2));
@@ -350,10 +397,17 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
   std::vector<std::string> columns = {"steps", "episodes", "return_mean", "return_min",
                                       "return_max", "critic_loss", "actor_loss", "alpha",
                                       "alpha_loss", "entropy", "q_mean"};
+  if (args.guide_bc_weight > 0.0) columns.insert(columns.end(), {"guide_weight", "guide_loss"});
   columns.insert(columns.end(), ValidationColumns().begin(), ValidationColumns().end());
   columns.insert(columns.end(), {"steps_per_second", "wall_seconds"});
   ProgressLog log(run.FilePath("progress.csv"), columns);
   std::int64_t steps = 0;
+  // The cloning weight at `step` (guide_bc_decay_steps: linear to 0).
+  auto guide_weight = [&](std::int64_t step) {
+    if (args.guide_bc_decay_steps <= 0) return args.guide_bc_weight;
+    return args.guide_bc_weight *
+           std::max(0.0, 1.0 - static_cast<double>(step) / args.guide_bc_decay_steps);
+  };
   std::int64_t updates = 0;
   env.Reset();
 
@@ -416,8 +470,17 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
   std::int64_t next_log = (steps / args.log_every + 1) * args.log_every;
   std::int64_t next_checkpoint = (steps / args.checkpoint_every + 1) * args.checkpoint_every;
   while (steps < args.total_steps) {
-    // Uniform random actions until learning starts, then the stochastic actor.
-    if (steps < args.learning_starts) {
+    // Until learning starts uniform random actions (guide_warmup: the guide action plus
+    // noise), then the stochastic actor.
+    if (steps < args.learning_starts && args.guide_warmup) {
+      for (int n = 0; n < args.num_envs; ++n) {
+        for (int i = 0; i < action_dim; ++i) {
+          const double guide = (observations(n, guide_offset + i) - 0.5 * (action_low[i] + action_high[i])) *
+                               2.0 / (action_high[i] - action_low[i]);
+          squashed(n, i) = std::clamp(guide + args.guide_noise * rng.Normal(), -1.0, 1.0);
+        }
+      }
+    } else if (steps < args.learning_starts) {
       for (int n = 0; n < args.num_envs; ++n) {
         for (int i = 0; i < action_dim; ++i) squashed(n, i) = rng.Uniform(-1.0, 1.0);
       }
@@ -437,8 +500,12 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     steps += args.num_envs;
 
     if (steps >= args.learning_starts) {
-      for (int k = 0; k < args.updates_per_step * args.num_envs; ++k) {
-        if (const char* bad = agent.Update(buffer, rng, updates % args.policy_frequency == 0)) {
+      // guide_pretrain_updates extra steps the first time (a resumed run has made them).
+      const std::int64_t extra =
+          steps - args.num_envs < args.learning_starts ? args.guide_pretrain_updates : 0;
+      for (std::int64_t k = 0; k < args.updates_per_step * args.num_envs + extra; ++k) {
+        if (const char* bad = agent.Update(buffer, rng, updates % args.policy_frequency == 0,
+                                           guide_weight(steps))) {
           ThrowDiverged("sac", bad, std::nan(""), steps, "actor_lr / critic_lr",
                         checkpoint_path);
         }
@@ -468,6 +535,9 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
           static_cast<double>(steps), static_cast<double>(episodes.total_episodes()), mean, min,
           max, agent.last_critic_loss(), agent.last_actor_loss(), agent.alpha(),
           agent.last_alpha_loss(), agent.last_entropy(), agent.last_q_mean()};
+      if (args.guide_bc_weight > 0.0) {
+        row.insert(row.end(), {guide_weight(steps), agent.last_guide_loss()});
+      }
       const std::vector<std::optional<double>> validation_cells = ValidationCells(validation);
       row.insert(row.end(), validation_cells.begin(), validation_cells.end());
       row.insert(row.end(), {rate, run.WallSeconds()});

@@ -32,6 +32,13 @@ struct SacArgs {
   bool autotune_entropy = true;
   double initial_alpha = 1.0;
   double target_entropy_per_action = -1.0;
+  // MPC guidance [beyond the paper]: for a task whose observation carries a guide action
+  // (Task::guide_action_offset: the MPC-only wrench of docking_mpc and planar_lab_mpc).
+  bool guide_warmup = false;
+  double guide_noise = 0.1;
+  double guide_bc_weight = 0.0;
+  std::int64_t guide_bc_decay_steps = 0;
+  std::int64_t guide_pretrain_updates = 0;
   std::vector<int> actor_hidden = {256, 128, 64};
   std::vector<int> critic_hidden = {256, 128, 64};
   std::string activation = "tanh";
@@ -68,6 +75,19 @@ struct SacArgs {
     v.Real("initial_alpha", &initial_alpha, 1e-12, 1e6, "entropy coefficient alpha at the start");
     v.Real("target_entropy_per_action", &target_entropy_per_action, -1e3, 1e3,
            "target entropy divided by dim(A) (-1 gives the usual -dim(A))");
+    v.Bool("guide_warmup", &guide_warmup,
+           "the learning_starts warm-up flies the task's guide action plus noise instead of "
+           "uniform random actions (docking_mpc, planar_lab_mpc)");
+    v.Real("guide_noise", &guide_noise, 0, 2,
+           "std of the Gaussian noise on the guide action in the warm-up [-]");
+    v.Real("guide_bc_weight", &guide_bc_weight, 0, 1e6,
+           "weight of the behaviour-cloning term toward the guide action in the actor loss, "
+           "relative to mean |Q| (0 = off)");
+    v.Int("guide_bc_decay_steps", &guide_bc_decay_steps, 0, 1e12,
+          "the cloning weight falls linearly to 0 at this step (0 = constant)");
+    v.Int("guide_pretrain_updates", &guide_pretrain_updates, 0, 1e9,
+          "extra gradient steps on the warm-up's transitions when learning starts, before the "
+          "actor first flies (with the cloning term: the actor starts near the guide)");
     v.IntList("actor_hidden", &actor_hidden, 1, 65536, "hidden layer widths of the actor");
     v.IntList("critic_hidden", &critic_hidden, 1, 65536,
               "hidden layer widths of each of the two critics");

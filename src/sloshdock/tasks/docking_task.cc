@@ -331,6 +331,10 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   return result;
 }
 
+int DockingTask::guide_action_offset() const {
+  return spec_.kind == DockingTaskKind::kMpcGuided ? observation_dim_ - 6 : -1;
+}
+
 void DockingTask::WriteObservation(Eigen::Ref<Eigen::VectorXd> o) const {
   const dynamics::TankerModel& model = *model_;
   const Eigen::Quaterniond q_dock = dynamics::DockingAttitude();

@@ -132,6 +132,9 @@ class DockingTask : public Task {
   void LoadState(const std::string& state) override;
   std::unique_ptr<Task> Clone() const override;
   std::string ConfigYaml() const override { return DockingTaskSpecToYaml(spec_); }
+  // docking_mpc: the MPC-only controller's normalised wrench (the observation's last 6
+  // entries); -1 for docking and docking_residual (whose action is a correction).
+  int guide_action_offset() const override;
 
   const DockingTaskSpec& spec() const { return spec_; }
   const dynamics::TankerModel& model() const { return *model_; }

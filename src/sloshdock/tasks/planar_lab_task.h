@@ -152,6 +152,8 @@ class PlanarLabTask : public Task {
   void LoadState(const std::string& state) override;
   std::unique_ptr<Task> Clone() const override;
   std::string ConfigYaml() const override { return PlanarLabTaskSpecToYaml(spec_, with_mpc_); }
+  // planar_lab_mpc: the MPC feed-forward wrench, observation [17, 20); -1 for planar_lab.
+  int guide_action_offset() const override { return with_mpc_ ? 17 : -1; }
 
   // Sets the true state (tests; keeps time, slope and pushes), measures it again and, for
   // planar_lab_mpc, re-plans from the measurement; writes the observation.

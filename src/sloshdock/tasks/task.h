@@ -73,6 +73,12 @@ class Task {
   // The task's resolved configuration as a task YAML file (configs/tasks/), which MakeTask
   // reads back to the same task; "" for a task without settings.
   virtual std::string ConfigYaml() const { return ""; }
+
+  // Where the observation carries a guide's action for the coming step (an expert a learner
+  // may imitate: the MPC-only controller's normalised wrench in docking_mpc and
+  // planar_lab_mpc), the index of its first entry; its action_space().dim() entries are in
+  // the action space. -1 for a task without a guide.
+  virtual int guide_action_offset() const { return -1; }
 };
 
 }  // namespace sloshdock::tasks

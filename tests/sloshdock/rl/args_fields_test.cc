@@ -106,6 +106,10 @@ PpoArgs NonDefaultPpo() {
   a.activation = "relu";
   a.log_std_init = -0.5;
   a.action_squash = "tanh";
+  a.guide_pretrain_steps = 300;
+  a.guide_pretrain_epochs = 4;
+  a.guide_noise = 0.3;
+  a.guide_bc_weight = 2.5;
   a.checkpoint_every = 3;
   a.final_eval_episodes = 0;
   a.validation_every = 4096;
@@ -134,6 +138,11 @@ SacArgs NonDefaultSac() {
   a.autotune_entropy = false;
   a.initial_alpha = 0.2;
   a.target_entropy_per_action = -0.5;
+  a.guide_warmup = true;
+  a.guide_noise = 0.05;
+  a.guide_bc_weight = 3.0;
+  a.guide_bc_decay_steps = 4000;
+  a.guide_pretrain_updates = 100;
   a.actor_hidden = {64, 64};
   a.critic_hidden = {400, 300};
   a.activation = "relu";
