@@ -225,6 +225,26 @@ def steps_to_criterion(progress, by_success):
     return "-"
 
 
+def guided_steps(resolved_config):
+    """The MPC-guided steps of a run from its resolved_config.yaml: SAC's guided warm-up
+    (learning_starts, inside its steps) or PPO's guided pre-training (before them); "-" when
+    unguided."""
+    values = {}
+    try:
+        for line in Path(resolved_config).read_text().splitlines():
+            key, sep, rest = line.partition(":")
+            if sep and not line.startswith("#"):
+                values[key.strip()] = rest.split("#")[0].strip()
+    except OSError:
+        return "-"
+    if values.get("guide_warmup") == "true":
+        return f"{int(values.get('learning_starts', '0'))} warm-up (included)"
+    pretrain = int(values.get("guide_pretrain_steps", "0") or 0)
+    if pretrain > 0:
+        return f"{pretrain} pre-training (extra)"
+    return "-"
+
+
 def training(models, command):
     models = Path(models)
     print("# Training of the shipped models\n")
@@ -233,9 +253,12 @@ def training(models, command):
           "policy on fixed episodes (docking 10, planar 20); the issue's criterion is the first "
           "column of steps for docking and the second for planar. Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
-    print("| model | task | algorithm | steps | wall time (min) | steps/s | final validation success "
+    print("MPC guidance (README, \"MPC guidance\"): SAC's guided warm-up steps are part of its steps; "
+          "PPO's guided pre-training steps come before its first rollout and are not, so the column "
+          "lists them.\n")
+    print("| model | task | algorithm | steps | MPC-guided steps | wall time (min) | steps/s | final validation success "
           "| steps to 90 % validation success | steps to 90 % of the final validation return |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for group, methods in (("docking", DOCKING_METHODS), ("planar_lab", PLANAR_METHODS)):
         for m, label in methods:
             folder = models / group / m
@@ -252,6 +275,7 @@ def training(models, command):
             except OSError:
                 pass
             print(f"| {group}/{m} | {s['task']} | {s['algorithm']} | {s['steps']} | "
+                  f"{guided_steps(folder / 'resolved_config.yaml')} | "
                   f"{s['wall_seconds'] / 60:.1f} | {s['steps'] / s['wall_seconds']:.0f} | {final_success} | "
                   f"{steps_to_criterion(folder / 'progress.csv', True)} | "
                   f"{steps_to_criterion(folder / 'progress.csv', False)} |")

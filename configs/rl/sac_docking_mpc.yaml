@@ -9,9 +9,10 @@
 #   guide_bc_weight 100: the actor's loss adds 100 max(1, mean |Q|) times the mean squared
 #     distance of tanh(mean) to the MPC-only wrench of the same (replayed, so also the agent's
 #     own) states. Measured: at a weight of 1 the Q term won, the cloning error stayed at an RMS
-#     of 0.15 and the agent learned to loiter (150 000 steps, validation success 0 throughout,
-#     episodes of 2 000-4 500 s); a pure clone (RMS 0.002) contacts with 0.8-1.1 deg attitude
-#     error against the 0.5 deg tolerance. The RL term corrects what the clone misses;
+#     of 0.15 and the agent learned to loiter (140 000 steps, validation success 0 throughout,
+#     validation episodes of 1 450-5 000 s from 40 000 steps on); a pure clone (RMS 0.002)
+#     contacts with 0.8-1.1 deg attitude error against the 0.5 deg tolerance. The RL term was to correct what the clone misses;
+#     it did not: the agent learned to hover 2-7 cm short of the port (results/docking_table_v.md);
 #   initial_alpha 0.001: at the default 1 the entropy bonus outweighs the scaled rewards (about
 #     +0.5 per step) for tens of thousands of updates and drives thrashing;
 #   total_steps 120 000 (about 25 minutes).

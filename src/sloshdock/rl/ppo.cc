@@ -7,14 +7,19 @@
 // clip(u, -1, 1) or tanh(u), scaled to its action bounds. The ratio of eq. 7 is taken on the
 // Gaussian density of u (tanh's Jacobian cancels in it). A step cut by the time limit is
 // bootstrapped with gamma V(final observation); a terminated step is not.
+//
+// MPC guidance (beyond the paper, off by default; ppo_args.h): for a task whose observation
+// carries a guide action (Task::guide_action_offset), a pre-training phase flies the guide plus
+// noise and fits the actor's mean to it, and the loss can add a cloning term toward the guide
+// of the rollout's states.
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <algorithm>
 #include <numeric>
 #include <optional>
 

@@ -7,6 +7,11 @@
 // with a Polyak-averaged target copy. Entropy coefficient alpha fixed or tuned towards the
 // target entropy -dim(A). The bootstrap of a transition is cut only when it terminated; a
 // transition cut by the time limit keeps gamma * V(final observation).
+//
+// MPC guidance (beyond the paper, off by default; sac_args.h): for a task whose observation
+// carries a guide action (Task::guide_action_offset), the warm-up can fly the guide plus noise,
+// extra gradient steps can run when learning starts, and the actor's loss can add a cloning
+// term toward the guide of the replayed states, weighted by max(1, mean |Q|) as in TD3+BC.
 #include <fmt/format.h>
 #include <torch/torch.h>
 
