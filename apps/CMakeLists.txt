@@ -6,7 +6,10 @@ set(sloshdock_cli_rl_sources ${CMAKE_CURRENT_SOURCE_DIR}/sloshdock/train_command
 if(NOT TARGET sloshdock::rl)
   list(REMOVE_ITEM sloshdock_cli_sources ${sloshdock_cli_rl_sources})
 endif()
-add_executable(sloshdock ${sloshdock_cli_sources})
+# The default MPC-only docking config, built in so that `dock` and `plan` work from any folder.
+sloshdock_embed_text(${CMAKE_CURRENT_BINARY_DIR}/default_mpc_docking_yaml.cc
+  kDefaultMpcDockingYaml ${PROJECT_SOURCE_DIR}/configs/mpc_docking.yaml)
+add_executable(sloshdock ${sloshdock_cli_sources} ${CMAKE_CURRENT_BINARY_DIR}/default_mpc_docking_yaml.cc)
 target_link_libraries(sloshdock PRIVATE sloshdock::tasks CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt)
 if(TARGET sloshdock::rl)

@@ -15,6 +15,7 @@
 #include "csv_row.h"
 #include "policy_task_config.h"
 #include "table_statistics.h"
+#include "data_paths.h"
 #include "docking_setup.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -35,7 +36,7 @@ constexpr double kDegree = M_PI / 180.0;
 
 struct DockOptions {
   std::string controller = "mpc";
-  std::string config_path = "configs/mpc_docking.yaml";
+  std::string config_path;  // "" = the built-in configs/mpc_docking.yaml
   std::string fills;  // comma-separated; empty = the config's tank.fill
   std::uint64_t seed = 1;
   int episodes = 1;
@@ -200,7 +201,8 @@ void RunDock(const DockOptions& options) {
   if (!policy_mode) base = LoadDockingSetup(options.config_path, std::nullopt);
   if (options.initial_state_from_config && !base.has_initial_state) {
     throw InputError("option '--initial-state-from-config' needs an initial_state section in " +
-                     options.config_path);
+                     (options.config_path.empty() ? std::string(kBuiltInMpcDockingName)
+                                                  : options.config_path));
   }
 #if defined(SLOSHDOCK_HAVE_RL)
   // A policy flies its own task (in test mode, at each fill), from the task settings it was
@@ -309,7 +311,7 @@ void RunDock(const DockOptions& options) {
   // and mean +- sample std of each metric over the successful episodes (PHYSICS.md 5).
   nlohmann::json summary;
   summary["controller"] = options.controller;
-  summary["config"] = options.config_path;
+  summary["config"] = options.config_path.empty() ? kBuiltInMpcDockingName : options.config_path;
   if (!options.policy_path.empty()) summary["policy"] = options.policy_path;
   summary["episodes_per_fill"] = options.episodes;
   summary["first_seed"] = options.seed;
@@ -424,8 +426,8 @@ void RegisterDockCommand(CLI::App* app) {
                       "--controller policy: the task settings (default: task_config.yaml beside "
                       "the policy, else the built-in ones); run in test mode at each --fill");
   command->add_option("--config", options->config_path,
-                      "--controller mpc: YAML config (vehicle, scenario, mpc, attitude)")
-      ->capture_default_str();
+                      "--controller mpc: YAML config (vehicle, scenario, mpc, attitude; default: "
+                      "the built-in copy of configs/mpc_docking.yaml)");
   command->add_option("--fill", options->fills,
                       "fill fraction(s) in (0, 1), comma-separated (default: the config's tank.fill)");
   command->add_option("--seed", options->seed,

@@ -1,9 +1,12 @@
 #include "docking_setup.h"
 
+#include "data_paths.h"
+
 namespace sloshdock::cli {
 
 DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fill) {
-  const ConfigNode root = ConfigNode::LoadFile(path);
+  const ConfigNode root = path.empty() ? ConfigNode::Parse(BuiltInMpcDockingYaml(), kBuiltInMpcDockingName)
+                                       : ConfigNode::LoadFile(path);
   DockingSetup setup;
   std::string vehicle = "tanker";
   root.ReadChoice("vehicle", {"tanker"}, &vehicle);

@@ -21,7 +21,8 @@ struct DockingSetup {
   dynamics::TankerState initial_state;  // from `initial_state` when present
 };
 
-// Reads `path`; `fill` overrides tank.fill when given. Unknown keys are rejected.
+// Reads `path` ("" = the built-in copy of configs/mpc_docking.yaml, data_paths.h); `fill`
+// overrides tank.fill when given. Unknown keys are rejected.
 DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fill);
 
 // The resolved config (every field) as YAML.

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "data_paths.h"
 #include "docking_setup.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -18,7 +19,7 @@ namespace sloshdock::cli {
 namespace {
 
 struct PlanOptions {
-  std::string config_path;
+  std::string config_path;  // "" = the built-in configs/mpc_docking.yaml
   std::string out_dir = "out/plan";
 };
 
@@ -59,7 +60,7 @@ void RunPlan(const PlanOptions& options) {
     mpc::OcpQpViolation(planner.last_qp(), solution, &hard_violation, &soft_violation);
   }
   nlohmann::json summary;
-  summary["config"] = options.config_path;
+  summary["config"] = options.config_path.empty() ? kBuiltInMpcDockingName : options.config_path;
   summary["status"] = mpc::ToString(result.status);
   summary["message"] = result.message;
   summary["solver"] = mpc::ToString(setup.mpc.backend);
@@ -99,8 +100,9 @@ void RegisterPlanCommand(CLI::App* app) {
   CLI::App* command = app->add_subcommand(
       "plan", "One MPC docking plan from the config's initial_state: plan.csv (stage states and "
               "forces), summary.json (status, iterations, time, objective, slack)");
-  command->add_option("--config", options->config_path, "YAML config (see configs/mpc_docking.yaml)")
-      ->required();
+  command->add_option("--config", options->config_path,
+                      "YAML config with an initial_state (default: the built-in copy of "
+                      "configs/mpc_docking.yaml)");
   command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
   command->callback([options]() { RunPlan(*options); });
 }

@@ -98,4 +98,32 @@ TEST_F(PlanDockCommands, DockRejectsBadOptions) {
   EXPECT_THAT(Stderr(), ::testing::HasSubstr("cannot be opened"));
 }
 
+TEST_F(PlanDockCommands, DockAndPlanWorkFromAnyFolderWithTheBuiltInConfig) {
+  // Run from a folder without configs/: the built-in copy of configs/mpc_docking.yaml is used.
+  const fs::path elsewhere = dir_ / "elsewhere";
+  fs::create_directories(elsewhere);
+  const std::string cd = "cd " + elsewhere.string() + " && ";
+  ASSERT_EQ(std::system((cd + SLOSHDOCK_CLI_PATH + " dock --fill 0.3 --seed 5 --out built_in > " +
+                         (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string()).c_str()),
+            0)
+      << Stderr();
+  ASSERT_EQ(std::system((cd + SLOSHDOCK_CLI_PATH + " plan --out plan > /dev/null 2>&1").c_str()), 0);
+  EXPECT_TRUE(fs::exists(elsewhere / "plan" / "plan.csv"));
+  EXPECT_THAT(ReadFile(elsewhere / "built_in" / "summary.json"),
+              ::testing::HasSubstr("\"config\": \"built-in configs/mpc_docking.yaml\""));
+  // The built-in copy is the shipped file: the same episode, every column but the timings.
+  ASSERT_EQ(Run("dock --config " + Config() + " --fill 0.3 --seed 5 --out " +
+                (dir_ / "file").string()), 0) << Stderr();
+  auto without_timings = [](const std::string& csv) {
+    std::stringstream in(csv.substr(csv.find('\n') + 1));
+    std::string cell, kept;
+    for (int column = 0; std::getline(in, cell, ','); ++column) {
+      if (column != 22 && column != 24) kept += cell + ",";
+    }
+    return kept;
+  };
+  EXPECT_EQ(without_timings(ReadFile(elsewhere / "built_in" / "episodes.csv")),
+            without_timings(ReadFile(dir_ / "file" / "episodes.csv")));
+}
+
 }  // namespace
