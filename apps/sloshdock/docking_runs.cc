@@ -1,0 +1,335 @@
+#include "docking_runs.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "csv_row.h"
+#include "policy_task_config.h"
+#include "sloshdock/common/error.h"
+#include "sloshdock/common/rng.h"
+#include "sloshdock/mpc/mpc_docking_controller.h"
+#if defined(SLOSHDOCK_HAVE_RL)
+#include "sloshdock/rl/policy.h"
+#include "sloshdock/tasks/docking_task.h"
+#endif
+
+namespace sloshdock::cli {
+
+namespace {
+
+constexpr double kDegree = M_PI / 180.0;
+
+// Writes the per-step history of one episode, with the MPC reference next to the state.
+class HistoryWriter : public dynamics::DockingEpisodeObserver {
+ public:
+  // `controller` gives the reference columns (zero without one: a standalone policy).
+  explicit HistoryWriter(const mpc::MpcDockingController* controller) : controller_(controller) {
+    csv_ = "time,x_rsw,y_rsw,z_rsw,vx_rsw,vy_rsw,vz_rsw,ref_x,ref_y,ref_z,ref_vx,ref_vy,ref_vz,"
+           "qx,qy,qz,q4,wx_body,wy_body,wz_body,pendulum_deflection_deg,fs_x,fs_y,fs_z,taus_x,"
+           "taus_y,taus_z,real_fx,real_fy,real_fz,real_mx,real_my,real_mz,impulse,"
+           "position_error,speed,attitude_error_deg,rate_deg_s,port_s_gap,lateral_misalignment,"
+           "closing_speed,lateral_speed,violation\n";
+  }
+  void OnStep(const dynamics::TankerState& s, const dynamics::TankerStepOutput& out,
+              const dynamics::DockingErrors& e, const dynamics::DockingViolation& v) override {
+    mpc::Vector6 ref = mpc::Vector6::Zero(), ref_dot;
+    if (controller_ != nullptr) controller_->planner().Reference(s.time, &ref, &ref_dot);
+    CsvRow row(&csv_);
+    row.Add(s.time).AddAll(s.r_rsw).AddAll(s.v_rsw).AddAll(ref).AddAll(s.q_rsw_body.coeffs());
+    row.AddAll(s.w_body);
+    row.Add(std::acos(std::clamp(-s.pendulum_direction_body.x(), -1.0, 1.0)) / kDegree);
+    row.AddAll(out.slosh_mean.force_body).AddAll(out.slosh_mean.torque_body);
+    row.AddAll(out.pwm.realised).Add(out.pwm.impulse);
+    row.Add(e.position).Add(e.speed).Add(e.attitude / kDegree).Add(e.rate / kDegree);
+    row.Add(e.port_s_gap).Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
+    row.Add(v.Max());
+  }
+  const std::string& csv() const { return csv_; }
+
+ private:
+  const mpc::MpcDockingController* controller_;
+  std::string csv_;
+};
+
+const std::vector<dynamics::DockingOutcome>& FailureKinds() {
+  static const std::vector<dynamics::DockingOutcome> kinds = {
+      dynamics::DockingOutcome::kContactOutOfTolerance, dynamics::DockingOutcome::kSpeedViolation,
+      dynamics::DockingOutcome::kLeftZone, dynamics::DockingOutcome::kKeepOut,
+      dynamics::DockingOutcome::kTimeLimit, dynamics::DockingOutcome::kNonFinite};
+  return kinds;
+}
+
+}  // namespace
+
+struct DockingMethod::Impl {
+  bool policy = false;
+  // MPC-only.
+  DockingSetup setup;
+  std::string config_name;
+  bool initial_state_from_config = false;
+  // Policy.
+  std::string policy_path;
+#if defined(SLOSHDOCK_HAVE_RL)
+  tasks::DockingTaskSpec task;
+#endif
+};
+
+DockingMethod::DockingMethod(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DockingMethod::DockingMethod(DockingMethod&&) noexcept = default;
+DockingMethod& DockingMethod::operator=(DockingMethod&&) noexcept = default;
+DockingMethod::~DockingMethod() = default;
+
+DockingMethod DockingMethod::Mpc(const DockingSetup& setup, const std::string& config_name,
+                                 bool initial_state_from_config) {
+  if (initial_state_from_config && !setup.has_initial_state) {
+    throw InputError("option '--initial-state-from-config' needs an initial_state section in " +
+                     config_name);
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->setup = setup;
+  impl->config_name = config_name;
+  impl->initial_state_from_config = initial_state_from_config;
+  return DockingMethod(std::move(impl));
+}
+
+DockingMethod DockingMethod::Policy(const std::string& policy_path,
+                                    const std::string& task_config_path) {
+#if defined(SLOSHDOCK_HAVE_RL)
+  const rl::Policy policy = rl::Policy::Load(policy_path);
+  const std::string task = policy.task_name();
+  const tasks::DockingTaskKind* kind = nullptr;
+  static constexpr tasks::DockingTaskKind kKinds[] = {tasks::DockingTaskKind::kStandalone,
+                                                      tasks::DockingTaskKind::kMpcGuided,
+                                                      tasks::DockingTaskKind::kResidual};
+  for (const tasks::DockingTaskKind& k : kKinds) {
+    if (task == tasks::TaskName(k)) kind = &k;
+  }
+  if (kind == nullptr) {
+    throw InputError("policy '" + policy_path + "' was trained on task '" + task +
+                     "'; docking flies policies of docking, docking_mpc or docking_residual");
+  }
+  tasks::DockingTaskSpec spec = tasks::DefaultDockingTaskSpec(*kind);
+  const std::string config = PolicyTaskConfigPath(task_config_path, policy_path);
+  if (!config.empty()) {
+    const ConfigNode root = ConfigNode::LoadFile(config);
+    tasks::ReadDockingTaskSpec(root, &spec);
+    root.RequireAllKeysUsed();
+  }
+  spec.mode = tasks::TaskMode::kTest;
+  tasks::DockingTask probe(spec);
+  if (probe.observation_space().dim() != policy.observation_dim() ||
+      probe.action_space().dim() != policy.action_dim()) {
+    throw InputError("policy '" + policy_path + "' expects " +
+                     std::to_string(policy.observation_dim()) + " observations, task '" + task +
+                     "' with these settings gives " + std::to_string(probe.observation_space().dim()) +
+                     " (pass the training run's task config with --task-config)");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->policy = true;
+  impl->policy_path = policy_path;
+  impl->task = spec;
+  return DockingMethod(std::move(impl));
+#else
+  (void)task_config_path;
+  throw InputError("policy '" + policy_path + "' cannot be flown: this build has no RL "
+                   "(build with SLOSHDOCK_WITH_TORCH=ON)");
+#endif
+}
+
+bool DockingMethod::is_policy() const { return impl_->policy; }
+
+double DockingMethod::default_fill() const {
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (impl_->policy) return impl_->task.fill != 0.0 ? impl_->task.fill : impl_->task.tanker.slosh.fill;
+#endif
+  return impl_->setup.tanker.slosh.fill;
+}
+
+bool DockingMethod::thread_safe() const {
+  return impl_->policy || impl_->setup.mpc.backend != mpc::QpBackend::kIpopt;
+}
+
+std::string DockingMethod::ResolvedConfigYaml() const {
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (impl_->policy) return tasks::DockingTaskSpecToYaml(impl_->task);
+#endif
+  return DockingSetupToYaml(impl_->setup);
+}
+
+std::string DockingMethod::source() const {
+  return impl_->policy ? impl_->policy_path : impl_->config_name;
+}
+
+DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::string* history) const {
+  DockingEpisodeRecord record;
+  record.fill = fill;
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (impl_->policy) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    const rl::Policy policy = rl::Policy::Load(impl_->policy_path);
+    tasks::DockingTaskSpec spec = impl_->task;
+    spec.fill = fill;
+    tasks::DockingTask task(spec);
+    Eigen::VectorXd observation(task.observation_space().dim());
+    Eigen::VectorXd action(task.action_space().dim());
+    Eigen::VectorXd info(task.info_names().size());
+    task.Reset(seed, observation);
+    HistoryWriter writer(task.controller());
+    tasks::StepOutcome outcome;
+    do {
+      policy.Act(observation, action);
+      outcome = task.Step(action, observation, info);
+      if (history != nullptr) {
+        writer.OnStep(task.state(), task.last_step_output(), task.monitor().last_errors(),
+                      task.monitor().last_violation());
+      }
+    } while (!outcome.terminated && !outcome.truncated);
+    record.result.seed = seed;
+    record.result.metrics = task.metrics();
+    record.result.success = task.metrics().outcome == dynamics::DockingOutcome::kDocked;
+    if (task.controller() != nullptr) record.planner = task.controller()->planner().stats();
+    if (history != nullptr) *history = writer.csv();
+    record.result.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return record;
+  }
+#endif
+  dynamics::TankerSpec spec = impl_->setup.tanker;
+  spec.slosh.fill = fill;
+  const dynamics::TankerModel model = dynamics::BuildTankerModel(spec);
+  Rng rng(seed);
+  const dynamics::TankerState initial =
+      impl_->initial_state_from_config
+          ? impl_->setup.initial_state
+          : dynamics::SampleDockingInitialState(impl_->setup.scenario, model.orbit.mean_motion, &rng);
+  mpc::MpcDockingController controller(impl_->setup.mpc, impl_->setup.attitude,
+                                       impl_->setup.scenario, model);
+  HistoryWriter writer(&controller);
+  record.result = dynamics::RunDockingEpisode(model, impl_->setup.scenario, &controller, initial,
+                                              seed, history != nullptr ? &writer : nullptr);
+  record.planner = controller.planner().stats();
+  if (history != nullptr) *history = writer.csv();
+  return record;
+}
+
+std::vector<double> ParseFillList(const std::string& option, const std::string& text,
+                                  double default_fill) {
+  if (text.empty()) return {default_fill};
+  std::vector<double> fills;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    double fill = 0.0;
+    try {
+      std::size_t used = 0;
+      fill = std::stod(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError("option '" + option + "' = '" + item +
+                       "' is not a number: allowed numbers in (0, 1)");
+    }
+    RequireInOpenRange(option, fill, 0.0, 1.0);
+    fills.push_back(fill);
+  }
+  if (fills.empty()) throw InputError("option '" + option + "' lists no fill: allowed numbers in (0, 1)");
+  return fills;
+}
+
+std::string DockingEpisodeCsvHeader() {
+  return "fill,seed,outcome,success,contact,violated,time_to_dock_s,lateral_misalignment_m,"
+         "closing_speed_m_s,lateral_speed_m_s,attitude_error_deg,rate_deg_s,final_port_distance_m,"
+         "control_effort_N_s,slosh_force_rms_N,slosh_torque_rms_N_m,peak_zone_violation_m,"
+         "peak_keep_out_violation_m,peak_speed_violation_m_s,plans,qp_failures,mean_qp_iterations,"
+         "mean_qp_ms,max_slack,wall_time_s\n";
+}
+
+void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv) {
+  const dynamics::DockingEpisodeMetrics& m = r.result.metrics;
+  const dynamics::DockingErrors& e = m.final_errors;
+  const double solves = std::max(1, r.planner.qp_solves);
+  CsvRow row(csv);
+  row.Add(r.fill).Add(static_cast<unsigned long long>(r.result.seed)).Add(ToString(m.outcome));
+  row.Add(r.result.success).Add(m.contact).Add(m.violated).Add(m.elapsed_time);
+  row.Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
+  row.Add(e.attitude / kDegree).Add(e.rate / kDegree).Add(e.position);
+  row.Add(m.control_effort).Add(m.slosh_force_rms).Add(m.slosh_torque_rms);
+  row.Add(m.peak_violation.zone).Add(m.peak_violation.keep_out).Add(m.peak_violation.speed);
+  row.Add(r.planner.plans).Add(r.planner.failures).Add(r.planner.total_iterations / solves);
+  row.Add(1e3 * r.planner.total_solve_time_s / solves).Add(r.planner.max_slack);
+  row.Add(r.result.wall_time_s);
+}
+
+std::string DockingAggregate::FailureText() const {
+  std::string text;
+  for (const auto& [reason, count] : failures) {
+    text += fmt::format("{}{} {}", text.empty() ? "" : ", ", reason, count);
+  }
+  return text.empty() ? "none" : text;
+}
+
+nlohmann::json DockingAggregate::ToJson() const {
+  nlohmann::json failure_counts = nlohmann::json::object();
+  for (dynamics::DockingOutcome kind : FailureKinds()) failure_counts[ToString(kind)] = 0;
+  for (const auto& [reason, count] : failures) failure_counts[reason] = count;
+  auto pair = [](const MeanStd& a) { return nlohmann::json::array({a.mean, a.stddev}); };
+  return {{"episodes", episodes},
+          {"success_ratio", success_ratio()},
+          {"success_ratio_95ci", {success_low, success_high}},
+          {"failures", failure_counts},
+          {"peak_violation", peak_violation},
+          {"lateral_misalignment_m", pair(lateral_misalignment)},
+          {"closing_speed_m_s", pair(closing_speed)},
+          {"attitude_error_deg", pair(attitude_error_deg)},
+          {"control_effort_N_s", pair(control_effort)},
+          {"time_to_dock_s", pair(time_to_dock)},
+          {"slosh_force_rms_N", pair(slosh_force_rms)},
+          {"slosh_torque_rms_N_m", pair(slosh_torque_rms)},
+          {"wall_time_per_episode_s", pair(wall_time)}};
+}
+
+DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records) {
+  DockingAggregate a;
+  std::vector<double> lateral, closing, attitude, effort, time, slosh, torque, wall;
+  std::vector<int> failure_counts(FailureKinds().size(), 0);
+  for (const DockingEpisodeRecord* r : records) {
+    const dynamics::DockingEpisodeMetrics& m = r->result.metrics;
+    ++a.episodes;
+    a.peak_violation = std::max(a.peak_violation, m.peak_violation.Max());
+    wall.push_back(r->result.wall_time_s);
+    if (!r->result.success) {
+      for (std::size_t k = 0; k < FailureKinds().size(); ++k) {
+        if (FailureKinds()[k] == m.outcome) ++failure_counts[k];
+      }
+      continue;
+    }
+    ++a.successes;
+    lateral.push_back(m.final_errors.lateral_misalignment);
+    closing.push_back(m.final_errors.closing_speed);
+    attitude.push_back(m.final_errors.attitude / kDegree);
+    effort.push_back(m.control_effort);
+    time.push_back(m.elapsed_time);
+    slosh.push_back(m.slosh_force_rms);
+    torque.push_back(m.slosh_torque_rms);
+  }
+  for (std::size_t k = 0; k < FailureKinds().size(); ++k) {
+    if (failure_counts[k] > 0) a.failures.emplace_back(ToString(FailureKinds()[k]), failure_counts[k]);
+  }
+  if (a.episodes > 0) std::tie(a.success_low, a.success_high) = WilsonInterval(a.successes, a.episodes);
+  a.lateral_misalignment = ComputeMeanStd(lateral);
+  a.closing_speed = ComputeMeanStd(closing);
+  a.attitude_error_deg = ComputeMeanStd(attitude);
+  a.control_effort = ComputeMeanStd(effort);
+  a.time_to_dock = ComputeMeanStd(time);
+  a.slosh_force_rms = ComputeMeanStd(slosh);
+  a.slosh_torque_rms = ComputeMeanStd(torque);
+  a.wall_time = ComputeMeanStd(wall);
+  return a;
+}
+
+}  // namespace sloshdock::cli

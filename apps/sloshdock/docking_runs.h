@@ -1,0 +1,90 @@
+// A docking method flown on the random episodes of PHYSICS.md 5, shared by `dock` and `eval`:
+// the MPC-only controller or a trained policy on its own task (in test mode), one episode per
+// (fill, seed), its per-episode CSV row and the per-group aggregates (success ratio with its
+// Wilson interval, failures by reason, mean +- std of each metric over the successful episodes).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "docking_setup.h"
+#include "table_statistics.h"
+#include "sloshdock/dynamics/docking/docking_episode.h"
+#include "sloshdock/mpc/mpc_planner.h"
+
+namespace sloshdock::cli {
+
+struct DockingEpisodeRecord {
+  double fill = 0.0;
+  dynamics::DockingEpisodeResult result;
+  mpc::MpcPlannerStats planner;
+};
+
+class DockingMethod {
+ public:
+  // The MPC-only controller with `setup`; `config_name` is what summaries call the config.
+  static DockingMethod Mpc(const DockingSetup& setup, const std::string& config_name,
+                           bool initial_state_from_config);
+  // A trained docking policy (docking, docking_mpc or docking_residual) on its own task with the
+  // settings of `task_config_path`, else the task_config.yaml beside the policy, else the
+  // defaults. Throws InputError for a missing or corrupt file, a policy of another task, a build
+  // without RL, or settings that do not fit the policy.
+  static DockingMethod Policy(const std::string& policy_path, const std::string& task_config_path);
+
+  DockingMethod(DockingMethod&&) noexcept;
+  DockingMethod& operator=(DockingMethod&&) noexcept;
+  ~DockingMethod();
+
+  bool is_policy() const;
+  // The fill the method's config names (tank.fill, or the task's fixed fill).
+  double default_fill() const;
+  // Ipopt's sequential MUMPS is not thread-safe: such a method's episodes run one at a time.
+  bool thread_safe() const;
+  // The resolved settings (DockingSetupToYaml or the task's YAML).
+  std::string ResolvedConfigYaml() const;
+  // The config or policy file the method was made from.
+  std::string source() const;
+
+  // Flies the episode of `seed` at `fill`; with `history`, writes its per-step CSV. Safe to call
+  // from several threads at once (each call builds its own vehicle, controller and policy).
+  DockingEpisodeRecord Fly(double fill, std::uint64_t seed, std::string* history) const;
+
+ private:
+  struct Impl;
+  explicit DockingMethod(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// A comma-separated list of fill fractions in (0, 1) given to option `option` ("--fill");
+// `default_fill` alone when `text` is empty. Throws InputError naming the option and the item.
+std::vector<double> ParseFillList(const std::string& option, const std::string& text,
+                                  double default_fill);
+
+// The per-episode CSV: header line (with its newline) and one row per episode.
+std::string DockingEpisodeCsvHeader();
+void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& record, std::string* csv);
+
+// Aggregates of a group of episodes (one fill of one method, or all of them).
+struct DockingAggregate {
+  int episodes = 0;
+  int successes = 0;
+  double success_low = 0.0, success_high = 0.0;  // 95 % Wilson interval
+  std::vector<std::pair<std::string, int>> failures;  // by reason, in a fixed order, count > 0
+  double peak_violation = 0.0;
+  // Means +- std over the successful episodes.
+  MeanStd lateral_misalignment, closing_speed, attitude_error_deg, control_effort, time_to_dock,
+      slosh_force_rms, slosh_torque_rms;
+  MeanStd wall_time;  // over every episode
+
+  double success_ratio() const { return episodes > 0 ? static_cast<double>(successes) / episodes : 0.0; }
+  // "none" or "reason n, reason m".
+  std::string FailureText() const;
+  // The summary.json entry (metrics as [mean, std], NaN as null).
+  nlohmann::json ToJson() const;
+};
+DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records);
+
+}  // namespace sloshdock::cli
