@@ -19,6 +19,11 @@ void RegisterPlanCommand(CLI::App* app);
 // closed-loop docking episodes on the coupled slosh simulator with the metrics of PHYSICS.md 5.
 void RegisterDockCommand(CLI::App* app);
 
+// `sloshdock eval --task docking --methods mpc,ppo,... --runs N --fill F,... --seed S
+// [--threads T] [--models DIR] [--out DIR] [--quiet]`: the Table V Monte Carlo, every method on
+// the same episodes.
+void RegisterEvalCommand(CLI::App* app);
+
 // The RL commands exist only when the CLI is built with sloshdock::rl (SLOSHDOCK_HAVE_RL).
 #if defined(SLOSHDOCK_HAVE_RL)
 // `sloshdock train --task T --algo ppo|sac [--config FILE] [--steps N] [--seed S] [--threads T]

@@ -241,15 +241,17 @@ std::vector<double> ParseFillList(const std::string& option, const std::string& 
   return fills;
 }
 
-std::string DockingEpisodeCsvHeader() {
-  return "fill,seed,outcome,success,contact,violated,time_to_dock_s,lateral_misalignment_m,"
-         "closing_speed_m_s,lateral_speed_m_s,attitude_error_deg,rate_deg_s,final_port_distance_m,"
-         "control_effort_N_s,slosh_force_rms_N,slosh_torque_rms_N_m,peak_zone_violation_m,"
-         "peak_keep_out_violation_m,peak_speed_violation_m_s,plans,qp_failures,mean_qp_iterations,"
-         "mean_qp_ms,max_slack,wall_time_s\n";
+std::string DockingEpisodeCsvHeader(bool timings) {
+  return std::string(
+             "fill,seed,outcome,success,contact,violated,time_to_dock_s,lateral_misalignment_m,"
+             "closing_speed_m_s,lateral_speed_m_s,attitude_error_deg,rate_deg_s,"
+             "final_port_distance_m,control_effort_N_s,slosh_force_rms_N,slosh_torque_rms_N_m,"
+             "peak_zone_violation_m,peak_keep_out_violation_m,peak_speed_violation_m_s,plans,"
+             "qp_failures,mean_qp_iterations,") +
+         (timings ? "mean_qp_ms,max_slack,wall_time_s\n" : "max_slack\n");
 }
 
-void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv) {
+void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv, bool timings) {
   const dynamics::DockingEpisodeMetrics& m = r.result.metrics;
   const dynamics::DockingErrors& e = m.final_errors;
   const double solves = std::max(1, r.planner.qp_solves);
@@ -261,8 +263,9 @@ void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv)
   row.Add(m.control_effort).Add(m.slosh_force_rms).Add(m.slosh_torque_rms);
   row.Add(m.peak_violation.zone).Add(m.peak_violation.keep_out).Add(m.peak_violation.speed);
   row.Add(r.planner.plans).Add(r.planner.failures).Add(r.planner.total_iterations / solves);
-  row.Add(1e3 * r.planner.total_solve_time_s / solves).Add(r.planner.max_slack);
-  row.Add(r.result.wall_time_s);
+  if (timings) row.Add(1e3 * r.planner.total_solve_time_s / solves);
+  row.Add(r.planner.max_slack);
+  if (timings) row.Add(r.result.wall_time_s);
 }
 
 std::string DockingAggregate::FailureText() const {
@@ -273,12 +276,12 @@ std::string DockingAggregate::FailureText() const {
   return text.empty() ? "none" : text;
 }
 
-nlohmann::json DockingAggregate::ToJson() const {
+nlohmann::json DockingAggregate::ToJson(bool timings) const {
   nlohmann::json failure_counts = nlohmann::json::object();
   for (dynamics::DockingOutcome kind : FailureKinds()) failure_counts[ToString(kind)] = 0;
   for (const auto& [reason, count] : failures) failure_counts[reason] = count;
   auto pair = [](const MeanStd& a) { return nlohmann::json::array({a.mean, a.stddev}); };
-  return {{"episodes", episodes},
+  nlohmann::json json = {{"episodes", episodes},
           {"success_ratio", success_ratio()},
           {"success_ratio_95ci", {success_low, success_high}},
           {"failures", failure_counts},
@@ -289,8 +292,9 @@ nlohmann::json DockingAggregate::ToJson() const {
           {"control_effort_N_s", pair(control_effort)},
           {"time_to_dock_s", pair(time_to_dock)},
           {"slosh_force_rms_N", pair(slosh_force_rms)},
-          {"slosh_torque_rms_N_m", pair(slosh_torque_rms)},
-          {"wall_time_per_episode_s", pair(wall_time)}};
+          {"slosh_torque_rms_N_m", pair(slosh_torque_rms)}};
+  if (timings) json["wall_time_per_episode_s"] = pair(wall_time);
+  return json;
 }
 
 DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records) {

@@ -63,9 +63,12 @@ class DockingMethod {
 std::vector<double> ParseFillList(const std::string& option, const std::string& text,
                                   double default_fill);
 
-// The per-episode CSV: header line (with its newline) and one row per episode.
-std::string DockingEpisodeCsvHeader();
-void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& record, std::string* csv);
+// The per-episode CSV: header line (with its newline) and one row per episode. Without
+// `timings` the two timing columns (mean_qp_ms, wall_time_s) are left out, so that the file
+// depends only on the episodes.
+std::string DockingEpisodeCsvHeader(bool timings = true);
+void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& record, std::string* csv,
+                                bool timings = true);
 
 // Aggregates of a group of episodes (one fill of one method, or all of them).
 struct DockingAggregate {
@@ -82,8 +85,9 @@ struct DockingAggregate {
   double success_ratio() const { return episodes > 0 ? static_cast<double>(successes) / episodes : 0.0; }
   // "none" or "reason n, reason m".
   std::string FailureText() const;
-  // The summary.json entry (metrics as [mean, std], NaN as null).
-  nlohmann::json ToJson() const;
+  // The summary.json entry (metrics as [mean, std], NaN as null); `timings` adds the wall time
+  // per episode.
+  nlohmann::json ToJson(bool timings = true) const;
 };
 DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records);
 

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   sloshdock::cli::RegisterSimulateCommand(&app);
   sloshdock::cli::RegisterPlanCommand(&app);
   sloshdock::cli::RegisterDockCommand(&app);
+  sloshdock::cli::RegisterEvalCommand(&app);
 #if defined(SLOSHDOCK_HAVE_RL)
   sloshdock::cli::RegisterTrainCommand(&app);
   sloshdock::cli::RegisterEvalPolicyCommand(&app);

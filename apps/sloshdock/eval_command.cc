@@ -1,0 +1,365 @@
+// `sloshdock eval`: the Monte Carlo of the paper's Table V. Every method flies the same random
+// episodes (seed S + i at every fill, PHYSICS.md 5): the MPC-only controller and the shipped
+// docking policies of models/docking/<method>/. Outputs episodes.csv (one row per method, fill
+// and seed), summary.json and table.md (the Table V layout, then a breakdown by fill).
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "commands.h"
+#include "data_paths.h"
+#include "docking_runs.h"
+#include "docking_setup.h"
+#include "table_statistics.h"
+#include "sloshdock/common/error.h"
+#include "sloshdock/common/file_io.h"
+
+namespace sloshdock::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvalOptions {
+  std::string task = "docking";
+  std::string methods = "mpc,ppo,sac,ppo_mpc,sac_mpc,residual_sac_mpc";
+  int runs = 1000;
+  std::string fills = "0.1,0.3,0.5,0.7,0.9";
+  std::uint64_t seed = 5000;
+  int threads = 2;
+  std::string models_dir;  // "" = ShippedDataDirectory()/models
+  std::string out_dir = "out/eval";
+  bool quiet = false;
+};
+
+// The docking methods, in the order of the tables, with their labels and the paper's Table V
+// numbers (PHYSICS.md 9; "" where the paper has none).
+struct MethodInfo {
+  const char* name;
+  const char* label;
+  const char* paper_success;
+  const char* paper_position;
+  const char* paper_attitude;
+  const char* paper_effort;
+};
+constexpr MethodInfo kDockingMethods[] = {
+    {"mpc", "MPC-only", "", "", "", ""},
+    {"ppo", "PPO", "78", "0.06 +- 0.03", "0.5 +- 0.2", "115 +- 15"},
+    {"sac", "SAC", "81", "0.05 +- 0.02", "0.5 +- 0.15", "114 +- 10"},
+    {"ppo_mpc", "PPO-MPC", "92", "0.03 +- 0.01", "0.3 +- 0.1", "86 +- 8"},
+    {"sac_mpc", "SAC-MPC", "96", "0.02 +- 0.01", "0.2 +- 0.08", "79 +- 5"},
+    {"residual_sac_mpc", "residual SAC-MPC (ours)", "", "", "", ""},
+};
+
+const MethodInfo* FindMethod(const std::string& name) {
+  for (const MethodInfo& m : kDockingMethods) {
+    if (name == m.name) return &m;
+  }
+  return nullptr;
+}
+
+std::vector<const MethodInfo*> ParseMethods(const std::string& text) {
+  std::vector<const MethodInfo*> methods;
+  std::stringstream in(text);
+  std::string item;
+  std::string allowed;
+  for (const MethodInfo& m : kDockingMethods) allowed += (allowed.empty() ? "" : ", ") + std::string(m.name);
+  while (std::getline(in, item, ',')) {
+    const MethodInfo* method = FindMethod(item);
+    if (method == nullptr) {
+      throw InputError("option '--methods': unknown method '" + item + "': allowed " + allowed);
+    }
+    if (std::find(methods.begin(), methods.end(), method) != methods.end()) {
+      throw InputError("option '--methods' lists '" + item + "' twice");
+    }
+    methods.push_back(method);
+  }
+  if (methods.empty()) throw InputError("option '--methods' lists no method: allowed " + allowed);
+  return methods;
+}
+
+// Progress on stderr: a bar with the rate and ETA, redrawn in place on a terminal, else a line
+// every 5 %.
+class ProgressBar {
+ public:
+  ProgressBar(int total, bool quiet)
+      : total_(total), quiet_(quiet), tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()) {}
+  void Done(int finished) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const bool last = finished == total_;
+    if (tty_) {
+      if (!last && std::chrono::duration<double>(now - last_draw_).count() < 0.5) return;
+    } else if (!last && finished * 20 / total_ == (finished - 1) * 20 / total_) {
+      return;
+    }
+    last_draw_ = now;
+    const double rate = elapsed > 0 ? finished / elapsed : 0.0;
+    const double eta = rate > 0 ? (total_ - finished) / rate : 0.0;
+    constexpr int kWidth = 30;
+    const int filled = kWidth * finished / total_;
+    const std::string bar = std::string(filled, '=') + std::string(kWidth - filled, ' ');
+    std::fprintf(stderr, "%seval [%s] %d/%d episodes  %.2f episodes/s  elapsed %s  ETA %s%s",
+                 tty_ ? "\r" : "", bar.c_str(), finished, total_, rate, Clock(elapsed).c_str(),
+                 Clock(eta).c_str(), tty_ && !last ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  static std::string Clock(double seconds) {
+    const long s = static_cast<long>(seconds + 0.5);
+    return fmt::format("{}:{:02d}:{:02d}", s / 3600, (s / 60) % 60, s % 60);
+  }
+  int total_;
+  bool quiet_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+void RunEval(const EvalOptions& options) {
+  if (options.task != "docking") {
+    throw InputError("option '--task' = '" + options.task +
+                     "' is not supported yet: allowed docking (planar_lab: use `sloshdock "
+                     "stabilize`)");
+  }
+  const std::vector<const MethodInfo*> methods = ParseMethods(options.methods);
+  const std::vector<double> fills = ParseFillList("--fill", options.fills, 0.5);
+  RequireInRange("--runs", options.runs, 1, 100000000);
+  RequireInRange("--threads", options.threads, 1, 64);
+  if (options.runs % static_cast<int>(fills.size()) != 0) {
+    throw InputError(fmt::format("option '--runs' = {} is not a multiple of the {} fill levels: "
+                                 "each fill gets runs / fills episodes",
+                                 options.runs, fills.size()));
+  }
+  const int per_fill = options.runs / static_cast<int>(fills.size());
+
+  // Every method is loaded before anything is flown, so that a missing or corrupt model fails
+  // at once and nothing is written.
+  const std::string models_dir =
+      options.models_dir.empty() ? ShippedDataDirectory() + "/models" : options.models_dir;
+  std::vector<DockingMethod> flown;
+  for (const MethodInfo* m : methods) {
+    if (std::string(m->name) == "mpc") {
+      flown.push_back(DockingMethod::Mpc(LoadDockingSetup("", std::nullopt), kBuiltInMpcDockingName,
+                                         false));
+      continue;
+    }
+    const std::string policy = models_dir + "/docking/" + m->name + "/policy.pt";
+    if (!fs::exists(policy)) {
+      throw InputError("method '" + std::string(m->name) + "': model file '" + policy +
+                       "' is missing (train it with tools/train_all docking/" + m->name +
+                       ", or point --models at a folder holding docking/" + m->name + "/policy.pt)");
+    }
+    flown.push_back(DockingMethod::Policy(policy, ""));
+  }
+  // The output folder must be writable before the first episode.
+  CreateDirectories(options.out_dir);
+  {
+    const std::string probe = options.out_dir + "/.write_test";
+    WriteFileAtomically(probe, "");
+    fs::remove(probe);
+  }
+
+  // Work items in table order (method-major, then fill, then seed); results by index, so the
+  // files do not depend on the thread count.
+  const int per_method = options.runs;
+  const int total = static_cast<int>(methods.size()) * per_method;
+  std::vector<DockingEpisodeRecord> records(total);
+  bool all_thread_safe = true;
+  for (const DockingMethod& m : flown) all_thread_safe = all_thread_safe && m.thread_safe();
+  const int threads = all_thread_safe ? std::min(options.threads, total) : 1;
+  if (!options.quiet) {
+    std::fprintf(stderr, "eval: %zu methods x %d runs (%d per fill at %zu fills, seeds %llu-%llu) on %d thread%s\n",
+                 methods.size(), options.runs, per_fill, fills.size(),
+                 static_cast<unsigned long long>(options.seed),
+                 static_cast<unsigned long long>(options.seed + per_fill - 1), threads,
+                 threads == 1 ? "" : "s");
+  }
+  ProgressBar progress(total, options.quiet);
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  std::vector<double> method_cpu_seconds(methods.size(), 0.0);
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto worker = [&]() {
+    for (int index = next++; index < total; index = next++) {
+      const int m = index / per_method;
+      const int f = (index % per_method) / per_fill;
+      const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index % per_fill);
+      records[index] = flown[m].Fly(fills[f], seed, nullptr);
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      method_cpu_seconds[m] += records[index].result.wall_time_s;
+      progress.Done(++done);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  for (std::thread& thread : pool) thread.join();
+  const double wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  // episodes.csv: the method, then dock's columns without the timings (the timings go to
+  // timing.json), so that the results do not depend on the machine or the thread count.
+  std::string csv = "method," + DockingEpisodeCsvHeader(false);
+  for (int index = 0; index < total; ++index) {
+    csv += std::string(methods[index / per_method]->name) + ",";
+    AppendDockingEpisodeCsvRow(records[index], &csv, false);
+  }
+
+  // Aggregates per method and fill, and over all fills.
+  std::vector<std::vector<DockingAggregate>> by_fill(methods.size());
+  std::vector<DockingAggregate> overall;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    std::vector<const DockingEpisodeRecord*> all;
+    for (std::size_t f = 0; f < fills.size(); ++f) {
+      std::vector<const DockingEpisodeRecord*> group;
+      for (int i = 0; i < per_fill; ++i) group.push_back(&records[m * per_method + f * per_fill + i]);
+      all.insert(all.end(), group.begin(), group.end());
+      by_fill[m].push_back(AggregateDocking(group));
+    }
+    overall.push_back(AggregateDocking(all));
+  }
+  const auto mpc = std::find_if(methods.begin(), methods.end(),
+                                [](const MethodInfo* m) { return std::string(m->name) == "mpc"; });
+  const int mpc_index = mpc == methods.end() ? -1 : static_cast<int>(mpc - methods.begin());
+
+  // summary.json (results only) and timing.json (the machine's share).
+  nlohmann::json summary;
+  summary["task"] = options.task;
+  summary["runs_per_method"] = options.runs;
+  summary["episodes_per_fill"] = per_fill;
+  summary["fills"] = fills;
+  summary["first_seed"] = options.seed;
+  nlohmann::json timing;
+  timing["wall_seconds"] = wall_seconds;
+  timing["threads"] = threads;
+  std::string breakdown =
+      "| method | fill | success (95 % CI) | lateral misalignment (m) | attitude error (deg) | "
+      "control effort (N s) | effort / MPC-only | slosh force RMS last 100 s (N) | failures |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    nlohmann::json entry;
+    entry["source"] = flown[m].source();
+    entry["all_fills"] = overall[m].ToJson(false);
+    for (std::size_t f = 0; f < fills.size(); ++f) {
+      const DockingAggregate& a = by_fill[m][f];
+      nlohmann::json fill_entry = a.ToJson(false);
+      fill_entry["fill"] = fills[f];
+      entry["by_fill"].push_back(fill_entry);
+      const double ratio = mpc_index >= 0 ? a.control_effort.mean / by_fill[mpc_index][f].control_effort.mean
+                                          : std::nan("");
+      breakdown += fmt::format(
+          "| {} | {:.0f} % | {:.1f} % ({:.1f}-{:.1f}) | {} | {} | {} | {} | {} | {} |\n",
+          methods[m]->label, 100.0 * fills[f], 100.0 * a.success_ratio(), 100.0 * a.success_low,
+          100.0 * a.success_high, FormatMeanStd(a.lateral_misalignment, 4),
+          FormatMeanStd(a.attitude_error_deg, 3), FormatMeanStd(a.control_effort, 1),
+          std::isfinite(ratio) ? fmt::format("{:.2f}", ratio) : "-",
+          FormatMeanStd(a.slosh_force_rms, 3), a.FailureText());
+    }
+    summary["methods"][methods[m]->name] = entry;
+    timing["episodes_per_second_one_thread"][methods[m]->name] =
+        method_cpu_seconds[m] > 0 ? per_method / method_cpu_seconds[m] : 0.0;
+  }
+
+  // Table V: metrics down, methods across, the paper's value in brackets.
+  std::string table = "# Table V: docking Monte Carlo\n\n" +
+                      fmt::format("{} runs per method ({} at each of {} fills), seeds {}-{} at every "
+                                  "fill, the same episodes for every method.\n\n",
+                                  options.runs, per_fill, fills.size(), options.seed,
+                                  options.seed + per_fill - 1);
+  table += "| metric |";
+  for (const MethodInfo* m : methods) table += fmt::format(" {} |", m->label);
+  table += "\n|---|";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += "---|";
+  table += "\n";
+  auto paper = [](const char* value) { return *value ? fmt::format(" (paper {})", value) : std::string(); };
+  table += "| success ratio (95 % CI) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const DockingAggregate& a = overall[m];
+    table += fmt::format(" {:.1f} % ({:.1f}-{:.1f}){} |", 100.0 * a.success_ratio(), 100.0 * a.success_low,
+                         100.0 * a.success_high,
+                         *methods[m]->paper_success ? fmt::format(" (paper {} %)", methods[m]->paper_success) : "");
+  }
+  table += "\n| position error at contact (m) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    table += " " + FormatMeanStd(overall[m].lateral_misalignment, 4) + paper(methods[m]->paper_position) + " |";
+  }
+  table += "\n| attitude error at contact (deg) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    table += " " + FormatMeanStd(overall[m].attitude_error_deg, 3) + paper(methods[m]->paper_attitude) + " |";
+  }
+  table += "\n| control effort (N s) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    table += " " + FormatMeanStd(overall[m].control_effort, 1) + paper(methods[m]->paper_effort) + " |";
+  }
+  table += "\n| closing speed at contact (m/s) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].closing_speed, 4) + " |";
+  table += "\n| time to dock (s) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].time_to_dock, 0) + " |";
+  table += "\n| slosh force RMS, last 100 s (N) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].slosh_force_rms, 3) + " |";
+  table += "\n| failures |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + overall[m].FailureText() + " |";
+  table += "\n\nMeans +- sample std over the successful episodes; success = contact within every "
+           "tolerance with no constraint violated (PHYSICS.md 5).\n\n## By fill level\n\n" + breakdown;
+
+  WriteFileAtomically(options.out_dir + "/episodes.csv", csv);
+  WriteFileAtomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
+  WriteFileAtomically(options.out_dir + "/table.md", table);
+  WriteFileAtomically(options.out_dir + "/timing.json", timing.dump(2) + "\n");
+  std::printf("%s", table.c_str());
+  if (!options.quiet) {
+    std::fprintf(stderr, "eval: %.1f min on %d thread%s; episodes per second on one thread:", wall_seconds / 60.0,
+                 threads, threads == 1 ? "" : "s");
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      std::fprintf(stderr, " %s %.2f", methods[m]->name,
+                   timing["episodes_per_second_one_thread"][methods[m]->name].get<double>());
+    }
+    std::fprintf(stderr, "\n");
+  }
+  std::printf("wrote %s/{episodes.csv,summary.json,table.md,timing.json}\n", options.out_dir.c_str());
+}
+
+}  // namespace
+
+void RegisterEvalCommand(CLI::App* app) {
+  auto options = std::make_shared<EvalOptions>();
+  CLI::App* command = app->add_subcommand(
+      "eval", "Monte Carlo of the paper's Table V: every method on the same random docking "
+              "episodes; writes episodes.csv, summary.json and table.md");
+  command->add_option("--task", options->task, "task: docking")->capture_default_str();
+  command->add_option("--methods", options->methods,
+                      "comma-separated: mpc (MPC-only) and the shipped policies ppo, sac, ppo_mpc, "
+                      "sac_mpc, residual_sac_mpc (models/docking/<method>/policy.pt)")
+      ->capture_default_str();
+  command->add_option("--runs", options->runs, "episodes per method, split evenly over the fills")
+      ->capture_default_str();
+  command->add_option("--fill", options->fills, "fill fractions in (0, 1), comma-separated")
+      ->capture_default_str();
+  command->add_option("--seed", options->seed,
+                      "seed of the first episode at each fill; episode i uses seed + i")
+      ->capture_default_str();
+  command->add_option("--threads", options->threads, "worker threads (results do not depend on it)")
+      ->capture_default_str();
+  command->add_option("--models", options->models_dir,
+                      "folder holding docking/<method>/policy.pt (default: the shipped models/, "
+                      "found relative to the program)");
+  command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
+  command->add_flag("--quiet", options->quiet, "no progress on stderr");
+  command->callback([options]() { RunEval(*options); });
+}
+
+}  // namespace sloshdock::cli

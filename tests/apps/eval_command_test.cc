@@ -1,0 +1,129 @@
+// `sloshdock eval` run as a user would run it: every method on the same episodes, results that
+// do not depend on the thread count, rows that `sloshdock dock` replays exactly by seed, and a
+// one-line error with nothing written for bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cli_test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sloshdock::testing::ReadFile;
+using ::testing::HasSubstr;
+
+class EvalCommand : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = sloshdock::testing::FreshTestFolder("sloshdock_eval_"); }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  int Run(const std::string& arguments) { return sloshdock::testing::RunCli(dir_, arguments); }
+  std::string Stderr() { return ReadFile(dir_ / "stderr"); }
+  std::string Models() { return std::string(SLOSHDOCK_SOURCE_DIR) + "/models"; }
+
+  // Runs a small evaluation (MPC-only, the residual agent and standalone SAC, 2 episodes at
+  // each of 2 fills) into `out`.
+  int SmallEval(const std::string& out, int threads) {
+    return Run("eval --methods mpc,residual_sac_mpc,sac --runs 4 --fill 0.3,0.8 --seed 5000 "
+               "--quiet --threads " + std::to_string(threads) + " --models " + Models() +
+               " --out " + (dir_ / out).string());
+  }
+
+  fs::path dir_;
+};
+
+std::vector<std::vector<std::string>> Rows(const std::string& csv) {
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cells_in(line);
+    std::string cell;
+    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST_F(EvalCommand, EveryMethodFliesTheSameEpisodesAndThreadsDoNotChangeTheFiles) {
+  ASSERT_EQ(SmallEval("one", 1), 0) << Stderr();
+  ASSERT_EQ(SmallEval("two", 2), 0) << Stderr();
+  for (const char* file : {"episodes.csv", "summary.json", "table.md"}) {
+    EXPECT_EQ(ReadFile(dir_ / "one" / file), ReadFile(dir_ / "two" / file)) << file;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "one" / "timing.json"));
+  const auto rows = Rows(ReadFile(dir_ / "one" / "episodes.csv"));
+  ASSERT_EQ(rows.size(), 1u + 3 * 4);
+  EXPECT_EQ(rows[0][0], "method");
+  std::map<std::string, std::set<std::pair<std::string, std::string>>> episodes;
+  for (std::size_t i = 1; i < rows.size(); ++i) episodes[rows[i][0]].insert({rows[i][1], rows[i][2]});
+  ASSERT_EQ(episodes.size(), 3u);
+  const std::set<std::pair<std::string, std::string>> expected = {
+      {"0.3", "5000"}, {"0.3", "5001"}, {"0.8", "5000"}, {"0.8", "5001"}};
+  for (const auto& [method, set] : episodes) EXPECT_EQ(set, expected) << method;
+  const std::string table = ReadFile(dir_ / "one" / "table.md");
+  EXPECT_THAT(table, HasSubstr("| metric | MPC-only | residual SAC-MPC (ours) | SAC |"));
+  EXPECT_THAT(table, HasSubstr("(paper 81 %)"));
+  EXPECT_THAT(table, HasSubstr("## By fill level"));
+}
+
+TEST_F(EvalCommand, DockReplaysAnEvaluationRowBySeed) {
+  ASSERT_EQ(SmallEval("eval", 2), 0) << Stderr();
+  const auto rows = Rows(ReadFile(dir_ / "eval" / "episodes.csv"));
+  const std::vector<std::string>& header = rows[0];
+  // Three rows: MPC-only, the residual agent and SAC, each replayed by `dock`.
+  for (const std::size_t pick : {std::size_t{2}, std::size_t{7}, std::size_t{12}}) {
+    const std::vector<std::string>& row = rows[pick];
+    const std::string method = row[0];
+    const std::string controller =
+        method == "mpc" ? "--controller mpc"
+                        : "--controller policy --policy " + Models() + "/docking/" + method + "/policy.pt";
+    const fs::path out = dir_ / ("replay_" + std::to_string(pick));
+    ASSERT_EQ(Run("dock " + controller + " --fill " + row[1] + " --seed " + row[2] + " --out " +
+                  out.string()), 0) << Stderr();
+    const auto replay = Rows(ReadFile(out / "episodes.csv"));
+    ASSERT_EQ(replay.size(), 2u);
+    // Every column of the evaluation row by name (dock has the timing columns besides).
+    for (std::size_t c = 1; c < header.size(); ++c) {
+      const auto at = std::find(replay[0].begin(), replay[0].end(), header[c]);
+      ASSERT_NE(at, replay[0].end()) << header[c];
+      EXPECT_EQ(replay[1][at - replay[0].begin()], row[c]) << method << " " << header[c];
+    }
+  }
+}
+
+TEST_F(EvalCommand, BadInputIsOneLineAndWritesNothing) {
+  const std::string out = (dir_ / "bad").string();
+  struct Case {
+    std::string arguments;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"--methods mpc,dqn", "unknown method 'dqn': allowed mpc, ppo, sac, ppo_mpc, sac_mpc, residual_sac_mpc"},
+      {"--methods mpc --runs 0", "'--runs' = 0 is out of range"},
+      {"--methods mpc --runs 7 --fill 0.1,0.5", "not a multiple of the 2 fill levels"},
+      {"--methods mpc --fill 0.5,1.2", "'--fill' = 1.2 is out of range"},
+      {"--methods mpc,sac --models " + dir_.string(), "model file '" + dir_.string() +
+                                                           "/docking/sac/policy.pt' is missing"},
+      {"--task planar_lab", "'--task' = 'planar_lab' is not supported yet"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(Run("eval " + c.arguments + " --out " + out), 2) << c.arguments;
+    const std::string error = Stderr();
+    EXPECT_THAT(error, HasSubstr(c.message)) << c.arguments;
+    EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
+    EXPECT_FALSE(fs::exists(out)) << c.arguments;
+  }
+  // An output folder that cannot be written.
+  std::ofstream(dir_ / "file") << "x";
+  EXPECT_EQ(Run("eval --methods mpc --runs 1 --fill 0.5 --out " + (dir_ / "file" / "sub").string()), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("sloshdock: error:"));
+}
+
+}  // namespace
