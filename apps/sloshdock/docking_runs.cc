@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -266,6 +267,85 @@ void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv,
   if (timings) row.Add(1e3 * r.planner.total_solve_time_s / solves);
   row.Add(r.planner.max_slack);
   if (timings) row.Add(r.result.wall_time_s);
+}
+
+std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& r) {
+  const dynamics::DockingEpisodeMetrics& m = r.result.metrics;
+  const dynamics::DockingErrors& e = m.final_errors;
+  const mpc::MpcPlannerStats& p = r.planner;
+  return fmt::format(
+      "{:a} {} {} {} {} {} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} "
+      "{:a} {:a} {} {} {} {} {} {:a} {:a}",
+      r.fill, r.result.seed, r.result.success ? 1 : 0, static_cast<int>(m.outcome), m.contact ? 1 : 0,
+      m.violated ? 1 : 0, m.elapsed_time, m.steps, m.contact_lateral_misalignment, m.control_effort,
+      m.slosh_force_rms, m.slosh_torque_rms, m.peak_violation.zone, m.peak_violation.keep_out,
+      m.peak_violation.speed, e.position, e.speed, e.attitude, e.rate, e.port_s_gap,
+      e.lateral_misalignment, e.closing_speed, e.lateral_speed, p.plans, p.qp_solves, p.failures,
+      p.cold_retries, p.total_iterations, p.total_solve_time_s, p.max_slack) +
+         fmt::format(" {:a}", r.result.wall_time_s);
+}
+
+bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r) {
+  std::istringstream in(line);
+  std::vector<std::string> items;
+  for (std::string item; in >> item;) items.push_back(item);
+  if (items.size() != 31) return false;
+  std::size_t k = 0;
+  bool ok = true;
+  auto real = [&]() {
+    const std::string& text = items[k++];
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    ok = ok && end == text.c_str() + text.size() && std::isfinite(value);
+    return value;
+  };
+  auto integer = [&]() {
+    const std::string& text = items[k++];
+    char* end = nullptr;
+    const long long value = std::strtoll(text.c_str(), &end, 10);
+    ok = ok && end == text.c_str() + text.size() && value >= 0;
+    return value;
+  };
+  DockingEpisodeRecord out;
+  dynamics::DockingEpisodeMetrics& m = out.result.metrics;
+  dynamics::DockingErrors& e = m.final_errors;
+  mpc::MpcPlannerStats& p = out.planner;
+  out.fill = real();
+  out.result.seed = static_cast<std::uint64_t>(integer());
+  out.result.success = integer() != 0;
+  const long long outcome = integer();
+  ok = ok && outcome <= static_cast<long long>(dynamics::DockingOutcome::kNonFinite);
+  m.outcome = static_cast<dynamics::DockingOutcome>(outcome);
+  m.contact = integer() != 0;
+  m.violated = integer() != 0;
+  m.elapsed_time = real();
+  m.steps = static_cast<int>(integer());
+  m.contact_lateral_misalignment = real();
+  m.control_effort = real();
+  m.slosh_force_rms = real();
+  m.slosh_torque_rms = real();
+  m.peak_violation.zone = real();
+  m.peak_violation.keep_out = real();
+  m.peak_violation.speed = real();
+  e.position = real();
+  e.speed = real();
+  e.attitude = real();
+  e.rate = real();
+  e.port_s_gap = real();
+  e.lateral_misalignment = real();
+  e.closing_speed = real();
+  e.lateral_speed = real();
+  p.plans = static_cast<int>(integer());
+  p.qp_solves = static_cast<int>(integer());
+  p.failures = static_cast<int>(integer());
+  p.cold_retries = static_cast<int>(integer());
+  p.total_iterations = static_cast<long>(integer());
+  p.total_solve_time_s = real();
+  p.max_slack = real();
+  out.result.wall_time_s = real();
+  if (!ok) return false;
+  *r = out;
+  return true;
 }
 
 std::string DockingAggregate::FailureText() const {

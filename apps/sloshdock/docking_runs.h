@@ -70,6 +70,11 @@ std::string DockingEpisodeCsvHeader(bool timings = true);
 void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& record, std::string* csv,
                                 bool timings = true);
 
+// One record as one line of exact text (hex floats), and back: the state file of an
+// interrupted evaluation. Parse returns false for a line that is not such a record.
+std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& record);
+bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* record);
+
 // Aggregates of a group of episodes (one fill of one method, or all of them).
 struct DockingAggregate {
   int episodes = 0;

@@ -42,7 +42,21 @@ struct EvalOptions {
   std::string models_dir;  // "" = ShippedDataDirectory()/models
   std::string out_dir = "out/eval";
   bool quiet = false;
+  bool resume = false;
 };
+
+constexpr const char* kStateFile = "eval_state.txt";
+constexpr const char* kStateFormat = "sloshdock-eval-state v1";
+
+// FNV-1a of a text (the job fingerprint's model and config identities).
+std::string Fnv1a(const std::string& text) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", hash);
+}
 
 // The docking methods, in the order of the tables, with their labels and the paper's Table V
 // numbers (PHYSICS.md 9; "" where the paper has none).
@@ -165,6 +179,51 @@ void RunEval(const EvalOptions& options) {
     }
     flown.push_back(DockingMethod::Policy(policy, ""));
   }
+  // The job's identity: what it flies (settings and model bytes) and on which episodes. A state
+  // file of another job is not resumed.
+  std::string job = fmt::format("task {} runs {} seed {} fills", options.task, options.runs, options.seed);
+  for (double fill : fills) job += fmt::format(" {:a}", fill);
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const std::string model =
+        flown[m].is_policy() ? ReadTextFile(flown[m].source(), "model file") : std::string();
+    job += fmt::format(" | {} {} {}", methods[m]->name, Fnv1a(flown[m].ResolvedConfigYaml()), Fnv1a(model));
+  }
+
+  // --resume: the episodes an interrupted run already flew (checked before anything is written).
+  const int total = static_cast<int>(methods.size()) * options.runs;
+  std::vector<DockingEpisodeRecord> records(total);
+  std::vector<char> have(total, 0);
+  const std::string state_path = options.out_dir + "/" + kStateFile;
+  int resumed = 0;
+  if (options.resume) {
+    if (!fs::exists(state_path)) {
+      throw InputError("option '--resume': nothing to resume, '" + state_path + "' does not exist");
+    }
+    std::istringstream in(ReadTextFile(state_path, "eval state file"));
+    std::string line;
+    if (!std::getline(in, line) || line != kStateFormat) {
+      throw InputError("option '--resume': '" + state_path + "' is not an eval state file");
+    }
+    if (!std::getline(in, line) || line != "job " + job) {
+      throw InputError("option '--resume': '" + state_path + "' was written by another job "
+                       "(other methods, models, runs, fills or seed); run without --resume to "
+                       "start afresh");
+    }
+    for (int number = 3; std::getline(in, line); ++number) {
+      const std::size_t space = line.find(' ');
+      DockingEpisodeRecord record;
+      char* end = nullptr;
+      const long index = space == std::string::npos ? -1 : std::strtol(line.c_str(), &end, 10);
+      if (space == std::string::npos || end != line.c_str() + space || index < 0 || index >= total ||
+          have[index] || !ParseDockingEpisodeRecord(line.substr(space + 1), &record)) {
+        throw InputError(fmt::format("option '--resume': '{}' line {} is corrupt; run without "
+                                     "--resume to start afresh", state_path, number));
+      }
+      records[index] = record;
+      have[index] = 1;
+      ++resumed;
+    }
+  }
   // The output folder must be writable before the first episode.
   CreateDirectories(options.out_dir);
   {
@@ -172,37 +231,58 @@ void RunEval(const EvalOptions& options) {
     WriteFileAtomically(probe, "");
     fs::remove(probe);
   }
+  // The state file, rewritten atomically (at most every 5 s and at the end): every episode
+  // flown so far, exactly.
+  auto save_state = [&]() {
+    std::string text = std::string(kStateFormat) + "\njob " + job + "\n";
+    for (int index = 0; index < total; ++index) {
+      if (have[index]) text += std::to_string(index) + " " + SerializeDockingEpisodeRecord(records[index]) + "\n";
+    }
+    WriteFileAtomically(state_path, text);
+  };
 
   // Work items in table order (method-major, then fill, then seed); results by index, so the
   // files do not depend on the thread count.
   const int per_method = options.runs;
-  const int total = static_cast<int>(methods.size()) * per_method;
-  std::vector<DockingEpisodeRecord> records(total);
+  std::vector<int> missing;
+  for (int index = 0; index < total; ++index) {
+    if (!have[index]) missing.push_back(index);
+  }
   bool all_thread_safe = true;
   for (const DockingMethod& m : flown) all_thread_safe = all_thread_safe && m.thread_safe();
-  const int threads = all_thread_safe ? std::min(options.threads, total) : 1;
+  const int threads = all_thread_safe ? std::max(1, std::min<int>(options.threads, missing.size())) : 1;
   if (!options.quiet) {
     std::fprintf(stderr, "eval: %zu methods x %d runs (%d per fill at %zu fills, seeds %llu-%llu) on %d thread%s\n",
                  methods.size(), options.runs, per_fill, fills.size(),
                  static_cast<unsigned long long>(options.seed),
                  static_cast<unsigned long long>(options.seed + per_fill - 1), threads,
                  threads == 1 ? "" : "s");
+    if (options.resume) {
+      std::fprintf(stderr, "eval: resuming: %d of %d episodes already flown\n", resumed, total);
+    }
   }
-  ProgressBar progress(total, options.quiet);
+  ProgressBar progress(static_cast<int>(missing.size()), options.quiet);
   std::atomic<int> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
-  std::vector<double> method_cpu_seconds(methods.size(), 0.0);
   const auto wall_start = std::chrono::steady_clock::now();
+  auto last_save = std::chrono::steady_clock::now();
   auto worker = [&]() {
-    for (int index = next++; index < total; index = next++) {
+    for (int k = next++; k < static_cast<int>(missing.size()); k = next++) {
+      const int index = missing[k];
       const int m = index / per_method;
       const int f = (index % per_method) / per_fill;
       const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index % per_fill);
-      records[index] = flown[m].Fly(fills[f], seed, nullptr);
+      DockingEpisodeRecord record = flown[m].Fly(fills[f], seed, nullptr);
       std::lock_guard<std::mutex> lock(progress_mutex);
-      method_cpu_seconds[m] += records[index].result.wall_time_s;
+      records[index] = record;
+      have[index] = 1;
       progress.Done(++done);
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_save).count() >= 5.0) {
+        save_state();
+        last_save = now;
+      }
     }
   };
   std::vector<std::thread> pool;
@@ -210,6 +290,7 @@ void RunEval(const EvalOptions& options) {
   for (std::thread& thread : pool) thread.join();
   const double wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  save_state();
 
   // episodes.csv: the method, then dock's columns without the timings (the timings go to
   // timing.json), so that the results do not depend on the machine or the thread count.
@@ -270,8 +351,10 @@ void RunEval(const EvalOptions& options) {
           FormatMeanStd(a.slosh_force_rms, 3), a.FailureText());
     }
     summary["methods"][methods[m]->name] = entry;
-    timing["episodes_per_second_one_thread"][methods[m]->name] =
-        method_cpu_seconds[m] > 0 ? per_method / method_cpu_seconds[m] : 0.0;
+    // Over every episode of the method (a resumed run's earlier ones included).
+    double seconds = 0.0;
+    for (int i = 0; i < per_method; ++i) seconds += records[m * per_method + i].result.wall_time_s;
+    timing["episodes_per_second_one_thread"][methods[m]->name] = seconds > 0 ? per_method / seconds : 0.0;
   }
 
   // Table V: metrics down, methods across, the paper's value in brackets.
@@ -359,6 +442,9 @@ void RegisterEvalCommand(CLI::App* app) {
                       "found relative to the program)");
   command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
   command->add_flag("--quiet", options->quiet, "no progress on stderr");
+  command->add_flag("--resume", options->resume,
+                    "continue an interrupted evaluation of the same job in --out: fly only the "
+                    "episodes missing from its eval_state.txt");
   command->callback([options]() { RunEval(*options); });
 }
 

@@ -126,4 +126,33 @@ TEST_F(EvalCommand, BadInputIsOneLineAndWritesNothing) {
   EXPECT_THAT(Stderr(), HasSubstr("sloshdock: error:"));
 }
 
+TEST_F(EvalCommand, AnInterruptedEvaluationResumesWithOnlyTheMissingEpisodes) {
+  const std::string job = "eval --methods mpc,sac --runs 4 --fill 0.3,0.8 --seed 5000 --quiet --models " + Models();
+  ASSERT_EQ(Run(job + " --out " + (dir_ / "full").string()), 0) << Stderr();
+  // An interrupted run: its state file holds the first 3 of the 8 episodes.
+  fs::create_directories(dir_ / "part");
+  {
+    std::istringstream in(ReadFile(dir_ / "full" / "eval_state.txt"));
+    std::ofstream out(dir_ / "part" / "eval_state.txt");
+    std::string line;
+    for (int k = 0; k < 5 && std::getline(in, line); ++k) out << line << "\n";
+  }
+  ASSERT_EQ(Run(job + " --threads 1 --out " + (dir_ / "part").string() + " --resume"), 0) << Stderr();
+  for (const char* file : {"episodes.csv", "summary.json", "table.md"}) {
+    EXPECT_EQ(ReadFile(dir_ / "part" / file), ReadFile(dir_ / "full" / file)) << file;
+  }
+  // Another job, a corrupt state file and no state file are refused with one line.
+  EXPECT_EQ(Run("eval --methods mpc,sac --runs 8 --fill 0.3,0.8 --seed 5000 --models " + Models() +
+                " --out " + (dir_ / "part").string() + " --resume"), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("was written by another job"));
+  std::string state = ReadFile(dir_ / "part" / "eval_state.txt");
+  state.replace(state.rfind(' '), std::string::npos, " zz\n");
+  std::ofstream(dir_ / "part" / "eval_state.txt") << state;
+  EXPECT_EQ(Run(job + " --out " + (dir_ / "part").string() + " --resume"), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("line 10 is corrupt"));
+  EXPECT_EQ(Run(job + " --out " + (dir_ / "none").string() + " --resume"), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("nothing to resume"));
+  EXPECT_FALSE(fs::exists(dir_ / "none"));
+}
+
 }  // namespace
