@@ -24,6 +24,9 @@ void RegisterDockCommand(CLI::App* app);
 // the same episodes.
 void RegisterEvalCommand(CLI::App* app);
 
+// `sloshdock report --in DIR [--out FILE.html]`: figures and an HTML report of an eval folder.
+void RegisterReportCommand(CLI::App* app);
+
 // The RL commands exist only when the CLI is built with sloshdock::rl (SLOSHDOCK_HAVE_RL).
 #if defined(SLOSHDOCK_HAVE_RL)
 // `sloshdock train --task T --algo ppo|sac [--config FILE] [--steps N] [--seed S] [--threads T]

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   sloshdock::cli::RegisterPlanCommand(&app);
   sloshdock::cli::RegisterDockCommand(&app);
   sloshdock::cli::RegisterEvalCommand(&app);
+  sloshdock::cli::RegisterReportCommand(&app);
 #if defined(SLOSHDOCK_HAVE_RL)
   sloshdock::cli::RegisterTrainCommand(&app);
   sloshdock::cli::RegisterEvalPolicyCommand(&app);
