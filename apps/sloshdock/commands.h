@@ -27,6 +27,10 @@ void RegisterEvalCommand(CLI::App* app);
 // `sloshdock report --in DIR [--out FILE.html]`: figures and an HTML report of an eval folder.
 void RegisterReportCommand(CLI::App* app);
 
+// `sloshdock run [--runs N] [--seed S] [--threads T] [--out DIR] [--quiet]`: the main job, eval
+// of every shipped docking method at a small size, then the report.
+void RegisterRunCommand(CLI::App* app);
+
 // The RL commands exist only when the CLI is built with sloshdock::rl (SLOSHDOCK_HAVE_RL).
 #if defined(SLOSHDOCK_HAVE_RL)
 // `sloshdock train --task T --algo ppo|sac [--config FILE] [--steps N] [--seed S] [--threads T]

@@ -22,6 +22,7 @@
 #include "data_paths.h"
 #include "docking_runs.h"
 #include "docking_setup.h"
+#include "evaluation.h"
 #include "table_statistics.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -31,19 +32,6 @@ namespace sloshdock::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct EvalOptions {
-  std::string task = "docking";
-  std::string methods = "mpc,ppo,sac,ppo_mpc,sac_mpc,residual_sac_mpc";
-  int runs = 1000;
-  std::string fills = "0.1,0.3,0.5,0.7,0.9";
-  std::uint64_t seed = 5000;
-  int threads = 2;
-  std::string models_dir;  // "" = ShippedDataDirectory()/models
-  std::string out_dir = "out/eval";
-  bool quiet = false;
-  bool resume = false;
-};
 
 constexpr const char* kStateFile = "eval_state.txt";
 constexpr const char* kStateFormat = "sloshdock-eval-state v1";
@@ -143,7 +131,9 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
-void RunEval(const EvalOptions& options) {
+}  // namespace
+
+std::string RunEvaluation(const EvalOptions& options) {
   if (options.task != "docking") {
     throw InputError("option '--task' = '" + options.task +
                      "' is not supported yet: allowed docking (planar_lab: use `sloshdock "
@@ -403,7 +393,6 @@ void RunEval(const EvalOptions& options) {
   WriteFileAtomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
   WriteFileAtomically(options.out_dir + "/table.md", table);
   WriteFileAtomically(options.out_dir + "/timing.json", timing.dump(2) + "\n");
-  std::printf("%s", table.c_str());
   if (!options.quiet) {
     std::fprintf(stderr, "eval: %.1f min on %d thread%s; episodes per second on one thread:", wall_seconds / 60.0,
                  threads, threads == 1 ? "" : "s");
@@ -413,10 +402,8 @@ void RunEval(const EvalOptions& options) {
     }
     std::fprintf(stderr, "\n");
   }
-  std::printf("wrote %s/{episodes.csv,summary.json,table.md,timing.json}\n", options.out_dir.c_str());
+  return table;
 }
-
-}  // namespace
 
 void RegisterEvalCommand(CLI::App* app) {
   auto options = std::make_shared<EvalOptions>();
@@ -445,7 +432,11 @@ void RegisterEvalCommand(CLI::App* app) {
   command->add_flag("--resume", options->resume,
                     "continue an interrupted evaluation of the same job in --out: fly only the "
                     "episodes missing from its eval_state.txt");
-  command->callback([options]() { RunEval(*options); });
+  command->callback([options]() {
+    std::printf("%s", RunEvaluation(*options).c_str());
+    std::printf("wrote %s/{episodes.csv,summary.json,table.md,timing.json}\n",
+                options->out_dir.c_str());
+  });
 }
 
 }  // namespace sloshdock::cli

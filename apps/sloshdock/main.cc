@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   sloshdock::cli::RegisterDockCommand(&app);
   sloshdock::cli::RegisterEvalCommand(&app);
   sloshdock::cli::RegisterReportCommand(&app);
+  sloshdock::cli::RegisterRunCommand(&app);
 #if defined(SLOSHDOCK_HAVE_RL)
   sloshdock::cli::RegisterTrainCommand(&app);
   sloshdock::cli::RegisterEvalPolicyCommand(&app);

@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "data_paths.h"
+#include "evaluation.h"
 #include "sloshdock/common/error.h"
 
 namespace sloshdock::cli {
@@ -30,9 +31,11 @@ std::string Quote(const std::string& text) {
   return quoted + "'";
 }
 
-void RunReport(const ReportOptions& options) {
-  if (!fs::exists(fs::path(options.in_dir) / "summary.json")) {
-    throw InputError("option '--in' = '" + options.in_dir +
+}  // namespace
+
+std::string WriteEvaluationReport(const std::string& in_dir, const std::string& out_path) {
+  if (!fs::exists(fs::path(in_dir) / "summary.json")) {
+    throw InputError("option '--in' = '" + in_dir +
                      "' holds no summary.json: give the --out folder of `sloshdock eval`");
   }
   const std::string data = ShippedDataDirectory();
@@ -43,17 +46,17 @@ void RunReport(const ReportOptions& options) {
     throw InputError("/usr/bin/python3 is missing: install Debian's python3-matplotlib "
                      "(scripts/setup does)");
   }
-  const std::string out = options.out_path.empty() ? options.in_dir + "/report.html" : options.out_path;
-  const std::string command = std::string(python) + " " + Quote(script) + " " + Quote(options.in_dir) +
+  const std::string out = out_path.empty() ? in_dir + "/report.html" : out_path;
+  const std::string command = std::string(python) + " " + Quote(script) + " " + Quote(in_dir) +
                               " " + Quote(data + "/models") + " " + Quote(out) + " > /dev/null";
   const int status = std::system(command.c_str());
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw InputError("the report was not written (tools/eval_report.py failed; its message is above)");
   }
-  std::printf("wrote %s and %s/figures/\n", out.c_str(), options.in_dir.c_str());
+  return out;
 }
 
-}  // namespace
+
 
 void RegisterReportCommand(CLI::App* app) {
   auto options = std::make_shared<ReportOptions>();
@@ -61,7 +64,10 @@ void RegisterReportCommand(CLI::App* app) {
       "report", "Figures (PNG, SVG) and a self-contained HTML report of a `sloshdock eval` folder");
   command->add_option("--in", options->in_dir, "the --out folder of `sloshdock eval`")->required();
   command->add_option("--out", options->out_path, "the HTML file (default: IN/report.html)");
-  command->callback([options]() { RunReport(*options); });
+  command->callback([options]() {
+    const std::string page = WriteEvaluationReport(options->in_dir, options->out_path);
+    std::printf("wrote %s and %s/figures/\n", page.c_str(), options->in_dir.c_str());
+  });
 }
 
 }  // namespace sloshdock::cli

@@ -79,4 +79,15 @@ TEST_F(ReportCommand, AFolderWithoutAnEvaluationIsOneLine) {
   EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1);
 }
 
+TEST_F(ReportCommand, TheMainJobPrintsTheTableAndTheReportPath) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "Debian's python3-matplotlib is not installed (scripts/setup installs it)";
+  }
+  ASSERT_EQ(Run("run --runs 5 --quiet --out " + (dir_ / "run").string()), 0) << Stderr();
+  const std::string out = ReadFile(dir_ / "stdout");
+  EXPECT_THAT(out, HasSubstr("| metric | MPC-only | PPO | SAC | PPO-MPC | SAC-MPC | residual SAC-MPC (ours) |"));
+  EXPECT_THAT(out, HasSubstr("report: " + (dir_ / "run" / "report.html").string()));
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "report.html"));
+}
+
 }  // namespace
