@@ -9,6 +9,17 @@ namespace {
 namespace fs = std::filesystem;
 using sloshdock::testing::ReadFile;
 
+// The one episode row of a dock episodes.csv, every column but the two timings (mean_qp_ms,
+// wall_time_s).
+std::string WithoutTimings(const std::string& csv) {
+  std::stringstream in(csv.substr(csv.find('\n') + 1));
+  std::string cell, kept;
+  for (int column = 0; std::getline(in, cell, ','); ++column) {
+    if (column != 22 && column != 24) kept += cell + ",";
+  }
+  return kept;
+}
+
 class PlanDockCommands : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = sloshdock::testing::FreshTestFolder("sloshdock_plan_"); }
@@ -75,16 +86,7 @@ TEST_F(PlanDockCommands, DockOneEpisodeWritesMetricsAndHistory) {
   // Same seed, same result, whatever the thread count.
   ASSERT_EQ(Run("dock --config " + Config() + " --fill 0.3 --seed 5 --threads 1 --out " +
                 (dir_ / "again").string()), 0);
-  // Every column but the two timings (mean_qp_ms, wall_time_s).
-  auto without_timings = [](const std::string& csv) {
-    std::stringstream in(csv.substr(csv.find('\n') + 1));
-    std::string cell, kept;
-    for (int column = 0; std::getline(in, cell, ','); ++column) {
-      if (column != 22 && column != 24) kept += cell + ",";
-    }
-    return kept;
-  };
-  EXPECT_EQ(without_timings(ReadFile(dir_ / "again" / "episodes.csv")), without_timings(episodes));
+  EXPECT_EQ(WithoutTimings(ReadFile(dir_ / "again" / "episodes.csv")), WithoutTimings(episodes));
 }
 
 TEST_F(PlanDockCommands, DockRejectsBadOptions) {
@@ -114,16 +116,8 @@ TEST_F(PlanDockCommands, DockAndPlanWorkFromAnyFolderWithTheBuiltInConfig) {
   // The built-in copy is the shipped file: the same episode, every column but the timings.
   ASSERT_EQ(Run("dock --config " + Config() + " --fill 0.3 --seed 5 --out " +
                 (dir_ / "file").string()), 0) << Stderr();
-  auto without_timings = [](const std::string& csv) {
-    std::stringstream in(csv.substr(csv.find('\n') + 1));
-    std::string cell, kept;
-    for (int column = 0; std::getline(in, cell, ','); ++column) {
-      if (column != 22 && column != 24) kept += cell + ",";
-    }
-    return kept;
-  };
-  EXPECT_EQ(without_timings(ReadFile(elsewhere / "built_in" / "episodes.csv")),
-            without_timings(ReadFile(dir_ / "file" / "episodes.csv")));
+  EXPECT_EQ(WithoutTimings(ReadFile(elsewhere / "built_in" / "episodes.csv")),
+            WithoutTimings(ReadFile(dir_ / "file" / "episodes.csv")));
 }
 
 }  // namespace

@@ -39,4 +39,10 @@ inline double ScaleAction(double squashed, double low, double high) {
   return low + 0.5 * (squashed + 1.0) * (high - low);
 }
 
+// The inverse: an action in the task's bounds to [-1, 1] (unclipped; the guide actions of MPC
+// guidance, Task::guide_action_offset).
+inline double UnscaleAction(double action, double low, double high) {
+  return (action - 0.5 * (low + high)) * 2.0 / (high - low);
+}
+
 }  // namespace sloshdock::rl

@@ -178,8 +178,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   auto write_guides = [&](const tasks::RowMatrix& raw, float* out) {
     for (int n = 0; n < raw.rows(); ++n) {
       for (int i = 0; i < action_dim; ++i) {
-        const double squashed = (raw(n, guide_offset + i) - 0.5 * (action_low[i] + action_high[i])) *
-                                2.0 / (action_high[i] - action_low[i]);
+        const double squashed = UnscaleAction(raw(n, guide_offset + i), action_low[i], action_high[i]);
         out[n * action_dim + i] = static_cast<float>(std::clamp(squashed, -1.0, 1.0));
       }
     }

@@ -480,8 +480,8 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     if (steps < args.learning_starts && args.guide_warmup) {
       for (int n = 0; n < args.num_envs; ++n) {
         for (int i = 0; i < action_dim; ++i) {
-          const double guide = (observations(n, guide_offset + i) - 0.5 * (action_low[i] + action_high[i])) *
-                               2.0 / (action_high[i] - action_low[i]);
+          const double guide =
+              UnscaleAction(observations(n, guide_offset + i), action_low[i], action_high[i]);
           squashed(n, i) = std::clamp(guide + args.guide_noise * rng.Normal(), -1.0, 1.0);
         }
       }
