@@ -264,9 +264,8 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   // ---- Guide pre-training (a fresh run only): fly the guide action plus noise, then fit the
   // actor's mean to the guide on the flown states.
   if (args.guide_pretrain_steps > 0 && iteration == 0) {
-    const std::int64_t rows_per_step = n_envs;
     const std::int64_t steps_per_copy = (args.guide_pretrain_steps + n_envs - 1) / n_envs;
-    const std::int64_t rows = steps_per_copy * rows_per_step;
+    const std::int64_t rows = steps_per_copy * n_envs;
     tasks::RowMatrix flown(rows, observation_dim);
     torch::Tensor pretrain_guides = torch::zeros({rows, action_dim});
     tasks::RowMatrix pretrain_actions(n_envs, action_dim);
