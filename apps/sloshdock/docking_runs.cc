@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -78,6 +79,27 @@ struct DockingMethod::Impl {
   std::string policy_path;
 #if defined(SLOSHDOCK_HAVE_RL)
   tasks::DockingTaskSpec task;
+  // Loaded copies of the policy, one per episode in flight: an episode borrows one (loading
+  // it when none is free) and gives it back, so the file is read once per thread, not per
+  // episode.
+  std::mutex pool_mutex;
+  std::vector<std::unique_ptr<rl::Policy>> pool;
+
+  std::unique_ptr<rl::Policy> BorrowPolicy() {
+    {
+      std::lock_guard<std::mutex> lock(pool_mutex);
+      if (!pool.empty()) {
+        std::unique_ptr<rl::Policy> policy = std::move(pool.back());
+        pool.pop_back();
+        return policy;
+      }
+    }
+    return std::make_unique<rl::Policy>(rl::Policy::Load(policy_path));
+  }
+  void ReturnPolicy(std::unique_ptr<rl::Policy> policy) {
+    std::lock_guard<std::mutex> lock(pool_mutex);
+    pool.push_back(std::move(policy));
+  }
 #endif
 };
 
@@ -173,7 +195,8 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
 #if defined(SLOSHDOCK_HAVE_RL)
   if (impl_->policy) {
     const auto wall_start = std::chrono::steady_clock::now();
-    const rl::Policy policy = rl::Policy::Load(impl_->policy_path);
+    std::unique_ptr<rl::Policy> borrowed = impl_->BorrowPolicy();
+    const rl::Policy& policy = *borrowed;
     tasks::DockingTaskSpec spec = impl_->task;
     spec.fill = fill;
     tasks::DockingTask task(spec);
@@ -198,6 +221,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
     if (history != nullptr) *history = writer.csv();
     record.result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    impl_->ReturnPolicy(std::move(borrowed));
     return record;
   }
 #endif

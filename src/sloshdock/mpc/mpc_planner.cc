@@ -225,7 +225,11 @@ void MpcPlanner::Reference(double t, Vector6* s_hat, Vector6* s_hat_dot) const {
   } else {
     // Exact ZOH propagation from the stage start over tau (allocation-free).
     using Matrix9 = Eigen::Matrix<double, 9, 9>;
-    const Matrix9 e = MatrixExponential<Matrix9>(augmented_ * tau);
+    if (tau != reference_tau_) {
+      reference_transition_ = MatrixExponential<Matrix9>(augmented_ * tau);
+      reference_tau_ = tau;
+    }
+    const Matrix9& e = reference_transition_;
     *s_hat = e.topLeftCorner<6, 6>() * plan_.states[stage] + e.topRightCorner<6, 3>() * u;
   }
   *s_hat_dot = c.A * (*s_hat) + c.B * u;

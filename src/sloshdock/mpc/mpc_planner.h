@@ -82,6 +82,10 @@ class MpcPlanner {
   std::vector<Eigen::Vector3d> positions_;
   // Continuous CW model augmented with the input, for the exact propagation in Reference().
   Eigen::Matrix<double, 9, 9> augmented_ = Eigen::Matrix<double, 9, 9>::Zero();
+  // The last ZOH transition exp(augmented_ tau) that Reference() computed, and its tau: the
+  // control instants fall at the same few offsets into a stage, so it is mostly reused.
+  mutable double reference_tau_ = -1.0;
+  mutable Eigen::Matrix<double, 9, 9> reference_transition_ = Eigen::Matrix<double, 9, 9>::Zero();
 };
 
 }  // namespace sloshdock::mpc

@@ -217,6 +217,10 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   for (int k = 0; k <= N; ++k) row_begin_[k + 1] = row_begin_[k] + static_cast<int>(problem.C[k].rows());
   const int m = row_begin_[N + 1];
   rows_.assign(m, Row());
+  active_.clear();
+  active_.reserve(m);
+  active_begin_.assign(N + 2, 0);
+  hessian_convex_.assign(N + 1, 0);
 
   // Iterate, residuals, directions and factorisation.
   x_.assign(N + 1, VecX::Zero());
@@ -310,6 +314,11 @@ template <int NX, int NU>
 void RiccatiIpmSolver<NX, NU>::CopyMatrices(const OcpQp<NX, NU>& p) {
   double coefficient = 1.0;
   nonconvex_.clear();
+  // A stage whose Hessian blocks are unchanged keeps its convexity verdict (a re-plan with the
+  // same weights skips the check).
+  for (int k = 0; k <= N_; ++k) {
+    if (Q_[k] != p.Q[k] || (k < N_ && (R_[k] != p.R[k] || S_[k] != p.S[k]))) hessian_convex_[k] = 0;
+  }
   for (int k = 0; k < N_; ++k) {
     A_[k] = p.A[k];
     B_[k] = p.B[k];
@@ -328,6 +337,7 @@ void RiccatiIpmSolver<NX, NU>::CopyMatrices(const OcpQp<NX, NU>& p) {
       } else {
         row.d.setZero();  // D_N is unused
       }
+      row.has_d = !row.d.isZero(0.0);
       row.l1 = p.soft_l1[k](j);
       row.l2 = p.soft_l2[k](j);
       row.soft = row.l1 > 0.0 || row.l2 > 0.0;
@@ -340,6 +350,7 @@ void RiccatiIpmSolver<NX, NU>::CopyMatrices(const OcpQp<NX, NU>& p) {
   // Convexity: [Q_k S_k'; S_k R_k] (k >= 1), R_0 and Q_N positive semidefinite. The message is
   // only built for a non-convex problem.
   for (int k = 0; k <= N_ && nonconvex_.empty(); ++k) {
+    if (hessian_convex_[k]) continue;
     bool psd = true;
     if (k == 0) {
       psd = IsPositiveSemidefinite<NU>(R_[0]);
@@ -353,6 +364,7 @@ void RiccatiIpmSolver<NX, NU>::CopyMatrices(const OcpQp<NX, NU>& p) {
       H.template bottomRightCorner<NU, NU>() = R_[k];
       psd = IsPositiveSemidefinite<NX + NU>(H);
     }
+    hessian_convex_[k] = psd ? 1 : 0;
     if (!psd) {
       nonconvex_ = "stage " + std::to_string(k) + ": the cost Hessian " +
                    (k == 0 ? std::string("R") : k == N_ ? std::string("Q") : std::string("[Q S'; S R]")) +
@@ -385,6 +397,16 @@ void RiccatiIpmSolver<NX, NU>::CopyVectors(const OcpQp<NX, NU>& p) {
       row.has_upper = std::isfinite(row.upper);
     }
   }
+  // The rows with a finite bound: a free row adds nothing to the residuals, the Hessian or the
+  // directions, so the iteration skips it. (The storage is reserved in Setup(): no allocation.)
+  active_.clear();
+  for (int k = 0; k <= N_; ++k) {
+    active_begin_[k] = static_cast<int>(active_.size());
+    for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
+      if (rows_[i].has_lower || rows_[i].has_upper) active_.push_back(i);
+    }
+  }
+  active_begin_[N_ + 1] = static_cast<int>(active_.size());
 }
 
 template <int NX, int NU>
@@ -624,10 +646,11 @@ void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
     // homogeneous stationarity G'pi - A'lam of the certificate), soft rows to the rest.
     VecX ray_x = VecX::Zero(), rest_x = VecX::Zero();
     VecU ray_u = VecU::Zero(), rest_u = VecU::Zero();
-    for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
+    for (int a = active_begin_[k]; a < active_begin_[k + 1]; ++a) {
+      const int i = active_[a];
       const Row& row = rows_[i];
       double g = row.c.dot(x_[k]);
-      if (k < N) g += row.d.dot(u_[k]);
+      if (k < N && row.has_d) g += row.d.dot(u_[k]);
       const double c0 = k == 0 ? row.c.dot(x0_) : 0.0;  // constant part at stage 0 (x_0 fixed)
       double y = 0.0;
       if (row.has_lower) {
@@ -641,10 +664,10 @@ void RiccatiIpmSolver<NX, NU>::ComputeResiduals() {
       if (y == 0.0) continue;
       if (row.soft) {
         rest_x += y * row.c;
-        if (k < N) rest_u += y * row.d;
+        if (k < N && row.has_d) rest_u += y * row.d;
       } else {
         ray_x += y * row.c;
-        if (k < N) ray_u += y * row.d;
+        if (k < N && row.has_d) ray_u += y * row.d;
       }
     }
     if (k >= 1) ray_x -= pi_[k - 1];
@@ -717,6 +740,7 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
   // Hessian weight of one side after eliminating t, lam (and s, nu of a soft side).
   auto weigh = [](const Row& row, const Side& s, SideWork* w) {
     const double w1 = s.lam / s.t;
+    w->w1 = w1;
     if (row.soft) {
       const double w2 = s.nu / s.s;
       w->den = row.l2 + w1 + w2;
@@ -729,7 +753,8 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
   // Adds W [c; d] [c; d]' of the rows of stage k to the Hessian blocks (Qt and St are null at
   // stage 0, where x_0 is fixed; St and Rt at stage N).
   auto add_rows = [&](int k, MatXX* Qt, MatUX* St, MatUU* Rt) {
-    for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
+    for (int a = active_begin_[k]; a < active_begin_[k + 1]; ++a) {
+      const int i = active_[a];
       const Row& row = rows_[i];
       double W = 0.0;
       if (row.has_lower) {
@@ -743,7 +768,7 @@ bool RiccatiIpmSolver<NX, NU>::Factorize(double regularization) {
       if (W == 0.0) continue;
       const VecX wc = W * row.c;
       if (Qt != nullptr) Qt->noalias() += wc * row.c.transpose();
-      if (Rt != nullptr) {
+      if (Rt != nullptr && row.has_d) {
         if (St != nullptr) St->noalias() += row.d * wc.transpose();
         Rt->noalias() += (W * row.d) * row.d.transpose();
       }
@@ -798,26 +823,29 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
   };
   // Gradient contribution of one side, G = g1 (hard) or g1 - w1 (rs + rcs / s + g1) / den
   // (soft) with g1 = (rc + lam rp) / t; it enters the modified gradient as +-G [c; d].
-  auto side_gradient = [&](const Row& row, const Side& s, const Side& a, const SideWork& w) {
+  // g1 and rcs / s are kept for the recovery below.
+  auto side_gradient = [&](const Row& row, const Side& s, const Side& a, SideWork* w) {
     const double rc = rc_pair(s.t, s.lam, a.t, a.lam);
-    const double g1 = (rc + s.lam * w.rp) / s.t;
+    const double g1 = (rc + s.lam * w->rp) / s.t;
     if (!row.soft) return g1;
-    const double rcs = rc_pair(s.s, s.nu, a.s, a.nu);
-    return g1 - (s.lam / s.t) * (w.rs + rcs / s.s + g1) / w.den;
+    w->g1 = g1;
+    w->rcs_over_s = rc_pair(s.s, s.nu, a.s, a.nu) / s.s;
+    return g1 - w->w1 * (w->rs + w->rcs_over_s + g1) / w->den;
   };
 
   // Modified gradients q~ (k = 1..N) and r~ (k = 0..N-1).
   for (int k = 0; k <= N; ++k) {
     VecX qt = k >= 1 ? rx_[k] : VecX::Zero();
     VecU rt = k < N ? ru_[k] : VecU::Zero();
-    for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
+    for (int a = active_begin_[k]; a < active_begin_[k + 1]; ++a) {
+      const int i = active_[a];
       const Row& row = rows_[i];
       double G = 0.0;
-      if (row.has_lower) G += side_gradient(row, lo_[i], alo_[i], wlo_[i]);
-      if (row.has_upper) G -= side_gradient(row, up_[i], aup_[i], wup_[i]);
+      if (row.has_lower) G += side_gradient(row, lo_[i], alo_[i], &wlo_[i]);
+      if (row.has_upper) G -= side_gradient(row, up_[i], aup_[i], &wup_[i]);
       if (G == 0.0) continue;
       if (k >= 1) qt += G * row.c;
-      if (k < N) rt += G * row.d;
+      if (k < N && row.has_d) rt += G * row.d;
     }
     if (k < N) {
       for (int i = 0; i < NU; ++i) {
@@ -876,8 +904,7 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
     const double rc = rc_pair(s.t, s.lam, a.t, a.lam);
     if (row.soft) {
       const double rcs = rc_pair(s.s, s.nu, a.s, a.nu);
-      const double g1 = (rc + s.lam * w->rp) / s.t;
-      w->ds = -(w->rs + rcs / s.s + g1 + (s.lam / s.t) * delta) / w->den;
+      w->ds = -(w->rs + w->rcs_over_s + w->g1 + w->w1 * delta) / w->den;
       w->dnu = -(rcs + s.nu * w->ds) / s.s;
     } else {
       w->ds = 0.0;
@@ -887,10 +914,11 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
     w->dlam = -(rc + s.lam * w->dt) / s.t;
   };
   for (int k = 0; k <= N; ++k) {
-    for (int i = row_begin_[k]; i < row_begin_[k + 1]; ++i) {
+    for (int a = active_begin_[k]; a < active_begin_[k + 1]; ++a) {
+      const int i = active_[a];
       const Row& row = rows_[i];
       double delta = k >= 1 ? row.c.dot(dx_[k]) : 0.0;
-      if (k < N) delta += row.d.dot(du_[k]);
+      if (k < N && row.has_d) delta += row.d.dot(du_[k]);
       if (row.has_lower) recover(row, lo_[i], alo_[i], delta, &wlo_[i]);
       if (row.has_upper) recover(row, up_[i], aup_[i], -delta, &wup_[i]);
     }
@@ -922,7 +950,7 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
       alb_lo_[k] = dlb_lo_[k];
       alb_up_[k] = dlb_up_[k];
     }
-    for (size_t i = 0; i < rows_.size(); ++i) {
+    for (const int i : active_) {
       alo_[i] = Side{wlo_[i].dt, wlo_[i].dlam, wlo_[i].ds, wlo_[i].dnu};
       aup_[i] = Side{wup_[i].dt, wup_[i].dlam, wup_[i].ds, wup_[i].dnu};
     }
@@ -951,7 +979,7 @@ double RiccatiIpmSolver<NX, NU>::MaxStep() const {
       }
     }
   }
-  for (size_t i = 0; i < rows_.size(); ++i) {
+  for (const int i : active_) {
     const Row& row = rows_[i];
     if (row.has_lower) {
       limit(lo_[i].t, wlo_[i].dt);
@@ -985,7 +1013,7 @@ double RiccatiIpmSolver<NX, NU>::AffineMu(double alpha) const {
       if (has_u_upper_[k](i) > 0.0) pair(tb_up_[k](i), dtb_up_[k](i), lb_up_[k](i), dlb_up_[k](i));
     }
   }
-  for (size_t i = 0; i < rows_.size(); ++i) {
+  for (const int i : active_) {
     const Row& row = rows_[i];
     if (row.has_lower) {
       pair(lo_[i].t, wlo_[i].dt, lo_[i].lam, wlo_[i].dlam);
@@ -1017,7 +1045,7 @@ void RiccatiIpmSolver<NX, NU>::TakeStep(double alpha) {
     s->s += alpha * w.ds;
     s->nu += alpha * w.dnu;
   };
-  for (size_t i = 0; i < rows_.size(); ++i) {
+  for (const int i : active_) {
     if (rows_[i].has_lower) step(&lo_[i], wlo_[i]);
     if (rows_[i].has_upper) step(&up_[i], wup_[i]);
   }

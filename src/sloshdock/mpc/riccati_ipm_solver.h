@@ -124,6 +124,7 @@ class RiccatiIpmSolver {
     bool has_lower = false;  // finite lower bound
     bool has_upper = false;  // finite upper bound
     bool soft = false;       // l1 > 0 or l2 > 0
+    bool has_d = false;      // d != 0 (state-only rows skip the input terms)
   };
   // Primal-dual variables of one row side: slack t, multiplier lam, soft slack s and its
   // multiplier nu (s = nu = 0 for hard sides). Also used for directions and targets.
@@ -136,6 +137,8 @@ class RiccatiIpmSolver {
     double rs = 0.0;   // l1 + l2 s - lam - nu
     double w = 0.0;    // Hessian weight after eliminating t, lam, s, nu
     double den = 1.0;  // l2 + nu / s + lam / t (soft sides)
+    double w1 = 0.0;   // lam / t of the iterate Factorize() saw (the Newton steps reuse it)
+    double g1 = 0.0, rcs_over_s = 0.0;  // soft sides: kept from the gradient for the recovery
     double dt = 0.0, dlam = 0.0, ds = 0.0, dnu = 0.0;
   };
 
@@ -174,6 +177,9 @@ class RiccatiIpmSolver {
   std::vector<VecU> has_u_lower_, has_u_upper_;  // 1 where the bound is finite, else 0
   std::vector<int> row_begin_;                    // rows of stage k: [row_begin_[k], row_begin_[k + 1])
   std::vector<Row> rows_;
+  std::vector<int> active_;        // rows with a finite bound, by stage
+  std::vector<int> active_begin_;
+  std::vector<char> hessian_convex_;  // 1: the stored stage-k Hessian was checked convex  // active rows of stage k: active_[active_begin_[k] .. active_begin_[k + 1])
   int num_pairs_ = 0;                             // complementarity pairs (t lam and s nu)
   double primal_scale_ = 1.0, cost_scale_ = 1.0;  // max(1, |x0|, |b|, |bounds|), max(1, |q|, |r|)
   double coefficient_scale_ = 1.0;                // max(1, |A|, |B|, |C|, |D| of hard rows)
