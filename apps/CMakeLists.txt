@@ -17,3 +17,8 @@ if(TARGET sloshdock::rl)
   target_link_libraries(sloshdock PRIVATE sloshdock::rl)
   target_compile_definitions(sloshdock PRIVATE SLOSHDOCK_HAVE_RL=1)
 endif()
+if(SLOSHDOCK_WITH_MPI)
+  # `mpirun -np K sloshdock eval ...` spreads the episodes over the ranks (process_group.h).
+  target_link_libraries(sloshdock PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(sloshdock PRIVATE SLOSHDOCK_HAVE_MPI=1)
+endif()

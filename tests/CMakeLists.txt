@@ -9,6 +9,9 @@ function(sloshdock_test_program target label)
   target_compile_definitions(${target} PRIVATE
     SLOSHDOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SLOSHDOCK_CLI_PATH="$<TARGET_FILE:sloshdock>")
+  if(SLOSHDOCK_WITH_MPI)
+    target_compile_definitions(${target} PRIVATE SLOSHDOCK_TEST_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endfunction()
 

@@ -27,16 +27,20 @@ namespace {
 
 constexpr double kDegree = M_PI / 180.0;
 
-// Writes the per-step history of one episode, with the MPC reference next to the state.
+// Writes the per-step history of one episode, with the MPC reference next to the state and
+// each thruster's on-time as a fraction of the control step.
 class HistoryWriter : public dynamics::DockingEpisodeObserver {
  public:
   // `controller` gives the reference columns (zero without one: a standalone policy).
-  explicit HistoryWriter(const mpc::MpcDockingController* controller) : controller_(controller) {
+  HistoryWriter(const mpc::MpcDockingController* controller, double control_step)
+      : controller_(controller), control_step_(control_step) {
     csv_ = "time,x_rsw,y_rsw,z_rsw,vx_rsw,vy_rsw,vz_rsw,ref_x,ref_y,ref_z,ref_vx,ref_vy,ref_vz,"
            "qx,qy,qz,q4,wx_body,wy_body,wz_body,pendulum_deflection_deg,fs_x,fs_y,fs_z,taus_x,"
            "taus_y,taus_z,real_fx,real_fy,real_fz,real_mx,real_my,real_mz,impulse,"
            "position_error,speed,attitude_error_deg,rate_deg_s,port_s_gap,lateral_misalignment,"
-           "closing_speed,lateral_speed,violation\n";
+           "closing_speed,lateral_speed,violation";
+    for (int k = 1; k <= 12; ++k) csv_ += ",thruster_" + std::to_string(k);
+    csv_ += "\n";
   }
   void OnStep(const dynamics::TankerState& s, const dynamics::TankerStepOutput& out,
               const dynamics::DockingErrors& e, const dynamics::DockingViolation& v) override {
@@ -51,11 +55,13 @@ class HistoryWriter : public dynamics::DockingEpisodeObserver {
     row.Add(e.position).Add(e.speed).Add(e.attitude / kDegree).Add(e.rate / kDegree);
     row.Add(e.port_s_gap).Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
     row.Add(v.Max());
+    for (int k = 0; k < 12; ++k) row.Add(out.pwm.on_time(k) / control_step_);
   }
   const std::string& csv() const { return csv_; }
 
  private:
   const mpc::MpcDockingController* controller_;
+  double control_step_;
   std::string csv_;
 };
 
@@ -204,7 +210,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
     Eigen::VectorXd action(task.action_space().dim());
     Eigen::VectorXd info(task.info_names().size());
     task.Reset(seed, observation);
-    HistoryWriter writer(task.controller());
+    HistoryWriter writer(task.controller(), task.model().spec.integrator.control_step);
     tasks::StepOutcome outcome;
     do {
       policy.Act(observation, action);
@@ -235,7 +241,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
           : dynamics::SampleDockingInitialState(impl_->setup.scenario, model.orbit.mean_motion, &rng);
   mpc::MpcDockingController controller(impl_->setup.mpc, impl_->setup.attitude,
                                        impl_->setup.scenario, model);
-  HistoryWriter writer(&controller);
+  HistoryWriter writer(&controller, model.spec.integrator.control_step);
   record.result = dynamics::RunDockingEpisode(model, impl_->setup.scenario, &controller, initial,
                                               seed, history != nullptr ? &writer : nullptr);
   record.planner = controller.planner().stats();

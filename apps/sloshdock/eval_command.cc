@@ -1,7 +1,10 @@
-// `sloshdock eval`: the Monte Carlo of the paper's Table V. Every method flies the same random
-// episodes (seed S + i at every fill, PHYSICS.md 5): the MPC-only controller and the shipped
-// docking policies of models/docking/<method>/. Outputs episodes.csv (one row per method, fill
-// and seed), summary.json and table.md (the Table V layout, then a breakdown by fill).
+// `sloshdock eval`: the Monte Carlo of the paper's Table V (--task docking) and of the lab
+// test (--task planar_lab). Every method flies the same random episodes: for docking seed
+// S + i at every fill (PHYSICS.md 5), for the planar lab seed S + i (PHYSICS.md 6); the
+// MPC-only controller and the shipped policies of models/<task>/<method>/. Outputs
+// episodes.csv (one row per method and episode), summary.json, table.md, timing.json and
+// histories/ (one episode per method, its full time history, for the report's figures).
+// The episodes run on worker threads and, under mpirun, over the ranks (monte_carlo.h).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -22,6 +25,9 @@
 #include "docking_runs.h"
 #include "docking_setup.h"
 #include "evaluation.h"
+#include "monte_carlo.h"
+#include "planar_runs.h"
+#include "process_group.h"
 #include "table_statistics.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -31,9 +37,6 @@ namespace sloshdock::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr const char* kStateFile = "eval_state.txt";
-constexpr const char* kStateFormat = "sloshdock-eval-state v1";
 
 // FNV-1a of a text (the job fingerprint's model and config identities).
 std::string Fnv1a(const std::string& text) {
@@ -64,23 +67,33 @@ constexpr MethodInfo kDockingMethods[] = {
     {"residual_sac_mpc", "residual SAC-MPC (ours)", "", "", "", ""},
 };
 
-const MethodInfo* FindMethod(const std::string& name) {
-  for (const MethodInfo& m : kDockingMethods) {
-    if (name == m.name) return &m;
-  }
-  return nullptr;
-}
+// The planar lab methods (PHYSICS.md 6; the paper reports them in figures only).
+constexpr MethodInfo kPlanarMethods[] = {
+    {"mpc", "MPC-only", "", "", "", ""},           {"ppo", "PPO", "", "", "", ""},
+    {"sac", "SAC", "", "", "", ""},                {"ppo_mpc", "PPO-MPC", "", "", "", ""},
+    {"sac_mpc", "SAC-MPC", "", "", "", ""},
+};
+// What `--methods` means when it is not given: every shipped model of the task.
+constexpr const char* kDefaultDockingMethods = "mpc,ppo,sac,ppo_mpc,sac_mpc,residual_sac_mpc";
+constexpr const char* kDefaultPlanarMethods = "mpc,ppo,ppo_mpc,sac_mpc";
+constexpr const char* kDefaultFills = "0.1,0.3,0.5,0.7,0.9";
 
-std::vector<const MethodInfo*> ParseMethods(const std::string& text) {
+template <std::size_t N>
+std::vector<const MethodInfo*> ParseMethods(const std::string& text, const MethodInfo (&table)[N],
+                                            const std::string& task) {
   std::vector<const MethodInfo*> methods;
   std::stringstream in(text);
   std::string item;
   std::string allowed;
-  for (const MethodInfo& m : kDockingMethods) allowed += (allowed.empty() ? "" : ", ") + std::string(m.name);
+  for (const MethodInfo& m : table) allowed += (allowed.empty() ? "" : ", ") + std::string(m.name);
   while (std::getline(in, item, ',')) {
-    const MethodInfo* method = FindMethod(item);
+    const MethodInfo* method = nullptr;
+    for (const MethodInfo& m : table) {
+      if (item == m.name) method = &m;
+    }
     if (method == nullptr) {
-      throw InputError("option '--methods': unknown method '" + item + "': allowed " + allowed);
+      throw InputError("option '--methods': unknown method '" + item + "' for --task " + task +
+                       ": allowed " + allowed);
     }
     if (std::find(methods.begin(), methods.end(), method) != methods.end()) {
       throw InputError("option '--methods' lists '" + item + "' twice");
@@ -91,55 +104,67 @@ std::vector<const MethodInfo*> ParseMethods(const std::string& text) {
   return methods;
 }
 
-// Progress on stderr: a bar with the rate and ETA, redrawn in place on a terminal, else a line
-// every 5 %.
-class ProgressBar {
- public:
-  ProgressBar(int total, bool quiet)
-      : total_(total), quiet_(quiet), tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()) {}
-  void Done(int finished) {
-    if (quiet_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const bool last = finished == total_;
-    if (tty_) {
-      if (!last && std::chrono::duration<double>(now - last_draw_).count() < 0.5) return;
-    } else if (!last && finished * 20 / total_ == (finished - 1) * 20 / total_) {
-      return;
-    }
-    last_draw_ = now;
-    const double rate = elapsed > 0 ? finished / elapsed : 0.0;
-    const double eta = rate > 0 ? (total_ - finished) / rate : 0.0;
-    constexpr int kWidth = 30;
-    const int filled = kWidth * finished / total_;
-    const std::string bar = std::string(filled, '=') + std::string(kWidth - filled, ' ');
-    std::fprintf(stderr, "%seval [%s] %d/%d episodes  %.2f episodes/s  elapsed %s  ETA %s%s",
-                 tty_ ? "\r" : "", bar.c_str(), finished, total_, rate, Clock(elapsed).c_str(),
-                 Clock(eta).c_str(), tty_ && !last ? "" : "\n");
-    std::fflush(stderr);
+// The shipped model of `method` for `task` (docking or planar_lab), which must exist.
+std::string ModelPath(const std::string& models_dir, const std::string& task, const char* method) {
+  const std::string policy = models_dir + "/" + task + "/" + method + "/policy.pt";
+  if (!fs::exists(policy)) {
+    throw InputError("method '" + std::string(method) + "': model file '" + policy +
+                     "' is missing (train it with tools/train_all " + task + "/" + method +
+                     ", or point --models at a folder holding " + task + "/" + method + "/policy.pt)");
   }
+  return policy;
+}
 
- private:
-  static std::string Clock(double seconds) {
-    const long s = static_cast<long>(seconds + 0.5);
-    return fmt::format("{}:{:02d}:{:02d}", s / 3600, (s / 60) % 60, s % 60);
-  }
-  int total_;
-  bool quiet_;
-  bool tty_;
-  std::chrono::steady_clock::time_point start_, last_draw_;
+// One episode per method re-flown with its full time history, in parallel: histories/<method>.csv
+// and histories/index.json. `fly(m, &csv)` returns the record line of method m's episode, which
+// must equal the Monte Carlo's (`expected`, both without timings): the history is of that very
+// episode.
+struct HistoryEpisode {
+  std::string method;
+  double fill = std::nan("");  // NaN: no fill (the planar lab)
+  std::uint64_t seed = 0;
+  std::string outcome;
+  bool success = false;
+  std::string expected;
 };
+void WriteHistories(const std::string& out_dir, const std::vector<HistoryEpisode>& episodes, int threads,
+                    const std::function<std::string(std::size_t m, std::string* csv)>& fly) {
+  std::vector<std::string> csv(episodes.size()), records(episodes.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    for (std::size_t m = next++; m < episodes.size(); m = next++) records[m] = fly(m, &csv[m]);
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < std::max(1, std::min<int>(threads, episodes.size())); ++i) pool.emplace_back(worker);
+  for (std::thread& thread : pool) thread.join();
+  CreateDirectories(out_dir + "/histories");
+  nlohmann::json index;
+  index["episodes"] = nlohmann::json::array();
+  for (std::size_t m = 0; m < episodes.size(); ++m) {
+    const HistoryEpisode& e = episodes[m];
+    if (records[m] != e.expected) {
+      throw InputError("internal error: the history episode of '" + e.method + "' (seed " +
+                       std::to_string(e.seed) + ") did not reproduce its Monte Carlo row");
+    }
+    WriteFileAtomically(out_dir + "/histories/" + e.method + ".csv", csv[m]);
+    nlohmann::json entry = {{"method", e.method}, {"seed", e.seed}, {"outcome", e.outcome},
+                            {"success", e.success}, {"file", e.method + ".csv"}};
+    if (std::isfinite(e.fill)) entry["fill"] = e.fill;
+    index["episodes"].push_back(entry);
+  }
+  WriteFileAtomically(out_dir + "/histories/index.json", index.dump(2) + "\n");
+}
 
 }  // namespace
 
-std::string RunEvaluation(const EvalOptions& options) {
-  if (options.task != "docking") {
-    throw InputError("option '--task' = '" + options.task +
-                     "' is not supported yet: allowed docking (planar_lab: use `sloshdock "
-                     "stabilize`)");
-  }
-  const std::vector<const MethodInfo*> methods = ParseMethods(options.methods);
-  const std::vector<double> fills = ParseFillList("--fill", options.fills, 0.5);
+namespace {
+
+std::string RunDockingEvaluation(const EvalOptions& options) {
+  const std::vector<const MethodInfo*> methods =
+      ParseMethods(options.methods.empty() ? kDefaultDockingMethods : options.methods, kDockingMethods,
+                   options.task);
+  const std::vector<double> fills =
+      ParseFillList("--fill", options.fills.empty() ? kDefaultFills : options.fills, 0.5);
   RequireInRange("--runs", options.runs, 1, 100000000);
   RequireInRange("--threads", options.threads, 1, 64);
   if (options.runs % static_cast<int>(fills.size()) != 0) {
@@ -153,23 +178,16 @@ std::string RunEvaluation(const EvalOptions& options) {
   // at once and nothing is written.
   const std::string models_dir =
       options.models_dir.empty() ? ShippedDataDirectory() + "/models" : options.models_dir;
+  const DockingSetup mpc_setup = LoadDockingSetup("", std::nullopt);
   std::vector<DockingMethod> flown;
   for (const MethodInfo* m : methods) {
     if (std::string(m->name) == "mpc") {
-      flown.push_back(DockingMethod::Mpc(LoadDockingSetup("", std::nullopt), kBuiltInMpcDockingName,
-                                         false));
-      continue;
+      flown.push_back(DockingMethod::Mpc(mpc_setup, kBuiltInMpcDockingName, false));
+    } else {
+      flown.push_back(DockingMethod::Policy(ModelPath(models_dir, "docking", m->name), ""));
     }
-    const std::string policy = models_dir + "/docking/" + m->name + "/policy.pt";
-    if (!fs::exists(policy)) {
-      throw InputError("method '" + std::string(m->name) + "': model file '" + policy +
-                       "' is missing (train it with tools/train_all docking/" + m->name +
-                       ", or point --models at a folder holding docking/" + m->name + "/policy.pt)");
-    }
-    flown.push_back(DockingMethod::Policy(policy, ""));
   }
-  // The job's identity: what it flies (settings and model bytes) and on which episodes. A state
-  // file of another job is not resumed.
+  // The job's identity: what it flies (settings and model bytes) and on which episodes.
   std::string job = fmt::format("task {} runs {} seed {} fills", options.task, options.runs, options.seed);
   for (double fill : fills) job += fmt::format(" {:a}", fill);
   for (std::size_t m = 0; m < methods.size(); ++m) {
@@ -178,108 +196,70 @@ std::string RunEvaluation(const EvalOptions& options) {
     job += fmt::format(" | {} {} {}", methods[m]->name, Fnv1a(flown[m].ResolvedConfigYaml()), Fnv1a(model));
   }
 
-  // --resume: the episodes an interrupted run already flew (checked before anything is written).
-  const int total = static_cast<int>(methods.size()) * options.runs;
-  std::vector<DockingEpisodeRecord> records(total);
-  std::vector<char> have(total, 0);
-  const std::string state_path = options.out_dir + "/" + kStateFile;
-  int resumed = 0;
-  if (options.resume) {
-    if (!fs::exists(state_path)) {
-      throw InputError("option '--resume': nothing to resume, '" + state_path + "' does not exist");
-    }
-    std::istringstream in(ReadTextFile(state_path, "eval state file"));
-    std::string line;
-    if (!std::getline(in, line) || line != kStateFormat) {
-      throw InputError("option '--resume': '" + state_path + "' is not an eval state file");
-    }
-    if (!std::getline(in, line) || line != "job " + job) {
-      throw InputError("option '--resume': '" + state_path + "' was written by another job "
-                       "(other methods, models, runs, fills or seed); run without --resume to "
-                       "start afresh");
-    }
-    for (int number = 3; std::getline(in, line); ++number) {
-      const std::size_t space = line.find(' ');
-      DockingEpisodeRecord record;
-      char* end = nullptr;
-      const long index = space == std::string::npos ? -1 : std::strtol(line.c_str(), &end, 10);
-      if (space == std::string::npos || end != line.c_str() + space || index < 0 || index >= total ||
-          have[index] || !ParseDockingEpisodeRecord(line.substr(space + 1), &record)) {
-        throw InputError(fmt::format("option '--resume': '{}' line {} is corrupt; run without "
-                                     "--resume to start afresh", state_path, number));
-      }
-      records[index] = record;
-      have[index] = 1;
-      ++resumed;
-    }
-  }
-  // The output folder must be writable before the first episode.
-  CreateDirectories(options.out_dir);
-  {
-    const std::string probe = options.out_dir + "/.write_test";
-    WriteFileAtomically(probe, "");
-    fs::remove(probe);
-  }
-  // The state file, rewritten atomically (at most every 5 s and at the end): every episode
-  // flown so far, exactly.
-  auto save_state = [&]() {
-    std::string text = std::string(kStateFormat) + "\njob " + job + "\n";
-    for (int index = 0; index < total; ++index) {
-      if (have[index]) text += std::to_string(index) + " " + SerializeDockingEpisodeRecord(records[index]) + "\n";
-    }
-    WriteFileAtomically(state_path, text);
-  };
-
   // Work items in table order (method-major, then fill, then seed); results by index, so the
-  // files do not depend on the thread count.
+  // files do not depend on the thread or rank count.
   const int per_method = options.runs;
-  std::vector<int> missing;
-  for (int index = 0; index < total; ++index) {
-    if (!have[index]) missing.push_back(index);
-  }
+  const int total = static_cast<int>(methods.size()) * per_method;
+  auto episode_of = [&](int index, int* m, double* fill, std::uint64_t* seed) {
+    *m = index / per_method;
+    *fill = fills[(index % per_method) / per_fill];
+    *seed = options.seed + static_cast<std::uint64_t>(index % per_fill);
+  };
   bool all_thread_safe = true;
   for (const DockingMethod& m : flown) all_thread_safe = all_thread_safe && m.thread_safe();
-  const int threads = all_thread_safe ? std::max(1, std::min<int>(options.threads, missing.size())) : 1;
-  if (!options.quiet) {
-    std::fprintf(stderr, "eval: %zu methods x %d runs (%d per fill at %zu fills, seeds %llu-%llu) on %d thread%s\n",
+  ProcessGroup& group = ProcessGroup::Get();
+  if (!options.quiet && group.is_writer()) {
+    std::fprintf(stderr, "eval: %zu methods x %d runs (%d per fill at %zu fills, seeds %llu-%llu) on %d thread%s%s\n",
                  methods.size(), options.runs, per_fill, fills.size(),
                  static_cast<unsigned long long>(options.seed),
-                 static_cast<unsigned long long>(options.seed + per_fill - 1), threads,
-                 threads == 1 ? "" : "s");
-    if (options.resume) {
-      std::fprintf(stderr, "eval: resuming: %d of %d episodes already flown\n", resumed, total);
-    }
+                 static_cast<unsigned long long>(options.seed + per_fill - 1),
+                 all_thread_safe ? options.threads : 1, all_thread_safe && options.threads > 1 ? "s" : "",
+                 group.size() > 1 ? fmt::format(" x {} ranks", group.size()).c_str() : "");
   }
-  ProgressBar progress(static_cast<int>(missing.size()), options.quiet);
-  std::atomic<int> next{0};
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
-  const auto wall_start = std::chrono::steady_clock::now();
-  auto last_save = std::chrono::steady_clock::now();
-  auto worker = [&]() {
-    for (int k = next++; k < static_cast<int>(missing.size()); k = next++) {
-      const int index = missing[k];
-      const int m = index / per_method;
-      const int f = (index % per_method) / per_fill;
-      const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index % per_fill);
-      DockingEpisodeRecord record = flown[m].Fly(fills[f], seed, nullptr);
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      records[index] = record;
-      have[index] = 1;
-      progress.Done(++done);
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_save).count() >= 5.0) {
-        save_state();
-        last_save = now;
-      }
-    }
+  MonteCarloJob mc;
+  mc.fingerprint = job;
+  mc.total = total;
+  mc.threads = all_thread_safe ? options.threads : 1;
+  mc.out_dir = options.out_dir;
+  mc.resume = options.resume;
+  mc.quiet = options.quiet;
+  mc.fly = [&](int index) {
+    int m = 0;
+    double fill = 0.0;
+    std::uint64_t seed = 0;
+    episode_of(index, &m, &fill, &seed);
+    return SerializeDockingEpisodeRecord(flown[m].Fly(fill, seed, nullptr));
   };
-  std::vector<std::thread> pool;
-  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-  for (std::thread& thread : pool) thread.join();
-  const double wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  save_state();
+  mc.is_record = [](const std::string& line) {
+    DockingEpisodeRecord record;
+    return ParseDockingEpisodeRecord(line, &record);
+  };
+  const MonteCarloResult run = RunMonteCarlo(mc);
+  if (!group.is_writer()) return "";
+  std::vector<DockingEpisodeRecord> records(total);
+  for (int index = 0; index < total; ++index) ParseDockingEpisodeRecord(run.records[index], &records[index]);
+  const double wall_seconds = run.wall_seconds;
+  const int threads = run.threads;
+
+  // histories/: the first seed at the fill nearest 50 % of every method.
+  std::size_t history_fill = 0;
+  for (std::size_t f = 0; f < fills.size(); ++f) {
+    if (std::fabs(fills[f] - 0.5) < std::fabs(fills[history_fill] - 0.5)) history_fill = f;
+  }
+  std::vector<HistoryEpisode> histories;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const int index = static_cast<int>(m) * per_method + static_cast<int>(history_fill) * per_fill;
+    const DockingEpisodeRecord& r = records[index];
+    std::string row;
+    AppendDockingEpisodeCsvRow(r, &row, false);
+    histories.push_back({methods[m]->name, fills[history_fill], options.seed,
+                         ToString(r.result.metrics.outcome), r.result.success, row});
+  }
+  WriteHistories(options.out_dir, histories, mc.threads, [&](std::size_t m, std::string* csv) {
+    std::string row;
+    AppendDockingEpisodeCsvRow(flown[m].Fly(fills[history_fill], options.seed, csv), &row, false);
+    return row;
+  });
 
   // episodes.csv: the method, then dock's columns without the timings (the timings go to
   // timing.json), so that the results do not depend on the machine or the thread count.
@@ -313,9 +293,17 @@ std::string RunEvaluation(const EvalOptions& options) {
   summary["episodes_per_fill"] = per_fill;
   summary["fills"] = fills;
   summary["first_seed"] = options.seed;
+  const dynamics::DockingScenarioSpec& scenario = mpc_setup.scenario;
+  summary["scenario"] = {{"target_port", {scenario.target_port.x(), scenario.target_port.y(), scenario.target_port.z()}},
+                         {"zone_min", {scenario.zone_min.x(), scenario.zone_min.y(), scenario.zone_min.z()}},
+                         {"zone_max", {scenario.zone_max.x(), scenario.zone_max.y(), scenario.zone_max.z()}},
+                         {"keep_out_radius", scenario.keep_out_radius},
+                         {"corridor_half_angle_deg", scenario.corridor_half_angle_deg}};
   nlohmann::json timing;
   timing["wall_seconds"] = wall_seconds;
   timing["threads"] = threads;
+  timing["ranks"] = run.ranks;
+  timing["resumed_episodes"] = run.resumed;
   std::string breakdown =
       "| method | fill | success (95 % CI) | lateral misalignment (m) | attitude error (deg) | "
       "control effort (N s) | effort / MPC-only | slosh force RMS last 100 s (N) | failures |\n"
@@ -404,27 +392,198 @@ std::string RunEvaluation(const EvalOptions& options) {
   return table;
 }
 
+#if defined(SLOSHDOCK_HAVE_RL)
+std::string RunPlanarEvaluation(const EvalOptions& options) {
+  const std::vector<const MethodInfo*> methods =
+      ParseMethods(options.methods.empty() ? kDefaultPlanarMethods : options.methods, kPlanarMethods,
+                   options.task);
+  if (!options.fills.empty()) {
+    throw InputError("option '--fill' does not apply to --task planar_lab (the lab platform has no tank)");
+  }
+  RequireInRange("--runs", options.runs, 1, 100000000);
+  RequireInRange("--threads", options.threads, 1, 64);
+  const std::string models_dir =
+      options.models_dir.empty() ? ShippedDataDirectory() + "/models" : options.models_dir;
+  std::vector<PlanarMethod> flown;
+  for (const MethodInfo* m : methods) {
+    if (std::string(m->name) == "mpc") {
+      flown.push_back(PlanarMethod::Mpc(""));
+    } else {
+      flown.push_back(PlanarMethod::Policy(ModelPath(models_dir, "planar_lab", m->name), ""));
+    }
+  }
+  std::string job = fmt::format("task {} runs {} seed {}", options.task, options.runs, options.seed);
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const std::string model =
+        flown[m].is_policy() ? ReadTextFile(flown[m].source(), "model file") : std::string();
+    job += fmt::format(" | {} {} {}", methods[m]->name, Fnv1a(flown[m].ResolvedConfigYaml()), Fnv1a(model));
+  }
+  const int per_method = options.runs;
+  const int total = static_cast<int>(methods.size()) * per_method;
+  ProcessGroup& group = ProcessGroup::Get();
+  if (!options.quiet && group.is_writer()) {
+    std::fprintf(stderr, "eval: %zu planar lab methods x %d runs (seeds %llu-%llu) on %d thread%s%s\n",
+                 methods.size(), options.runs, static_cast<unsigned long long>(options.seed),
+                 static_cast<unsigned long long>(options.seed + per_method - 1), options.threads,
+                 options.threads > 1 ? "s" : "",
+                 group.size() > 1 ? fmt::format(" x {} ranks", group.size()).c_str() : "");
+  }
+  MonteCarloJob mc;
+  mc.fingerprint = job;
+  mc.total = total;
+  mc.threads = options.threads;
+  mc.out_dir = options.out_dir;
+  mc.resume = options.resume;
+  mc.quiet = options.quiet;
+  mc.fly = [&](int index) {
+    return SerializePlanarEpisodeRecord(
+        flown[index / per_method].Fly(options.seed + static_cast<std::uint64_t>(index % per_method), nullptr));
+  };
+  mc.is_record = [](const std::string& line) {
+    PlanarEpisodeRecord record;
+    return ParsePlanarEpisodeRecord(line, &record);
+  };
+  const MonteCarloResult run = RunMonteCarlo(mc);
+  if (!group.is_writer()) return "";
+  std::vector<PlanarEpisodeRecord> records(total);
+  for (int index = 0; index < total; ++index) ParsePlanarEpisodeRecord(run.records[index], &records[index]);
+
+  // histories/: every method's first episode (seed S).
+  std::vector<HistoryEpisode> histories;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const PlanarEpisodeRecord& r = records[m * per_method];
+    std::string row;
+    AppendPlanarEpisodeCsvRow(r, flown[m].pushes(), &row, false);
+    histories.push_back({methods[m]->name, std::nan(""), options.seed,
+                         r.success ? "stable after every push" : r.terminated ? "left the floor" : "not stabilised",
+                         r.success, row});
+  }
+  WriteHistories(options.out_dir, histories, mc.threads, [&](std::size_t m, std::string* csv) {
+    std::string row;
+    AppendPlanarEpisodeCsvRow(flown[m].Fly(options.seed, csv), flown[m].pushes(), &row, false);
+    return row;
+  });
+
+  // episodes.csv (no timings), the aggregates, summary.json and timing.json.
+  const int pushes = flown.front().pushes();
+  std::string csv = "method," + PlanarEpisodeCsvHeader(pushes, false);
+  std::vector<PlanarAggregate> aggregates;
+  nlohmann::json summary;
+  summary["task"] = options.task;
+  summary["runs_per_method"] = options.runs;
+  summary["first_seed"] = options.seed;
+  nlohmann::json timing;
+  timing["wall_seconds"] = run.wall_seconds;
+  timing["threads"] = run.threads;
+  timing["ranks"] = run.ranks;
+  timing["resumed_episodes"] = run.resumed;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    std::vector<const PlanarEpisodeRecord*> group_records;
+    double seconds = 0.0;
+    for (int i = 0; i < per_method; ++i) {
+      const PlanarEpisodeRecord& r = records[m * per_method + i];
+      csv += std::string(methods[m]->name) + ",";
+      AppendPlanarEpisodeCsvRow(r, pushes, &csv, false);
+      group_records.push_back(&r);
+      seconds += r.wall_time_s;
+    }
+    aggregates.push_back(AggregatePlanar(group_records, pushes));
+    nlohmann::json entry;
+    entry["source"] = flown[m].source();
+    entry["task"] = flown[m].task_name();
+    entry["all"] = aggregates.back().ToJson(false);
+    summary["methods"][methods[m]->name] = entry;
+    timing["episodes_per_second_one_thread"][methods[m]->name] = seconds > 0 ? per_method / seconds : 0.0;
+  }
+
+  // The table: metrics down, methods across.
+  const auto mpc = std::find_if(methods.begin(), methods.end(),
+                                [](const MethodInfo* m) { return std::string(m->name) == "mpc"; });
+  const int mpc_index = mpc == methods.end() ? -1 : static_cast<int>(mpc - methods.begin());
+  std::string table = "# Planar lab: push recovery Monte Carlo\n\n" +
+                      fmt::format("{} test episodes per method (random start, 100 s, {} random pushes; "
+                                  "PHYSICS.md 6), seeds {}-{}, the same episodes for every method.\n\n",
+                                  options.runs, pushes, options.seed, options.seed + per_method - 1);
+  table += "| metric |";
+  for (const MethodInfo* m : methods) table += fmt::format(" {} |", m->label);
+  table += "\n|---|";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += "---|";
+  table += "\n| stable after every push (95 % CI) |";
+  for (const PlanarAggregate& a : aggregates) {
+    table += fmt::format(" {:.1f} % ({:.1f}-{:.1f}) |", 100.0 * a.success_ratio(), 100.0 * a.success_low,
+                         100.0 * a.success_high);
+  }
+  for (int p = 0; p < pushes; ++p) {
+    table += fmt::format("\n| re-stabilise after push {} (s; recovered) |", p + 1);
+    for (const PlanarAggregate& a : aggregates) {
+      table += fmt::format(" {} ({}/{}) |", FormatMeanStd(a.restabilise[p], 1), a.restabilise[p].count, a.episodes);
+    }
+  }
+  table += "\n| position error, episode mean (m) |";
+  for (const PlanarAggregate& a : aggregates) table += " " + FormatMeanStd(a.position_error, 4) + " |";
+  table += "\n| rotation error, episode mean (deg) |";
+  for (const PlanarAggregate& a : aggregates) table += " " + FormatMeanStd(a.rotation_error, 3) + " |";
+  table += "\n| thruster impulse (N s) |";
+  for (const PlanarAggregate& a : aggregates) table += " " + FormatMeanStd(a.impulse, 2) + " |";
+  table += "\n| impulse / MPC-only |";
+  for (const PlanarAggregate& a : aggregates) {
+    table += mpc_index >= 0 ? fmt::format(" {:.2f} |", a.impulse.mean / aggregates[mpc_index].impulse.mean) : " - |";
+  }
+  table += "\n| left the floor |";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    int terminated = 0;
+    for (int i = 0; i < per_method; ++i) terminated += records[m * per_method + i].terminated ? 1 : 0;
+    table += fmt::format(" {} |", terminated);
+  }
+  table += "\n\nMeans +- sample std over every episode (re-stabilisation over the pushes recovered "
+           "from); stable = position within 0.05 m, speed within 0.1 m/s, rotation within 5 deg "
+           "and rate below 1 deg/s (PHYSICS.md 6).\n";
+
+  WriteFileAtomically(options.out_dir + "/episodes.csv", csv);
+  WriteFileAtomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
+  WriteFileAtomically(options.out_dir + "/table.md", table);
+  WriteFileAtomically(options.out_dir + "/timing.json", timing.dump(2) + "\n");
+  if (!options.quiet) {
+    std::fprintf(stderr, "eval: %.1f min on %d thread%s\n", run.wall_seconds / 60.0, run.threads,
+                 run.threads == 1 ? "" : "s");
+  }
+  return table;
+}
+#endif  // SLOSHDOCK_HAVE_RL
+
+}  // namespace
+
+std::string RunEvaluation(const EvalOptions& options) {
+  if (options.task == "docking") return RunDockingEvaluation(options);
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (options.task == "planar_lab") return RunPlanarEvaluation(options);
+#endif
+  throw InputError("option '--task' = '" + options.task + "' is not allowed: allowed docking, planar_lab");
+}
+
 void RegisterEvalCommand(CLI::App* app) {
   auto options = std::make_shared<EvalOptions>();
   CLI::App* command = app->add_subcommand(
-      "eval", "Monte Carlo of the paper's Table V: every method on the same random docking "
-              "episodes; writes episodes.csv, summary.json and table.md");
-  command->add_option("--task", options->task, "task: docking")->capture_default_str();
+      "eval", "Monte Carlo of the paper's Table V (docking) or of the lab push test (planar_lab): "
+              "every method on the same random episodes; writes episodes.csv, summary.json, "
+              "table.md, timing.json and histories/ (runs over the ranks under mpirun)");
+  command->add_option("--task", options->task, "task: docking | planar_lab")->capture_default_str();
   command->add_option("--methods", options->methods,
-                      "comma-separated: mpc (MPC-only) and the shipped policies ppo, sac, ppo_mpc, "
-                      "sac_mpc, residual_sac_mpc (models/docking/<method>/policy.pt)")
+                      "comma-separated: mpc (MPC-only) and shipped policies (models/<task>/<method>/"
+                      "policy.pt); docking: ppo, sac, ppo_mpc, sac_mpc, residual_sac_mpc (default: "
+                      "all); planar_lab: ppo, sac, ppo_mpc, sac_mpc (default: mpc,ppo,ppo_mpc,sac_mpc)");
+  command->add_option("--runs", options->runs,
+                      "episodes per method (docking: split evenly over the fills)")
       ->capture_default_str();
-  command->add_option("--runs", options->runs, "episodes per method, split evenly over the fills")
-      ->capture_default_str();
-  command->add_option("--fill", options->fills, "fill fractions in (0, 1), comma-separated")
-      ->capture_default_str();
+  command->add_option("--fill", options->fills,
+                      "docking: fill fractions in (0, 1), comma-separated (default: 0.1,0.3,0.5,0.7,0.9)");
   command->add_option("--seed", options->seed,
-                      "seed of the first episode at each fill; episode i uses seed + i")
+                      "seed of the first episode (docking: at each fill); episode i uses seed + i")
       ->capture_default_str();
   command->add_option("--threads", options->threads, "worker threads (results do not depend on it)")
       ->capture_default_str();
   command->add_option("--models", options->models_dir,
-                      "folder holding docking/<method>/policy.pt (default: the shipped models/, "
+                      "folder holding <task>/<method>/policy.pt (default: the shipped models/, "
                       "found relative to the program)");
   command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
   command->add_flag("--quiet", options->quiet, "no progress on stderr");
@@ -432,8 +591,10 @@ void RegisterEvalCommand(CLI::App* app) {
                     "continue an interrupted evaluation of the same job in --out: fly only the "
                     "episodes missing from its eval_state.txt");
   command->callback([options]() {
-    std::printf("%s", RunEvaluation(*options).c_str());
-    std::printf("wrote %s/{episodes.csv,summary.json,table.md,timing.json}\n",
+    const std::string table = RunEvaluation(*options);
+    if (!ProcessGroup::Get().is_writer()) return;
+    std::printf("%s", table.c_str());
+    std::printf("wrote %s/{episodes.csv,summary.json,table.md,timing.json,histories/}\n",
                 options->out_dir.c_str());
   });
 }

@@ -8,9 +8,9 @@ namespace sloshdock::cli {
 
 struct EvalOptions {
   std::string task = "docking";
-  std::string methods = "mpc,ppo,sac,ppo_mpc,sac_mpc,residual_sac_mpc";
+  std::string methods;  // "" = every shipped method of the task
   int runs = 1000;
-  std::string fills = "0.1,0.3,0.5,0.7,0.9";
+  std::string fills;    // docking only; "" = 0.1,0.3,0.5,0.7,0.9
   std::uint64_t seed = 5000;
   int threads = 2;
   std::string models_dir;  // "" = ShippedDataDirectory()/models
@@ -20,7 +20,8 @@ struct EvalOptions {
 };
 
 // `sloshdock eval`: flies the Monte Carlo and writes its files into out_dir; returns table.md's
-// text. Throws InputError on bad input, before anything is written.
+// text ("" on the ranks of an MPI job other than 0, which write nothing). Throws InputError on
+// bad input, before anything is written.
 std::string RunEvaluation(const EvalOptions& options);
 
 // `sloshdock report`: figures and the HTML page of the eval folder `in_dir` into `out_path`

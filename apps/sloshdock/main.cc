@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "process_group.h"
 #include "sloshdock/common/error.h"
 
 int main(int argc, char** argv) {
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const sloshdock::InputError& e) {
-    std::fprintf(stderr, "sloshdock: error: %s\n", e.what());
+    // Under mpirun every rank meets the same bad input: rank 0 alone reports it.
+    if (sloshdock::cli::ProcessGroup::Get().is_writer()) std::fprintf(stderr, "sloshdock: error: %s\n", e.what());
     return 2;
   }
   return 0;

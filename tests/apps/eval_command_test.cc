@@ -4,6 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -105,13 +108,18 @@ TEST_F(EvalCommand, BadInputIsOneLineAndWritesNothing) {
     std::string message;
   };
   const std::vector<Case> cases = {
-      {"--methods mpc,dqn", "unknown method 'dqn': allowed mpc, ppo, sac, ppo_mpc, sac_mpc, residual_sac_mpc"},
+      {"--methods mpc,dqn", "unknown method 'dqn' for --task docking: allowed mpc, ppo, sac, ppo_mpc, sac_mpc, residual_sac_mpc"},
       {"--methods mpc --runs 0", "'--runs' = 0 is out of range"},
       {"--methods mpc --runs 7 --fill 0.1,0.5", "not a multiple of the 2 fill levels"},
       {"--methods mpc --fill 0.5,1.2", "'--fill' = 1.2 is out of range"},
       {"--methods mpc,sac --models " + dir_.string(), "model file '" + dir_.string() +
                                                            "/docking/sac/policy.pt' is missing"},
-      {"--task planar_lab", "'--task' = 'planar_lab' is not supported yet"},
+      {"--task rover", "'--task' = 'rover' is not allowed: allowed docking, planar_lab"},
+      {"--task planar_lab --methods mpc,residual_sac_mpc",
+       "unknown method 'residual_sac_mpc' for --task planar_lab: allowed mpc, ppo, sac, ppo_mpc, sac_mpc"},
+      {"--task planar_lab --methods mpc --fill 0.5", "'--fill' does not apply to --task planar_lab"},
+      {"--task planar_lab --methods mpc,ppo --models " + dir_.string(),
+       "model file '" + dir_.string() + "/planar_lab/ppo/policy.pt' is missing"},
   };
   for (const Case& c : cases) {
     EXPECT_EQ(Run("eval " + c.arguments + " --out " + out), 2) << c.arguments;
@@ -125,6 +133,94 @@ TEST_F(EvalCommand, BadInputIsOneLineAndWritesNothing) {
   EXPECT_EQ(Run("eval --methods mpc --runs 1 --fill 0.5 --out " + (dir_ / "file" / "sub").string()), 2);
   EXPECT_THAT(Stderr(), HasSubstr("sloshdock: error:"));
 }
+
+TEST_F(EvalCommand, HistoriesHoldOneReplayedEpisodePerMethodWithTheThrusters) {
+  ASSERT_EQ(SmallEval("eval", 2), 0) << Stderr();
+  const fs::path histories = dir_ / "eval" / "histories";
+  const std::string index = ReadFile(histories / "index.json");
+  for (const char* method : {"mpc", "residual_sac_mpc", "sac"}) {
+    EXPECT_THAT(index, HasSubstr(std::string("\"file\": \"") + method + ".csv\"")) << method;
+    const auto rows = Rows(ReadFile(histories / (std::string(method) + ".csv")));
+    ASSERT_GT(rows.size(), 2u) << method;
+    EXPECT_EQ(rows[0].back(), "thruster_12") << method;
+    // One row per 1 s control step of the first seed at the fill nearest 50 % (here 30 %), as
+    // long as its Monte Carlo row says the episode lasted.
+    const auto episodes = Rows(ReadFile(dir_ / "eval" / "episodes.csv"));
+    const std::vector<std::string>& header = episodes[0];
+    const std::size_t steps = std::find(header.begin(), header.end(), "time_to_dock_s") - header.begin();
+    for (std::size_t i = 1; i < episodes.size(); ++i) {
+      if (episodes[i][0] == method && episodes[i][1] == "0.3" && episodes[i][2] == "5000") {
+        EXPECT_EQ(rows.size() - 1, static_cast<std::size_t>(std::stod(episodes[i][steps]) + 0.5)) << method;
+      }
+    }
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      for (std::size_t c = rows[0].size() - 12; c < rows[0].size(); ++c) {
+        const double on = std::stod(rows[i][c]);
+        ASSERT_TRUE(on >= 0.0 && on <= 1.0 + 1e-12) << method << " row " << i << " " << rows[0][c];
+      }
+    }
+  }
+  EXPECT_THAT(ReadFile(dir_ / "eval" / "summary.json"), HasSubstr("\"keep_out_radius\""));
+}
+
+TEST_F(EvalCommand, PlanarLabMethodsFlyTheSameEpisodesAndThreadsDoNotChangeTheFiles) {
+  const std::string job = "eval --task planar_lab --methods mpc,sac_mpc --runs 4 --seed 6000 --quiet --models " +
+                          Models();
+  ASSERT_EQ(Run(job + " --threads 1 --out " + (dir_ / "one").string()), 0) << Stderr();
+  ASSERT_EQ(Run(job + " --threads 2 --out " + (dir_ / "two").string()), 0) << Stderr();
+  for (const char* file : {"episodes.csv", "summary.json", "table.md", "histories/index.json",
+                           "histories/mpc.csv", "histories/sac_mpc.csv"}) {
+    EXPECT_EQ(ReadFile(dir_ / "one" / file), ReadFile(dir_ / "two" / file)) << file;
+  }
+  const auto rows = Rows(ReadFile(dir_ / "one" / "episodes.csv"));
+  ASSERT_EQ(rows.size(), 1u + 2 * 4);
+  EXPECT_EQ(rows[0][1], "seed");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i][1], std::to_string(6000 + (i - 1) % 4)) << i;
+  }
+  const std::string table = ReadFile(dir_ / "one" / "table.md");
+  EXPECT_THAT(table, HasSubstr("| metric | MPC-only | SAC-MPC |"));
+  EXPECT_THAT(table, HasSubstr("| re-stabilise after push 4 (s; recovered) |"));
+  // The planar episodes are the ones `stabilize` flies for the same seeds.
+  ASSERT_EQ(Run("stabilize --episodes 4 --seed 6000 --out " + (dir_ / "stabilize").string()), 0) << Stderr();
+  const auto stabilize = Rows(ReadFile(dir_ / "stabilize" / "episodes.csv"));
+  for (std::size_t i = 1; i <= 4; ++i) {
+    for (std::size_t c = 0; c + 1 < stabilize[0].size(); ++c) {  // all but the wall time
+      EXPECT_EQ(rows[i][c + 1], stabilize[i][c]) << stabilize[0][c];
+    }
+  }
+  const auto history = Rows(ReadFile(dir_ / "one" / "histories" / "mpc.csv"));
+  EXPECT_EQ(history[0].back(), "thruster_8");
+  EXPECT_EQ(history.size(), 1u + 1000);  // 100 s at 0.1 s
+}
+
+#if defined(SLOSHDOCK_TEST_MPIRUN)
+// `mpirun -np K sloshdock eval` writes the files of a single process, for K = 1 and 2.
+TEST_F(EvalCommand, MpiRanksWriteTheFilesOfOneProcess) {
+  const std::string mpirun = std::string(SLOSHDOCK_TEST_MPIRUN) + " --oversubscribe" +
+                             (::geteuid() == 0 ? " --allow-run-as-root" : "");
+  for (const std::string task : {"docking", "planar_lab"}) {
+    const std::string job = task == "docking"
+                                ? "eval --methods mpc,residual_sac_mpc,sac --runs 4 --fill 0.3,0.8 --seed 5000"
+                                : "eval --task planar_lab --methods mpc,sac_mpc --runs 5 --seed 6000";
+    const std::string args = job + " --quiet --threads 1 --models " + Models() + " --out ";
+    ASSERT_EQ(Run(args + (dir_ / (task + "_alone")).string()), 0) << Stderr();
+    for (const int ranks : {1, 2}) {
+      const fs::path out = dir_ / (task + "_np" + std::to_string(ranks));
+      const std::string command = mpirun + " -np " + std::to_string(ranks) + " " + SLOSHDOCK_CLI_PATH + " " +
+                                  args + out.string() + " > " + (dir_ / "stdout").string() + " 2> " +
+                                  (dir_ / "stderr").string();
+      ASSERT_EQ(std::system(command.c_str()), 0) << Stderr();
+      for (const auto& entry : fs::recursive_directory_iterator(dir_ / (task + "_alone"))) {
+        const fs::path relative = fs::relative(entry.path(), dir_ / (task + "_alone"));
+        if (entry.is_directory() || relative == "timing.json" || relative == "eval_state.txt") continue;
+        EXPECT_EQ(ReadFile(out / relative), ReadFile(entry.path())) << task << " -np " << ranks << " " << relative;
+      }
+      EXPECT_THAT(ReadFile(out / "timing.json"), HasSubstr("\"ranks\": " + std::to_string(ranks)));
+    }
+  }
+}
+#endif
 
 TEST_F(EvalCommand, AnInterruptedEvaluationResumesWithOnlyTheMissingEpisodes) {
   const std::string job = "eval --methods mpc,sac --runs 4 --fill 0.3,0.8 --seed 5000 --quiet --models " + Models();

@@ -1,0 +1,43 @@
+// The episode engine of `eval`: flies the work items of a Monte Carlo on worker threads and,
+// under mpirun, over the ranks of the job; keeps every finished item in a state file, so that an
+// interrupted run resumes with only the missing items; and hands rank 0 every record, by index,
+// so that the results depend neither on the thread count nor on the rank count.
+//
+// A record is one line of exact text (hex floats) made by the task's Fly function.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sloshdock::cli {
+
+struct MonteCarloJob {
+  std::string label = "eval";  // the progress lines' prefix
+  // The job's identity (one line): what is flown on which episodes. A state file of another
+  // job is not resumed.
+  std::string fingerprint;
+  int total = 0;           // work items 0 .. total - 1
+  int threads = 1;         // worker threads per process
+  std::string out_dir;     // holds the state file eval_state.txt
+  bool resume = false;     // continue from out_dir's state file
+  bool quiet = false;      // no progress on stderr
+  // The record of item `index` (one line, no newline). Called from worker threads.
+  std::function<std::string(int index)> fly;
+  // True for a line that is a record (the state file's check on --resume).
+  std::function<bool(const std::string& line)> is_record;
+};
+
+struct MonteCarloResult {
+  std::vector<std::string> records;  // by index, on the writer (rank 0); empty elsewhere
+  int resumed = 0;                   // items read back from the state file
+  int threads = 1;
+  int ranks = 1;
+  double wall_seconds = 0.0;         // of this run (not of the resumed part)
+};
+
+// Throws InputError before anything is flown or written when --resume finds no state file, a
+// state file of another job or a corrupt one, or when out_dir cannot be written.
+MonteCarloResult RunMonteCarlo(const MonteCarloJob& job);
+
+}  // namespace sloshdock::cli
