@@ -131,7 +131,9 @@ def training_figure(models, task, folder):
     ax_success.set(xscale="log", xlabel="environment steps", ylabel="validation success (%)",
                    ylim=(-5, 105), title="Training: validation success")
     ax_return.set(xscale="log", xlabel="environment steps", ylabel="validation return",
-                  yscale="symlog", title="Training: validation return")
+                  title="Training: validation return (symmetric log)")
+    # Returns span -1e5 .. +1e5: linear within +-100, decades beyond (no crowded ticks at 0).
+    ax_return.set_yscale("symlog", linthresh=100)
     for ax in (ax_success, ax_return):
         ax.grid(alpha=0.3)
     if drawn:
@@ -461,7 +463,7 @@ def git_revision(folder):
         return "unknown"
 
 
-TITLES = {"docking": "sloshdock: docking Monte Carlo", "planar_lab": "sloshdock: planar lab stabilisation"}
+TITLES = {"docking": "sloshdock report: docking", "planar_lab": "sloshdock report: planar lab stabilisation"}
 SCENARIO_VECTORS = ("target_port", "zone_min", "zone_max")
 SCENARIO_NUMBERS = ("keep_out_radius", "corridor_half_angle_deg")
 
@@ -550,9 +552,10 @@ def main(argv):
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{html.escape(TITLES[task])}</title>
 <style>
-body {{ font-family: sans-serif; margin: 2em auto; max-width: 1200px; color: #222; }}
+body {{ font-family: sans-serif; margin: 2em auto; max-width: 1400px; padding: 0 1em; color: #222; }}
 table {{ border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }}
 th, td {{ border: 1px solid #bbb; padding: 0.3em 0.6em; text-align: left; }}
+td {{ white-space: nowrap; }}
 th {{ background: #eee; }}
 figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }}
 figcaption {{ font-style: italic; }}

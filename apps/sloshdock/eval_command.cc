@@ -115,6 +115,17 @@ std::string ModelPath(const std::string& models_dir, const std::string& task, co
   return policy;
 }
 
+// The items of `groups` blocks of `size` (method-major) visited one of each block in turn, so
+// that the methods' very different episode costs mix (items of a method at a time would make
+// the progress rate of the cheap ones promise an ETA the hovering ones break).
+std::vector<int> Interleaved(int groups, int size) {
+  std::vector<int> order;
+  for (int i = 0; i < size; ++i) {
+    for (int g = 0; g < groups; ++g) order.push_back(g * size + i);
+  }
+  return order;
+}
+
 // One episode per method re-flown with its full time history, in parallel: histories/<method>.csv
 // and histories/index.json. `fly(m, &csv)` returns the record line of method m's episode, which
 // must equal the Monte Carlo's (`expected`, both without timings): the history is of that very
@@ -223,6 +234,7 @@ std::string RunDockingEvaluation(const EvalOptions& options) {
   mc.out_dir = options.out_dir;
   mc.resume = options.resume;
   mc.quiet = options.quiet;
+  mc.order = Interleaved(static_cast<int>(methods.size()), per_method);
   mc.fly = [&](int index) {
     int m = 0;
     double fill = 0.0;
@@ -435,6 +447,7 @@ std::string RunPlanarEvaluation(const EvalOptions& options) {
   mc.out_dir = options.out_dir;
   mc.resume = options.resume;
   mc.quiet = options.quiet;
+  mc.order = Interleaved(static_cast<int>(methods.size()), per_method);
   mc.fly = [&](int index) {
     return SerializePlanarEpisodeRecord(
         flown[index / per_method].Fly(options.seed + static_cast<std::uint64_t>(index % per_method), nullptr));

@@ -108,6 +108,14 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
   std::vector<char> have(job.total, 0);
   MonteCarloResult result;
   result.ranks = group.size();
+  if (!job.order.empty()) {
+    std::vector<char> seen(job.total, 0);
+    SLOSHDOCK_ASSERT(static_cast<int>(job.order.size()) == job.total, "order is a permutation");
+    for (int index : job.order) {
+      SLOSHDOCK_ASSERT(index >= 0 && index < job.total && !seen[index], "order is a permutation");
+      seen[index] = 1;
+    }
+  }
 
   // The writer reads what an interrupted run flew and checks that it can write; an error there
   // stops every rank before the first episode.
@@ -120,7 +128,8 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
   });
   std::string missing_text;
   if (group.is_writer()) {
-    for (int index = 0; index < job.total; ++index) {
+    for (int k = 0; k < job.total; ++k) {
+      const int index = job.order.empty() ? k : job.order[k];
       if (!have[index]) missing_text += std::to_string(index) + " ";
     }
   }

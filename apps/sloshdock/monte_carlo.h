@@ -22,6 +22,10 @@ struct MonteCarloJob {
   std::string out_dir;     // holds the state file eval_state.txt
   bool resume = false;     // continue from out_dir's state file
   bool quiet = false;      // no progress on stderr
+  // The order in which the items are flown (a permutation of 0 .. total - 1; empty: by index).
+  // Mixing costly and cheap items keeps the progress bar's rate and ETA honest; the results do
+  // not depend on it.
+  std::vector<int> order;
   // The record of item `index` (one line, no newline). Called from worker threads.
   std::function<std::string(int index)> fly;
   // True for a line that is a record (the state file's check on --resume).
