@@ -425,6 +425,13 @@ def history_figures(task, histories, folder):
     return made
 
 
+def cell_html(text):
+    """One table cell: escaped, "a +- b" with a plus-minus sign, and "30 %" and every bracket
+    (an interval, the paper's value) kept on one line."""
+    cell = html.escape(text.strip()).replace(" +- ", "\u00a0\u00b1\u00a0").replace(" %", "\u00a0%")
+    return re.sub(r"\(([^()]*)\)", r'<span class="nowrap">(\1)</span>', cell)
+
+
 def markdown_to_html(text):
     """Headings, paragraphs and pipe tables of table.md as HTML."""
     out, table = [], []
@@ -433,11 +440,11 @@ def markdown_to_html(text):
         if not table:
             return
         rows = [r for r in table if not set(r.replace("|", "").strip()) <= {"-"}]
-        cells = [[html.escape(c.strip()) for c in r.strip().strip("|").split("|")] for r in rows]
-        out.append("<table><thead><tr>" + "".join(f"<th>{c}</th>" for c in cells[0]) +
+        cells = [[cell_html(c) for c in r.strip().strip("|").split("|")] for r in rows]
+        out.append('<div class="table-wrap"><table><thead><tr>' + "".join(f"<th>{c}</th>" for c in cells[0]) +
                    "</tr></thead><tbody>" +
                    "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in cells[1:]) +
-                   "</tbody></table>")
+                   "</tbody></table></div>")
         table.clear()
 
     for line in text.splitlines():
@@ -537,7 +544,7 @@ def main(argv):
     summary = read_json(eval_dir / "summary.json")
     timing = read_json(eval_dir / "timing.json") if (eval_dir / "timing.json").exists() else {}
     try:
-        table = (eval_dir / "table.md").read_text()
+        table = (eval_dir / "table.md").read_text(encoding="utf-8")
     except OSError as error:
         fail(f"cannot read {eval_dir / 'table.md'}: {error}")
     if not isinstance(summary, dict) or not isinstance(summary.get("methods"), dict):
@@ -555,7 +562,7 @@ def main(argv):
 body {{ font-family: sans-serif; margin: 2em auto; max-width: 1400px; padding: 0 1em; color: #222; }}
 table {{ border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }}
 th, td {{ border: 1px solid #bbb; padding: 0.3em 0.6em; text-align: left; }}
-td {{ white-space: nowrap; }}
+.table-wrap {{ overflow-x: auto; }} .nowrap {{ white-space: nowrap; }}
 th {{ background: #eee; }}
 figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }}
 figcaption {{ font-style: italic; }}
@@ -570,7 +577,7 @@ figcaption {{ font-style: italic; }}
     tmp = out.with_name("." + out.name + ".tmp")
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
-        tmp.write_text(page)
+        tmp.write_text(page, encoding="utf-8")
         os.replace(tmp, out)
     except OSError as error:
         fail(f"cannot write {out}: {error}")
