@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <atomic>
 #include <cstdio>
 #include <mutex>
@@ -34,7 +35,31 @@ struct DockOptions {
   std::string out_dir = "out/dock";
   std::string policy_path;       // --controller policy
   std::string task_config_path;  // --controller policy: the task's settings
+  std::string method;            // "" or an eval method name: mpc or a shipped docking model
+  std::string models_dir;        // --method: "" = ShippedDataDirectory()/models
 };
+
+// --method NAME, as in an evaluation's episodes.csv: mpc is the MPC-only controller, any other
+// name the shipped model models/docking/NAME/policy.pt (or under --models).
+void ApplyMethod(bool controller_given, DockOptions* options) {
+  if (options->method.empty()) return;
+  if (controller_given || !options->policy_path.empty()) {
+    throw InputError("option '--method' replaces --controller and --policy: give one or the other");
+  }
+  if (options->method == "mpc") {
+    options->controller = "mpc";
+    return;
+  }
+  const std::string models =
+      options->models_dir.empty() ? ShippedDataDirectory() + "/models" : options->models_dir;
+  const std::string policy = models + "/docking/" + options->method + "/policy.pt";
+  if (!std::filesystem::exists(policy)) {
+    throw InputError("option '--method' = '" + options->method + "': no model file '" + policy +
+                     "' (allowed: mpc and the folders of " + models + "/docking/ holding a policy.pt)");
+  }
+  options->controller = "policy";
+  options->policy_path = policy;
+}
 
 void RunDock(const DockOptions& options) {
   const bool policy_mode = options.controller == "policy";
@@ -164,9 +189,17 @@ void RegisterDockCommand(CLI::App* app) {
   CLI::App* command = app->add_subcommand(
       "dock", "Closed-loop docking episodes on the coupled slosh simulator; writes episodes.csv, "
               "summary.json (means +- std per fill), table.md and, for single episodes, history.csv");
-  command->add_option("--controller", options->controller,
-                      "controller: mpc (the MPC-only baseline) or policy (a trained policy, --policy)")
-      ->capture_default_str();
+  CLI::Option* controller = command->add_option(
+      "--controller", options->controller,
+      "controller: mpc (the MPC-only baseline) or policy (a trained policy, --policy)");
+  controller->capture_default_str();
+  command->add_option("--method", options->method,
+                      "instead of --controller/--policy: an eval method name, mpc or a shipped "
+                      "docking model (ppo, sac, ppo_mpc, sac_mpc, residual_sac_mpc), to re-fly an "
+                      "episodes.csv row");
+  command->add_option("--models", options->models_dir,
+                      "--method: folder holding docking/<method>/policy.pt (default: the shipped "
+                      "models/, found relative to the program)");
   command->add_option("--policy", options->policy_path,
                       "--controller policy: a policy.pt trained on docking, docking_mpc or "
                       "docking_residual");
@@ -188,7 +221,11 @@ void RegisterDockCommand(CLI::App* app) {
   command->add_flag("--initial-state-from-config", options->initial_state_from_config,
                     "start every episode from the config's initial_state instead of a random one");
   command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
-  command->callback([options]() { RunDock(*options); });
+  command->callback([options, controller]() {
+    DockOptions resolved = *options;
+    ApplyMethod(controller->count() > 0, &resolved);
+    RunDock(resolved);
+  });
 }
 
 }  // namespace sloshdock::cli

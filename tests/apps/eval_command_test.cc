@@ -84,9 +84,8 @@ TEST_F(EvalCommand, DockReplaysAnEvaluationRowBySeed) {
   for (const std::size_t pick : {std::size_t{2}, std::size_t{7}, std::size_t{12}}) {
     const std::vector<std::string>& row = rows[pick];
     const std::string method = row[0];
-    const std::string controller =
-        method == "mpc" ? "--controller mpc"
-                        : "--controller policy --policy " + Models() + "/docking/" + method + "/policy.pt";
+    // By the method's name, as the row gives it (and the models folder of the evaluation).
+    const std::string controller = "--method " + method + " --models " + Models();
     const fs::path out = dir_ / ("replay_" + std::to_string(pick));
     ASSERT_EQ(Run("dock " + controller + " --fill " + row[1] + " --seed " + row[2] + " --out " +
                   out.string()), 0) << Stderr();
