@@ -91,6 +91,7 @@ void MpcPlanner::Load(StateReader* in) {
     in->Fail("plan length differs from mpc.horizon");
   }
   LoadSolution(in, &last_solution_);
+  accepted_in_sync_ = false;
   stats_ = in->Value<MpcPlannerStats>("planner counters");
   last_plan_time_ = in->Value<double>("last plan time");
 }
@@ -122,7 +123,8 @@ QpResult MpcPlanner::SolveQp(bool warm) {
       if (result.status == QpStatus::kInvalidInput) return result;
       solver_ready_ = true;
     } else {
-      riccati_.UpdateProblem(qp_);
+      // The planner's own problems: the settings were checked once and Plan() checks the state.
+      riccati_.UpdateProblem(qp_, false);
     }
     if (warm) riccati_.WarmStart(warm_start_);
     result = riccati_.Solve();
@@ -131,7 +133,7 @@ QpResult MpcPlanner::SolveQp(bool warm) {
       ++stats_.cold_retries;
       stats_.total_iterations += result.iterations;
       stats_.total_solve_time_s += result.solve_time_s;
-      riccati_.UpdateProblem(qp_);
+      riccati_.UpdateProblem(qp_, false);
       result = riccati_.Solve();
     }
     last_solution_ = riccati_.solution();
@@ -166,11 +168,22 @@ void MpcPlanner::StoreSolution(double t, const DockingQpSolution& solution) {
 
 const QpResult& MpcPlanner::Plan(double t, const Vector6& s) {
   ++stats_.plans;
+  if (!s.allFinite() || !std::isfinite(t)) {
+    // What the solver's validation would say of the problem built from it.
+    ++stats_.failures;
+    plan_.result = QpResult();
+    plan_.result.status = QpStatus::kInvalidInput;
+    plan_.result.message = "x0 is not finite";
+    return plan_.result;
+  }
   const bool first = !plan_.valid;
   // Warm start from the previous solution shifted to the new stage times.
   const int shift = first ? 0
                           : static_cast<int>(std::lround((t - plan_.start_time) / spec_.stage_dt));
-  accepted_ = last_solution_;  // copies into existing storage: no allocation after the first plan
+  // After every Plan() accepted_ equals last_solution_ (copied into existing storage: no
+  // allocation after the first plan); only a fresh or re-loaded planner needs the copy.
+  if (!accepted_in_sync_) accepted_ = last_solution_;
+  accepted_in_sync_ = true;
   if (!first) {
     warm_start_ = accepted_;
     for (int k = 0; k < shift; ++k) ShiftSolution(warm_start_, &warm_start_);

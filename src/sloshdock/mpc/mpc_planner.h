@@ -77,6 +77,7 @@ class MpcPlanner {
   MpcPlan plan_;
   DockingQpSolution last_solution_;
   DockingQpSolution accepted_;  // the last accepted solution during Plan() (scratch)
+  bool accepted_in_sync_ = false;  // accepted_ == last_solution_ (true after every Plan())
   MpcPlannerStats stats_;
   double last_plan_time_ = -1e300;
   std::vector<Eigen::Vector3d> positions_;

@@ -250,8 +250,6 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
   atb_up_.assign(N, VecU::Zero());
   alb_lo_.assign(N, VecU::Zero());
   alb_up_.assign(N, VecU::Zero());
-  alo_.assign(m, Side());
-  aup_.assign(m, Side());
   Lp_.assign(N + 1, MatXX::Zero());
   Lu_.assign(N, MatUU::Identity());
   Lk_.assign(N, MatUX::Zero());
@@ -273,7 +271,7 @@ QpResult RiccatiIpmSolver<NX, NU>::Setup(const OcpQp<NX, NU>& problem, const Ipm
 }
 
 template <int NX, int NU>
-bool RiccatiIpmSolver<NX, NU>::CheckStructure(const OcpQp<NX, NU>& problem) {
+bool RiccatiIpmSolver<NX, NU>::CheckStructure(const OcpQp<NX, NU>& problem, bool validate) {
   if (!ready_) return false;
   if (problem.horizon != N_ || static_cast<int>(problem.C.size()) != N_ + 1) {
     invalid_ = "horizon " + std::to_string(problem.horizon) + " differs from Setup() (" + std::to_string(N_) + ")";
@@ -286,18 +284,20 @@ bool RiccatiIpmSolver<NX, NU>::CheckStructure(const OcpQp<NX, NU>& problem) {
       return false;
     }
   }
-  const std::string message = ValidateOcpQp(problem);
-  if (!message.empty()) {
-    invalid_ = message;
-    return false;
+  if (validate) {
+    const std::string message = ValidateOcpQp(problem);
+    if (!message.empty()) {
+      invalid_ = message;
+      return false;
+    }
   }
   invalid_.clear();
   return true;
 }
 
 template <int NX, int NU>
-void RiccatiIpmSolver<NX, NU>::UpdateProblem(const OcpQp<NX, NU>& problem) {
-  if (!CheckStructure(problem)) return;
+void RiccatiIpmSolver<NX, NU>::UpdateProblem(const OcpQp<NX, NU>& problem, bool validate) {
+  if (!CheckStructure(problem, validate)) return;
   CopyMatrices(problem);
   CopyVectors(problem);
   ComputeScales();
@@ -841,8 +841,8 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
       const int i = active_[a];
       const Row& row = rows_[i];
       double G = 0.0;
-      if (row.has_lower) G += side_gradient(row, lo_[i], alo_[i], &wlo_[i]);
-      if (row.has_upper) G -= side_gradient(row, up_[i], aup_[i], &wup_[i]);
+      if (row.has_lower) G += side_gradient(row, lo_[i], AffineDirection(wlo_[i]), &wlo_[i]);
+      if (row.has_upper) G -= side_gradient(row, up_[i], AffineDirection(wup_[i]), &wup_[i]);
       if (G == 0.0) continue;
       if (k >= 1) qt += G * row.c;
       if (k < N && row.has_d) rt += G * row.d;
@@ -919,8 +919,8 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
       const Row& row = rows_[i];
       double delta = k >= 1 ? row.c.dot(dx_[k]) : 0.0;
       if (k < N && row.has_d) delta += row.d.dot(du_[k]);
-      if (row.has_lower) recover(row, lo_[i], alo_[i], delta, &wlo_[i]);
-      if (row.has_upper) recover(row, up_[i], aup_[i], -delta, &wup_[i]);
+      if (row.has_lower) recover(row, lo_[i], AffineDirection(wlo_[i]), delta, &wlo_[i]);
+      if (row.has_upper) recover(row, up_[i], AffineDirection(wup_[i]), -delta, &wup_[i]);
     }
     if (k < N) {
       for (int i = 0; i < NU; ++i) {
@@ -949,10 +949,6 @@ void RiccatiIpmSolver<NX, NU>::SolveNewton(StepKind kind, double sigma_mu) {
       atb_up_[k] = dtb_up_[k];
       alb_lo_[k] = dlb_lo_[k];
       alb_up_[k] = dlb_up_[k];
-    }
-    for (const int i : active_) {
-      alo_[i] = Side{wlo_[i].dt, wlo_[i].dlam, wlo_[i].ds, wlo_[i].dnu};
-      aup_[i] = Side{wup_[i].dt, wup_[i].dlam, wup_[i].ds, wup_[i].dnu};
     }
   }
 }

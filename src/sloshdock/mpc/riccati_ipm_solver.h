@@ -92,7 +92,10 @@ class RiccatiIpmSolver {
   // Copies all problem data (LTV relinearisation). Horizon and row counts must be those of
   // Setup(); otherwise, or with data that ValidateOcpQp rejects, the next Solve() returns
   // kInvalidInput with the message. No heap allocation (unless the data is invalid).
-  void UpdateProblem(const OcpQp<NX, NU>& problem);
+  // `validate` = false skips ValidateOcpQp (not the structure checks): for a caller that builds
+  // every problem itself from checked settings and a finite state (the MPC planner re-plans
+  // thousands of times per episode); non-finite data then ends the solve as a breakdown.
+  void UpdateProblem(const OcpQp<NX, NU>& problem, bool validate = true);
 
   // Copies only x0, b, q, r, the input bounds and the row bounds lower/upper (same checks as
   // UpdateProblem). No heap allocation (unless the data is invalid).
@@ -142,7 +145,9 @@ class RiccatiIpmSolver {
     double dt = 0.0, dlam = 0.0, ds = 0.0, dnu = 0.0;
   };
 
-  bool CheckStructure(const OcpQp<NX, NU>& problem);
+  // A row side's direction (dt, dlam, ds, dnu) in the fields (t, lam, s, nu).
+  static Side AffineDirection(const SideWork& w) { return Side{w.dt, w.dlam, w.ds, w.dnu}; }
+  bool CheckStructure(const OcpQp<NX, NU>& problem, bool validate = true);
   void CopyMatrices(const OcpQp<NX, NU>& problem);
   void CopyVectors(const OcpQp<NX, NU>& problem);
   void ComputeScales();
@@ -207,7 +212,8 @@ class RiccatiIpmSolver {
   std::vector<VecU> du_;
   std::vector<VecU> dtb_lo_, dtb_up_, dlb_lo_, dlb_up_;
   std::vector<VecU> atb_lo_, atb_up_, alb_lo_, alb_up_;
-  std::vector<Side> alo_, aup_;  // (dt, dlam, ds, dnu) of the affine step, stored as (t, lam, s, nu)
+  // The rows' affine directions are not copied: the corrector reads them from the rows'
+  // SideWork (dt, dlam, ds, dnu) before it overwrites them, row by row.
 
   // Square-root Riccati factorisation and the vectors of the current solve.
   std::vector<MatXX> Lp_;  // P_k = Lp_k Lp_k', k = 1..N
