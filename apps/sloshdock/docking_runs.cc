@@ -6,12 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "csv_row.h"
+#include "policy_pool.h"
 #include "policy_task_config.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/rng.h"
@@ -85,27 +85,7 @@ struct DockingMethod::Impl {
   std::string policy_path;
 #if defined(SLOSHDOCK_HAVE_RL)
   tasks::DockingTaskSpec task;
-  // Loaded copies of the policy, one per episode in flight: an episode borrows one (loading
-  // it when none is free) and gives it back, so the file is read once per thread, not per
-  // episode.
-  std::mutex pool_mutex;
-  std::vector<std::unique_ptr<rl::Policy>> pool;
-
-  std::unique_ptr<rl::Policy> BorrowPolicy() {
-    {
-      std::lock_guard<std::mutex> lock(pool_mutex);
-      if (!pool.empty()) {
-        std::unique_ptr<rl::Policy> policy = std::move(pool.back());
-        pool.pop_back();
-        return policy;
-      }
-    }
-    return std::make_unique<rl::Policy>(rl::Policy::Load(policy_path));
-  }
-  void ReturnPolicy(std::unique_ptr<rl::Policy> policy) {
-    std::lock_guard<std::mutex> lock(pool_mutex);
-    pool.push_back(std::move(policy));
-  }
+  std::unique_ptr<PolicyPool> policies;  // copies of the policy for the episodes in flight
 #endif
 };
 
@@ -162,6 +142,7 @@ DockingMethod DockingMethod::Policy(const std::string& policy_path,
   auto impl = std::make_unique<Impl>();
   impl->policy = true;
   impl->policy_path = policy_path;
+  impl->policies = std::make_unique<PolicyPool>(policy_path);
   impl->task = spec;
   return DockingMethod(std::move(impl));
 #else
@@ -201,7 +182,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
 #if defined(SLOSHDOCK_HAVE_RL)
   if (impl_->policy) {
     const auto wall_start = std::chrono::steady_clock::now();
-    std::unique_ptr<rl::Policy> borrowed = impl_->BorrowPolicy();
+    std::unique_ptr<rl::Policy> borrowed = impl_->policies->Borrow();
     const rl::Policy& policy = *borrowed;
     tasks::DockingTaskSpec spec = impl_->task;
     spec.fill = fill;
@@ -227,7 +208,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
     if (history != nullptr) *history = writer.csv();
     record.result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    impl_->ReturnPolicy(std::move(borrowed));
+    impl_->policies->Return(std::move(borrowed));
     return record;
   }
 #endif

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <mutex>
 #include <sstream>
 
 #include "csv_row.h"
+#include "policy_pool.h"
 #include "policy_task_config.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
@@ -37,27 +37,7 @@ struct PlanarMethod::Impl {
   bool with_mpc = true;
   tasks::PlanarLabTaskSpec spec;
   std::unique_ptr<tasks::PlanarLabTask> prototype;
-  // Loaded copies of the policy, one per episode in flight (see DockingMethod).
-  std::mutex pool_mutex;
-  std::vector<std::unique_ptr<rl::Policy>> pool;
-
-  std::unique_ptr<rl::Policy> BorrowPolicy() {
-    if (policy_path.empty()) return nullptr;
-    {
-      std::lock_guard<std::mutex> lock(pool_mutex);
-      if (!pool.empty()) {
-        std::unique_ptr<rl::Policy> policy = std::move(pool.back());
-        pool.pop_back();
-        return policy;
-      }
-    }
-    return std::make_unique<rl::Policy>(rl::Policy::Load(policy_path));
-  }
-  void ReturnPolicy(std::unique_ptr<rl::Policy> policy) {
-    if (policy == nullptr) return;
-    std::lock_guard<std::mutex> lock(pool_mutex);
-    pool.push_back(std::move(policy));
-  }
+  std::unique_ptr<PolicyPool> policies = std::make_unique<PolicyPool>();  // empty: the MPC
 };
 
 PlanarMethod::PlanarMethod(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -98,6 +78,7 @@ PlanarMethod PlanarMethod::Policy(const std::string& policy_path, const std::str
   }
   auto impl = std::make_unique<Impl>();
   impl->policy_path = policy_path;
+  impl->policies = std::make_unique<PolicyPool>(policy_path);
   impl->algorithm = policy.algorithm();
   impl->with_mpc = task == "planar_lab_mpc";
   impl->task_config = PolicyTaskConfigPath(task_config_path, policy_path);
@@ -124,7 +105,7 @@ std::string PlanarMethod::ResolvedConfigYaml() const {
 
 PlanarEpisodeRecord PlanarMethod::Fly(std::uint64_t seed, std::string* history) const {
   const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<rl::Policy> policy = impl_->BorrowPolicy();
+  std::unique_ptr<rl::Policy> policy = impl_->policies->Borrow();
   tasks::PlanarLabTask task = *impl_->prototype;
   Eigen::VectorXd observation(task.observation_space().dim());
   Eigen::VectorXd info(task.info_names().size());
@@ -194,7 +175,7 @@ PlanarEpisodeRecord PlanarMethod::Fly(std::uint64_t seed, std::string* history) 
   }
   r.mean_position_error /= r.steps;
   r.mean_rotation_error /= r.steps;
-  impl_->ReturnPolicy(std::move(policy));
+  impl_->policies->Return(std::move(policy));
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
