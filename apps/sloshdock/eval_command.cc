@@ -126,6 +126,29 @@ std::vector<int> Interleaved(int groups, int size) {
   return order;
 }
 
+// The Monte Carlo job of `methods` (flown by `flown`, runs each, method-major): its identity is
+// `episodes` (the task, runs, seed and fills) plus every method's resolved settings and model
+// bytes, so that --resume refuses a state file of another job; the items are interleaved.
+template <typename Method>
+MonteCarloJob EvaluationJob(const EvalOptions& options, const std::string& episodes,
+                            const std::vector<const MethodInfo*>& methods, const std::vector<Method>& flown,
+                            int threads) {
+  MonteCarloJob mc;
+  mc.fingerprint = episodes;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const std::string model =
+        flown[m].is_policy() ? ReadTextFile(flown[m].source(), "model file") : std::string();
+    mc.fingerprint += fmt::format(" | {} {} {}", methods[m]->name, Fnv1a(flown[m].ResolvedConfigYaml()), Fnv1a(model));
+  }
+  mc.total = static_cast<int>(methods.size()) * options.runs;
+  mc.threads = threads;
+  mc.out_dir = options.out_dir;
+  mc.resume = options.resume;
+  mc.quiet = options.quiet;
+  mc.order = Interleaved(static_cast<int>(methods.size()), options.runs);
+  return mc;
+}
+
 // One episode per method re-flown with its full time history, in parallel: histories/<method>.csv
 // and histories/index.json. `fly(m, &csv)` returns the record line of method m's episode, which
 // must equal the Monte Carlo's (`expected`, both without timings): the history is of that very
@@ -198,14 +221,8 @@ std::string RunDockingEvaluation(const EvalOptions& options) {
       flown.push_back(DockingMethod::Policy(ModelPath(models_dir, "docking", m->name), ""));
     }
   }
-  // The job's identity: what it flies (settings and model bytes) and on which episodes.
-  std::string job = fmt::format("task {} runs {} seed {} fills", options.task, options.runs, options.seed);
-  for (double fill : fills) job += fmt::format(" {:a}", fill);
-  for (std::size_t m = 0; m < methods.size(); ++m) {
-    const std::string model =
-        flown[m].is_policy() ? ReadTextFile(flown[m].source(), "model file") : std::string();
-    job += fmt::format(" | {} {} {}", methods[m]->name, Fnv1a(flown[m].ResolvedConfigYaml()), Fnv1a(model));
-  }
+  std::string episodes = fmt::format("task {} runs {} seed {} fills", options.task, options.runs, options.seed);
+  for (double fill : fills) episodes += fmt::format(" {:a}", fill);
 
   // Work items in table order (method-major, then fill, then seed); results by index, so the
   // files do not depend on the thread or rank count.
@@ -227,14 +244,7 @@ std::string RunDockingEvaluation(const EvalOptions& options) {
                  all_thread_safe ? options.threads : 1, all_thread_safe && options.threads > 1 ? "s" : "",
                  group.size() > 1 ? fmt::format(" x {} ranks", group.size()).c_str() : "");
   }
-  MonteCarloJob mc;
-  mc.fingerprint = job;
-  mc.total = total;
-  mc.threads = all_thread_safe ? options.threads : 1;
-  mc.out_dir = options.out_dir;
-  mc.resume = options.resume;
-  mc.quiet = options.quiet;
-  mc.order = Interleaved(static_cast<int>(methods.size()), per_method);
+  MonteCarloJob mc = EvaluationJob(options, episodes, methods, flown, all_thread_safe ? options.threads : 1);
   mc.fly = [&](int index) {
     int m = 0;
     double fill = 0.0;
@@ -424,12 +434,6 @@ std::string RunPlanarEvaluation(const EvalOptions& options) {
       flown.push_back(PlanarMethod::Policy(ModelPath(models_dir, "planar_lab", m->name), ""));
     }
   }
-  std::string job = fmt::format("task {} runs {} seed {}", options.task, options.runs, options.seed);
-  for (std::size_t m = 0; m < methods.size(); ++m) {
-    const std::string model =
-        flown[m].is_policy() ? ReadTextFile(flown[m].source(), "model file") : std::string();
-    job += fmt::format(" | {} {} {}", methods[m]->name, Fnv1a(flown[m].ResolvedConfigYaml()), Fnv1a(model));
-  }
   const int per_method = options.runs;
   const int total = static_cast<int>(methods.size()) * per_method;
   ProcessGroup& group = ProcessGroup::Get();
@@ -440,14 +444,9 @@ std::string RunPlanarEvaluation(const EvalOptions& options) {
                  options.threads > 1 ? "s" : "",
                  group.size() > 1 ? fmt::format(" x {} ranks", group.size()).c_str() : "");
   }
-  MonteCarloJob mc;
-  mc.fingerprint = job;
-  mc.total = total;
-  mc.threads = options.threads;
-  mc.out_dir = options.out_dir;
-  mc.resume = options.resume;
-  mc.quiet = options.quiet;
-  mc.order = Interleaved(static_cast<int>(methods.size()), per_method);
+  MonteCarloJob mc = EvaluationJob(
+      options, fmt::format("task {} runs {} seed {}", options.task, options.runs, options.seed), methods, flown,
+      options.threads);
   mc.fly = [&](int index) {
     return SerializePlanarEpisodeRecord(
         flown[index / per_method].Fly(options.seed + static_cast<std::uint64_t>(index % per_method), nullptr));
