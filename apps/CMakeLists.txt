@@ -10,7 +10,7 @@ endif()
 sloshdock_embed_text(${CMAKE_CURRENT_BINARY_DIR}/default_mpc_docking_yaml.cc
   kDefaultMpcDockingYaml ${PROJECT_SOURCE_DIR}/configs/mpc_docking.yaml)
 add_executable(sloshdock ${sloshdock_cli_sources} ${CMAKE_CURRENT_BINARY_DIR}/default_mpc_docking_yaml.cc)
-target_link_libraries(sloshdock PRIVATE sloshdock::tasks CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(sloshdock PRIVATE sloshdock::tasks sloshdock::cfd CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt)
 if(TARGET sloshdock::rl)
   # Links torch through the rl library; no torch headers are included in apps/.

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures and the self-contained HTML report of a `sloshdock eval` folder (issue 10).
 
-    /usr/bin/python3 tools/eval_report.py EVAL_DIR MODELS_DIR OUT.html
+    /usr/bin/python3 tools/eval_report.py EVAL_DIR MODELS_DIR OUT.html [--cfd-snapshots DIR]
 
 EVAL_DIR holds eval's summary.json, table.md and timing.json, and (newer folders) histories/:
 index.json and one time-history CSV per method; MODELS_DIR the shipped models (their
@@ -19,6 +19,10 @@ progress.csv give the training curves). Writes into EVAL_DIR/figures/ (PNG and S
                           thruster raster (the paper's Figs. 6-7);
 and OUT.html: the tables of table.md, the figures inlined as PNG data, and the run's metadata
 (git revision, machine, wall time, seeds). Without histories/ the history figures are left out.
+The section "Liquid in the tank (OpenFOAM replay)" shows the snapshot PNGs of DIR (default
+<repo>/results/cfd/snapshots) when DIR/index.json exists:
+  {"snapshots": [{"file": "mpc_fill50.png", "caption": "..."}, ...], "command": "..."}
+(files relative to DIR; made with tools/cfd_figures.py snapshots); no index.json, no section.
 Exit status 2 with one line on bad input.
 """
 import base64
@@ -521,6 +525,65 @@ def figure_html(caption, paths):
             f"<figcaption>{html.escape(caption)}</figcaption></figure>")
 
 
+CFD_HEADING = "Liquid in the tank (OpenFOAM replay)"
+# The snapshots shown when --cfd-snapshots is not given: <repo root>/results/cfd/snapshots.
+DEFAULT_CFD_SNAPSHOTS = Path(os.path.abspath(__file__)).parent.parent / "results" / "cfd" / "snapshots"
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def cfd_snapshots_html(folder):
+    """The OpenFOAM snapshot section from folder/index.json; "" when there is no index.json (or
+    it lists no snapshot)."""
+    index_path = folder / "index.json"
+    if not index_path.is_file():
+        return ""
+    index = read_json(index_path)
+    snapshots = index.get("snapshots") if isinstance(index, dict) else None
+    if not isinstance(snapshots, list):
+        fail(f"{index_path} has no list of snapshots")
+    command = index.get("command")
+    if command is not None and not isinstance(command, str):
+        fail(f"{index_path}: command is not a string")
+    made = []
+    for entry in snapshots:
+        if not isinstance(entry, dict) or not isinstance(entry.get("file"), str) or not entry["file"]:
+            fail(f"{index_path}: a snapshot without a file name: {json.dumps(entry)}")
+        caption = entry.get("caption", "")
+        if not isinstance(caption, str):
+            fail(f"{index_path}: the caption of {entry['file']} is not a string")
+        png = folder / entry["file"]
+        if not png.is_file():
+            fail(f"{index_path} names {entry['file']}, which is missing")
+        try:
+            signature = png.read_bytes()[:len(PNG_SIGNATURE)]
+        except OSError as error:
+            fail(f"{index_path} names {entry['file']}, which cannot be read: {error}")
+        if signature != PNG_SIGNATURE:
+            fail(f"{index_path} names {entry['file']}, which is not a PNG file")
+        made.append(figure_html(caption or entry["file"], {"png": png}))
+    if not made:
+        return ""
+    made.append(f"<p>Made with <code>{html.escape(command)}</code></p>" if command else "")
+    return f"<h2>{html.escape(CFD_HEADING)}</h2>\n" + "\n".join(m for m in made if m)
+
+
+def parse_arguments(argv):
+    """EVAL_DIR, MODELS_DIR, OUT.html and the --cfd-snapshots folder (None when not given)."""
+    positional, cfd_snapshots, i = [], None, 0
+    while i < len(argv):
+        if argv[i] == "--cfd-snapshots" and i + 1 < len(argv):
+            cfd_snapshots, i = Path(argv[i + 1]), i + 2
+        elif argv[i].startswith("--cfd-snapshots="):
+            cfd_snapshots, i = Path(argv[i].split("=", 1)[1]), i + 1
+        elif argv[i].startswith("--"):
+            sys.exit(__doc__)
+        else:
+            positional, i = positional + [argv[i]], i + 1
+    if len(positional) != 3:
+        sys.exit(__doc__)
+    return Path(positional[0]), Path(positional[1]), Path(positional[2]), cfd_snapshots
+
+
 def run_metadata(summary, timing, models):
     """(name, value) rows of the run table; rows an older or planar summary lacks are left out."""
     meta = [("git revision", git_revision(models.parent)),
@@ -538,9 +601,7 @@ def run_metadata(summary, timing, models):
 
 
 def main(argv):
-    if len(argv) != 3:
-        sys.exit(__doc__)
-    eval_dir, models, out = Path(argv[0]), Path(argv[1]), Path(argv[2])
+    eval_dir, models, out, cfd_snapshots = parse_arguments(argv)
     summary = read_json(eval_dir / "summary.json")
     timing = read_json(eval_dir / "timing.json") if (eval_dir / "timing.json").exists() else {}
     try:
@@ -552,9 +613,13 @@ def main(argv):
     task = summary.get("task", "docking")
     if task not in TITLES:
         fail(f"{eval_dir / 'summary.json'}: task '{task}' is not one of {', '.join(TITLES)}")
+    # Checked before the figures are drawn: a bad snapshot index fails fast.
+    cfd = cfd_snapshots_html(cfd_snapshots if cfd_snapshots is not None else DEFAULT_CFD_SNAPSHOTS)
     sections = make_figures(task, summary, read_histories(eval_dir, task), eval_dir, models)
     figures = "\n".join(f"<h2>{html.escape(heading)}</h2>\n" + "\n".join(figure_html(*f) for f in made)
                          for heading, made in sections)
+    if cfd:
+        figures += "\n" + cfd
     meta = run_metadata(summary, timing, models)
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{html.escape(TITLES[task])}</title>

@@ -31,6 +31,11 @@ void RegisterReportCommand(CLI::App* app);
 // of every shipped docking method at a small size, then the report.
 void RegisterRunCommand(CLI::App* app);
 
+// `sloshdock cfd replay --run DIR --out DIR [--mesh coarse|fine] ...` and `sloshdock cfd
+// calibrate [--fills ...] [--out DIR]`: the pendulum slosh model against OpenFOAM's interFoam on
+// recorded trajectories, and its calibration (needs OpenFOAM at run time).
+void RegisterCfdCommand(CLI::App* app);
+
 // The RL commands exist only when the CLI is built with sloshdock::rl (SLOSHDOCK_HAVE_RL).
 #if defined(SLOSHDOCK_HAVE_RL)
 // `sloshdock train --task T --algo ppo|sac [--config FILE] [--steps N] [--seed S] [--threads T]

@@ -37,6 +37,7 @@ struct DockOptions {
   std::string task_config_path;  // --controller policy: the task's settings
   std::string method;            // "" or an eval method name: mpc or a shipped docking model
   std::string models_dir;        // --method: "" = ShippedDataDirectory()/models
+  std::string slosh_table;       // "" = the vehicle's own equivalent-pendulum table
 };
 
 // --method NAME, as in an evaluation's episodes.csv: mpc is the MPC-only controller, any other
@@ -88,13 +89,17 @@ void RunDock(const DockOptions& options) {
   // The MPC-only controller's settings, or the policy on its own task (in test mode, at each
   // fill) with the settings it was trained with: --task-config, else task_config.yaml beside the
   // policy, else the defaults.
-  const DockingMethod method =
+  DockingMethod method =
       policy_mode
           ? DockingMethod::Policy(options.policy_path, options.task_config_path)
           : DockingMethod::Mpc(LoadDockingSetup(options.config_path, std::nullopt),
                                options.config_path.empty() ? kBuiltInMpcDockingName
                                                            : options.config_path,
                                options.initial_state_from_config);
+  const std::string table_path = options.slosh_table.empty()
+                                     ? std::string()
+                                     : ResolveSloshTableOption("--slosh-table", options.slosh_table);
+  if (!table_path.empty()) method.SetSloshTable(table_path);
   const std::vector<double> fills = ParseFillList("--fill", options.fills, method.default_fill());
   CreateDirectories(options.out_dir);
 
@@ -141,6 +146,7 @@ void RunDock(const DockOptions& options) {
   summary["controller"] = options.controller;
   summary["config"] = options.config_path.empty() ? kBuiltInMpcDockingName : options.config_path;
   if (!options.policy_path.empty()) summary["policy"] = options.policy_path;
+  if (!table_path.empty()) summary["slosh_table"] = table_path;
   summary["episodes_per_fill"] = options.episodes;
   summary["first_seed"] = options.seed;
   std::string table =
@@ -209,6 +215,10 @@ void RegisterDockCommand(CLI::App* app) {
   command->add_option("--config", options->config_path,
                       "--controller mpc: YAML config (vehicle, scenario, mpc, attitude; default: "
                       "the built-in copy of configs/mpc_docking.yaml)");
+  command->add_option("--slosh-table", options->slosh_table,
+                      "equivalent-pendulum table CSV (fill_height,volume_fraction,freq_param,"
+                      "slosh_mass_fraction,pendulum_length_over_R[,damping_ratio]) for the vehicle "
+                      "instead of the config's (default: the built-in one)");
   command->add_option("--fill", options->fills,
                       "fill fraction(s) in (0, 1), comma-separated (default: the config's tank.fill)");
   command->add_option("--seed", options->seed,

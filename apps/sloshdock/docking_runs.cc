@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include "policy_task_config.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/rng.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 #include "sloshdock/mpc/mpc_docking_controller.h"
 #if defined(SLOSHDOCK_HAVE_RL)
 #include "sloshdock/rl/policy.h"
@@ -40,7 +42,8 @@ class HistoryWriter : public dynamics::DockingEpisodeObserver {
            "position_error,speed,attitude_error_deg,rate_deg_s,port_s_gap,lateral_misalignment,"
            "closing_speed,lateral_speed,violation";
     for (int k = 1; k <= 12; ++k) csv_ += ",thruster_" + std::to_string(k);
-    csv_ += "\n";
+    // The slosh pendulum's direction (unit, body), for `sloshdock cfd replay`'s initial liquid.
+    csv_ += ",pendulum_ux,pendulum_uy,pendulum_uz\n";
   }
   void OnStep(const dynamics::TankerState& s, const dynamics::TankerStepOutput& out,
               const dynamics::DockingErrors& e, const dynamics::DockingViolation& v) override {
@@ -56,6 +59,7 @@ class HistoryWriter : public dynamics::DockingEpisodeObserver {
     row.Add(e.port_s_gap).Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
     row.Add(v.Max());
     for (int k = 0; k < 12; ++k) row.Add(out.pwm.on_time(k) / control_step_);
+    row.AddAll(s.pendulum_direction_body);
   }
   const std::string& csv() const { return csv_; }
 
@@ -127,7 +131,7 @@ DockingMethod DockingMethod::Policy(const std::string& policy_path,
   const std::string config = PolicyTaskConfigPath(task_config_path, policy_path);
   if (!config.empty()) {
     const ConfigNode root = ConfigNode::LoadFile(config);
-    tasks::ReadDockingTaskSpec(root, &spec);
+    tasks::ReadDockingTaskSpec(root, &spec, std::filesystem::path(config).parent_path().string());
     root.RequireAllKeysUsed();
   }
   spec.mode = tasks::TaskMode::kTest;
@@ -174,6 +178,34 @@ std::string DockingMethod::ResolvedConfigYaml() const {
 
 std::string DockingMethod::source() const {
   return impl_->policy ? impl_->policy_path : impl_->config_name;
+}
+
+std::string DockingMethod::slosh_table() const {
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (impl_->policy) return impl_->task.tanker.slosh.table_path;
+#endif
+  return impl_->setup.tanker.slosh.table_path;
+}
+
+void DockingMethod::SetSloshTable(const std::string& path) {
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (impl_->policy) {
+    impl_->task.tanker.slosh.table_path = path;
+    return;
+  }
+#endif
+  impl_->setup.tanker.slosh.table_path = path;
+}
+
+std::string ResolveSloshTableOption(const std::string& option, const std::string& path) {
+  // Absolute, so that the resolved configs and the job fingerprint name one file.
+  const std::string absolute = std::filesystem::absolute(path).lexically_normal().string();
+  try {
+    dynamics::SpherePendulumTable::LoadFile(absolute);
+  } catch (const InputError& e) {
+    throw InputError("option '" + option + "' = '" + path + "': " + e.what());
+  }
+  return absolute;
 }
 
 DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::string* history) const {

@@ -47,6 +47,12 @@ class DockingMethod {
   std::string ResolvedConfigYaml() const;
   // The config or policy file the method was made from.
   std::string source() const;
+  // The equivalent-pendulum table file of the method's vehicle (tank.slosh_table), "" for the
+  // built-in table.
+  std::string slosh_table() const;
+  // Replaces the vehicle's table by the file `path` (absolute, already checked by
+  // ResolveSloshTableOption) for every episode flown afterwards; "" restores the built-in one.
+  void SetSloshTable(const std::string& path);
 
   // Flies the episode of `seed` at `fill`; with `history`, writes its per-step CSV. Safe to call
   // from several threads at once (each call builds its own vehicle, controller and policy).
@@ -57,6 +63,11 @@ class DockingMethod {
   explicit DockingMethod(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// The file given to option `option` ("--slosh-table") as an absolute path (a relative one is
+// taken from the current directory), after checking that it reads as an equivalent-pendulum
+// table (SpherePendulumTable::Parse). Throws InputError naming the option and the file.
+std::string ResolveSloshTableOption(const std::string& option, const std::string& path);
 
 // A comma-separated list of fill fractions in (0, 1) given to option `option` ("--fill");
 // `default_fill` alone when `text` is empty. Throws InputError naming the option and the item.

@@ -1,5 +1,7 @@
 #include "docking_setup.h"
 
+#include <filesystem>
+
 #include "data_paths.h"
 
 namespace sloshdock::cli {
@@ -10,7 +12,10 @@ DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fil
   DockingSetup setup;
   std::string vehicle = "tanker";
   root.ReadChoice("vehicle", {"tanker"}, &vehicle);
-  dynamics::ReadTankerSpec(root, &setup.tanker);
+  // A relative tank.slosh_table is taken from the config file's folder.
+  const std::string folder =
+      path.empty() ? std::string() : std::filesystem::path(path).parent_path().string();
+  dynamics::ReadTankerSpec(root, &setup.tanker, folder);
   if (fill) setup.tanker.slosh.fill = *fill;
   dynamics::ReadDockingScenarioSpec(root, &setup.scenario);
   mpc::ReadMpcSpec(root, &setup.mpc);

@@ -22,7 +22,8 @@ struct DockingSetup {
 };
 
 // Reads `path` ("" = the built-in copy of configs/mpc_docking.yaml, data_paths.h); `fill`
-// overrides tank.fill when given. Unknown keys are rejected.
+// overrides tank.fill when given. A relative tank.slosh_table is taken from the file's folder.
+// Unknown keys are rejected.
 DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fill);
 
 // The resolved config (every field) as YAML.

@@ -4,6 +4,7 @@
 // MPC-only controller and the shipped policies of models/<task>/<method>/. Outputs
 // episodes.csv (one row per method and episode), summary.json, table.md, timing.json and
 // histories/ (one episode per method, its full time history, for the report's figures).
+// Docking only: --slosh-table FILE gives every method's vehicle that equivalent-pendulum table.
 // The episodes run on worker threads and, under mpirun, over the ranks (monte_carlo.h).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -193,7 +194,14 @@ void WriteHistories(const std::string& out_dir, const std::vector<HistoryEpisode
 
 namespace {
 
-std::string RunDockingEvaluation(const EvalOptions& options) {
+// The options of the `eval` command: those of RunEvaluation plus the docking-only vehicle
+// override --slosh-table ("" = every method's own table, the built-in one by default).
+struct EvalCommandOptions {
+  EvalOptions eval;
+  std::string slosh_table;
+};
+
+std::string RunDockingEvaluation(const EvalOptions& options, const std::string& slosh_table) {
   const std::vector<const MethodInfo*> methods =
       ParseMethods(options.methods.empty() ? kDefaultDockingMethods : options.methods, kDockingMethods,
                    options.task);
@@ -213,6 +221,8 @@ std::string RunDockingEvaluation(const EvalOptions& options) {
   const std::string models_dir =
       options.models_dir.empty() ? ShippedDataDirectory() + "/models" : options.models_dir;
   const DockingSetup mpc_setup = LoadDockingSetup("", std::nullopt);
+  const std::string table_path =
+      slosh_table.empty() ? std::string() : ResolveSloshTableOption("--slosh-table", slosh_table);
   std::vector<DockingMethod> flown;
   for (const MethodInfo* m : methods) {
     if (std::string(m->name) == "mpc") {
@@ -220,9 +230,18 @@ std::string RunDockingEvaluation(const EvalOptions& options) {
     } else {
       flown.push_back(DockingMethod::Policy(ModelPath(models_dir, "docking", m->name), ""));
     }
+    if (!table_path.empty()) flown.back().SetSloshTable(table_path);
   }
   std::string episodes = fmt::format("task {} runs {} seed {} fills", options.task, options.runs, options.seed);
   for (double fill : fills) episodes += fmt::format(" {:a}", fill);
+  // A method's table file by path and content, so that --resume cannot mix models (nothing is
+  // added for the built-in table: the fingerprints of earlier runs stay valid).
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const std::string table = flown[m].slosh_table();
+    if (table.empty()) continue;
+    episodes += fmt::format(" | {} slosh_table {} {}", methods[m]->name, table,
+                            Fnv1a(ReadTextFile(table, "slosh table")));
+  }
 
   // Work items in table order (method-major, then fill, then seed); results by index, so the
   // files do not depend on the thread or rank count.
@@ -321,6 +340,9 @@ std::string RunDockingEvaluation(const EvalOptions& options) {
                          {"zone_max", {scenario.zone_max.x(), scenario.zone_max.y(), scenario.zone_max.z()}},
                          {"keep_out_radius", scenario.keep_out_radius},
                          {"corridor_half_angle_deg", scenario.corridor_half_angle_deg}};
+  // The vehicle's slosh table, only when --slosh-table replaced the built-in one (so that the
+  // summaries of runs without it stay as they were).
+  if (!table_path.empty()) summary["scenario"]["slosh_table"] = table_path;
   nlohmann::json timing;
   timing["wall_seconds"] = wall_seconds;
   timing["threads"] = threads;
@@ -333,6 +355,7 @@ std::string RunDockingEvaluation(const EvalOptions& options) {
   for (std::size_t m = 0; m < methods.size(); ++m) {
     nlohmann::json entry;
     entry["source"] = flown[m].source();
+    if (!flown[m].slosh_table().empty()) entry["slosh_table"] = flown[m].slosh_table();
     entry["all_fills"] = overall[m].ToJson(false);
     for (std::size_t f = 0; f < fills.size(); ++f) {
       const DockingAggregate& a = by_fill[m][f];
@@ -415,12 +438,16 @@ std::string RunDockingEvaluation(const EvalOptions& options) {
 }
 
 #if defined(SLOSHDOCK_HAVE_RL)
-std::string RunPlanarEvaluation(const EvalOptions& options) {
+std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& slosh_table) {
   const std::vector<const MethodInfo*> methods =
       ParseMethods(options.methods.empty() ? kDefaultPlanarMethods : options.methods, kPlanarMethods,
                    options.task);
   if (!options.fills.empty()) {
     throw InputError("option '--fill' does not apply to --task planar_lab (the lab platform has no tank)");
+  }
+  if (!slosh_table.empty()) {
+    throw InputError("option '--slosh-table' does not apply to --task planar_lab (the lab platform "
+                     "has no tank)");
   }
   RequireInRange("--runs", options.runs, 1, 100000000);
   RequireInRange("--threads", options.threads, 1, 64);
@@ -563,18 +590,23 @@ std::string RunPlanarEvaluation(const EvalOptions& options) {
 }
 #endif  // SLOSHDOCK_HAVE_RL
 
-}  // namespace
-
-std::string RunEvaluation(const EvalOptions& options) {
-  if (options.task == "docking") return RunDockingEvaluation(options);
+// RunEvaluation with the command's --slosh-table (docking only).
+std::string RunEvaluationCommand(const EvalCommandOptions& command) {
+  const EvalOptions& options = command.eval;
+  if (options.task == "docking") return RunDockingEvaluation(options, command.slosh_table);
 #if defined(SLOSHDOCK_HAVE_RL)
-  if (options.task == "planar_lab") return RunPlanarEvaluation(options);
+  if (options.task == "planar_lab") return RunPlanarEvaluation(options, command.slosh_table);
 #endif
   throw InputError("option '--task' = '" + options.task + "' is not allowed: allowed docking, planar_lab");
 }
 
+}  // namespace
+
+std::string RunEvaluation(const EvalOptions& options) { return RunEvaluationCommand({options, ""}); }
+
 void RegisterEvalCommand(CLI::App* app) {
-  auto options = std::make_shared<EvalOptions>();
+  auto command_options = std::make_shared<EvalCommandOptions>();
+  EvalOptions* options = &command_options->eval;
   CLI::App* command = app->add_subcommand(
       "eval", "Monte Carlo of the paper's Table V (docking) or of the lab push test (planar_lab): "
               "every method on the same random episodes; writes episodes.csv, summary.json, "
@@ -598,12 +630,16 @@ void RegisterEvalCommand(CLI::App* app) {
                       "folder holding <task>/<method>/policy.pt (default: the shipped models/, "
                       "found relative to the program)");
   command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
+  command->add_option("--slosh-table", command_options->slosh_table,
+                      "docking: equivalent-pendulum table CSV (fill_height,volume_fraction,"
+                      "freq_param,slosh_mass_fraction,pendulum_length_over_R[,damping_ratio]) "
+                      "for every method's vehicle instead of the built-in one");
   command->add_flag("--quiet", options->quiet, "no progress on stderr");
   command->add_flag("--resume", options->resume,
                     "continue an interrupted evaluation of the same job in --out: fly only the "
                     "episodes missing from its eval_state.txt");
-  command->callback([options]() {
-    const std::string table = RunEvaluation(*options);
+  command->callback([command_options, options]() {
+    const std::string table = RunEvaluationCommand(*command_options);
     if (!ProcessGroup::Get().is_writer()) return;
     std::printf("%s", table.c_str());
     std::printf("wrote %s/{episodes.csv,summary.json,table.md,timing.json,histories/}\n",

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   sloshdock::cli::RegisterEvalCommand(&app);
   sloshdock::cli::RegisterReportCommand(&app);
   sloshdock::cli::RegisterRunCommand(&app);
+  sloshdock::cli::RegisterCfdCommand(&app);
 #if defined(SLOSHDOCK_HAVE_RL)
   sloshdock::cli::RegisterTrainCommand(&app);
   sloshdock::cli::RegisterEvalPolicyCommand(&app);

@@ -141,7 +141,11 @@ TEST_F(EvalCommand, HistoriesHoldOneReplayedEpisodePerMethodWithTheThrusters) {
     EXPECT_THAT(index, HasSubstr(std::string("\"file\": \"") + method + ".csv\"")) << method;
     const auto rows = Rows(ReadFile(histories / (std::string(method) + ".csv")));
     ASSERT_GT(rows.size(), 2u) << method;
-    EXPECT_EQ(rows[0].back(), "thruster_12") << method;
+    // Thruster on-times, then the pendulum direction (for `cfd replay`).
+    const std::size_t first_thruster = std::find(rows[0].begin(), rows[0].end(), "thruster_1") - rows[0].begin();
+    ASSERT_EQ(rows[0].size(), first_thruster + 15) << method;
+    EXPECT_EQ(rows[0][first_thruster + 11], "thruster_12") << method;
+    EXPECT_EQ(rows[0].back(), "pendulum_uz") << method;
     // One row per 1 s control step of the first seed at the fill nearest 50 % (here 30 %), as
     // long as its Monte Carlo row says the episode lasted.
     const auto episodes = Rows(ReadFile(dir_ / "eval" / "episodes.csv"));
@@ -153,7 +157,7 @@ TEST_F(EvalCommand, HistoriesHoldOneReplayedEpisodePerMethodWithTheThrusters) {
       }
     }
     for (std::size_t i = 1; i < rows.size(); ++i) {
-      for (std::size_t c = rows[0].size() - 12; c < rows[0].size(); ++c) {
+      for (std::size_t c = first_thruster; c < first_thruster + 12; ++c) {
         const double on = std::stod(rows[i][c]);
         ASSERT_TRUE(on >= 0.0 && on <= 1.0 + 1e-12) << method << " row " << i << " " << rows[0][c];
       }
@@ -220,6 +224,44 @@ TEST_F(EvalCommand, MpiRanksWriteTheFilesOfOneProcess) {
   }
 }
 #endif
+
+TEST_F(EvalCommand, SloshTableReplacesTheVehiclesPendulumAndNamesItself) {
+  // A table whose slosh mass fraction (0.1) is far from the built-in one (0.58 at half fill).
+  const fs::path table = dir_ / "light_slosh.csv";
+  std::ofstream(table) << "fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R\n"
+                          "0.05,0.0072,1.034,0.10,0.967\n"
+                          "0.50,0.5000,1.560,0.10,0.641\n"
+                          "0.90,0.9720,4.322,0.10,0.231\n";
+  const std::string job = "eval --methods mpc --runs 5 --fill 0.5 --seed 5000 --quiet";
+  ASSERT_EQ(Run(job + " --out " + (dir_ / "built_in").string()), 0) << Stderr();
+  ASSERT_EQ(Run(job + " --slosh-table " + table.string() + " --out " + (dir_ / "table").string()), 0)
+      << Stderr();
+  const std::string built_in = ReadFile(dir_ / "built_in" / "episodes.csv");
+  const std::string with_table = ReadFile(dir_ / "table" / "episodes.csv");
+  ASSERT_EQ(Rows(with_table).size(), 6u);
+  EXPECT_NE(with_table, built_in);
+  // Only the run with the table names one.
+  EXPECT_THAT(ReadFile(dir_ / "table" / "summary.json"),
+              HasSubstr("\"slosh_table\": \"" + table.string() + "\""));
+  EXPECT_THAT(ReadFile(dir_ / "built_in" / "summary.json"), ::testing::Not(HasSubstr("slosh_table")));
+  // A resumed run cannot mix the two models.
+  EXPECT_EQ(Run(job + " --slosh-table " + table.string() + " --out " + (dir_ / "built_in").string() +
+                " --resume"), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("was written by another job"));
+  // The planar lab has no tank: one line, exit status 2, nothing written.
+  const fs::path planar = dir_ / "planar";
+  EXPECT_EQ(Run("eval --task planar_lab --methods mpc --slosh-table " + table.string() + " --out " +
+                planar.string()), 2);
+  const std::string error = Stderr();
+  EXPECT_THAT(error, HasSubstr("'--slosh-table' does not apply to --task planar_lab"));
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
+  EXPECT_FALSE(fs::exists(planar));
+  // A bad table file is refused before anything is flown.
+  EXPECT_EQ(Run(job + " --slosh-table " + (dir_ / "missing.csv").string() + " --out " +
+                (dir_ / "bad").string()), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("option '--slosh-table'"));
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
 
 TEST_F(EvalCommand, AnInterruptedEvaluationResumesWithOnlyTheMissingEpisodes) {
   const std::string job = "eval --methods mpc,sac --runs 4 --fill 0.3,0.8 --seed 5000 --quiet --models " + Models();

@@ -83,7 +83,8 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   dynamics::BuildTankerModel(probe);
 }
 
-void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s) {
+void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
+                         const std::string& config_folder) {
   if (root.Has("task")) {
     const ConfigNode n = root.Child("task");
     std::string mode = ToString(s->mode);
@@ -100,7 +101,7 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s) {
     n.Read("residual_taper_distance", &s->residual_taper_distance);
     n.Read("residual_off_distance", &s->residual_off_distance);
   }
-  dynamics::ReadTankerSpec(root, &s->tanker);
+  dynamics::ReadTankerSpec(root, &s->tanker, config_folder);
   dynamics::ReadDockingScenarioSpec(root, &s->scenario);
   mpc::ReadMpcSpec(root, &s->mpc);
   mpc::ReadAttitudeTrackerSpec(root, &s->attitude);

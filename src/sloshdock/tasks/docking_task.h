@@ -107,8 +107,11 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind);
 
 // Reads the sections of a docking task file (task, orbit, tanker, tank, thrusters, simulation,
 // scenario, mpc, attitude, reward) into `spec` and validates it; InputError names the field.
-// Does not check for unknown keys (the caller does, with RequireAllKeysUsed).
-void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* spec);
+// Does not check for unknown keys (the caller does, with RequireAllKeysUsed). A relative
+// tank.slosh_table is resolved against `config_folder`, the task file's folder ("" = the
+// current directory).
+void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* spec,
+                         const std::string& config_folder = "");
 void ValidateDockingTaskSpec(const DockingTaskSpec& spec);
 // The whole resolved spec as YAML (itself a valid task file).
 std::string DockingTaskSpecToYaml(const DockingTaskSpec& spec);

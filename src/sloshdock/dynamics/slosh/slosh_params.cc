@@ -1,12 +1,40 @@
 #include "sloshdock/dynamics/slosh/slosh_params.h"
 
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/dynamics/slosh/slosh_damping.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 
 namespace sloshdock::dynamics {
+
+namespace {
+
+// The table of `spec`: the built-in one, or the file table_path, loaded once per path and
+// process (thousands of episodes build models, from several threads).
+const SpherePendulumTable& PendulumTableOf(const SloshSpec& spec, const std::string& prefix) {
+  if (spec.table_path.empty()) return SpherePendulumTable::BuiltIn();
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<const SpherePendulumTable>> tables;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<const SpherePendulumTable>& table = tables[spec.table_path];
+  if (table == nullptr) {
+    try {
+      table = std::make_unique<const SpherePendulumTable>(
+          SpherePendulumTable::LoadFile(spec.table_path));
+    } catch (const InputError& e) {
+      tables.erase(spec.table_path);
+      throw InputError("field '" + prefix + ".slosh_table' = '" + spec.table_path + "': " +
+                       e.what());
+    }
+  }
+  return *table;
+}
+
+}  // namespace
 
 SloshModelKind ParseSloshModelKind(const std::string& field, const std::string& text) {
   if (text == "coupled") return SloshModelKind::kCoupled;
@@ -56,26 +84,32 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
   params.liquid_mass = spec.liquid_density * spec.fill * tank_volume;
   params.fill_height = SphereFillHeight(spec.radius, spec.fill);
 
-  // First-mode pendulum from the reference table; a rigid liquid has no slosh mass.
-  const SpherePendulumTable& table = SpherePendulumTable::BuiltIn();
+  // First-mode pendulum from the reference table (or tank.slosh_table); a rigid liquid has no
+  // slosh mass.
+  const SpherePendulumTable& table = PendulumTableOf(spec, prefix);
   const double mass_fraction =
       spec.model == SloshModelKind::kRigid ? 0.0 : table.SloshMassFraction(spec.fill);
   params.slosh_mass = mass_fraction * params.liquid_mass;
   params.fixed_mass = params.liquid_mass - params.slosh_mass;
   params.pendulum_length = table.LengthOverRadius(spec.fill) * spec.radius;
 
-  // Damping: ratio from SP-106 (or the override) at a_ref, turned into a constant hinge coefficient.
+  // Damping: the override, else the table's damping_ratio column, else SP-106 at a_ref; turned
+  // into a constant hinge coefficient.
   params.reference_acceleration = spec.damping_reference_acceleration >= 0.0
                                       ? spec.damping_reference_acceleration
                                       : default_reference_acceleration;
   RequirePositive(prefix + ".damping_reference_acceleration (automatic value)",
                   params.reference_acceleration);
   const double kinematic_viscosity = spec.liquid_viscosity / spec.liquid_density;
-  params.damping_ratio =
-      spec.damping_ratio >= 0.0
-          ? spec.damping_ratio
-          : SphereSloshDampingRatio(spec.radius, kinematic_viscosity, params.fill_height,
-                                    params.reference_acceleration);
+  if (spec.damping_ratio >= 0.0) {
+    params.damping_ratio = spec.damping_ratio;
+  } else if (table.has_damping_ratio()) {
+    params.damping_ratio = table.DampingRatio(spec.fill);
+  } else {
+    params.damping_ratio =
+        SphereSloshDampingRatio(spec.radius, kinematic_viscosity, params.fill_height,
+                                params.reference_acceleration);
+  }
   const double omega_fixed_tank = std::sqrt(params.reference_acceleration / params.pendulum_length);
   params.hinge_damping = 2.0 * params.damping_ratio * params.slosh_mass * params.pendulum_length *
                          params.pendulum_length * omega_fixed_tank;

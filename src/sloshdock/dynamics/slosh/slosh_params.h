@@ -22,8 +22,11 @@ struct SloshSpec {
   double liquid_viscosity = 0.1;     // dynamic viscosity [Pa s]
   double surface_tension = 0.03;     // [N/m]; used for the Bond number in summaries
   SloshModelKind model = SloshModelKind::kCoupled;
+  // Equivalent-pendulum table (CSV, see SpherePendulumTable::Parse) giving m1/mL, L1/R and
+  // optionally the damping ratio by fill. Empty = the built-in table (default).
+  std::string table_path;
   // Damping ratio of the fixed-tank pendulum at the reference acceleration. Negative = from the
-  // SP-106 correlation (default).
+  // table's damping_ratio column when it has one, else the SP-106 correlation (default).
   double damping_ratio = -1.0;
   // Apparent acceleration [m/s^2] at which the damping ratio is evaluated and converted into a
   // hinge coefficient. Negative = the vehicle's single-axis full-thrust acceleration.

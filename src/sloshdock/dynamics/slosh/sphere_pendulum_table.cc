@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -19,6 +20,41 @@ const SpherePendulumTable& SpherePendulumTable::BuiltIn() {
   return table;
 }
 
+namespace {
+
+// The column names of the header line; the sixth is optional.
+constexpr const char* kColumns[] = {"fill_height", "volume_fraction", "freq_param",
+                                    "slosh_mass_fraction", "pendulum_length_over_R",
+                                    "damping_ratio"};
+constexpr std::size_t kRequiredColumns = 5;
+constexpr std::size_t kAllColumns = 6;
+
+// "fill_height,...,pendulum_length_over_R[,damping_ratio]", for messages.
+std::string ExpectedHeader() {
+  std::string header;
+  for (std::size_t c = 0; c < kAllColumns; ++c) {
+    if (c == kRequiredColumns) header += "[";
+    header += (c > 0 ? "," : "") + std::string(kColumns[c]);
+  }
+  return header + "]";
+}
+
+// A line's comma-separated cells, with surrounding spaces trimmed.
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream fields(line);
+  std::string cell;
+  while (std::getline(fields, cell, ',')) {
+    const auto first = cell.find_first_not_of(" \t");
+    const auto last = cell.find_last_not_of(" \t");
+    cells.push_back(first == std::string::npos ? std::string()
+                                               : cell.substr(first, last - first + 1));
+  }
+  return cells;
+}
+
+}  // namespace
+
 SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
                                                const std::string& origin) {
   SpherePendulumTable table;
@@ -26,42 +62,64 @@ SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
   std::string line;
   int line_number = 0;
   bool header_seen = false;
+  std::size_t columns = kRequiredColumns;
   while (std::getline(in, line)) {
     ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
+    const std::string where = origin + " line " + std::to_string(line_number);
+
+    // The header: the five column names, optionally damping_ratio as a sixth.
     if (!header_seen) {
       header_seen = true;
+      const std::vector<std::string> names = SplitCells(line);
+      bool match = names.size() == kRequiredColumns || names.size() == kAllColumns;
+      for (std::size_t c = 0; match && c < names.size(); ++c) match = names[c] == kColumns[c];
+      if (!match) {
+        throw InputError(where + ": header '" + line + "' is not allowed: expected " +
+                         ExpectedHeader());
+      }
+      columns = names.size();
+      table.has_damping_ratio_ = columns == kAllColumns;
       continue;
     }
-    // Five comma-separated numbers per data line.
-    std::istringstream fields(line);
-    std::string cell;
+
+    // One number per header column on each data line.
     std::vector<double> values;
-    while (std::getline(fields, cell, ',')) {
+    for (const std::string& cell : SplitCells(line)) {
       try {
         std::size_t used = 0;
         values.push_back(std::stod(cell, &used));
+        if (used != cell.size()) throw std::invalid_argument(cell);
       } catch (const std::exception&) {
-        throw InputError(origin + " line " + std::to_string(line_number) + ": '" + cell +
-                         "' is not a number");
+        throw InputError(where + ": '" + cell + "' is not a number");
       }
     }
-    if (values.size() != 5) {
-      throw InputError(origin + " line " + std::to_string(line_number) + ": expected 5 columns, got " +
+    if (values.size() != columns) {
+      throw InputError(where + ": expected " + std::to_string(columns) + " columns, got " +
                        std::to_string(values.size()));
     }
-    for (double v : values) {
-      if (!std::isfinite(v) || v <= 0.0) {
-        throw InputError(origin + " line " + std::to_string(line_number) +
-                         ": values must be finite and > 0");
+    for (std::size_t c = 0; c < kRequiredColumns; ++c) {
+      if (!std::isfinite(values[c]) || values[c] <= 0.0) {
+        throw InputError(where + ": values must be finite and > 0");
       }
     }
-    const SpherePendulumRow row{values[0], values[1], values[2], values[3], values[4]};
+    SpherePendulumRow row{values[0], values[1], values[2], values[3], values[4]};
+    // A damping ratio of a real, under-damped to critically damped mode.
+    if (table.has_damping_ratio_) {
+      row.damping_ratio = values[5];
+      if (!(row.damping_ratio > 0.0 && row.damping_ratio <= 1.0)) {
+        throw InputError(where + ": damping_ratio = " + FormatNumber(row.damping_ratio) +
+                         " is out of range: allowed (0, 1]");
+      }
+    }
     if (!table.rows_.empty() && row.volume_fraction <= table.rows_.back().volume_fraction) {
-      throw InputError(origin + " line " + std::to_string(line_number) +
-                       ": volume fractions must increase");
+      throw InputError(where + ": volume fractions must increase");
     }
     table.rows_.push_back(row);
+  }
+  if (!header_seen) {
+    throw InputError(origin + ": no header line: expected " + ExpectedHeader());
   }
   if (table.rows_.size() < 2) throw InputError(origin + ": fewer than two data rows");
   return table;
@@ -92,6 +150,10 @@ double SpherePendulumTable::LengthOverRadius(double v) const {
 }
 double SpherePendulumTable::FrequencyParameter(double v) const {
   return Interpolate(v, &SpherePendulumRow::frequency_parameter);
+}
+double SpherePendulumTable::DampingRatio(double v) const {
+  SLOSHDOCK_ASSERT(has_damping_ratio_, "DampingRatio() of a table without a damping_ratio column");
+  return Interpolate(v, &SpherePendulumRow::damping_ratio);
 }
 
 }  // namespace sloshdock::dynamics

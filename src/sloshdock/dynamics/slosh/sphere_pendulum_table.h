@@ -1,5 +1,7 @@
 // First lateral slosh mode of a spherical tank as an equivalent pendulum, by fill fraction
 // (configs/reference/sphere_pendulum_first_mode.csv, a copy of shared/reference; PHYSICS.md 4).
+// A calibrated table (tank.slosh_table) has the same columns plus an optional sixth,
+// damping_ratio.
 #pragma once
 
 #include <string>
@@ -13,15 +15,21 @@ struct SpherePendulumRow {
   double frequency_parameter = 0.0;        // omega1^2 R / a [-]
   double slosh_mass_fraction = 0.0;        // m1 / m_L [-]
   double length_over_radius = 0.0;         // L1 / R [-]
+  double damping_ratio = 0.0;              // zeta of the first mode [-]; 0 when not tabulated
 };
 
 class SpherePendulumTable {
  public:
   // The table compiled into the library.
   static const SpherePendulumTable& BuiltIn();
-  // Parses CSV text (comment lines start with '#', one header line). Throws InputError naming
-  // `origin` and the line on malformed or non-monotonic data.
+  // Parses CSV text: comment lines start with '#', then one header line that must read
+  // fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R with an
+  // optional sixth column damping_ratio, then at least two data rows with every value finite
+  // and > 0, damping ratios in (0, 1] and volume fractions increasing. Throws InputError naming
+  // `origin` and the line on a wrong header or malformed or non-monotonic data.
   static SpherePendulumTable Parse(const std::string& csv_text, const std::string& origin);
+  // Reads and parses a CSV file; throws InputError naming `path` when it cannot be read or
+  // parsed.
   static SpherePendulumTable LoadFile(const std::string& path);
 
   // Linear interpolation in volume fraction; outside the tabulated range the end rows are used
@@ -29,12 +37,18 @@ class SpherePendulumTable {
   double SloshMassFraction(double volume_fraction) const;
   double LengthOverRadius(double volume_fraction) const;
   double FrequencyParameter(double volume_fraction) const;
+  // True when the table has the sixth column damping_ratio.
+  bool has_damping_ratio() const { return has_damping_ratio_; }
+  // Damping ratio zeta [-] of the first mode, interpolated like the other columns. Only valid
+  // when has_damping_ratio() (SLOSHDOCK_ASSERT).
+  double DampingRatio(double volume_fraction) const;
 
   const std::vector<SpherePendulumRow>& rows() const { return rows_; }
 
  private:
   double Interpolate(double volume_fraction, double SpherePendulumRow::*column) const;
   std::vector<SpherePendulumRow> rows_;
+  bool has_damping_ratio_ = false;
 };
 
 }  // namespace sloshdock::dynamics

@@ -1,6 +1,7 @@
 #include "sloshdock/dynamics/tanker/tanker_config.h"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "sloshdock/common/error.h"
@@ -30,9 +31,32 @@ void ReadNumberOrAuto(const ConfigNode& node, const std::string& key, double aut
   }
 }
 
+// `path` made absolute: a relative one is taken from `folder` ("" = the current directory).
+std::string ResolvePath(const std::string& folder, const std::string& path) {
+  std::filesystem::path resolved(path);
+  if (resolved.is_relative() && !folder.empty()) {
+    resolved = std::filesystem::path(folder) / resolved;
+  }
+  return std::filesystem::absolute(resolved).lexically_normal().string();
+}
+
+// A YAML scalar for a path: plain when that is unambiguous, else double-quoted.
+std::string YamlPath(const std::string& path) {
+  const bool plain =
+      !path.empty() && path.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                              "0123456789/._-+") == std::string::npos;
+  if (plain) return path;
+  std::string quoted = "\"";
+  for (char c : path) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
 }  // namespace
 
-void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec) {
+void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string& config_folder) {
   if (root.Has("orbit")) {
     const ConfigNode orbit = root.Child("orbit");
     orbit.Read("altitude", &spec->orbit.altitude);
@@ -59,6 +83,12 @@ void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec) {
     std::string model = ToString(spec->slosh.model);
     tank.ReadChoice("slosh_model", {"coupled", "rigid", "frozen"}, &model);
     spec->slosh.model = ParseSloshModelKind(tank.PathOf("slosh_model"), model);
+    // The pendulum table file, stored absolute ("" keeps the built-in table).
+    if (tank.Has("slosh_table")) {
+      std::string table;
+      tank.Read("slosh_table", &table);
+      spec->slosh.table_path = table.empty() ? std::string() : ResolvePath(config_folder, table);
+    }
     ReadNumberOrAuto(tank, "damping_ratio", -1.0, &spec->slosh.damping_ratio);
     ReadNumberOrAuto(tank, "damping_reference_acceleration", -1.0,
                      &spec->slosh.damping_reference_acceleration);
@@ -146,8 +176,11 @@ std::string TankerSpecToYaml(const TankerSpec& spec) {
       << "  liquid_density: " << spec.slosh.liquid_density << "\n"
       << "  liquid_viscosity: " << spec.slosh.liquid_viscosity << "\n"
       << "  surface_tension: " << spec.slosh.surface_tension << "\n"
-      << "  slosh_model: " << ToString(spec.slosh.model) << "\n"
-      << "  damping_ratio: " << number_or_auto(spec.slosh.damping_ratio) << "\n"
+      << "  slosh_model: " << ToString(spec.slosh.model) << "\n";
+  if (!spec.slosh.table_path.empty()) {
+    out << "  slosh_table: " << YamlPath(spec.slosh.table_path) << "\n";
+  }
+  out << "  damping_ratio: " << number_or_auto(spec.slosh.damping_ratio) << "\n"
       << "  damping_reference_acceleration: "
       << number_or_auto(spec.slosh.damping_reference_acceleration) << "\n"
       << "  frozen_direction: " << vec(spec.slosh.frozen_direction) << "\n"

@@ -65,11 +65,13 @@ TEST(SpherePendulumTable, PendulumReproducesTheTabulatedFrequencyParameter) {
 }
 
 TEST(SpherePendulumTable, MalformedTablesAreRejectedWithTheLine) {
-  EXPECT_THAT([] { SpherePendulumTable::Parse("h\n0.1,0.2,0.3\n", "t.csv"); },
+  static const std::string kHeader =
+      "fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R\n";
+  EXPECT_THAT([] { SpherePendulumTable::Parse(kHeader + "0.1,0.2,0.3\n", "t.csv"); },
               ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("t.csv line 2")));
-  EXPECT_THAT([] { SpherePendulumTable::Parse("h\n0.1,0.5,1,1,1\n0.2,0.4,1,1,1\n", "t.csv"); },
+  EXPECT_THAT([] { SpherePendulumTable::Parse(kHeader + "0.1,0.5,1,1,1\n0.2,0.4,1,1,1\n", "t.csv"); },
               ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("must increase")));
-  EXPECT_THAT([] { SpherePendulumTable::Parse("h\n0.1,x,1,1,1\n", "t.csv"); },
+  EXPECT_THAT([] { SpherePendulumTable::Parse(kHeader + "0.1,x,1,1,1\n", "t.csv"); },
               ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("'x' is not a number")));
   EXPECT_THROW(SpherePendulumTable::LoadFile("/nonexistent/table.csv"), InputError);
 }

@@ -1,0 +1,297 @@
+// `sloshdock cfd replay` and `sloshdock cfd calibrate`: the pendulum slosh model against
+// OpenFOAM's interFoam on flown trajectories, and its calibration (issue 11).
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cfd_replay.h"
+#include "commands.h"
+#include "data_paths.h"
+#include "sloshdock/cfd/openfoam_process.h"
+#include "sloshdock/cfd/slosh_calibration.h"
+#include "sloshdock/common/error.h"
+#include "sloshdock/common/file_io.h"
+#include "sloshdock/common/rng.h"
+#include "sloshdock/dynamics/slosh/slosh_damping.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
+#include "sloshdock/dynamics/tanker/tanker_config.h"
+
+namespace sloshdock::cli {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct CalibrateOptions {
+  std::string out_dir = "out/cfd_calibrate";
+  std::string fills = "0.1,0.3,0.5,0.7,0.9";
+  int replays = 2;
+  double duration = 120.0;
+  std::string mesh = "coarse";
+  std::uint64_t seed = 1;
+  int jobs = 2;
+  bool quiet = false;
+};
+
+std::vector<double> ParseFills(const std::string& text) {
+  std::vector<double> fills;
+  std::stringstream in(text);
+  std::string cell;
+  while (std::getline(in, cell, ',')) {
+    double f = 0.0;
+    try {
+      f = std::stod(cell);
+    } catch (const std::exception&) {
+      throw InputError("option '--fills': '" + cell + "' is not a number");
+    }
+    RequireInOpenRange("option '--fills' value", f, 0.0, 1.0);
+    fills.push_back(f);
+  }
+  if (fills.empty()) throw InputError("option '--fills' is empty");
+  return fills;
+}
+
+// A simulate config of an open-loop excitation run: bang-bang thrust segments of 4-15 s, forward
+// (body +x) at 0.25-1 of the limit and sideways at up to half of it, and small torques, from rest
+// with the liquid settled aft (-x body). The thrust keeps the liquid on one side of the tank: a
+// reversal flips the pendulum through its inverted position, where model and CFD diverge for
+// reasons that are not the model's parameters.
+std::string ExcitationConfig(double fill, double duration, std::uint64_t seed) {
+  Rng rng(seed);
+  std::string commands;
+  for (double t = 0.0; t < duration - 1e-9;) {
+    const double length = std::min(std::round(rng.Uniform(4.0, 15.0)), duration - t);
+    double action[6];
+    action[0] = 0.25 * (1.0 + std::min(std::floor(rng.Uniform(0.0, 4.0)), 3.0));
+    for (int a = 1; a < 3; ++a) action[a] = 0.25 * (std::min(std::floor(rng.Uniform(0.0, 5.0)), 4.0) - 2.0);
+    for (int a = 3; a < 6; ++a) action[a] = rng.Uniform() < 0.3 ? rng.Uniform(-0.02, 0.02) : 0.0;
+    commands += fmt::format("  - {{start: {:g}, end: {:g}, action: [{:.3f}, {:.3f}, {:.3f}, {:.4f}, {:.4f}, {:.4f}]}}\n",
+                            t, t + length, action[0], action[1], action[2], action[3], action[4], action[5]);
+    t += length;
+  }
+  return fmt::format(
+      "# Excitation run of `sloshdock cfd calibrate` (seed {}).\nvehicle: tanker\ntank:\n  fill: {:.6g}\n"
+      "simulation:\n  duration: {:g}\ninitial_state:\n  position: [0.0, -60.0, 0.0]\n"
+      "  attitude_axis_angle_deg: [0, 0, 1, 90]\n  pendulum_direction: [-1, 0, 0]\ncommands:\n{}",
+      seed, fill, duration, commands);
+}
+
+// Runs `sloshdock simulate` (this program) on a config.
+void RunSimulate(const std::string& config, const std::string& out_dir) {
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  const std::string command =
+      "'" + self.string() + "' simulate --config '" + config + "' --out '" + out_dir + "' > '" + out_dir + ".log' 2>&1";
+  CreateDirectories(fs::path(out_dir).parent_path().string());
+  if (std::system(command.c_str()) != 0) {
+    throw InputError("the excitation run '" + config + "' failed; see " + out_dir + ".log");
+  }
+}
+
+void RunCalibrate(const CalibrateOptions& o) {
+  const std::vector<double> fills = ParseFills(o.fills);
+  RequireInRange("option '--replays'", o.replays, 1, 20);
+  RequireInRange("option '--duration'", o.duration, 10.0, 3600.0);
+  RequireInRange("option '--jobs'", o.jobs, 1, 64);
+  const cfd::CfdMesh mesh = cfd::ParseCfdMesh("--mesh", o.mesh);
+  cfd::RequireOpenFoam();
+  CreateDirectories(o.out_dir);
+  for (const char* name : {"calibrated_slosh_table.csv", "calibration.json"}) fs::remove(fs::path(o.out_dir) / name);
+
+  // The replays, over `jobs` threads (each runs its own interFoam process).
+  struct Item {
+    double fill = 0.0;
+    int replay = 0;
+    std::string dir;
+    CfdReplayResult result;
+  };
+  std::vector<Item> items;
+  for (double fill : fills) {
+    for (int r = 0; r < o.replays; ++r) {
+      Item item;
+      item.fill = fill;
+      item.replay = r;
+      item.dir = fmt::format("{}/fill{:02.0f}/excitation{}", o.out_dir, 100.0 * fill, r);
+      items.push_back(item);
+    }
+  }
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> finished{0};
+  std::mutex mutex;
+  std::string first_error;
+  const auto began = Clock::now();
+  auto worker = [&]() {
+    for (std::size_t i; (i = next++) < items.size();) {
+      Item& item = items[i];
+      try {
+        const std::uint64_t seed = o.seed * 1000003ull + static_cast<std::uint64_t>(std::lround(item.fill * 1000)) * 101 +
+                                   static_cast<std::uint64_t>(item.replay);
+        CreateDirectories(item.dir);
+        WriteFileAtomically(item.dir + "/config.yaml", ExcitationConfig(item.fill, o.duration, seed));
+        if (!fs::exists(item.dir + "/run/history.csv")) RunSimulate(item.dir + "/config.yaml", item.dir + "/run");
+        CfdReplayOptions replay;
+        replay.run_dir = item.dir + "/run";
+        replay.out_dir = item.dir + "/cfd";
+        replay.mesh = mesh;
+        replay.figures = false;
+        replay.quiet = true;
+        item.result = RunCfdReplay(replay);
+        const int done = ++finished;
+        if (!o.quiet) {
+          const double wall = std::chrono::duration<double>(Clock::now() - began).count();
+          std::lock_guard<std::mutex> lock(mutex);
+          std::fprintf(stderr, "cfd calibrate: %d/%zu replays (fill %.0f %%, excitation %d: model RMS force error %.3g N), "
+                       "%.1f min, ETA %.1f min\n", done, items.size(), 100.0 * item.fill, item.replay,
+                       item.result.model.force_rms_error, wall / 60.0, wall / done * (items.size() - done) / 60.0);
+        }
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (first_error.empty()) first_error = e.what();
+        next = items.size();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(o.jobs, static_cast<int>(items.size())); ++j) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  if (!first_error.empty()) throw InputError(first_error);
+
+  // The fit per fill, from the built-in table's values.
+  const dynamics::SpherePendulumTable& builtin = dynamics::SpherePendulumTable::BuiltIn();
+  std::string table = fmt::format(
+      "# Calibrated first-mode pendulum of the spherical tank: m1/mL, L1/R and the damping ratio fitted by least\n"
+      "# squares to OpenFOAM interFoam force histories ({} mesh, {} excitation replays of {:g} s per fill).\n"
+      "# Made by: sloshdock cfd calibrate --fills {} --replays {} --duration {:g} --mesh {} --seed {} --out {}\n"
+      "# Load it with tank.slosh_table: FILE (freq_param = R / L1, the fixed-tank pendulum's).\n"
+      "fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R,damping_ratio\n",
+      o.mesh, o.replays, o.duration, o.fills, o.replays, o.duration, o.mesh, o.seed, o.out_dir);
+  nlohmann::json rows = nlohmann::json::array();
+  for (double fill : fills) {
+    std::vector<cfd::CalibrationReplay> replays;
+    std::vector<std::unique_ptr<cfd::TankMotion>> motions;
+    dynamics::TankerModel model;
+    for (const Item& item : items) {
+      if (item.fill != fill) continue;
+      model = dynamics::BuildTankerModel(item.result.history.tanker);
+      motions.push_back(std::make_unique<cfd::TankMotion>(item.result.history, model, item.result.first_row,
+                                                          item.result.last_row));
+      replays.push_back({motions.back().get(), item.result.initial_direction, item.result.times,
+                         item.result.cfd_loads, item.result.sample_step});
+    }
+    const double radius = model.spec.slosh.radius;
+    const cfd::PendulumTank tank{model.slosh.liquid_mass, radius, model.slosh.reference_acceleration, model.tank_offset};
+    cfd::PendulumFit start;
+    start.slosh_mass_fraction = builtin.SloshMassFraction(fill);
+    start.length_over_radius = builtin.LengthOverRadius(fill);
+    start.damping_ratio = model.slosh.damping_ratio;
+    start.force_rms_error = cfd::PendulumForceRmsError(replays, tank, start);
+    const cfd::PendulumFit fit = cfd::FitPendulum(replays, tank, start);
+    auto params = [](const cfd::PendulumFit& p) {
+      return nlohmann::json{{"slosh_mass_fraction", p.slosh_mass_fraction},
+                            {"length_over_radius", p.length_over_radius},
+                            {"damping_ratio", p.damping_ratio},
+                            {"force_rms_error", p.force_rms_error}};
+    };
+    rows.push_back({{"fill", fill}, {"default", params(start)}, {"calibrated", params(fit)},
+                    {"iterations", fit.iterations},
+                    {"cfd_slosh_force_rms", items.empty() ? 0.0 : [&] {
+                       double sum = 0.0;
+                       int n = 0;
+                       for (const Item& item : items) {
+                         if (item.fill != fill) continue;
+                         sum += item.result.model.force_rms_cfd_slosh * item.result.model.force_rms_cfd_slosh;
+                         ++n;
+                       }
+                       return std::sqrt(sum / std::max(n, 1));
+                     }()}});
+    table += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n",
+                         dynamics::SphereFillHeight(1.0, fill) / 2.0, fill, 1.0 / fit.length_over_radius,
+                         fit.slosh_mass_fraction, fit.length_over_radius, fit.damping_ratio);
+    if (!o.quiet) {
+      std::printf("fill %3.0f %%: m1/mL %.3f -> %.3f, L1/R %.3f -> %.3f, zeta %.4f -> %.4f, RMS force error %.4g -> %.4g N\n",
+                  100.0 * fill, start.slosh_mass_fraction, fit.slosh_mass_fraction, start.length_over_radius,
+                  fit.length_over_radius, start.damping_ratio, fit.damping_ratio, start.force_rms_error,
+                  fit.force_rms_error);
+    }
+  }
+  const nlohmann::json summary = {
+      {"fills", fills}, {"rows", rows}, {"mesh", o.mesh}, {"replays", o.replays}, {"duration", o.duration},
+      {"seed", o.seed},
+      {"command", fmt::format("sloshdock cfd calibrate --fills {} --replays {} --duration {:g} --mesh {} --seed {} --out {}",
+                              o.fills, o.replays, o.duration, o.mesh, o.seed, o.out_dir)},
+      {"wall_time_s", std::chrono::duration<double>(Clock::now() - began).count()}};
+  WriteFileAtomically(o.out_dir + "/calibration.json", summary.dump(2) + "\n");
+  WriteFileAtomically(o.out_dir + "/calibrated_slosh_table.csv", table);
+  const std::string script = ShippedDataDirectory() + "/tools/cfd_figures.py";
+  const std::string command = "/usr/bin/python3 '" + script + "' calibration '" + o.out_dir + "' > /dev/null";
+  if (std::system(command.c_str()) != 0) throw InputError("tools/cfd_figures.py calibration failed (its message is above)");
+  std::printf("wrote %s/{calibrated_slosh_table.csv,calibration.json,calibration.png}\n", o.out_dir.c_str());
+}
+
+}  // namespace
+
+void RegisterCfdCommand(CLI::App* app) {
+  CLI::App* cfd = app->add_subcommand(
+      "cfd", "High-fidelity slosh: replay flown trajectories through OpenFOAM's interFoam and calibrate the "
+             "pendulum model (needs `bash scripts/setup --with-cfd`)");
+  cfd->require_subcommand(1);
+
+  auto replay = std::make_shared<CfdReplayOptions>();
+  auto mesh = std::make_shared<std::string>("coarse");
+  CLI::App* r = cfd->add_subcommand(
+      "replay", "Replay one recorded episode (the --out folder of simulate or dock) through interFoam; writes "
+                "case/, comparison.csv, summary.json, snapshots/ and figures; an interrupted run resumes");
+  r->add_option("--run", replay->run_dir, "folder with history.csv and resolved_config.yaml")->required();
+  r->add_option("--out", replay->out_dir, "output folder")->required();
+  r->add_option("--mesh", *mesh, "coarse (25^3 background, ~6 000 cells) or fine (49^3, ~50 000 cells)");
+  r->add_option("--start", replay->start, "episode time to start at [s] (default: the first row)");
+  r->add_option("--duration", replay->duration, "seconds to replay (default: to the end)");
+  r->add_option("--max-delta-t", replay->max_delta_t, "CFD time step limit [s] (default 0.1 coarse, 0.05 fine)");
+  r->add_option("--checkpoint-interval", replay->checkpoint_interval,
+                "simulated seconds between restart points (default: duration / 30, at least 10 s)");
+  r->add_option("--calibrated", replay->calibrated_table, "a `cfd calibrate` table: compare its model too");
+  r->add_option("--snapshot-times", replay->snapshot_times, "t1,t2,... [s from the start] of the snapshot figure");
+  r->add_option("--label", replay->label, "title of the snapshot figure");
+  r->add_flag("--no-figures", [replay](std::int64_t) { replay->figures = false; }, "skip the matplotlib figures");
+  r->add_flag("--quiet", replay->quiet, "no progress on stderr");
+  r->callback([replay, mesh]() {
+    replay->mesh = cfd::ParseCfdMesh("--mesh", *mesh);
+    const CfdReplayResult result = RunCfdReplay(*replay);
+    std::printf("cfd replay of %s: %.0f s on the %s mesh, solver wall time %.1f min\n", replay->run_dir.c_str(),
+                result.end - result.start, mesh->c_str(), result.wall_time_s / 60.0);
+    auto print = [](const char* name, const cfd::LoadsErrorMetrics& m) {
+      std::printf("  %-10s RMS force error %.4g N (%.1f %% of the CFD slosh force's %.4g N RMS), slosh force "
+                  "correlation %.3f, RMS torque error %.4g N m\n",
+                  name, m.force_rms_error, 100.0 * m.relative_force_error, m.force_rms_cfd_slosh,
+                  m.slosh_force_correlation, m.torque_rms_error);
+    };
+    print("model", result.model);
+    if (result.has_calibrated) print("calibrated", result.calibrated);
+    std::printf("wrote %s/{comparison.csv,summary.json,snapshots/}\n", replay->out_dir.c_str());
+  });
+
+  auto calibrate = std::make_shared<CalibrateOptions>();
+  CLI::App* c = cfd->add_subcommand(
+      "calibrate", "Fit m1, L1 and the damping ratio per fill to interFoam replays of random-thrust excitation runs; "
+                   "writes calibrated_slosh_table.csv (load with tank.slosh_table) and calibration.json");
+  c->add_option("--out", calibrate->out_dir, "output folder (default out/cfd_calibrate); reruns resume");
+  c->add_option("--fills", calibrate->fills, "fills (default 0.1,0.3,0.5,0.7,0.9)");
+  c->add_option("--replays", calibrate->replays, "excitation runs per fill (default 2)");
+  c->add_option("--duration", calibrate->duration, "seconds per excitation run (default 120)");
+  c->add_option("--mesh", calibrate->mesh, "coarse or fine (default coarse)");
+  c->add_option("--seed", calibrate->seed, "seed of the excitation sequences (default 1)");
+  c->add_option("--jobs", calibrate->jobs, "replays run at once (default 2)");
+  c->add_flag("--quiet", calibrate->quiet, "no progress on stderr");
+  c->callback([calibrate]() { RunCalibrate(*calibrate); });
+}
+
+}  // namespace sloshdock::cli
