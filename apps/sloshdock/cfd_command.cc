@@ -62,7 +62,7 @@ std::vector<double> ParseFills(const std::string& text) {
 }
 
 // A simulate config of an open-loop excitation run: bang-bang thrust segments of 4-15 s, forward
-// (body +x) at 0.25-1 of the limit and sideways at up to half of it, and small torques, from rest
+// (body +x) at 0.25-1 of the limit and sideways at up to a quarter of it, and small torques, from rest
 // with the liquid settled aft (-x body). The thrust keeps the liquid on one side of the tank: a
 // reversal flips the pendulum through its inverted position, where model and CFD diverge for
 // reasons that are not the model's parameters.
@@ -73,7 +73,7 @@ std::string ExcitationConfig(double fill, double duration, std::uint64_t seed) {
     const double length = std::min(std::round(rng.Uniform(4.0, 15.0)), duration - t);
     double action[6];
     action[0] = 0.25 * (1.0 + std::min(std::floor(rng.Uniform(0.0, 4.0)), 3.0));
-    for (int a = 1; a < 3; ++a) action[a] = 0.25 * (std::min(std::floor(rng.Uniform(0.0, 5.0)), 4.0) - 2.0);
+    for (int a = 1; a < 3; ++a) action[a] = 0.125 * (std::min(std::floor(rng.Uniform(0.0, 5.0)), 4.0) - 2.0);
     for (int a = 3; a < 6; ++a) action[a] = rng.Uniform() < 0.3 ? rng.Uniform(-0.02, 0.02) : 0.0;
     commands += fmt::format("  - {{start: {:g}, end: {:g}, action: [{:.3f}, {:.3f}, {:.3f}, {:.4f}, {:.4f}, {:.4f}]}}\n",
                             t, t + length, action[0], action[1], action[2], action[3], action[4], action[5]);

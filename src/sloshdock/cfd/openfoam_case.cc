@@ -178,15 +178,21 @@ void WriteCaseFiles(const std::string& case_dir, const CfdCaseSpec& spec, const 
   // The motion table: tank-centre translation and Rx Ry Rz angles [deg] of the pose in the CFD
   // frame, from CFD time 0 to a little past the end (the solver may overshoot by a step).
   const double t0 = motion.start_time();
-  const int rows = static_cast<int>(std::ceil(spec.duration / spec.table_step - 1e-9)) + 1;
-  std::string table = fmt::format("{}\n(\n", rows + 1);
+  const int rows = static_cast<int>(std::ceil(spec.duration / spec.table_step - 1e-9));
+  const int extra = static_cast<int>(std::ceil(10.0 * spec.max_delta_t / spec.table_step));
+  std::string table = fmt::format("{}\n(\n", rows + 1 + extra);
   Eigen::Vector3d angles = Eigen::Vector3d::Zero();
-  for (int i = 0; i <= rows; ++i) {
+  for (int i = 0; i <= rows + extra; ++i) {
+    // Rows past the end lie on the end state's constant-acceleration, constant-rate extension,
+    // at the same spacing (the table is spline-interpolated: a row that stopped the tank, or a
+    // wider gap, would shake it).
     const double t = std::min(i * spec.table_step, spec.duration);
-    const double time = i == rows ? spec.duration + 10.0 * spec.max_delta_t : t;
+    const double beyond = i > rows ? (i - rows) * spec.table_step : 0.0;
     const TankKinematics k = motion.At(std::min(t0 + t, motion.end_time()));
-    angles = XyzAngles(k.body_to_cfd, angles);
-    table += fmt::format("({:.10g} ({} {}))\n", time, Vec(k.position_cfd), Vec(angles * 180.0 / M_PI));
+    const Eigen::Vector3d position = k.position_cfd + beyond * k.velocity_cfd +
+                                     0.5 * beyond * beyond * (k.body_to_cfd * k.accel_body);
+    angles = XyzAngles(k.body_to_cfd * RotationExp(beyond * k.w_body), angles);
+    table += fmt::format("({:.10g} ({} {}))\n", t + beyond, Vec(position), Vec(angles * 180.0 / M_PI));
   }
   table += ")\n";
   Write(case_dir, "constant/6DoF.dat", table);

@@ -99,7 +99,7 @@ TankKinematics TankMotion::At(double time) const {
   const double s = std::clamp((time - a.time) / h, 0.0, 1.0);
   const double s2 = s * s, s3 = s2 * s;
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  const double d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
+  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
   const double e00 = 12 * s - 6, e10 = 6 * s - 4, e01 = -12 * s + 6, e11 = 6 * s - 2;
 
   TankKinematics out;
@@ -116,6 +116,8 @@ TankKinematics TankMotion::At(double time) const {
   out.accel_body = body_to_inertial.transpose() * acceleration;
   out.body_to_cfd = inertial_to_cfd_ * body_to_inertial;
   out.position_cfd = inertial_to_cfd_ * (position - origin_ - (time - start_time()) * origin_velocity_);
+  const Eigen::Vector3d velocity = (d00 * a.position + d10 * h * a.velocity + d01 * b.position + d11 * h * b.velocity) / h;
+  out.velocity_cfd = inertial_to_cfd_ * (velocity - origin_velocity_);
   out.dry_com_cfd = out.position_cfd - out.body_to_cfd * tank_offset_;
   return out;
 }

@@ -27,6 +27,7 @@ namespace sloshdock::cfd {
 
 struct TankKinematics {
   Eigen::Vector3d position_cfd = Eigen::Vector3d::Zero();      // tank centre [m, CFD frame]
+  Eigen::Vector3d velocity_cfd = Eigen::Vector3d::Zero();      // its velocity [m/s, CFD frame]
   Eigen::Matrix3d body_to_cfd = Eigen::Matrix3d::Identity();   // rotation body -> CFD frame
   Eigen::Vector3d accel_body = Eigen::Vector3d::Zero();        // tank centre's specific accel [m/s^2, body]
   Eigen::Vector3d w_body = Eigen::Vector3d::Zero();            // inertial rate [rad/s, body]

@@ -1,0 +1,128 @@
+#!/usr/bin/python3
+"""results/cfd/README.md from the work folder of tools/make_cfd_results (issue 11).
+
+    /usr/bin/python3 tools/cfd_results_tables.py WORK_DIR REVISION CALIBRATE_S REPLAYS_S EVAL_S
+
+Writes the markdown to stdout: the calibration per fill, the two docking replays' errors with the
+built-in and the calibrated pendulum, and the Monte Carlo of MPC-only and SAC-MPC on both models.
+Exit status 2 with one line on bad input.
+"""
+import json
+import math
+import os
+import platform
+import sys
+
+
+def fail(message):
+    sys.stderr.write(f"cfd_results_tables: {message}\n")
+    sys.exit(2)
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"cannot read {path}: {e}")
+
+
+def number(x, digits=3):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return f"{x:.{digits}g}"
+
+
+def mean_std(pair, digits=3):
+    if not pair or pair[0] is None or not math.isfinite(pair[0]):
+        return "-"
+    return f"{pair[0]:.{digits}g} ± {pair[1]:.2g}"
+
+
+def main():
+    if len(sys.argv) != 6:
+        fail("usage: cfd_results_tables.py WORK_DIR REVISION CALIBRATE_S REPLAYS_S EVAL_S")
+    work, revision = sys.argv[1], sys.argv[2]
+    try:
+        seconds = [float(x) for x in sys.argv[3:6]]
+    except ValueError:
+        fail("the wall times must be numbers")
+    cal = load(os.path.join(work, "calibrate", "calibration.json"))
+    out = []
+    out.append("# The pendulum slosh model against OpenFOAM (interFoam)\n")
+    out.append("Made by `tools/make_cfd_results` (one command, resumable) at revision "
+               f"`{revision}` on {platform.node()} ({os.cpu_count()} cores). Coarse mesh: a 25^3 "
+               "background cube castellated to the sphere (6 403 cells, shared/reference/openfoam-notes.md). "
+               "Forces are the whole liquid's on the tank wall, body axes; *slosh force* is that minus the "
+               "rigid-liquid part m_L a_c. Model and CFD are compared as means over each 1 s control step "
+               "(one thrust pulse).\n")
+
+    # 1. Calibration.
+    out.append("## Calibration (`results/cfd/calibrated_slosh_table.csv`)\n")
+    out.append(f"`{cal['command']}`: {cal['replays']} random-thrust excitation runs of {cal['duration']:g} s "
+               f"per fill, each replayed through interFoam; least squares on the force histories. "
+               f"This run of the step took {seconds[0] / 60:.1f} min on 2 cores (when it found its CFD cases "
+               f"complete it only flew and fitted again).\n")
+    out.append("| fill | m1/mL built-in → calibrated | L1/R | damping ratio | RMS force error (N) built-in → calibrated | CFD slosh force RMS (N) |")
+    out.append("|---|---|---|---|---|---|")
+    for row in cal["rows"]:
+        d, c = row["default"], row["calibrated"]
+        out.append(f"| {100 * row['fill']:.0f} % | {d['slosh_mass_fraction']:.3f} → {c['slosh_mass_fraction']:.3f} | "
+                   f"{d['length_over_radius']:.3f} → {c['length_over_radius']:.3f} | "
+                   f"{d['damping_ratio']:.4f} → {c['damping_ratio']:.4f} | "
+                   f"{d['force_rms_error']:.3g} → {c['force_rms_error']:.3g} | {row.get('cfd_slosh_force_rms', float('nan')):.3g} |")
+    out.append("\n![calibration](calibration.png)\n")
+
+    # 2. Replays of flown episodes.
+    out.append("## Docking episodes replayed through interFoam (50 % fill, seed 5001)\n")
+    out.append("Fitted on the excitation runs, checked on these (not used in the fit). "
+               f"This run of the step took {seconds[1] / 60:.1f} min wall on 2 cores (the two replays side by side, "
+               "one core each).\n")
+    out.append("| episode | replayed (s) | solver wall time (min) | liquid volume drift | model | RMS force error (N) | of the CFD slosh force RMS | slosh force correlation | RMS torque error (N m) |")
+    out.append("|---|---|---|---|---|---|---|---|---|")
+    for method, label in (("mpc", "MPC-only"), ("residual_sac_mpc", "residual SAC-MPC")):
+        s = load(os.path.join(work, f"{method}_fill50_seed5001", "summary.json"))
+        for key, name in (("model", "built-in"), ("calibrated", "calibrated")):
+            m = s["metrics"].get(key)
+            if m is None:
+                continue
+            out.append(f"| {label} | {s['duration']:.0f} | {s['wall_time_s'] / 60:.1f} | {s['liquid_volume_drift']:.1e} | {name} | "
+                       f"{m['force_rms_error']:.3g} | {100 * m['relative_force_error']:.0f} % ({m['cfd_slosh_force_rms']:.3g} N) | "
+                       f"{m['slosh_force_correlation']:.3f} | {m['torque_rms_error']:.3g} |")
+    out.append("\n`solver wall time` is the interFoam run of a fresh case; a resumed or finished case shows only "
+               "the part run in the last call. Figures: [MPC-only](replay_mpc_fill50.png), "
+               "[residual SAC-MPC](replay_residual_sac_mpc_fill50.png); snapshots in `snapshots/`.\n")
+
+    # 3. Monte Carlo on both models.
+    out.append("## Docking Monte Carlo on the built-in and the calibrated slosh model\n")
+    out.append("`sloshdock eval --task docking --methods mpc,sac_mpc --runs 100 --fill 0.1,0.3,0.5,0.7,0.9 "
+               "--seed 5000 --threads 2 [--slosh-table results/cfd/calibrated_slosh_table.csv]`: the same 100 "
+               f"episodes per method (20 per fill) on each model; both runs took {seconds[2] / 60:.1f} min. "
+               "Means ± std over successful episodes.\n")
+    out.append("| model | method | success (95 % CI) | lateral misalignment (m) | attitude error (deg) | control effort (N s) | slosh force RMS last 100 s (N) | failures |")
+    out.append("|---|---|---|---|---|---|---|---|")
+    for folder, name in (("eval_builtin", "built-in"), ("eval_calibrated", "calibrated")):
+        summary = load(os.path.join(work, folder, "summary.json"))
+        for method, label in (("mpc", "MPC-only"), ("sac_mpc", "SAC-MPC")):
+            a = summary["methods"][method]["all_fills"]
+            ci = a.get("success_ratio_95ci", [float("nan")] * 2)
+            failures = ", ".join(f"{k} {v}" for k, v in a["failures"].items() if v) or "none"
+            out.append(f"| {name} | {label} | {100 * a['success_ratio']:.1f} % ({100 * ci[0]:.1f}-{100 * ci[1]:.1f}) | "
+                       f"{mean_std(a['lateral_misalignment_m'])} | {mean_std(a['attitude_error_deg'])} | "
+                       f"{mean_std(a['control_effort_N_s'], 4)} | {mean_std(a['slosh_force_rms_N'])} | {failures} |")
+    out.append("\nBy fill (success, effort in N s, slosh force RMS in N):\n")
+    out.append("| model | method | " + " | ".join(f"{100 * f:.0f} %" for f in (0.1, 0.3, 0.5, 0.7, 0.9)) + " |")
+    out.append("|---|---|" + "---|" * 5)
+    for folder, name in (("eval_builtin", "built-in"), ("eval_calibrated", "calibrated")):
+        summary = load(os.path.join(work, folder, "summary.json"))
+        for method, label in (("mpc", "MPC-only"), ("sac_mpc", "SAC-MPC")):
+            cells = []
+            for b in summary["methods"][method]["by_fill"]:
+                cells.append(f"{100 * b['success_ratio']:.0f} %, {number(b['control_effort_N_s'][0], 4)}, "
+                             f"{number(b['slosh_force_rms_N'][0])}")
+            out.append(f"| {name} | {label} | " + " | ".join(cells) + " |")
+    print("\n".join(out))
+
+
+if __name__ == "__main__":
+    main()
