@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """results/cfd/README.md from the work folder of tools/make_cfd_results (issue 11).
 
-    /usr/bin/python3 tools/cfd_results_tables.py WORK_DIR REVISION CALIBRATE_S REPLAYS_S EVAL_S
+    /usr/bin/python3 tools/cfd_results_tables.py WORK_DIR REVISION
 
 Writes the markdown to stdout: the calibration per fill, the two docking replays' errors with the
 built-in and the calibrated pendulum, and the Monte Carlo of MPC-only and SAC-MPC on both models.
@@ -40,13 +40,9 @@ def mean_std(pair, digits=3):
 
 
 def main():
-    if len(sys.argv) != 6:
-        fail("usage: cfd_results_tables.py WORK_DIR REVISION CALIBRATE_S REPLAYS_S EVAL_S")
+    if len(sys.argv) != 3:
+        fail("usage: cfd_results_tables.py WORK_DIR REVISION")
     work, revision = sys.argv[1], sys.argv[2]
-    try:
-        seconds = [float(x) for x in sys.argv[3:6]]
-    except ValueError:
-        fail("the wall times must be numbers")
     cal = load(os.path.join(work, "calibrate", "calibration.json"))
     out = []
     out.append("# The pendulum slosh model against OpenFOAM (interFoam)\n")
@@ -60,9 +56,8 @@ def main():
     # 1. Calibration.
     out.append("## Calibration (`results/cfd/calibrated_slosh_table.csv`)\n")
     out.append(f"`{cal['command']}`: {cal['replays']} random-thrust excitation runs of {cal['duration']:g} s "
-               f"per fill, each replayed through interFoam; least squares on the force histories. "
-               f"This run of the step took {seconds[0] / 60:.1f} min on 2 cores (when it found its CFD cases "
-               f"complete it only flew and fitted again).\n")
+               f"per fill, each replayed through interFoam; least squares on the force histories "
+               f"(errors below on those same runs).\n")
     out.append("| fill | m1/mL built-in → calibrated | L1/R | damping ratio | RMS force error (N) built-in → calibrated | CFD slosh force RMS (N) |")
     out.append("|---|---|---|---|---|---|")
     for row in cal["rows"]:
@@ -75,9 +70,7 @@ def main():
 
     # 2. Replays of flown episodes.
     out.append("## Docking episodes replayed through interFoam (50 % fill, seed 5001)\n")
-    out.append("Fitted on the excitation runs, checked on these (not used in the fit). "
-               f"This run of the step took {seconds[1] / 60:.1f} min wall on 2 cores (the two replays side by side, "
-               "one core each).\n")
+    out.append("Fitted on the excitation runs, checked on these (not used in the fit).\n")
     out.append("| episode | replayed (s) | solver wall time (min) | liquid volume drift | model | RMS force error (N) | of the CFD slosh force RMS | slosh force correlation | RMS torque error (N m) |")
     out.append("|---|---|---|---|---|---|---|---|---|")
     for method, label in (("mpc", "MPC-only"), ("residual_sac_mpc", "residual SAC-MPC")):
@@ -86,24 +79,24 @@ def main():
             m = s["metrics"].get(key)
             if m is None:
                 continue
-            out.append(f"| {label} | {s['duration']:.0f} | {s['wall_time_s'] / 60:.1f} | {s['liquid_volume_drift']:.1e} | {name} | "
+            out.append(f"| {label} | {s['duration']:.0f} | {s['solver_wall_time_s'] / 60:.1f} | {s['liquid_volume_drift']:.1e} | {name} | "
                        f"{m['force_rms_error']:.3g} | {100 * m['relative_force_error']:.0f} % ({m['cfd_slosh_force_rms']:.3g} N) | "
                        f"{m['slosh_force_correlation']:.3f} | {m['torque_rms_error']:.3g} |")
-    out.append("\n`solver wall time` is the interFoam run of a fresh case; a resumed or finished case shows only "
-               "the part run in the last call. Figures: [MPC-only](replay_mpc_fill50.png), "
+    out.append("\n`solver wall time`: interFoam's, summed over the calls that ran it (a resumed replay adds its "
+               "part). Figures: [MPC-only](replay_mpc_fill50.png), "
                "[residual SAC-MPC](replay_residual_sac_mpc_fill50.png); snapshots in `snapshots/`.\n")
 
     # 3. Monte Carlo on both models.
     out.append("## Docking Monte Carlo on the built-in and the calibrated slosh model\n")
-    out.append("`sloshdock eval --task docking --methods mpc,sac_mpc --runs 100 --fill 0.1,0.3,0.5,0.7,0.9 "
+    out.append("`sloshdock eval --task docking --methods mpc,sac_mpc,residual_sac_mpc --runs 100 --fill 0.1,0.3,0.5,0.7,0.9 "
                "--seed 5000 --threads 2 [--slosh-table results/cfd/calibrated_slosh_table.csv]`: the same 100 "
-               f"episodes per method (20 per fill) on each model; both runs took {seconds[2] / 60:.1f} min. "
-               "Means ± std over successful episodes.\n")
+               "episodes per method (20 per fill) on each model. Means ± std over successful episodes. The "
+               "policies were trained on the built-in model.\n")
     out.append("| model | method | success (95 % CI) | lateral misalignment (m) | attitude error (deg) | control effort (N s) | slosh force RMS last 100 s (N) | failures |")
     out.append("|---|---|---|---|---|---|---|---|")
     for folder, name in (("eval_builtin", "built-in"), ("eval_calibrated", "calibrated")):
         summary = load(os.path.join(work, folder, "summary.json"))
-        for method, label in (("mpc", "MPC-only"), ("sac_mpc", "SAC-MPC")):
+        for method, label in (("mpc", "MPC-only"), ("sac_mpc", "SAC-MPC"), ("residual_sac_mpc", "residual SAC-MPC")):
             a = summary["methods"][method]["all_fills"]
             ci = a.get("success_ratio_95ci", [float("nan")] * 2)
             failures = ", ".join(f"{k} {v}" for k, v in a["failures"].items() if v) or "none"
@@ -115,12 +108,27 @@ def main():
     out.append("|---|---|" + "---|" * 5)
     for folder, name in (("eval_builtin", "built-in"), ("eval_calibrated", "calibrated")):
         summary = load(os.path.join(work, folder, "summary.json"))
-        for method, label in (("mpc", "MPC-only"), ("sac_mpc", "SAC-MPC")):
+        for method, label in (("mpc", "MPC-only"), ("sac_mpc", "SAC-MPC"), ("residual_sac_mpc", "residual SAC-MPC")):
             cells = []
             for b in summary["methods"][method]["by_fill"]:
                 cells.append(f"{100 * b['success_ratio']:.0f} %, {number(b['control_effort_N_s'][0], 4)}, "
                              f"{number(b['slosh_force_rms_N'][0])}")
             out.append(f"| {name} | {label} | " + " | ".join(cells) + " |")
+    # Notes the numbers call for.
+    bounds = {"slosh_mass_fraction": (0.01, 1.0), "length_over_radius": (0.05, 1.0), "damping_ratio": (1e-4, 0.5)}
+    at_bound = [f"{100 * row['fill']:.0f} % ({key} = {row['calibrated'][key]:.3g})"
+                for row in cal["rows"] for key, (lo, hi) in bounds.items()
+                if abs(row["calibrated"][key] - lo) < 1e-6 * max(1, lo) or abs(row["calibrated"][key] - hi) < 1e-6]
+    out.append("\n## Notes\n")
+    out.append("- Fit bounds: m1/mL in [0.01, 1], L1/R in [0.05, 1], zeta in [1e-4, 0.5]. "
+               + (f"At a bound: {', '.join(at_bound)}; the pendulum cannot be longer than the tank's radius, so "
+                  "there the fit is limited by the model's form." if at_bound else "No parameter ended at a bound."))
+    out.append("- The calibrated damping ratios are 2-7 times the SP-106 correlation's. The correlation is an "
+               "extrapolation at these Bond numbers (PHYSICS.md 4), and the coarse mesh adds numerical "
+               "dissipation: a fine-mesh calibration (`--mesh fine`, about 7.5 times the cost per simulated "
+               "second, openfoam-notes.md) is the check not yet made.")
+    out.append("- The stair-stepped wall gives a spurious pressure torque about the tank centre (openfoam-notes.md); "
+               "the fit uses forces only.")
     print("\n".join(out))
 
 

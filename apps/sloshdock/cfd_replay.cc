@@ -219,6 +219,15 @@ CfdReplayResult RunCfdReplay(const CfdReplayOptions& o) {
     progress.Finish();
   }
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - began).count();
+  // The solver's wall time over every call that ran it (a resumed replay adds its part).
+  const std::string solver_time_path = case_dir + "/solver_wall_time_s.txt";
+  double solver_time = fs::exists(solver_time_path)
+                           ? std::atof(ReadTextFile(solver_time_path, "solver wall time").c_str())
+                           : 0.0;
+  if (restart < spec.duration - 1e-6) {
+    solver_time += result.wall_time_s;
+    WriteFileAtomically(solver_time_path, fmt::format("{:.3f}\n", solver_time));
+  }
 
   // Loads: CFD and the pendulum models on the same grid.
   const std::vector<cfd::WallLoadSample> wall = cfd::ReadWallLoads(case_dir);
@@ -315,6 +324,7 @@ CfdReplayResult RunCfdReplay(const CfdReplayOptions& o) {
       {"duration", spec.duration},
       {"max_delta_t", spec.max_delta_t},
       {"wall_time_s", result.wall_time_s},
+      {"solver_wall_time_s", solver_time},
       {"resumed_from", restart},
       {"liquid_volume_drift", volume_drift},
       {"model_parameters",

@@ -20,8 +20,8 @@ void RegisterPlanCommand(CLI::App* app);
 void RegisterDockCommand(CLI::App* app);
 
 // `sloshdock eval --task docking --methods mpc,ppo,... --runs N --fill F,... --seed S
-// [--threads T] [--models DIR] [--out DIR] [--quiet]`: the Table V Monte Carlo, every method on
-// the same episodes.
+// [--threads T] [--models DIR] [--out DIR] [--quiet] [--slosh-table FILE]`: the Table V Monte
+// Carlo, every method on the same episodes (on a calibrated slosh model with --slosh-table).
 void RegisterEvalCommand(CLI::App* app);
 
 // `sloshdock report --in DIR [--out FILE.html]`: figures and an HTML report of an eval folder.
