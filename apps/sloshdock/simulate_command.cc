@@ -82,7 +82,8 @@ nlohmann::json Vector3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z
 void RunTanker(const SimulateOptions& options, const ConfigNode& root) {
   // Inputs: spec, initial state, schedule, duration; then reject unknown keys.
   dynamics::TankerSpec spec;
-  dynamics::ReadTankerSpec(root, &spec);
+  // (A relative tank.slosh_table is read from the config's folder.)
+  dynamics::ReadTankerSpec(root, &spec, std::filesystem::path(options.config_path).parent_path().string());
   TankerState state;
   dynamics::ReadTankerInitialState(root, &state);
   const dynamics::CommandSchedule schedule = dynamics::CommandSchedule::Read(root, "commands", 6);
