@@ -114,6 +114,40 @@ def main():
                 cells.append(f"{100 * b['success_ratio']:.0f} %, {number(b['control_effort_N_s'][0], 4)}, "
                              f"{number(b['slosh_force_rms_N'][0])}")
             out.append(f"| {name} | {label} | " + " | ".join(cells) + " |")
+    # Mesh check: the 50 % fill calibration on the fine mesh, same excitation runs (same seeds).
+    fine_path = os.path.join(work, "calibrate_fine50", "calibration.json")
+    if os.path.exists(fine_path):
+        fine = load(fine_path)
+        out.append("## Mesh check at 50 % fill (fine mesh)\n")
+        out.append(f"`{fine['command']}`: the same two excitation runs (same seeds) on the 49^3 mesh. "
+                   "The CFD force difference is between the two meshes' replays of the same run (1 s means).\n")
+        coarse_row = next(r for r in cal["rows"] if abs(r["fill"] - 0.5) < 1e-9)
+        fine_row = next(r for r in fine["rows"] if abs(r["fill"] - 0.5) < 1e-9)
+        out.append("| mesh | cells | m1/mL | L1/R | damping ratio | RMS force error built-in → calibrated (N) |")
+        out.append("|---|---|---|---|---|---|")
+        for name, row, folder in (("coarse", coarse_row, "calibrate"), ("fine", fine_row, "calibrate_fine50")):
+            cells = load(os.path.join(work, folder, "fill50", "excitation0", "cfd", "summary.json"))["cells"]
+            c = row["calibrated"]
+            out.append(f"| {name} | {cells} | {c['slosh_mass_fraction']:.3f} | {c['length_over_radius']:.3f} | "
+                       f"{c['damping_ratio']:.4f} | {row['default']['force_rms_error']:.3g} → {c['force_rms_error']:.3g} |")
+        diffs = []
+        for r in range(fine.get("replays", 2)):
+            def forces(folder):
+                rows = []
+                with open(os.path.join(work, folder, "fill50", f"excitation{r}", "cfd", "comparison.csv")) as f:
+                    header = f.readline().strip().split(",")
+                    i = [header.index(k) for k in ("cfd_fx", "cfd_fy", "cfd_fz", "cfd_slosh_fx", "cfd_slosh_fy", "cfd_slosh_fz")]
+                    for line in f:
+                        v = [float(x) for x in line.split(",")]
+                        rows.append([v[k] for k in i])
+                return rows
+            a, b = forces("calibrate"), forces("calibrate_fine50")
+            n = min(len(a), len(b))
+            rms_diff = math.sqrt(sum(sum((a[k][j] - b[k][j]) ** 2 for j in range(3)) for k in range(n)) / n)
+            rms_slosh = math.sqrt(sum(sum(b[k][j] ** 2 for j in range(3, 6)) for k in range(n)) / n)
+            diffs.append(f"excitation {r}: {rms_diff:.3g} N RMS (fine-mesh slosh force {rms_slosh:.3g} N RMS)")
+        out.append("\nCoarse against fine CFD force on the same runs: " + "; ".join(diffs) + ".\n")
+
     # Notes the numbers call for.
     bounds = {"slosh_mass_fraction": (0.01, 1.0), "length_over_radius": (0.05, 1.0), "damping_ratio": (1e-4, 0.5)}
     at_bound = [f"{100 * row['fill']:.0f} % ({key} = {row['calibrated'][key]:.3g})"

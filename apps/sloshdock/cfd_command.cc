@@ -252,7 +252,7 @@ void RegisterCfdCommand(CLI::App* app) {
                 "case/, comparison.csv, summary.json, snapshots/ and figures; an interrupted run resumes");
   r->add_option("--run", replay->run_dir, "folder with history.csv and resolved_config.yaml")->required();
   r->add_option("--out", replay->out_dir, "output folder")->required();
-  r->add_option("--mesh", *mesh, "coarse (25^3 background, ~6 000 cells) or fine (49^3, ~50 000 cells)");
+  r->add_option("--mesh", *mesh, "coarse (25^3 background cube, 6 403 cells in a 0.5 m tank) or fine (49^3, 54 435 cells)");
   r->add_option("--start", replay->start, "episode time to start at [s] (default: the first row)");
   r->add_option("--duration", replay->duration, "seconds to replay (default: to the end)");
   r->add_option("--max-delta-t", replay->max_delta_t, "CFD time step limit [s] (default 0.1 coarse, 0.05 fine)");
