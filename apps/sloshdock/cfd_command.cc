@@ -16,6 +16,7 @@
 #include "cfd_replay.h"
 #include "commands.h"
 #include "data_paths.h"
+#include "docking_runs.h"
 #include "sloshdock/cfd/openfoam_process.h"
 #include "sloshdock/cfd/slosh_calibration.h"
 #include "sloshdock/common/error.h"
@@ -42,24 +43,6 @@ struct CalibrateOptions {
   int jobs = 2;
   bool quiet = false;
 };
-
-std::vector<double> ParseFills(const std::string& text) {
-  std::vector<double> fills;
-  std::stringstream in(text);
-  std::string cell;
-  while (std::getline(in, cell, ',')) {
-    double f = 0.0;
-    try {
-      f = std::stod(cell);
-    } catch (const std::exception&) {
-      throw InputError("option '--fills': '" + cell + "' is not a number");
-    }
-    RequireInOpenRange("option '--fills' value", f, 0.0, 1.0);
-    fills.push_back(f);
-  }
-  if (fills.empty()) throw InputError("option '--fills' is empty");
-  return fills;
-}
 
 // A simulate config of an open-loop excitation run: bang-bang thrust segments of 4-15 s, forward
 // (body +x) at 0.25-1 of the limit and sideways at up to a quarter of it, and small torques, from rest
@@ -98,7 +81,7 @@ void RunSimulate(const std::string& config, const std::string& out_dir) {
 }
 
 void RunCalibrate(const CalibrateOptions& o) {
-  const std::vector<double> fills = ParseFills(o.fills);
+  const std::vector<double> fills = ParseFillList("--fills", o.fills, 0.5);
   RequireInRange("option '--replays'", o.replays, 1, 20);
   RequireInRange("option '--duration'", o.duration, 10.0, 3600.0);
   RequireInRange("option '--jobs'", o.jobs, 1, 64);

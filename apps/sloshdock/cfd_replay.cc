@@ -235,12 +235,7 @@ CfdReplayResult RunCfdReplay(const CfdReplayOptions& o) {
   result.times = cfd::SampleTimes(result.start, result.end, result.sample_step);
   result.cfd_loads =
       cfd::CfdLoadsInBody(wall, motion, model.tank_offset, result.liquid_mass, result.times, result.sample_step);
-  cfd::PendulumParameters params;
-  params.liquid_mass = model.slosh.liquid_mass;
-  params.slosh_mass = model.slosh.slosh_mass;
-  params.length = model.slosh.pendulum_length;
-  params.hinge_damping = model.slosh.hinge_damping;
-  params.tank_offset = model.tank_offset;
+  const cfd::PendulumParameters params = cfd::PendulumParametersOf(model);
   const std::vector<cfd::LiquidLoads> pendulum = cfd::PendulumWindowMeans(
       motion, params, result.initial_direction, Eigen::Vector3d::Zero(), result.times, result.sample_step);
   result.model = cfd::CompareLoads(result.cfd_loads, pendulum);

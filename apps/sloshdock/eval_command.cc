@@ -30,6 +30,7 @@
 #include "planar_runs.h"
 #include "process_group.h"
 #include "table_statistics.h"
+#include "sloshdock/common/content_hash.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 
@@ -39,15 +40,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// FNV-1a of a text (the job fingerprint's model and config identities).
-std::string Fnv1a(const std::string& text) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  return fmt::format("{:016x}", hash);
-}
 
 // The docking methods, in the order of the tables, with their labels and the paper's Table V
 // numbers (PHYSICS.md 9; "" where the paper has none).
@@ -139,7 +131,7 @@ MonteCarloJob EvaluationJob(const EvalOptions& options, const std::string& episo
   for (std::size_t m = 0; m < methods.size(); ++m) {
     const std::string model =
         flown[m].is_policy() ? ReadTextFile(flown[m].source(), "model file") : std::string();
-    mc.fingerprint += fmt::format(" | {} {} {}", methods[m]->name, Fnv1a(flown[m].ResolvedConfigYaml()), Fnv1a(model));
+    mc.fingerprint += fmt::format(" | {} {} {}", methods[m]->name, ContentHash(flown[m].ResolvedConfigYaml()), ContentHash(model));
   }
   mc.total = static_cast<int>(methods.size()) * options.runs;
   mc.threads = threads;
@@ -240,7 +232,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
     const std::string table = flown[m].slosh_table();
     if (table.empty()) continue;
     episodes += fmt::format(" | {} slosh_table {} {}", methods[m]->name, table,
-                            Fnv1a(ReadTextFile(table, "slosh table")));
+                            ContentHash(ReadTextFile(table, "slosh table")));
   }
 
   // Work items in table order (method-major, then fill, then seed); results by index, so the

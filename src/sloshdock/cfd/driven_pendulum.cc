@@ -59,6 +59,16 @@ LiquidLoads Loads(const PendulumParameters& p, const RodState& x, const TankKine
 
 }  // namespace
 
+PendulumParameters PendulumParametersOf(const dynamics::TankerModel& model) {
+  PendulumParameters p;
+  p.liquid_mass = model.slosh.liquid_mass;
+  p.slosh_mass = model.slosh.slosh_mass;
+  p.length = model.slosh.pendulum_length;
+  p.hinge_damping = model.slosh.hinge_damping;
+  p.tank_offset = model.tank_offset;
+  return p;
+}
+
 double HingeDampingFromRatio(double damping_ratio, double slosh_mass, double length,
                              double reference_acceleration) {
   return 2.0 * damping_ratio * slosh_mass * length * length * std::sqrt(reference_acceleration / length);

@@ -23,6 +23,9 @@ struct PendulumParameters {
   Eigen::Vector3d tank_offset = Eigen::Vector3d::Zero();  // b, tank centre from the dry CoM [m, body]
 };
 
+// The pendulum of a tanker model (its built slosh parameters).
+PendulumParameters PendulumParametersOf(const dynamics::TankerModel& model);
+
 // c = 2 zeta m1 L1^2 sqrt(a_ref / L1), the simulator's conversion (slosh_params.cc).
 double HingeDampingFromRatio(double damping_ratio, double slosh_mass, double length,
                              double reference_acceleration);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sloshdock/common/config_node.h"
+#include "sloshdock/common/content_hash.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 #include "sloshdock/dynamics/tanker/tanker_config.h"
@@ -15,17 +16,6 @@
 namespace sloshdock::cfd {
 
 namespace fs = std::filesystem;
-
-std::string ContentHash(const std::string& text) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  char digits[17];
-  std::snprintf(digits, sizeof digits, "%016llx", static_cast<unsigned long long>(hash));
-  return digits;
-}
 
 namespace {
 

@@ -29,7 +29,7 @@ struct ReplayHistory {
   std::vector<ReplayRow> rows;          // increasing, evenly spaced times
   double control_step = 0.0;            // row spacing [s]
   dynamics::TankerSpec tanker;          // from resolved_config.yaml
-  std::string history_sha;              // content hash of history.csv (resume identity)
+  std::string history_sha;              // ContentHash of history.csv (resume identity)
   std::string config_sha;               // and of resolved_config.yaml
 };
 
@@ -39,8 +39,5 @@ struct ReplayHistory {
 // them in `dock`'s output), when a value is not a finite number, when times are not evenly
 // spaced, or when the tank holds no liquid.
 ReplayHistory ReadReplayHistory(const std::string& run_dir);
-
-// Hex digest of a text (FNV-1a 64), for identities of inputs.
-std::string ContentHash(const std::string& text);
 
 }  // namespace sloshdock::cfd

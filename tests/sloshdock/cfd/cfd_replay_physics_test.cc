@@ -85,16 +85,6 @@ RecordedEpisode Record(dynamics::OrbitModelKind orbit, double fill, int steps, d
   return e;
 }
 
-PendulumParameters ModelParameters(const dynamics::TankerModel& model) {
-  PendulumParameters p;
-  p.liquid_mass = model.slosh.liquid_mass;
-  p.slosh_mass = model.slosh.slosh_mass;
-  p.length = model.slosh.pendulum_length;
-  p.hinge_damping = model.slosh.hinge_damping;
-  p.tank_offset = model.tank_offset;
-  return p;
-}
-
 TEST(TankMotion, XyzAnglesInvertOpenFoamsRotationOrder) {
   const Eigen::Vector3d angles(0.3, -0.4, 2.9);
   const Eigen::Matrix3d r = (Eigen::AngleAxisd(angles.x(), Eigen::Vector3d::UnitX()) *
@@ -146,7 +136,7 @@ TEST(DrivenPendulum, ReproducesTheCoupledSimulatorsSloshForce) {
     const int steps = 300;
     const RecordedEpisode e = Record(orbit, 0.5, steps, step, 11, 20.0, 0.05, 5.0);
     const TankMotion motion(e.history, e.model, 0, steps);
-    const PendulumParameters params = ModelParameters(e.model);
+    const PendulumParameters params = PendulumParametersOf(e.model);
     // Just before each row: the step's end, before the next step's wrench.
     std::vector<double> times;
     for (int k = 1; k <= steps; ++k) times.push_back(e.history.rows[k].time - 1e-9);
