@@ -162,8 +162,10 @@ void RunCalibrate(const CalibrateOptions& o) {
     std::vector<cfd::CalibrationReplay> replays;
     std::vector<std::unique_ptr<cfd::TankMotion>> motions;
     dynamics::TankerModel model;
+    double cfd_slosh_square_sum = 0.0;  // of the replays' CFD slosh force RMS
     for (const Item& item : items) {
       if (item.fill != fill) continue;
+      cfd_slosh_square_sum += std::pow(item.result.model.force_rms_cfd_slosh, 2);
       model = dynamics::BuildTankerModel(item.result.history.tanker);
       motions.push_back(std::make_unique<cfd::TankMotion>(item.result.history, model, item.result.first_row,
                                                           item.result.last_row));
@@ -186,16 +188,7 @@ void RunCalibrate(const CalibrateOptions& o) {
     };
     rows.push_back({{"fill", fill}, {"default", params(start)}, {"calibrated", params(fit)},
                     {"iterations", fit.iterations},
-                    {"cfd_slosh_force_rms", items.empty() ? 0.0 : [&] {
-                       double sum = 0.0;
-                       int n = 0;
-                       for (const Item& item : items) {
-                         if (item.fill != fill) continue;
-                         sum += item.result.model.force_rms_cfd_slosh * item.result.model.force_rms_cfd_slosh;
-                         ++n;
-                       }
-                       return std::sqrt(sum / std::max(n, 1));
-                     }()}});
+                    {"cfd_slosh_force_rms", std::sqrt(cfd_slosh_square_sum / replays.size())}});
     table += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n",
                          dynamics::SphereFillHeight(1.0, fill) / 2.0, fill, 1.0 / fit.length_over_radius,
                          fit.slosh_mass_fraction, fit.length_over_radius, fit.damping_ratio);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "csv_row.h"
@@ -129,7 +130,14 @@ CfdReplayResult RunCfdReplay(const CfdReplayOptions& o) {
     throw InputError("the run's tank.slosh_model is '" + std::string(dynamics::ToString(tank.model)) +
                      "': a replay compares the coupled pendulum model with CFD");
   }
-  if (!o.calibrated_table.empty()) dynamics::SpherePendulumTable::LoadFile(o.calibrated_table);
+  // The calibrated table, read and checked before any CFD work.
+  std::optional<dynamics::SpherePendulumTable> calibrated_table;
+  if (!o.calibrated_table.empty()) {
+    calibrated_table = dynamics::SpherePendulumTable::LoadFile(o.calibrated_table);
+    if (!calibrated_table->has_damping_ratio()) {
+      throw InputError("option '--calibrated' = '" + o.calibrated_table + "' has no damping_ratio column");
+    }
+  }
 
   // The replayed window: rows [first, last].
   const double first_time = history.rows.front().time, last_time = history.rows.back().time;
@@ -240,11 +248,8 @@ CfdReplayResult RunCfdReplay(const CfdReplayOptions& o) {
       motion, params, result.initial_direction, Eigen::Vector3d::Zero(), result.times, result.sample_step);
   result.model = cfd::CompareLoads(result.cfd_loads, pendulum);
   std::vector<cfd::LiquidLoads> calibrated;
-  if (!o.calibrated_table.empty()) {
-    const dynamics::SpherePendulumTable table = dynamics::SpherePendulumTable::LoadFile(o.calibrated_table);
-    if (!table.has_damping_ratio()) {
-      throw InputError("option '--calibrated' = '" + o.calibrated_table + "' has no damping_ratio column");
-    }
+  if (calibrated_table) {
+    const dynamics::SpherePendulumTable& table = *calibrated_table;
     cfd::PendulumTank pendulum_tank{model.slosh.liquid_mass, tank.radius, model.slosh.reference_acceleration,
                                     model.tank_offset};
     calibrated = cfd::PendulumWindowMeans(

@@ -99,12 +99,12 @@ PendulumFit FitPendulum(const std::vector<CalibrationReplay>& replays, const Pen
   // the replay), so a local method alone can stop in a side valley.
   PendulumFit best = start;
   double best_cost = std::pow(PendulumForceRmsError(replays, tank, start), 2);
+  std::size_t samples = 0;
+  for (const CalibrationReplay& r : replays) samples += r.times.size();
   for (double length = kMinLength + 0.05; length <= kMaxLength + 1e-9; length += 0.02) {
     for (double zeta : {0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2}) {
       double fraction = 0.0;
       const double cost = BestSloshMass(replays, tank, length, zeta, &fraction);
-      std::size_t samples = 0;
-      for (const CalibrationReplay& r : replays) samples += r.times.size();
       if (cost / samples < best_cost) {
         best_cost = cost / samples;
         best.slosh_mass_fraction = fraction;
