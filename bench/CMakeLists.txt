@@ -11,3 +11,7 @@ endforeach()
 if(TARGET rl_bench)
   target_link_libraries(rl_bench PRIVATE sloshdock::rl ${TORCH_LIBRARIES})
 endif()
+if(TARGET rl_bench)
+  # rl_bench times the shipped docking policies (models/docking).
+  target_compile_definitions(rl_bench PRIVATE SLOSHDOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -4,7 +4,10 @@
 //   modules, torch::optim::Adam per network, separate twin critics);
 // - the whole SAC 64-64 Pendulum run of 20 000 steps (acceptance 1's settings, batch 256, and
 //   RLtools' batch 100);
-// - PPO environment steps per second on Pendulum.
+// - PPO environment steps per second on Pendulum;
+// - single-observation inference of the shipped docking actors, PPO 128-64 and SAC 256-128-64:
+//   the portable path every flight uses (rl::MlpEvaluator in double) against libtorch's float
+//   forward of the same weights (Policy::LibtorchActionMeans), in the same process.
 // Compare with reference/rl-baselines.md (RLtools, Stable-Baselines3, CleanRL on this kind of
 // machine).
 #include <benchmark/benchmark.h>
@@ -12,6 +15,7 @@
 
 #include <filesystem>
 
+#include "sloshdock/rl/policy.h"
 #include "sloshdock/rl/train.h"
 #include "sloshdock/rl/torch_runtime.h"
 #include "sloshdock/tasks/pendulum_task.h"
@@ -215,5 +219,29 @@ void BM_PpoPendulumSteps(benchmark::State& state) {
 BENCHMARK(BM_PpoPendulumSteps)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
+
+// Single-observation inference: range(0) = 0 for the shipped PPO docking actor (128-64),
+// 1 for SAC's (256-128-64); range(1) = 0 for the portable path, 1 for libtorch's forward.
+void BM_PolicyInference(benchmark::State& state) {
+  sloshdock::rl::ConfigureTorchRuntime();
+  const bool sac = state.range(0) == 1;
+  const bool libtorch = state.range(1) == 1;
+  const std::filesystem::path path = std::filesystem::path(SLOSHDOCK_SOURCE_DIR) / "models/docking" /
+                                     (sac ? "sac" : "ppo") / "policy.pt";
+  const sloshdock::rl::Policy policy = sloshdock::rl::Policy::Load(path.string());
+  Eigen::VectorXd observation = Eigen::VectorXd::LinSpaced(policy.observation_dim(), -1.0, 1.0);
+  Eigen::VectorXd means(policy.action_dim());
+  for (auto _ : state) {
+    if (libtorch) {
+      policy.LibtorchActionMeans(observation, means);
+    } else {
+      policy.ActionMeans(observation, means);
+    }
+    benchmark::DoNotOptimize(means.data());
+    observation[0] = means[0] * 1e-3;  // a new input each call
+  }
+  state.SetLabel(std::string(sac ? "SAC 256-128-64" : "PPO 128-64") + (libtorch ? ", libtorch" : ", portable"));
+}
+BENCHMARK(BM_PolicyInference)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -50,3 +50,17 @@ sloshdock_folder_tests(apps sloshdock::common)
 if(TARGET sloshdock_apps_tests)
   add_dependencies(sloshdock_apps_tests sloshdock)
 endif()
+
+# The shipped episodes again under the kernel choices of other x86-64 processors (README,
+# "Reproducible across machines"): OpenBLAS forced to three kernel families any AVX2 machine
+# runs, and glibc's libm denied its AVX2 and FMA variants. Each must reproduce the recorded
+# episodes to the same 1e-6 bound as the run with the processor's own choice.
+if(TARGET sloshdock_apps_tests AND SLOSHDOCK_WITH_TORCH)
+  foreach(setting "OPENBLAS_CORETYPE=Prescott" "OPENBLAS_CORETYPE=Sandybridge" "OPENBLAS_CORETYPE=Haswell"
+                  "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA")
+    string(REGEX REPLACE "[^A-Za-z0-9]+" "_" suffix "${setting}")
+    set(name "ShippedModels.RecordedEpisodesAreReproduced.${suffix}")
+    add_test(NAME ${name} COMMAND sloshdock_apps_tests --gtest_filter=ShippedModels.RecordedEpisodesAreReproduced)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${setting}" LABELS apps)
+  endforeach()
+endif()

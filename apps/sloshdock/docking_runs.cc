@@ -15,6 +15,7 @@
 #include "policy_pool.h"
 #include "policy_task_config.h"
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 #include "sloshdock/mpc/mpc_docking_controller.h"
@@ -52,7 +53,7 @@ class HistoryWriter : public dynamics::DockingEpisodeObserver {
     CsvRow row(&csv_);
     row.Add(s.time).AddAll(s.r_rsw).AddAll(s.v_rsw).AddAll(ref).AddAll(s.q_rsw_body.coeffs());
     row.AddAll(s.w_body);
-    row.Add(std::acos(std::clamp(-s.pendulum_direction_body.x(), -1.0, 1.0)) / kDegree);
+    row.Add(portable::Acos(std::clamp(-s.pendulum_direction_body.x(), -1.0, 1.0)) / kDegree);
     row.AddAll(out.slosh_mean.force_body).AddAll(out.slosh_mean.torque_body);
     row.AddAll(out.pwm.realised).Add(out.pwm.impulse);
     row.Add(e.position).Add(e.speed).Add(e.attitude / kDegree).Add(e.rate / kDegree);

@@ -16,6 +16,7 @@
 #include "sloshdock/common/file_io.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/dynamics/command_schedule.h"
 #include "sloshdock/dynamics/tanker/tanker_config.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
@@ -67,7 +68,7 @@ void AppendCsvRow(const TankerModel& model, const TankerState& s, const TankerSt
   const dynamics::TankerInvariants inv = dynamics::ComputeTankerInvariants(model, s);
   const Eigen::Vector3d rel = dynamics::PendulumRelativeRate(s);
   const double deflection =
-      std::acos(std::clamp(-s.pendulum_direction_body.x(), -1.0, 1.0)) / kDegree;
+      portable::Acos(std::clamp(-s.pendulum_direction_body.x(), -1.0, 1.0)) / kDegree;
   CsvRow row(csv);
   row.Add(s.time).AddAll(s.r_rsw).AddAll(s.v_rsw).AddAll(s.q_rsw_body.coeffs()).AddAll(s.w_body);
   row.AddAll(s.pendulum_direction_body).AddAll(rel).Add(deflection);

@@ -19,9 +19,12 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 }
 
 // Runs `sloshdock <arguments>` with stdout and stderr sent to files in `dir`; returns the exit
-// status (-1 if the program did not exit normally).
-inline int RunCli(const std::filesystem::path& dir, const std::string& arguments) {
-  const std::string command = std::string(SLOSHDOCK_CLI_PATH) + " " + arguments + " > " +
+// status (-1 if the program did not exit normally). `environment` ("NAME=value ...", may be
+// empty) is added to the program's environment.
+inline int RunCli(const std::filesystem::path& dir, const std::string& arguments,
+                  const std::string& environment = "") {
+  const std::string command = (environment.empty() ? "" : "env " + environment + " ") +
+                              std::string(SLOSHDOCK_CLI_PATH) + " " + arguments + " > " +
                               (dir / "stdout").string() + " 2> " + (dir / "stderr").string();
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -76,6 +76,26 @@ TEST_F(EvalCommand, EveryMethodFliesTheSameEpisodesAndThreadsDoNotChangeTheFiles
   EXPECT_THAT(table, HasSubstr("## By fill level"));
 }
 
+// The result files do not depend on the processor's kernels: OpenBLAS forced to its oldest
+// x86-64 kernels and glibc's libm denied its AVX2 and FMA variants give the same bytes as the
+// default choice (README, "Reproducible across machines"). PPO is in the set because its
+// libtorch forward was the one that moved.
+TEST_F(EvalCommand, ResultFilesDoNotDependOnTheKernelsTheProcessorSelects) {
+  const std::string job = "eval --methods mpc,ppo,sac_mpc --runs 4 --fill 0.3,0.8 --seed 5000 --quiet --threads 2 "
+                          "--models " + Models() + " --out ";
+  ASSERT_EQ(Run(job + (dir_ / "default").string()), 0) << Stderr();
+  ASSERT_EQ(sloshdock::testing::RunCli(dir_, job + (dir_ / "old_kernels").string(),
+                                       "OPENBLAS_CORETYPE=Prescott GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA"),
+            0)
+      << Stderr();
+  for (const char* file : {"episodes.csv", "summary.json", "table.md", "histories/index.json", "histories/mpc.csv",
+                           "histories/ppo.csv", "histories/sac_mpc.csv"}) {
+    const std::string reference = ReadFile(dir_ / "default" / file);
+    EXPECT_FALSE(reference.empty()) << file;
+    EXPECT_EQ(ReadFile(dir_ / "old_kernels" / file), reference) << file;
+  }
+}
+
 TEST_F(EvalCommand, DockReplaysAnEvaluationRowBySeed) {
   ASSERT_EQ(SmallEval("eval", 2), 0) << Stderr();
   const auto rows = Rows(ReadFile(dir_ / "eval" / "episodes.csv"));

@@ -1,6 +1,8 @@
-// The shipped controllers (models/docking/*, models/planar_lab/*) re-fly the episodes recorded
-// in results/shipped_episodes.csv by tools/make_results: 3 per docking model (seed 5000 at 10,
-// 50 and 90 % fill) and 2 per planar model (seeds 6000 and 6001). Each must end with the
+// The shipped controllers (models/docking/*, models/planar_lab/*) and the MPC-only controller
+// re-fly the episodes recorded in results/shipped_episodes.csv by tools/make_results: 3 per
+// docking method (seed 5000 at 10, 50 and 90 % fill) and 2 per planar method (seeds 6000 and
+// 6001). tests/CMakeLists.txt runs this again under other OpenBLAS kernels and with glibc's
+// AVX2/FMA variants hidden: the episodes must not depend on the processor. Each must end with the
 // recorded outcome and every metric within 1e-6 relative (timing columns excepted), and every
 // shipped model (a finished run: summary.json beside policy.pt) must have its recorded episodes.
 #include <gtest/gtest.h>
@@ -121,6 +123,9 @@ TEST_F(ShippedModels, EveryShippedModelHasItsRecordedEpisodes) {
     }
   }
   EXPECT_GT(models, 0) << "no shipped models under models/docking or models/planar_lab";
+  // The MPC-only controller's episodes are recorded too (same seeds).
+  EXPECT_EQ(count["docking/mpc"], 3) << "re-run tools/make_results docking";
+  EXPECT_EQ(count["planar/mpc"], 2) << "re-run tools/make_results planar";
 }
 
 TEST_F(ShippedModels, RecordedEpisodesAreReproduced) {
@@ -132,13 +137,18 @@ TEST_F(ShippedModels, RecordedEpisodesAreReproduced) {
     SCOPED_TRACE(what);
     const fs::path out = dir_ / ("run" + std::to_string(k++));
     std::string arguments;
+    // Model "mpc" is the MPC-only controller (no policy file).
+    const bool mpc = e.model == "mpc";
     if (e.kind == "docking") {
-      arguments = "dock --controller policy --policy " + (kSource / "models/docking" / e.model / "policy.pt").string() +
+      arguments = "dock " +
+                  (mpc ? "--controller mpc --config " + (kSource / "configs/mpc_docking.yaml").string()
+                       : "--controller policy --policy " + (kSource / "models/docking" / e.model / "policy.pt").string()) +
                   " --fill " + e.fill + " --seed " + e.seed + " --episodes 1 --threads 1 --out " + out.string();
     } else {
-      arguments = "stabilize --controller policy --policy " +
-                  (kSource / "models/planar_lab" / e.model / "policy.pt").string() + " --seed " + e.seed +
-                  " --episodes 1 --threads 1 --out " + out.string();
+      arguments = "stabilize " +
+                  (mpc ? std::string("--controller mpc")
+                       : "--controller policy --policy " + (kSource / "models/planar_lab" / e.model / "policy.pt").string()) +
+                  " --seed " + e.seed + " --episodes 1 --threads 1 --out " + out.string();
     }
     ASSERT_EQ(sloshdock::testing::RunCli(dir_, arguments), 0) << ReadFile(dir_ / "stderr");
     const std::vector<std::string> lines = Lines(ReadFile(out / "episodes.csv"));

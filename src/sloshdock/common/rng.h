@@ -8,6 +8,8 @@
 #include <random>
 #include <string>
 
+#include "sloshdock/common/portable_math.h"
+
 namespace sloshdock {
 
 class Rng {
@@ -27,11 +29,11 @@ class Rng {
     double u1 = Uniform();
     while (u1 <= 0.0) u1 = Uniform();
     const double u2 = Uniform();
-    const double radius = std::sqrt(-2.0 * std::log(u1));
+    const double radius = std::sqrt(-2.0 * portable::Log(u1));
     const double angle = 2.0 * M_PI * u2;
-    spare_ = radius * std::sin(angle);
+    spare_ = radius * portable::Sin(angle);
     has_spare_ = true;
-    return radius * std::cos(angle);
+    return radius * portable::Cos(angle);
   }
   double Normal(double mean, double stddev) { return mean + stddev * Normal(); }
   std::uint64_t NextU64() { return engine_(); }

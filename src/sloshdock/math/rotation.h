@@ -13,6 +13,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "sloshdock/common/portable_math.h"
+
 namespace sloshdock::math {
 
 using Quat = Eigen::Quaterniond;
@@ -28,9 +30,15 @@ inline Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
 inline Quat QuatFromScalarLast(const Eigen::Vector4d& v) { return Quat(v(3), v(0), v(1), v(2)); }
 inline Eigen::Vector4d ScalarLast(const Quat& q) { return q.coeffs(); }
 
-// Rotation of `angle` [rad] about unit `axis`.
+// Rotation of `angle` [rad] about unit `axis`: [sin(angle/2) axis, cos(angle/2)]. Written out
+// rather than through Eigen::AngleAxisd, whose std::sin and std::cos differ between processors
+// (common/portable_math.h).
 inline Quat QuatFromAxisAngle(const Eigen::Vector3d& axis, double angle) {
-  return Quat(Eigen::AngleAxisd(angle, axis.normalized()));
+  double s = 0.0;
+  double c = 0.0;
+  portable::SinCos(0.5 * angle, &s, &c);
+  const Eigen::Vector3d v = s * axis.normalized();
+  return Quat(c, v.x(), v.y(), v.z());
 }
 
 // C_B^R: maps body components to the components of the frame the quaternion refers to.
@@ -51,14 +59,14 @@ inline Eigen::Vector4d QuatDerivative(const Eigen::Vector4d& q, const Eigen::Vec
 inline Quat PropagateConstantRate(const Quat& q, const Eigen::Vector3d& w, double dt) {
   const double angle = w.norm() * dt;
   if (angle == 0.0) return q;
-  return q * Quat(Eigen::AngleAxisd(angle, w.normalized()));
+  return q * QuatFromAxisAngle(w, angle);
 }
 
 // Rotation angle [rad, in [0, pi]] between two attitudes.
 inline double AttitudeErrorAngle(const Quat& a, const Quat& b) {
   // atan2 form: accurate for small angles, unlike acos of the dot product.
   const Quat error = a.normalized().conjugate() * b.normalized();
-  return 2.0 * std::atan2(error.vec().norm(), std::fabs(error.w()));
+  return 2.0 * portable::Atan2(error.vec().norm(), std::fabs(error.w()));
 }
 
 }  // namespace sloshdock::math

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 
 namespace sloshdock::mpc {
 
@@ -62,23 +63,23 @@ void AttitudeReference::Evaluate(double t, AttitudeReferenceSample* out) const {
   const double x = root_ * tau;
   if (kappa_ > 0.0) {
     // Under-damped: C = cos(wd tau), S = sin(wd tau) / wd.
-    const double e = std::exp(-decay_ * tau);
-    ec = e * std::cos(x);
-    es = e * (x == 0.0 ? tau : std::sin(x) / root_);
+    const double e = portable::Exp(-decay_ * tau);
+    ec = e * portable::Cos(x);
+    es = e * (x == 0.0 ? tau : portable::Sin(x) / root_);
   } else if (kappa_ == 0.0) {
     // Critically damped: C = 1, S = tau.
-    const double e = std::exp(-decay_ * tau);
+    const double e = portable::Exp(-decay_ * tau);
     ec = e;
     es = e * tau;
   } else if (std::fabs(x) <= kExponentialSwitch) {
     // Over-damped, short times: C = cosh(r tau), S = sinh(r tau) / r.
-    const double e = std::exp(-decay_ * tau);
-    ec = e * std::cosh(x);
-    es = e * (x == 0.0 ? tau : std::sinh(x) / root_);
+    const double e = portable::Exp(-decay_ * tau);
+    ec = e * portable::Cosh(x);
+    es = e * (x == 0.0 ? tau : portable::Sinh(x) / root_);
   } else {
     // Over-damped, long times: the two real poles -zeta wn +- r separately.
-    const double slow = std::exp((root_ - decay_) * tau);
-    const double fast = std::exp((-root_ - decay_) * tau);
+    const double slow = portable::Exp((root_ - decay_) * tau);
+    const double fast = portable::Exp((-root_ - decay_) * tau);
     ec = 0.5 * (slow + fast);
     es = 0.5 * (slow - fast) / root_;
   }
@@ -128,7 +129,7 @@ Eigen::Vector3d AttitudeErrorVector(const Eigen::Quaterniond& q_ref, const Eigen
   const double s = v.norm();
   // theta = 2 atan2(|v|, q4) v / |v|; atan2(s, w) / s -> 1 / w as s -> 0 (error O(s^2)).
   if (s < 1e-12) return (2.0 / w) * v;
-  return (2.0 * std::atan2(s, w) / s) * v;
+  return (2.0 * portable::Atan2(s, w) / s) * v;
 }
 
 Eigen::Vector3d QuaternionErrorVector(const Eigen::Quaterniond& q_ref, const Eigen::Quaterniond& q) {
@@ -148,8 +149,8 @@ void QuaternionVectorFromRotationVector(const Eigen::Vector3d& theta, const Eige
     f = 0.5 + x2 * (-1.0 / 48.0 + x2 * (1.0 / 3840.0 + x2 * (-1.0 / 645120.0 + x2 / 185794560.0)));
     g = -1.0 / 24.0 + x2 * (1.0 / 960.0 + x2 * (-1.0 / 107520.0 + x2 / 23224320.0));
   } else {
-    const double s = std::sin(0.5 * x);
-    const double c = std::cos(0.5 * x);
+    const double s = portable::Sin(0.5 * x);
+    const double c = portable::Cos(0.5 * x);
     f = s / x;
     g = (0.5 * x * c - s) / (x2 * x);
   }

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
 #include "sloshdock/math/rotation.h"
 
@@ -48,7 +49,7 @@ AttitudeTracker::AttitudeTracker(const AttitudeTrackerSpec& spec, const dynamics
   const double w = spec.bandwidth;
   const double q_rate = std::max(0.0, (4.0 * spec.damping * spec.damping - 2.0) * w * w);
   const Eigen::Vector2d gain =
-      DoubleIntegratorLqrGain(model.spec.integrator.control_step, std::pow(w, 4), q_rate);
+      DoubleIntegratorLqrGain(model.spec.integrator.control_step, portable::Pow(w, 4), q_rate);
   angle_gain_ = gain(0);
   rate_gain_ = gain(1);
 }

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "sloshdock/common/portable_math.h"
+
 namespace sloshdock::mpc {
 
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
@@ -35,7 +37,7 @@ Matrix MatrixExponential(const Matrix& m) {
   // Scale so that ||M / 2^s|| <= 0.5, sum the series to machine precision, square back.
   const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
   int squarings = 0;
-  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
+  if (norm > 0.5) squarings = static_cast<int>(std::ceil(portable::Log2(norm / 0.5)));
   const Matrix scaled = m / std::ldexp(1.0, squarings);
   Matrix result = Matrix::Identity(m.rows(), m.cols());
   Matrix term = result;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sloshdock/common/portable_math.h"
+
 namespace sloshdock::mpc {
 
 namespace {
@@ -59,7 +61,7 @@ void DockingQpBuilder::Build(const Vector6& s0, const std::vector<Eigen::Vector3
 
   // State rows, convexified about the linearisation positions.
   const dynamics::DockingScenarioSpec& sc = scenario_;
-  const double pyramid = std::tan(sc.corridor_half_angle_deg * kDegree) / std::sqrt(2.0);
+  const double pyramid = portable::Tan(sc.corridor_half_angle_deg * kDegree) / std::sqrt(2.0);
   const Eigen::Vector3d& apex = sc.target_port;
   const double speed_scale = (1.0 - spec_.speed_margin) / std::sqrt(3.0);
   const double speed_slope = sc.speed_limit_slope * speed_scale;

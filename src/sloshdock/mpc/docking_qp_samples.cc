@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
 #include "sloshdock/mpc/attitude_tracker.h"
@@ -49,7 +50,7 @@ Vector6 SampleState(int index, const dynamics::DockingScenarioSpec& sc, Rng* rng
       *region = "corridor";
       const double depth = rng->Uniform(3.0, 12.0);
       const double half_width =
-          depth * std::tan(sc.corridor_half_angle_deg * M_PI / 180.0) / std::sqrt(2.0);
+          depth * portable::Tan(sc.corridor_half_angle_deg * M_PI / 180.0) / std::sqrt(2.0);
       const double side_x = rng->Uniform() < 0.5 ? -1.0 : 1.0;
       const double side_z = rng->Uniform() < 0.5 ? -1.0 : 1.0;
       r = sc.target_port + Eigen::Vector3d(side_x * rng->Uniform(0.7, 0.95) * half_width, -depth,

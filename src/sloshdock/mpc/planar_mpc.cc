@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 
 namespace sloshdock::mpc {
 
@@ -172,7 +173,7 @@ PlanarMpcPlanner::PlanarMpcPlanner(const PlanarMpcSpec& spec,
 
 Eigen::Vector3d PlanarMpcPlanner::InputBox(double heading) const {
   const double force_diamond = (1.0 - spec_.torque_fraction) * wrench_limit_(0);
-  const double widest = std::max(std::fabs(std::cos(heading)), std::fabs(std::sin(heading)));
+  const double widest = std::max(std::fabs(portable::Cos(heading)), std::fabs(portable::Sin(heading)));
   const double force = force_diamond / (2.0 * widest);
   return Eigen::Vector3d(force, force, spec_.torque_fraction * wrench_limit_(2));
 }
@@ -253,8 +254,8 @@ Eigen::Vector3d PlanarMpcPlanner::Wrench(double t) const {
 
 Eigen::Vector3d PlanarMpcPlanner::WrenchBody(double t, double heading) const {
   const Eigen::Vector3d floor = Wrench(t);
-  const double c = std::cos(heading);
-  const double s = std::sin(heading);
+  const double c = portable::Cos(heading);
+  const double s = portable::Sin(heading);
   return Eigen::Vector3d(c * floor(0) + s * floor(1), -s * floor(0) + c * floor(1), floor(2));
 }
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "sloshdock/common/portable_math.h"
+
 namespace sloshdock::mpc {
 
 namespace {
@@ -25,7 +27,7 @@ OcpQp<6, 3> MakeReferenceDockingQp(int horizon, double dt, const Vector6& x0) {
   Vector6 qd;
   qd << 1, 1, 1, 10, 10, 10;
   qd *= 1e-2;
-  const double tc = std::tan(40.0 * M_PI / 180.0);
+  const double tc = portable::Tan(40.0 * M_PI / 180.0);
   const Eigen::Vector3d los = x0.head<3>().normalized();  // keep-out normal, fixed
   for (int k = 0; k <= horizon; ++k) {
     p.Q[k] = (k == horizon ? 10.0 : 1.0) * Matrix6(qd.asDiagonal());

@@ -7,12 +7,6 @@
 
 namespace sloshdock::rl {
 
-Activation ParseActivation(const std::string& name) {
-  if (name == "tanh") return Activation::kTanh;
-  if (name == "relu") return Activation::kRelu;
-  throw InputError("activation '" + name + "' is unknown; choose one of: tanh, relu");
-}
-
 namespace {
 
 std::vector<int> LayerWidths(const LinearStackSpec& spec) {

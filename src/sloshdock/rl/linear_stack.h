@@ -14,12 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "sloshdock/rl/activation.h"
+
 namespace sloshdock::rl {
-
-enum class Activation { kTanh, kRelu };
-
-// Throws InputError for a name other than "tanh" or "relu".
-Activation ParseActivation(const std::string& name);
 
 struct LinearStackSpec {
   int ensemble = 1;          // E: independent networks of the same shape

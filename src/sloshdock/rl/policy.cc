@@ -5,6 +5,7 @@
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/rl/checkpoint.h"
+#include "sloshdock/rl/mlp_evaluator.h"
 #include "sloshdock/rl/policy_export.h"
 #include "sloshdock/rl/validation.h"
 #include "sloshdock/tasks/vector_env.h"
@@ -25,8 +26,19 @@ Eigen::VectorXd ToEigen(const std::vector<double>& v) {
 struct Policy::Impl {
   PolicyDescription description;
   torch::Tensor parameters;
-  LinearStack actor;
+  LinearStack actor;          // libtorch forward (LibtorchActionMeans only)
+  MlpEvaluator portable_actor;  // the flying path
   int action_dim = 0;
+
+  // The normalised observation, written into `x` (observation_dim values).
+  void Normalize(const Eigen::Ref<const Eigen::VectorXd>& observation, double* x) const {
+    Eigen::Map<Eigen::VectorXd> normalized(x, description.actor.input_dim);
+    if (description.normalize_observations) {
+      description.normalizer.Normalize(observation, normalized);
+    } else {
+      normalized = observation;
+    }
+  }
 };
 
 void ExportPolicy(const std::string& path, const PolicyDescription& d,
@@ -81,6 +93,14 @@ Policy Policy::Load(const std::string& path) {
   impl->parameters =
       reader.GetTensor("actor", {d.actor.ParameterCount()}, "actor parameters").clone();
   impl->actor = LinearStack(d.actor, impl->parameters, torch::Tensor());
+  std::vector<int> widths = {d.actor.input_dim};
+  widths.insert(widths.end(), d.actor.hidden.begin(), d.actor.hidden.end());
+  widths.push_back(d.actor.output_dim);
+  try {
+    impl->portable_actor = MlpEvaluator(widths, d.actor.activation, impl->parameters.data_ptr<float>());
+  } catch (const InputError& e) {
+    throw InputError("policy file '" + path + "': " + e.what());
+  }
   impl->action_dim = action_dim;
   return Policy(std::move(impl));
 }
@@ -95,24 +115,42 @@ std::string Policy::task_name() const { return impl_->description.task; }
 int Policy::observation_dim() const { return impl_->description.actor.input_dim; }
 int Policy::action_dim() const { return impl_->action_dim; }
 
+void Policy::ActionMeans(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                         Eigen::Ref<Eigen::VectorXd> means) const {
+  const PolicyDescription& d = impl_->description;
+  SLOSHDOCK_ASSERT(observation.size() == d.actor.input_dim && means.size() == impl_->action_dim,
+                   "policy input/output sizes");
+  double x[MlpEvaluator::kMaxWidth];
+  double out[MlpEvaluator::kMaxWidth];
+  impl_->Normalize(observation, x);
+  impl_->portable_actor.Evaluate(x, out);
+  for (int i = 0; i < impl_->action_dim; ++i) means[i] = out[i];
+}
+
 void Policy::Act(const Eigen::Ref<const Eigen::VectorXd>& observation,
                  Eigen::Ref<Eigen::VectorXd> action) const {
   const PolicyDescription& d = impl_->description;
-  SLOSHDOCK_ASSERT(observation.size() == d.actor.input_dim && action.size() == impl_->action_dim,
+  ActionMeans(observation, action);
+  for (int i = 0; i < impl_->action_dim; ++i) {
+    action[i] = ScaleAction(SquashAction(action[i], d.squash == "tanh"), d.action_low[i],
+                            d.action_high[i]);
+  }
+}
+
+void Policy::LibtorchActionMeans(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                                 Eigen::Ref<Eigen::VectorXd> means) const {
+  const PolicyDescription& d = impl_->description;
+  SLOSHDOCK_ASSERT(observation.size() == d.actor.input_dim && means.size() == impl_->action_dim,
                    "policy input/output sizes");
-  Eigen::VectorXd x = observation;
-  if (d.normalize_observations) d.normalizer.Normalize(observation, x);
+  double x[MlpEvaluator::kMaxWidth];
+  impl_->Normalize(observation, x);
   torch::InferenceMode inference;
   torch::Tensor input = torch::empty({1, d.actor.input_dim});
   float* in = input.data_ptr<float>();
   for (int i = 0; i < d.actor.input_dim; ++i) in[i] = static_cast<float>(x[i]);
   const torch::Tensor output = impl_->actor.Forward(input);
   const float* out = output.data_ptr<float>();
-  for (int i = 0; i < impl_->action_dim; ++i) {
-    const double mean = out[i];
-    action[i] = ScaleAction(SquashAction(mean, d.squash == "tanh"), d.action_low[i],
-                            d.action_high[i]);
-  }
+  for (int i = 0; i < impl_->action_dim; ++i) means[i] = out[i];
 }
 
 EvaluationResult EvaluatePolicy(const Policy& policy, const tasks::Task& prototype, int episodes,

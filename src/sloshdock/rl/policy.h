@@ -27,9 +27,21 @@ class Policy {
   int action_dim() const;
 
   // The deterministic action (the mean, squashed to [-1, 1], scaled to the task's action
-  // bounds) for one raw observation.
+  // bounds) for one raw observation. Computed by rl::MlpEvaluator and common/portable_math.h,
+  // so the same observation gives the same bits on every x86-64 processor; no allocation,
+  // safe to call from several threads.
   void Act(const Eigen::Ref<const Eigen::VectorXd>& observation,
            Eigen::Ref<Eigen::VectorXd> action) const;
+
+  // The network's mean outputs (before squashing and scaling) for one raw observation, on the
+  // same portable path as Act.
+  void ActionMeans(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                   Eigen::Ref<Eigen::VectorXd> means) const;
+  // The same means from libtorch's float forward of the same weights: what training computes,
+  // kept to check and time the portable path against. Its last bits depend on the processor
+  // (OpenBLAS picks its kernels at run time).
+  void LibtorchActionMeans(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                           Eigen::Ref<Eigen::VectorXd> means) const;
 
   struct Impl;
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/rl/linear_stack.h"
 #include "sloshdock/rl/running_normalizer.h"
 
@@ -31,7 +32,7 @@ void ExportPolicy(const std::string& path, const PolicyDescription& description,
 
 // Maps a Gaussian sample (or mean) u into [-1, 1]: tanh(u), or u clipped.
 inline double SquashAction(double u, bool tanh_squash) {
-  return tanh_squash ? std::tanh(u) : std::clamp(u, -1.0, 1.0);
+  return tanh_squash ? portable::Tanh(u) : std::clamp(u, -1.0, 1.0);
 }
 
 // Maps a squashed action in [-1, 1] to the task's bounds.

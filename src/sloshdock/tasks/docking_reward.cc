@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
 #include "sloshdock/math/rotation.h"
 
@@ -128,10 +129,10 @@ double SigmoidBonus(double bonus, double steepness, double error) {
   // 1 / (1 + e^z) = e^-z / (1 + e^-z) for z > 0: no overflow of e^z for large errors.
   const double z = steepness * error;
   if (z > 0.0) {
-    const double e = std::exp(-z);
+    const double e = portable::Exp(-z);
     return bonus * e / (1.0 + e);
   }
-  return bonus / (1.0 + std::exp(z));
+  return bonus / (1.0 + portable::Exp(z));
 }
 
 DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const DockingRewardInputs& in) {
@@ -171,7 +172,7 @@ DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const Doc
                              t.tracking_velocity_rate + t.tracking_quaternion_rate +
                              t.tracking_angular_acceleration;
     const double s = w.penalty_saturation;
-    t.saturation = -s * std::tanh(-penalties / s) - penalties;
+    t.saturation = -s * portable::Tanh(-penalties / s) - penalties;
   }
   if (in.end == DockingStepEnd::kDocked) t.terminal = w.docking_bonus;
   if (in.end == DockingStepEnd::kFailed) t.terminal = -w.failure_penalty;

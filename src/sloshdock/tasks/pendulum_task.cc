@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 
 namespace sloshdock::tasks {
 namespace {
@@ -114,7 +115,7 @@ StepOutcome PendulumTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   const double cost = wrapped * wrapped + 0.1 * (rate_ * rate_) + 0.001 * (u * u);
 
   // Semi-implicit Euler: the new rate (clipped) moves the angle; the angle is not wrapped.
-  double new_rate = rate_ + (3.0 * g / (2.0 * l) * std::sin(angle_) + 3.0 / (m * (l * l)) * u) * dt;
+  double new_rate = rate_ + (3.0 * g / (2.0 * l) * portable::Sin(angle_) + 3.0 / (m * (l * l)) * u) * dt;
   new_rate = std::clamp(new_rate, -spec_.max_speed, spec_.max_speed);
   angle_ = angle_ + new_rate * dt;
   rate_ = new_rate;
@@ -173,8 +174,8 @@ void PendulumTask::SetState(double angle, double rate) {
 }
 
 void PendulumTask::WriteObservation(Eigen::Ref<Eigen::VectorXd> observation) const {
-  observation[0] = std::cos(angle_);
-  observation[1] = std::sin(angle_);
+  observation[0] = portable::Cos(angle_);
+  observation[1] = portable::Sin(angle_);
   observation[2] = rate_;
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/tasks/tracking_penalty.h"
 
 namespace sloshdock::tasks {
@@ -17,10 +18,10 @@ constexpr double kMaxSharpness = 1e3;
 double Sigmoid(double psi, double k, double error) {
   const double z = k * error;
   if (z > 0.0) {
-    const double e = std::exp(-z);
+    const double e = portable::Exp(-z);
     return psi * e / (1.0 + e);
   }
-  return psi / (1.0 + std::exp(z));
+  return psi / (1.0 + portable::Exp(z));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/state_archive.h"
 #include "sloshdock/dynamics/planar/planar_platform_config.h"
 #include "sloshdock/dynamics/planar/planar_platform_yaml.h"
@@ -177,13 +178,13 @@ void PlanarLabTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::V
   dynamics::PlanarVector x0;
   const double direction = rng_.Uniform(0.0, 2.0 * M_PI);
   const double distance = rng_.Uniform(0.0, start.max_distance);
-  x0(0) = distance * std::cos(direction);
-  x0(1) = distance * std::sin(direction);
+  x0(0) = distance * portable::Cos(direction);
+  x0(1) = distance * portable::Sin(direction);
   x0(2) = rng_.Uniform(-start.max_angle_deg, start.max_angle_deg) * kDeg;
   const double speed = rng_.Uniform(0.0, start.max_speed);
   const double heading_of_velocity = rng_.Uniform(0.0, 2.0 * M_PI);
-  x0(3) = speed * std::cos(heading_of_velocity);
-  x0(4) = speed * std::sin(heading_of_velocity);
+  x0(3) = speed * portable::Cos(heading_of_velocity);
+  x0(4) = speed * portable::Sin(heading_of_velocity);
   x0(5) = rng_.Uniform(-start.max_rate_deg, start.max_rate_deg) * kDeg;
   dynamics::ResetPlanarPlatformState(model_, x0, &rng_, &state_);
 
@@ -198,8 +199,8 @@ void PlanarLabTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::V
     const double jump_speed = rng_.Uniform(0.0, spec_.pushes.max_speed);
     const double jump_direction = rng_.Uniform(0.0, 2.0 * M_PI);
     const double jump_rate = rng_.Uniform(-spec_.pushes.max_rate_deg, spec_.pushes.max_rate_deg);
-    push_jumps_[i] = Eigen::Vector3d(jump_speed * std::cos(jump_direction),
-                                     jump_speed * std::sin(jump_direction), jump_rate * kDeg);
+    push_jumps_[i] = Eigen::Vector3d(jump_speed * portable::Cos(jump_direction),
+                                     jump_speed * portable::Sin(jump_direction), jump_rate * kDeg);
   }
 
   steps_ = 0;
@@ -345,8 +346,8 @@ void PlanarLabTask::MpcAction(Eigen::Ref<Eigen::VectorXd> action) const {
 
 void PlanarLabTask::WriteObservation(Eigen::Ref<Eigen::VectorXd> o) const {
   o.segment<3>(0) = measurement_.pose;
-  o(3) = std::sin(measurement_.pose(2));
-  o(4) = std::cos(measurement_.pose(2));
+  o(3) = portable::Sin(measurement_.pose(2));
+  o(4) = portable::Cos(measurement_.pose(2));
   o.segment<3>(5) = measurement_.velocity;
   o.segment<3>(8) = previous_action_;
   if (planner_) {

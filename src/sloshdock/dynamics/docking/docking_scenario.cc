@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
 #include "sloshdock/math/rotation.h"
 
@@ -125,7 +126,7 @@ bool InsideCorridor(const DockingScenarioSpec& spec, const Eigen::Vector3d& poin
   const Eigen::Vector3d from_apex = point - spec.target_port;
   const double depth = -from_apex.y();
   const double radial = std::hypot(from_apex.x(), from_apex.z());
-  return depth >= 0.0 && radial <= depth * std::tan(spec.corridor_half_angle_deg * kDegree);
+  return depth >= 0.0 && radial <= depth * portable::Tan(spec.corridor_half_angle_deg * kDegree);
 }
 
 DockingViolation ComputeDockingViolation(const DockingScenarioSpec& spec, const TankerState& state) {

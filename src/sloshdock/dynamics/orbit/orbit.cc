@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 
 namespace sloshdock::dynamics {
 
@@ -35,7 +36,7 @@ OrbitModel BuildOrbitModel(const OrbitSpec& spec, const std::string& prefix) {
   orbit.semi_major_axis = spec.earth_radius + spec.altitude;
   orbit.mean_motion = spec.model == OrbitModelKind::kInertial
                           ? 0.0
-                          : std::sqrt(spec.mu / std::pow(orbit.semi_major_axis, 3));
+                          : std::sqrt(spec.mu / portable::Pow(orbit.semi_major_axis, 3));
   return orbit;
 }
 
@@ -75,8 +76,8 @@ Eigen::Matrix<double, 6, 6> CwStateTransition(double n, double t) {
     phi.block<3, 3>(0, 3) = t * Eigen::Matrix3d::Identity();
     return phi;
   }
-  const double s = std::sin(n * t);
-  const double c = std::cos(n * t);
+  const double s = portable::Sin(n * t);
+  const double c = portable::Cos(n * t);
   // In-plane (x, y) block, standard CW solution.
   phi(0, 0) = 4.0 - 3.0 * c;
   phi(0, 3) = s / n;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/dynamics/rk4.h"
 
 namespace sloshdock::dynamics {
@@ -284,8 +285,8 @@ void ResetPlanarPlatformState(const PlanarPlatformModel& model, const PlanarVect
       magnitude = rng->Uniform(0.0, lab.slope_acceleration);
       direction = rng->Uniform(0.0, 2.0 * M_PI);
     }
-    state->slope_acceleration_lab = magnitude * Eigen::Vector2d(std::cos(direction),
-                                                                std::sin(direction));
+    state->slope_acceleration_lab = magnitude * Eigen::Vector2d(portable::Cos(direction),
+                                                                portable::Sin(direction));
   }
 
   // Frames of the (virtual) step before the reset: coasting at x0's velocity, fitted exactly.
@@ -338,8 +339,8 @@ void PlanarPlatformDerivative(const PlanarPlatformModel& model, const Eigen::Vec
   double force_x_lab = 0.0;
   double force_y_lab = 0.0;
   if (wrench_body(0) != 0.0 || wrench_body(1) != 0.0) {
-    const double c = std::cos(x(2));
-    const double s = std::sin(x(2));
+    const double c = portable::Cos(x(2));
+    const double s = portable::Sin(x(2));
     force_x_lab = c * wrench_body(0) - s * wrench_body(1);
     force_y_lab = s * wrench_body(0) + c * wrench_body(1);
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sloshdock/common/portable_math.h"
+
 namespace sloshdock::dynamics {
 
 double SphereFillHeight(double radius, double volume_fraction) {
@@ -22,8 +24,8 @@ double SphereFillHeight(double radius, double volume_fraction) {
 double SphereSloshDampingRatio(double radius, double nu, double h, double acceleration) {
   const double a = std::max(acceleration, 1e-3);
   const double diameter = 2.0 * radius;
-  const double b_parameter = 1e4 * nu / (std::pow(diameter, 1.5) * std::sqrt(a));
-  const double base = 0.131 * std::pow(b_parameter, 0.359);
+  const double b_parameter = 1e4 * nu / (portable::Pow(diameter, 1.5) * std::sqrt(a));
+  const double base = 0.131 * portable::Pow(b_parameter, 0.359);
   const double depth_ratio = h / radius;
   // The two branches of the correlation meet at h = R (both give 0.131 B^0.359).
   const double log_decrement =

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/math/rotation.h"
 
 namespace sloshdock::dynamics {
@@ -74,7 +75,7 @@ TankerModel BuildTankerModel(const TankerSpec& spec) {
 
   // Liquid parameters; the automatic damping reference is the single-axis full-thrust acceleration.
   const double liquid_mass_estimate = spec.slosh.liquid_density * spec.slosh.fill * 4.0 / 3.0 *
-                                      M_PI * std::pow(spec.slosh.radius, 3);
+                                      M_PI * portable::Pow(spec.slosh.radius, 3);
   const double full_thrust_acceleration =
       model.thrusters.wrench_limit(0) / (spec.body.dry_mass + liquid_mass_estimate);
   model.slosh = BuildSloshParams(spec.slosh, full_thrust_acceleration, "tank");
