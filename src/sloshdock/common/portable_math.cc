@@ -265,7 +265,7 @@ double Pow(double x, double y) {
   if (y == 0.0 || x == 1.0) return 1.0;
   if (std::isnan(x) || std::isnan(y)) return kNaN;
   const bool y_integer = std::isfinite(y) && std::nearbyint(y) == y;
-  if (y_integer && std::fabs(y) <= 16.0) {
+  if (y_integer && std::fabs(y) <= 64.0) {
     // Exact-order repeated squaring.
     long long n = static_cast<long long>(std::fabs(y));
     double base = x;
@@ -278,7 +278,7 @@ double Pow(double x, double y) {
     return y < 0.0 ? 1.0 / result : result;
   }
   // Half-integer powers of x >= 0: x^n sqrt(x), exact up to the squaring's rounding.
-  if (x >= 0.0 && std::isfinite(y) && std::fabs(y) <= 16.0 && std::nearbyint(2.0 * y) == 2.0 * y) {
+  if (x >= 0.0 && std::isfinite(y) && std::fabs(y) <= 64.0 && std::nearbyint(2.0 * y) == 2.0 * y) {
     const double root = std::sqrt(x);
     const double whole = Pow(x, y > 0.0 ? y - 0.5 : y + 0.5);
     return y > 0.0 ? whole * root : whole / root;
@@ -288,7 +288,7 @@ double Pow(double x, double y) {
   bool negative = false;
   if (x < 0.0) {
     if (!y_integer) return kNaN;
-    // An odd integer power keeps the sign (|y| > 16 here: test the parity on y / 2).
+    // An odd integer power keeps the sign (|y| > 64 here: test the parity on y / 2).
     negative = std::nearbyint(0.5 * y) != 0.5 * y;
   }
   if (magnitude == 0.0) return y > 0.0 ? 0.0 : kInf;

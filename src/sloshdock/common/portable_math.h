@@ -10,8 +10,8 @@
 //
 // They are built only from operations that IEEE 754 rounds exactly (+, -, *, /, sqrt) and
 // exact ones (frexp, ldexp, nearbyint, fabs), in one fixed order, in one translation unit
-// compiled with -ffp-contract=off. Accuracy: within a few units in the last place of the
-// correctly rounded result (tests/sloshdock/common/portable_math_test.cc measures it against
+// compiled with -ffp-contract=off. Accuracy: within 4 units in the last place of the
+// correctly rounded result (Pow: see there) (tests/sloshdock/common/portable_math_test.cc measures it against
 // libm). Argument reduction for Sin/Cos/Tan is exact for |x| < 1.6e6 rad and falls back to a
 // less accurate (still deterministic) reduction beyond. Special values (NaN, infinities, signed
 // zeros) follow C99 Annex F. std::sqrt, std::hypot, std::fmod, std::cbrt and std::exp2 give the
@@ -34,8 +34,9 @@ double Log(double x);
 // log(1 + x), accurate near 0.
 double Log1p(double x);
 double Log2(double x);
-// x^y: repeated squaring for integer |y| <= 16 (times sqrt(x) for half-integers),
-// exp(y log x) otherwise.
+// x^y: repeated squaring for integer |y| <= 64 (times sqrt(x) for half-integers), otherwise
+// exp(y log x), which magnifies the rounding of y log x by |y log x|: within 4 + 2 |y log x|
+// units in the last place there.
 double Pow(double x, double y);
 
 double Atan(double x);

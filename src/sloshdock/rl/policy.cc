@@ -26,7 +26,9 @@ Eigen::VectorXd ToEigen(const std::vector<double>& v) {
 struct Policy::Impl {
   PolicyDescription description;
   torch::Tensor parameters;
-  LinearStack actor;          // libtorch forward (LibtorchActionMeans only)
+  LinearStack actor;          // libtorch forward (LibtorchActionMeans only), float
+  torch::Tensor parameters_double;
+  LinearStack actor_double;   // the same in double
   MlpEvaluator portable_actor;  // the flying path
   int action_dim = 0;
 
@@ -93,6 +95,8 @@ Policy Policy::Load(const std::string& path) {
   impl->parameters =
       reader.GetTensor("actor", {d.actor.ParameterCount()}, "actor parameters").clone();
   impl->actor = LinearStack(d.actor, impl->parameters, torch::Tensor());
+  impl->parameters_double = impl->parameters.to(torch::kDouble);
+  impl->actor_double = LinearStack(d.actor, impl->parameters_double, torch::Tensor());
   std::vector<int> widths = {d.actor.input_dim};
   widths.insert(widths.end(), d.actor.hidden.begin(), d.actor.hidden.end());
   widths.push_back(d.actor.output_dim);
@@ -138,18 +142,18 @@ void Policy::Act(const Eigen::Ref<const Eigen::VectorXd>& observation,
 }
 
 void Policy::LibtorchActionMeans(const Eigen::Ref<const Eigen::VectorXd>& observation,
-                                 Eigen::Ref<Eigen::VectorXd> means) const {
+                                 Eigen::Ref<Eigen::VectorXd> means, Precision precision) const {
   const PolicyDescription& d = impl_->description;
   SLOSHDOCK_ASSERT(observation.size() == d.actor.input_dim && means.size() == impl_->action_dim,
                    "policy input/output sizes");
   double x[MlpEvaluator::kMaxWidth];
   impl_->Normalize(observation, x);
   torch::InferenceMode inference;
-  torch::Tensor input = torch::empty({1, d.actor.input_dim});
-  float* in = input.data_ptr<float>();
-  for (int i = 0; i < d.actor.input_dim; ++i) in[i] = static_cast<float>(x[i]);
-  const torch::Tensor output = impl_->actor.Forward(input);
-  const float* out = output.data_ptr<float>();
+  const bool in_double = precision == Precision::kDouble;
+  torch::Tensor input = torch::from_blob(x, {1, d.actor.input_dim}, torch::kDouble);
+  if (!in_double) input = input.to(torch::kFloat);
+  const torch::Tensor output = (in_double ? impl_->actor_double : impl_->actor).Forward(input).to(torch::kDouble);
+  const double* out = output.data_ptr<double>();
   for (int i = 0; i < impl_->action_dim; ++i) means[i] = out[i];
 }
 

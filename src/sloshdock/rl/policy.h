@@ -37,11 +37,13 @@ class Policy {
   // same portable path as Act.
   void ActionMeans(const Eigen::Ref<const Eigen::VectorXd>& observation,
                    Eigen::Ref<Eigen::VectorXd> means) const;
-  // The same means from libtorch's float forward of the same weights: what training computes,
-  // kept to check and time the portable path against. Its last bits depend on the processor
-  // (OpenBLAS picks its kernels at run time).
+  // The same means from libtorch's forward of the same weights, kept to check and time the
+  // portable path against: in float (what training computes) or in double (the portable
+  // path's precision, so that the two agree to rounding). Its last bits depend on the
+  // processor (OpenBLAS picks its kernels at run time).
+  enum class Precision { kFloat, kDouble };
   void LibtorchActionMeans(const Eigen::Ref<const Eigen::VectorXd>& observation,
-                           Eigen::Ref<Eigen::VectorXd> means) const;
+                           Eigen::Ref<Eigen::VectorXd> means, Precision precision = Precision::kFloat) const;
 
   struct Impl;
 

@@ -38,8 +38,10 @@ double MaxUlpError(const std::function<double(double)>& f, const std::function<l
   return worst;
 }
 
-// The header's accuracy claim: a few units in the last place (the largest measured is 3.4).
+// The header's accuracy claims: 4 units in the last place, and 4 + 2 |y log x| for Pow's
+// exp(y log x) path (the largest |y log x| of the range).
 constexpr double kMaxUlp = 4.0;
+double PowBound(double y, double largest_abs_log_x) { return 4.0 + 2.0 * std::fabs(y) * largest_abs_log_x; }
 
 struct Case {
   std::string name;
@@ -47,6 +49,7 @@ struct Case {
   std::function<long double(long double)> reference;
   double lo;
   double hi;
+  double bound = kMaxUlp;
 };
 
 TEST(PortableMath, WithinAFewUlpOfTheCorrectlyRoundedResult) {
@@ -74,14 +77,16 @@ TEST(PortableMath, WithinAFewUlpOfTheCorrectlyRoundedResult) {
       {"Sinh", portable::Sinh, [](long double x) { return sinhl(x); }, -5, 5},
       {"Cosh", portable::Cosh, [](long double x) { return coshl(x); }, -5, 5},
       {"Pow 0.359", [](double x) { return portable::Pow(x, 0.359); },
-       [](long double x) { return powl(x, 0.359L); }, 1e-2, 1e3},
+       [](long double x) { return powl(x, 0.359L); }, 1e-2, 1e3, PowBound(0.359, std::log(1e3))},
+      {"Pow -2.7", [](double x) { return portable::Pow(x, -2.7); },
+       [](long double x) { return powl(x, -2.7L); }, 0.1, 10, PowBound(-2.7, std::log(10.0))},
       {"Pow 1.5", [](double x) { return portable::Pow(x, 1.5); },
        [](long double x) { return powl(x, 1.5L); }, 1e-2, 1e3},
       {"Pow 3", [](double x) { return portable::Pow(x, 3.0); },
        [](long double x) { return powl(x, 3.0L); }, -10, 10},
   };
   for (const Case& c : cases) {
-    EXPECT_LE(MaxUlpError(c.f, c.reference, c.lo, c.hi), kMaxUlp) << c.name << " on [" << c.lo << ", " << c.hi << "]";
+    EXPECT_LE(MaxUlpError(c.f, c.reference, c.lo, c.hi), c.bound) << c.name << " on [" << c.lo << ", " << c.hi << "]";
   }
   std::mt19937_64 engine(11);
   std::uniform_real_distribution<double> draw(-5, 5);
@@ -139,6 +144,8 @@ TEST(PortableMath, SpecialValuesFollowC99) {
   EXPECT_EQ(portable::Pow(0.0, -1.0), inf);
   EXPECT_EQ(portable::Pow(-2.0, 17.0), -131072.0);
   EXPECT_EQ(portable::Pow(-2.0, 18.0), 262144.0);
+  EXPECT_NEAR(portable::Pow(-2.0, 65.0) / -0x1.0p65, 1.0, 1e-14);  // past the squaring: sign from parity
+  EXPECT_NEAR(portable::Pow(-2.0, 66.0) / 0x1.0p66, 1.0, 1e-14);
   EXPECT_EQ(portable::Pow(2.0, 0.5), std::sqrt(2.0));
   EXPECT_EQ(portable::Pow(nan, 0.0), 1.0);
   EXPECT_EQ(portable::Atan(inf), std::acos(0.0));

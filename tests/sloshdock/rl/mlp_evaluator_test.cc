@@ -19,18 +19,19 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(MlpEvaluator, ComputesAOneHiddenLayerNetworkByHand) {
-  // 2 -> 2 (tanh) -> 1. Layout per layer: weights [in][out], then bias [out].
+  // 2 -> 2 (tanh) -> 1, with weights that floats hold exactly. Layout per layer: weights
+  // [in][out], then bias [out].
   const std::vector<float> parameters = {0.5f, -1.0f,  // input 0 to hidden 0, 1
                                          2.0f, 0.25f,  // input 1 to hidden 0, 1
-                                         0.1f, -0.2f,  // hidden biases
+                                         0.125f, -0.25f,  // hidden biases
                                          1.5f, -3.0f,  // hidden 0, 1 to output
                                          0.75f};       // output bias
   const MlpEvaluator net({2, 2, 1}, Activation::kTanh, parameters.data());
   const double x[2] = {0.3, -0.4};
   double y = 0.0;
   net.Evaluate(x, &y);
-  const double h0 = std::tanh(0.1 + 0.3 * 0.5 + -0.4 * 2.0);
-  const double h1 = std::tanh(-0.2 + 0.3 * -1.0 + -0.4 * 0.25);
+  const double h0 = std::tanh(0.125 + 0.3 * 0.5 + -0.4 * 2.0);
+  const double h1 = std::tanh(-0.25 + 0.3 * -1.0 + -0.4 * 0.25);
   EXPECT_NEAR(y, 0.75 + 1.5 * h0 - 3.0 * h1, 1e-15);
 
   const MlpEvaluator relu({2, 2, 1}, Activation::kRelu, parameters.data());
@@ -46,13 +47,18 @@ TEST(MlpEvaluator, RefusesALayerWiderThanItsBuffers) {
   EXPECT_THROW(MlpEvaluator({2}, Activation::kTanh, parameters.data()), InputError);
 }
 
-// Every policy.pt under models/: the portable means agree with libtorch's float forward to
-// 1e-6 (relative above 1) on random observations of mixed scales.
+// Every policy.pt under models/: the portable means agree with libtorch's forward of the same
+// weights to 1e-6 (relative above 1) on random observations of mixed scales. The comparison is
+// with libtorch in double, the portable path's precision; libtorch's float forward (what
+// training computes) is printed beside it: it differs by its own float rounding.
 TEST(MlpEvaluator, AgreesWithLibtorchOnEveryShippedPolicy) {
   const fs::path models = fs::path(SLOSHDOCK_SOURCE_DIR) / "models";
   std::mt19937_64 engine(2026);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> log_scale(-2.0, 2.0);
+  auto difference = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return ((a - b).array().abs() / b.array().abs().max(1.0)).maxCoeff();
+  };
   int count = 0;
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(models)) {
     if (entry.path().filename() != "policy.pt") continue;
@@ -61,19 +67,22 @@ TEST(MlpEvaluator, AgreesWithLibtorchOnEveryShippedPolicy) {
     const Policy policy = Policy::Load(entry.path().string());
     Eigen::VectorXd observation(policy.observation_dim());
     Eigen::VectorXd portable(policy.action_dim());
-    Eigen::VectorXd libtorch(policy.action_dim());
-    double worst = 0.0;
+    Eigen::VectorXd libtorch_double(policy.action_dim());
+    Eigen::VectorXd libtorch_float(policy.action_dim());
+    double worst_double = 0.0;
+    double worst_float = 0.0;
     for (int sample = 0; sample < 2000; ++sample) {
       const double scale = std::pow(10.0, log_scale(engine));
       for (int i = 0; i < observation.size(); ++i) observation[i] = scale * normal(engine);
       policy.ActionMeans(observation, portable);
-      policy.LibtorchActionMeans(observation, libtorch);
-      for (int i = 0; i < portable.size(); ++i) {
-        worst = std::max(worst, std::fabs(portable[i] - libtorch[i]) / std::max(1.0, std::fabs(libtorch[i])));
-      }
+      policy.LibtorchActionMeans(observation, libtorch_double, Policy::Precision::kDouble);
+      policy.LibtorchActionMeans(observation, libtorch_float, Policy::Precision::kFloat);
+      worst_double = std::max(worst_double, difference(portable, libtorch_double));
+      worst_float = std::max(worst_float, difference(portable, libtorch_float));
     }
-    EXPECT_LE(worst, 1e-6);
-    std::cout << entry.path().lexically_relative(models).string() << ": largest difference " << worst << "\n";
+    EXPECT_LE(worst_double, 1e-6);
+    std::cout << entry.path().lexically_relative(models).string() << ": largest difference " << worst_double
+              << " (libtorch double), " << worst_float << " (libtorch float)\n";
   }
   EXPECT_GE(count, 17);  // 9 pendulum, 5 docking, 3 planar
 }
