@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -30,11 +31,13 @@ inline int RunCli(const std::filesystem::path& dir, const std::string& arguments
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// A fresh temporary folder named after the running test.
+// A fresh temporary folder named after the running test and this process (ctest runs the same
+// test at once under several environments, tests/CMakeLists.txt).
 inline std::filesystem::path FreshTestFolder(const std::string& prefix) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() /
-      (prefix + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+      (prefix + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+       std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -5,6 +5,8 @@
 #include "sloshdock/common/portable_math.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace sloshdock::portable {
@@ -62,6 +64,23 @@ constexpr double kExpm1[] = {1.0 / Factorial(2),  1.0 / Factorial(3),  1.0 / Fac
                              1.0 / Factorial(11), 1.0 / Factorial(12), 1.0 / Factorial(13),
                              1.0 / Factorial(14)};
 
+// nearbyint(v) for |v| < 2^51 without a library call: adding and subtracting 1.5 * 2^52 rounds
+// to an integer in the current (round-to-nearest-even) mode, exactly as nearbyint does.
+double RoundToInteger(double v) {
+  constexpr double kShifter = 0x1.8p52;
+  return (v + kShifter) - kShifter;
+}
+
+// ldexp(v, k) without a library call where 2^k is a normal double: one multiplication by an
+// exact power of two rounds the same way ldexp does (exact, or one rounding to a subnormal).
+double ScaleByPowerOfTwo(double v, int k) {
+  if (k < -1022 || k > 1023) return std::ldexp(v, k);
+  const std::uint64_t bits = static_cast<std::uint64_t>(k + 1023) << 52;
+  double power = 0.0;
+  std::memcpy(&power, &bits, sizeof power);
+  return v * power;
+}
+
 template <int N>
 double Horner(const double (&c)[N], double z) {
   double p = c[N - 1];
@@ -89,7 +108,7 @@ int ReduceQuarterPi(double x, double* r) {
     return 0;
   }
   if (std::fabs(x) < kExactReductionLimit) {
-    const double k = std::nearbyint(x * kTwoOverPi);
+    const double k = RoundToInteger(x * kTwoOverPi);
     *r = ((x - k * kPio2Part1) - k * kPio2Part2) - k * kPio2Part3;
     const long long quadrant = static_cast<long long>(k);
     return static_cast<int>(quadrant & 3);
@@ -105,7 +124,7 @@ double Expm1Kernel(double r) { return r * (1.0 + r * Horner(kExpm1, r)); }
 
 // x = k ln2 + r, |r| <= ln2/2 (plus rounding).
 double ReduceLn2(double x, int* k) {
-  const double kd = std::nearbyint(x * kInvLn2);
+  const double kd = RoundToInteger(x * kInvLn2);
   *k = static_cast<int>(kd);
   return (x - kd * kLn2Hi) - kd * kLn2Lo;
 }
@@ -211,7 +230,7 @@ double Exp(double x) {
   if (x < kExpUnderflow) return 0.0;
   int k = 0;
   const double r = ReduceLn2(x, &k);
-  return std::ldexp(1.0 + Expm1Kernel(r), k);
+  return ScaleByPowerOfTwo(1.0 + Expm1Kernel(r), k);
 }
 
 double Expm1(double x) {
@@ -223,8 +242,8 @@ double Expm1(double x) {
   const double p = Expm1Kernel(r);
   if (k == 0) return p;
   // 2^k (1 + p) - 1 = 2^k (p + (1 - 2^-k)); 1 - 2^-k is exact for 1 <= k <= 52.
-  if (k >= 1 && k <= 52) return std::ldexp(p + (1.0 - std::ldexp(1.0, -k)), k);
-  return std::ldexp(1.0 + p, k) - 1.0;
+  if (k >= 1 && k <= 52) return ScaleByPowerOfTwo(p + (1.0 - ScaleByPowerOfTwo(1.0, -k)), k);
+  return ScaleByPowerOfTwo(1.0 + p, k) - 1.0;
 }
 
 double Log(double x) {

@@ -48,9 +48,30 @@ void MlpEvaluator::Evaluate(const double* input, double* output) const {
     double* h = l + 1 == layers ? output : (x == buffer_a ? buffer_b : buffer_a);
     const double* w = weights_[l].data();
     const double* b = biases_[l].data();
-    // h_j = b_j + x_0 w_0j + x_1 w_1j + ...: every h_j is summed in input order.
+    // h_j = b_j + x_0 w_0j + x_1 w_1j + ...: every h_j is summed in input order. Four inputs
+    // are taken per pass over h (fewer loads and stores of h), each added in turn, so the
+    // order of every sum is the same as one input per pass.
     for (int j = 0; j < out; ++j) h[j] = b[j];
-    for (int i = 0; i < in; ++i) {
+    int i = 0;
+    for (; i + 4 <= in; i += 4) {
+      const double x0 = x[i];
+      const double x1 = x[i + 1];
+      const double x2 = x[i + 2];
+      const double x3 = x[i + 3];
+      const double* r0 = w + static_cast<std::size_t>(i) * out;
+      const double* r1 = r0 + out;
+      const double* r2 = r1 + out;
+      const double* r3 = r2 + out;
+      for (int j = 0; j < out; ++j) {
+        double sum = h[j];
+        sum += r0[j] * x0;
+        sum += r1[j] * x1;
+        sum += r2[j] * x2;
+        sum += r3[j] * x3;
+        h[j] = sum;
+      }
+    }
+    for (; i < in; ++i) {
       const double xi = x[i];
       const double* row = w + static_cast<std::size_t>(i) * out;
       for (int j = 0; j < out; ++j) h[j] += row[j] * xi;
