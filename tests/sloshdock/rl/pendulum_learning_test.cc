@@ -5,6 +5,11 @@
 // Reference curves (rl-baselines.md): Stable-Baselines3's SAC is at -264 after 4 000 steps and
 // -106 after 6 000; our PPO config is near -200 after 90 000 steps. The thresholds below sit
 // well short of those figures, so they test that learning happens, not a lucky seed.
+//
+// SAC runs 10 000 steps: at 6 000 the shipped config is still at the edge of learning. Measured
+// on 2026-12-21 (100 evaluation episodes, seeds 1-4): -514, -147, -431, -143 after 6 000 steps,
+// each episode either swung up (about -120) or not (about -1 200); seeds 1 and 3 reach -151 and
+// -146 after 10 000. The 6 000-step test passed only while its seed's last bits fell that way.
 #include <gtest/gtest.h>
 
 #include "sloshdock/rl/args_fields.h"
@@ -19,10 +24,10 @@ using train_test::RunFolderTest;
 
 class PendulumLearning : public RunFolderTest {};
 
-TEST_F(PendulumLearning, SacWithTheShippedConfigLearnsWithinSixThousandSteps) {
+TEST_F(PendulumLearning, SacWithTheShippedConfigLearnsWithinTenThousandSteps) {
   SacArgs args = LoadArgsFile<SacArgs>(std::string(SLOSHDOCK_SOURCE_DIR) +
                                        "/configs/rl/sac_pendulum.yaml");
-  args.total_steps = 6000;
+  args.total_steps = 10000;
   args.final_eval_episodes = 20;
   const RunOptions options = train_test::QuietOptions(Folder("sac"));
   const TrainSummary summary = TrainSac(args, tasks::PendulumTask(), options);
