@@ -7,20 +7,16 @@
 
 namespace sloshdock::rl {
 
-namespace {
-
-std::vector<int> LayerWidths(const LinearStackSpec& spec) {
+std::vector<int> LinearStackSpec::Widths() const {
   std::vector<int> widths;
-  widths.push_back(spec.input_dim);
-  widths.insert(widths.end(), spec.hidden.begin(), spec.hidden.end());
-  widths.push_back(spec.output_dim);
+  widths.push_back(input_dim);
+  widths.insert(widths.end(), hidden.begin(), hidden.end());
+  widths.push_back(output_dim);
   return widths;
 }
 
-}  // namespace
-
 std::int64_t LinearStackSpec::ParameterCount() const {
-  const std::vector<int> widths = LayerWidths(*this);
+  const std::vector<int> widths = Widths();
   std::int64_t count = 0;
   for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
     count += static_cast<std::int64_t>(widths[l] + 1) * widths[l + 1];
@@ -31,7 +27,7 @@ std::int64_t LinearStackSpec::ParameterCount() const {
 std::string LinearStackSpec::Describe() const {
   std::ostringstream out;
   out << ensemble << " x ";
-  const std::vector<int> widths = LayerWidths(*this);
+  const std::vector<int> widths = Widths();
   for (std::size_t l = 0; l < widths.size(); ++l) out << (l ? "-" : "") << widths[l];
   out << (activation == Activation::kTanh ? " tanh" : " relu");
   return out.str();
@@ -45,7 +41,7 @@ LinearStack::LinearStack(const LinearStackSpec& spec, const torch::Tensor& param
   SLOSHDOCK_ASSERT(parameters.dim() == 1 && offset + spec.ParameterCount() <= parameters.numel(),
                    "parameter buffer too small");
   const bool trainable = gradients.defined();
-  const std::vector<int> widths = LayerWidths(spec);
+  const std::vector<int> widths = spec.Widths();
   const std::int64_t e = spec.ensemble;
   std::int64_t at = offset;
   // Each weight and bias is a detached view into the flat buffer (shared storage), and its

@@ -25,6 +25,8 @@ struct LinearStackSpec {
   int output_dim = 0;
   Activation activation = Activation::kTanh;
 
+  // {input_dim, hidden..., output_dim}.
+  std::vector<int> Widths() const;
   // Number of floats of all weights and biases of all E networks.
   std::int64_t ParameterCount() const;
   // "E x in-h1-h2-out tanh", for messages and checkpoint checks.

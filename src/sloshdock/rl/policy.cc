@@ -97,11 +97,9 @@ Policy Policy::Load(const std::string& path) {
   impl->actor = LinearStack(d.actor, impl->parameters, torch::Tensor());
   impl->parameters_double = impl->parameters.to(torch::kDouble);
   impl->actor_double = LinearStack(d.actor, impl->parameters_double, torch::Tensor());
-  std::vector<int> widths = {d.actor.input_dim};
-  widths.insert(widths.end(), d.actor.hidden.begin(), d.actor.hidden.end());
-  widths.push_back(d.actor.output_dim);
   try {
-    impl->portable_actor = MlpEvaluator(widths, d.actor.activation, impl->parameters.data_ptr<float>());
+    impl->portable_actor =
+        MlpEvaluator(d.actor.Widths(), d.actor.activation, impl->parameters.data_ptr<float>());
   } catch (const InputError& e) {
     throw InputError("policy file '" + path + "': " + e.what());
   }
