@@ -6,8 +6,9 @@
 EVAL_DIR holds eval's summary.json, table.md and timing.json, and (newer folders) histories/:
 index.json and one time-history CSV per method; MODELS_DIR the shipped models (their
 progress.csv give the training curves). Writes into EVAL_DIR/figures/ (PNG and SVG):
-  success_effort_vs_fill  docking: success ratio and mean control effort against the fill, one
-                          line per method (effort over successful episodes only);
+  success_effort_vs_fill  docking: success and precise-docking ratios, mean control effort and
+                          mean effort / fuel floor against the fill, one line per method
+                          (effort over successful episodes only);
   training_curves         validation success and validation return against environment steps
                           of every shipped model of the task (the paper's Figs. 4-5);
   trajectories            docking: every history's docking-port path in the three RSW planes with
@@ -90,22 +91,33 @@ def save(fig, folder, name):
 
 
 def success_effort_figure(summary, folder):
-    fig, (ax_success, ax_effort) = plt.subplots(1, 2, figsize=(11, 4))
+    fig, (ax_success, ax_effort, ax_floor) = plt.subplots(1, 3, figsize=(15, 4))
     names = [n for n in LABELS if n in summary["methods"]] + \
         [n for n in summary["methods"] if n not in LABELS]
+
+    def number(value):
+        return value if isinstance(value, (int, float)) and math.isfinite(value) else float("nan")
+
     for name in names:
         entry = summary["methods"][name]
         fills = [100 * f["fill"] for f in entry["by_fill"]]
         success = [100 * f["success_ratio"] for f in entry["by_fill"]]
-        effort = [f["control_effort_N_s"][0] for f in entry["by_fill"]]
-        effort = [e if e is not None and math.isfinite(e) else float("nan") for e in effort]
-        ax_success.plot(fills, success, **style(name))
+        precise = [100 * number(f.get("precise_docking_ratio")) for f in entry["by_fill"]]
+        effort = [number(f["control_effort_N_s"][0]) for f in entry["by_fill"]]
+        over_floor = [number((f.get("effort_over_floor") or [None])[0]) for f in entry["by_fill"]]
+        line = ax_success.plot(fills, success, **style(name))[0]
+        ax_success.plot(fills, precise, **{**style(name), "linestyle": "--", "label": None,
+                                          "color": line.get_color()})
         ax_effort.plot(fills, effort, **style(name))
-    ax_success.set(xlabel="fill (%)", ylabel="success ratio (%)", ylim=(-5, 105),
-                   title="Docking success")
+        ax_floor.plot(fills, over_floor, **style(name))
+    ax_success.set(xlabel="fill (%)", ylabel="ratio (%)", ylim=(-5, 105),
+                   title="Docked (capture envelope, solid)\nand docked precisely (dashed)")
     ax_effort.set(xlabel="fill (%)", ylabel="mean control effort (N s)",
                   title="Control effort (successful episodes)")
-    for ax in (ax_success, ax_effort):
+    ax_floor.axhline(1.0, color="0.5", linewidth=0.8)
+    ax_floor.set(xlabel="fill (%)", ylabel="mean effort / fuel floor",
+                 title="Effort over the episode's fuel floor\n(PHYSICS.md 5a; 1 = the physics' least)")
+    for ax in (ax_success, ax_effort, ax_floor):
         ax.grid(alpha=0.3)
     ax_success.legend(fontsize=8)
     return save(fig, folder, "success_effort_vs_fill")
@@ -500,7 +512,8 @@ def make_figures(task, summary, histories, eval_dir, models):
     folder = eval_dir / "figures"
     overview = []
     if task == "docking":
-        overview.append(("Success ratio and control effort against the fill",
+        overview.append(("Success and precise-docking ratios, control effort and effort over the "
+                         "fuel floor against the fill",
                          success_effort_figure(summary, folder)))
     kind = "docking" if task == "docking" else "planar lab"
     overview.append((f"Training curves of the shipped {kind} models", training_figure(models, task, folder)))

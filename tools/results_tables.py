@@ -82,22 +82,25 @@ def episode_rows(folder):
         fail(f"cannot read {path}: {error}")
 
 
+def wilson(k, n):
+    """The ratio k / n and its 95 % Wilson interval (None without episodes)."""
+    z = 1.959963984540054
+    p = k / n if n else float("nan")
+    if not n:
+        return p, None
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return p, (max(0.0, centre - half), min(1.0, centre + half))
+
+
 def pooled(rows):
     """Success ratio, Wilson interval and means +- std over successful episodes, all fills."""
     n = len(rows)
     ok = [r for r in rows if r["success"] == "1"]
-    k = len(ok)
-    z = 1.959963984540054
-    p = k / n if n else float("nan")
-    if n:
-        centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-        half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-        interval = (max(0.0, centre - half), min(1.0, centre + half))
-    else:
-        interval = None
+    p, interval = wilson(len(ok), n)
 
     def stat(column):
-        values = [float(r[column]) for r in ok]
+        values = [float(r[column]) for r in ok if r[column] not in ("", "nan")]
         if not values:
             return None
         m = sum(values) / len(values)
@@ -126,15 +129,17 @@ def docking(work, command):
     print("# Docking: the paper's Table V, measured\n")
     print(f"{episodes} test episodes per fill level (10000 s limit), seeds from "
           f"{summaries[present[0][0]].get('first_seed', 5000)}, every method on the same seeds and "
-          "start states; success = contact within every tolerance with no constraint violated "
-          "(PHYSICS.md 5). Means +- sample std over the successful episodes. Made by:\n")
+          "start states; success = contact inside the capture envelope (the IDSS initial-contact "
+          "bounds) with no constraint violated, docked precisely = inside the precision envelope "
+          "as well (PHYSICS.md 5); effort / floor = control effort over the episode's fuel floor "
+          "(PHYSICS.md 5a). Means +- sample std over the successful episodes. Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
 
     print("## All fills pooled, beside the paper\n")
-    print("| method | success (95 % CI) | paper | lateral misalignment (m) | paper | attitude error (deg) "
-          "| paper | control effort (N s) | paper | closing speed (m/s) | time to dock (s) "
-          "| slosh force RMS (N) | failures |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| method | success (95 % CI) | paper | docked precisely (95 % CI) | lateral misalignment (m) "
+          "| paper | attitude error (deg) | paper | control effort (N s) | paper | effort / floor "
+          "| closing speed (m/s) | time to dock (s) | slosh force RMS (N) | failures |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for m, label in present:
         rows = episode_rows(work / "dock" / m)
         p, interval, stat = pooled(rows)
@@ -143,21 +148,24 @@ def docking(work, command):
         for r in rows:
             if r["success"] != "1":
                 failures[r["outcome"]] = failures.get(r["outcome"], 0) + 1
+        precise, precise_interval = wilson(sum(r["docked_precisely"] == "1" for r in rows), len(rows))
         print(f"| {label} | {percent(p, interval)} | {paper.get('success', '-')}"
-              f"{' %' if 'success' in paper else ''} | {mean_std(stat('lateral_misalignment_m'), 4)} | "
+              f"{' %' if 'success' in paper else ''} | {percent(precise, precise_interval)} | "
+              f"{mean_std(stat('lateral_misalignment_m'), 4)} | "
               f"{paper.get('position', '-')} | {mean_std(stat('attitude_error_deg'), 3)} | "
               f"{paper.get('attitude', '-')} | {mean_std(stat('control_effort_N_s'), 1)} | "
-              f"{paper.get('effort', '-')} | {mean_std(stat('closing_speed_m_s'), 4)} | "
+              f"{paper.get('effort', '-')} | {mean_std(stat('effort_over_floor'), 2)} | "
+              f"{mean_std(stat('closing_speed_m_s'), 4)} | "
               f"{mean_std(stat('time_to_dock_s'), 0)} | {mean_std(stat('slosh_force_rms_N'), 4)} | "
               f"{failures_text(failures)} |")
     print()
 
     print("## Per fill level\n")
     print("Effort ratio: the method's mean control effort over MPC-only's at the same fill.\n")
-    print("| method | fill | success (95 % CI) | lateral misalignment (m) | attitude error (deg) "
-          "| control effort (N s) | effort / MPC-only | closing speed (m/s) | time to dock (s) "
-          "| slosh force RMS (N) | failures |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| method | fill | success (95 % CI) | docked precisely (95 % CI) | lateral misalignment (m) "
+          "| attitude error (deg) | control effort (N s) | effort / floor | effort / MPC-only "
+          "| closing speed (m/s) | time to dock (s) | slosh force RMS (N) | failures |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for m, label in present:
         for f in summaries[m]["fills"]:
             effort = f["control_effort_N_s"]
@@ -165,8 +173,10 @@ def docking(work, command):
             if effort and effort[0] is not None and f["fill"] in mpc_effort and mpc_effort[f["fill"]]:
                 ratio = f"{effort[0] / mpc_effort[f['fill']]:.3f}"
             print(f"| {label} | {100 * f['fill']:.0f} % | {percent(f['success_ratio'], f['success_ratio_95ci'])} | "
+                  f"{percent(f['precise_docking_ratio'], f['precise_docking_ratio_95ci'])} | "
                   f"{mean_std(f['lateral_misalignment_m'], 4)} | {mean_std(f['attitude_error_deg'], 3)} | "
-                  f"{mean_std(effort, 1)} | {ratio} | {mean_std(f['closing_speed_m_s'], 4)} | "
+                  f"{mean_std(effort, 1)} | {mean_std(f['effort_over_floor'], 2)} | {ratio} | "
+                  f"{mean_std(f['closing_speed_m_s'], 4)} | "
                   f"{mean_std(f['time_to_dock_s'], 0)} | {mean_std(f['slosh_force_rms_N'], 4)} | "
                   f"{failures_text(f['failures'])} |")
     print()

@@ -18,6 +18,7 @@
 #include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
+#include "sloshdock/mpc/fuel_floor.h"
 #include "sloshdock/mpc/mpc_docking_controller.h"
 #if defined(SLOSHDOCK_HAVE_RL)
 #include "sloshdock/rl/policy.h"
@@ -69,6 +70,21 @@ class HistoryWriter : public dynamics::DockingEpisodeObserver {
   double control_step_;
   std::string csv_;
 };
+
+// The fuel floor of a docked episode (PHYSICS.md 5a) from its start and flight time; NaN for
+// an episode that did not dock or whose floor problem has no solution.
+double EpisodeFuelFloor(const dynamics::DockingEpisodeResult& result,
+                        const dynamics::DockingScenarioSpec& scenario,
+                        const dynamics::TankerModel& model, const dynamics::TankerState& initial,
+                        double contact_speed) {
+  if (!result.success || !(result.metrics.elapsed_time > 0.0)) return std::nan("");
+  mpc::Vector6 start;
+  start << initial.r_rsw, initial.v_rsw;
+  const mpc::FuelFloorResult floor = mpc::ComputeFuelFloor(mpc::DockingFuelFloorProblem(
+      scenario, start, model.total_mass, model.orbit.mean_motion, result.metrics.elapsed_time,
+      contact_speed));
+  return floor.status == mpc::QpStatus::kSolved ? floor.impulse : std::nan("");
+}
 
 const std::vector<dynamics::DockingOutcome>& FailureKinds() {
   static const std::vector<dynamics::DockingOutcome> kinds = {
@@ -131,6 +147,9 @@ DockingMethod DockingMethod::Policy(const std::string& policy_path,
   tasks::DockingTaskSpec spec = tasks::DefaultDockingTaskSpec(*kind);
   const std::string config = PolicyTaskConfigPath(task_config_path, policy_path);
   if (!config.empty()) {
+    // A policy keeps the planner it was trained with: a task config written before
+    // mpc.input_cost existed meant the quadratic planner by its missing keys.
+    mpc::PinPreFuelGuidanceDefaults(&spec.mpc);
     const ConfigNode root = ConfigNode::LoadFile(config);
     tasks::ReadDockingTaskSpec(root, &spec, std::filesystem::path(config).parent_path().string());
     root.RequireAllKeysUsed();
@@ -224,6 +243,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
     Eigen::VectorXd action(task.action_space().dim());
     Eigen::VectorXd info(task.info_names().size());
     task.Reset(seed, observation);
+    const dynamics::TankerState initial = task.state();
     HistoryWriter writer(task.controller(), task.model().spec.integrator.control_step);
     tasks::StepOutcome outcome;
     do {
@@ -238,6 +258,8 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
     record.result.metrics = task.metrics();
     record.result.success = task.metrics().outcome == dynamics::DockingOutcome::kDocked;
     if (task.controller() != nullptr) record.planner = task.controller()->planner().stats();
+    record.fuel_floor = EpisodeFuelFloor(record.result, spec.scenario, task.model(), initial,
+                                         spec.mpc.contact_speed);
     if (history != nullptr) *history = writer.csv();
     record.result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -259,6 +281,8 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
   record.result = dynamics::RunDockingEpisode(model, impl_->setup.scenario, &controller, initial,
                                               seed, history != nullptr ? &writer : nullptr);
   record.planner = controller.planner().stats();
+  record.fuel_floor = EpisodeFuelFloor(record.result, impl_->setup.scenario, model, initial,
+                                       impl_->setup.mpc.contact_speed);
   if (history != nullptr) *history = writer.csv();
   return record;
 }
@@ -288,9 +312,10 @@ std::vector<double> ParseFillList(const std::string& option, const std::string& 
 
 std::string DockingEpisodeCsvHeader(bool timings) {
   return std::string(
-             "fill,seed,outcome,success,contact,violated,time_to_dock_s,lateral_misalignment_m,"
-             "closing_speed_m_s,lateral_speed_m_s,attitude_error_deg,rate_deg_s,"
-             "final_port_distance_m,control_effort_N_s,slosh_force_rms_N,slosh_torque_rms_N_m,"
+             "fill,seed,outcome,success,docked_precisely,contact,violated,time_to_dock_s,"
+             "lateral_misalignment_m,closing_speed_m_s,lateral_speed_m_s,attitude_error_deg,"
+             "rate_deg_s,final_port_distance_m,control_effort_N_s,fuel_floor_N_s,"
+             "effort_over_floor,slosh_force_rms_N,slosh_torque_rms_N_m,"
              "peak_zone_violation_m,peak_keep_out_violation_m,peak_speed_violation_m_s,plans,"
              "qp_failures,mean_qp_iterations,") +
          (timings ? "mean_qp_ms,max_slack,wall_time_s\n" : "max_slack\n");
@@ -302,10 +327,11 @@ void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv,
   const double solves = std::max(1, r.planner.qp_solves);
   CsvRow row(csv);
   row.Add(r.fill).Add(static_cast<unsigned long long>(r.result.seed)).Add(ToString(m.outcome));
-  row.Add(r.result.success).Add(m.contact).Add(m.violated).Add(m.elapsed_time);
-  row.Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
+  row.Add(r.result.success).Add(m.docked_precisely).Add(m.contact).Add(m.violated);
+  row.Add(m.elapsed_time).Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
   row.Add(e.attitude / kDegree).Add(e.rate / kDegree).Add(e.position);
-  row.Add(m.control_effort).Add(m.slosh_force_rms).Add(m.slosh_torque_rms);
+  row.Add(m.control_effort).Add(r.fuel_floor).Add(r.effort_over_floor());
+  row.Add(m.slosh_force_rms).Add(m.slosh_torque_rms);
   row.Add(m.peak_violation.zone).Add(m.peak_violation.keep_out).Add(m.peak_violation.speed);
   row.Add(r.planner.plans).Add(r.planner.failures).Add(r.planner.total_iterations / solves);
   if (timings) row.Add(1e3 * r.planner.total_solve_time_s / solves);
@@ -319,13 +345,14 @@ std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& r) {
   const mpc::MpcPlannerStats& p = r.planner;
   return fmt::format(
       "{:a} {} {} {} {} {} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} "
-      "{:a} {:a} {} {} {} {} {} {:a} {:a}",
+      "{:a} {:a} {} {} {} {} {} {:a} {:a} {} {:a}",
       r.fill, r.result.seed, r.result.success ? 1 : 0, static_cast<int>(m.outcome), m.contact ? 1 : 0,
       m.violated ? 1 : 0, m.elapsed_time, m.steps, m.contact_lateral_misalignment, m.control_effort,
       m.slosh_force_rms, m.slosh_torque_rms, m.peak_violation.zone, m.peak_violation.keep_out,
       m.peak_violation.speed, e.position, e.speed, e.attitude, e.rate, e.port_s_gap,
       e.lateral_misalignment, e.closing_speed, e.lateral_speed, p.plans, p.qp_solves, p.failures,
-      p.cold_retries, p.total_iterations, p.total_solve_time_s, p.max_slack) +
+      p.cold_retries, p.total_iterations, p.total_solve_time_s, p.max_slack,
+      m.docked_precisely ? 1 : 0, r.fuel_floor) +
          fmt::format(" {:a}", r.result.wall_time_s);
 }
 
@@ -333,14 +360,19 @@ bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r)
   std::istringstream in(line);
   std::vector<std::string> items;
   for (std::string item; in >> item;) items.push_back(item);
-  if (items.size() != 31) return false;
+  if (items.size() != 33) return false;
   std::size_t k = 0;
   bool ok = true;
-  auto real = [&]() {
+  auto real_or_nan = [&]() {
     const std::string& text = items[k++];
     char* end = nullptr;
     const double value = std::strtod(text.c_str(), &end);
-    ok = ok && end == text.c_str() + text.size() && std::isfinite(value);
+    ok = ok && end == text.c_str() + text.size();
+    return value;
+  };
+  auto real = [&]() {
+    const double value = real_or_nan();
+    ok = ok && std::isfinite(value);
     return value;
   };
   auto integer = [&]() {
@@ -386,6 +418,8 @@ bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r)
   p.total_iterations = static_cast<long>(integer());
   p.total_solve_time_s = real();
   p.max_slack = real();
+  m.docked_precisely = integer() != 0;
+  out.fuel_floor = real_or_nan();
   out.result.wall_time_s = real();
   if (!ok) return false;
   *r = out;
@@ -408,12 +442,17 @@ nlohmann::json DockingAggregate::ToJson(bool timings) const {
   nlohmann::json json = {{"episodes", episodes},
           {"success_ratio", success_ratio()},
           {"success_ratio_95ci", {success_low, success_high}},
+          {"precise_docking_ratio", precise_ratio()},
+          {"precise_docking_ratio_95ci", {precise_low, precise_high}},
           {"failures", failure_counts},
           {"peak_violation", peak_violation},
           {"lateral_misalignment_m", pair(lateral_misalignment)},
           {"closing_speed_m_s", pair(closing_speed)},
           {"attitude_error_deg", pair(attitude_error_deg)},
           {"control_effort_N_s", pair(control_effort)},
+          {"fuel_floor_N_s", pair(fuel_floor)},
+          {"effort_over_floor", pair(effort_over_floor)},
+          {"mean_effort_over_mean_floor", mean_effort_over_mean_floor},
           {"time_to_dock_s", pair(time_to_dock)},
           {"slosh_force_rms_N", pair(slosh_force_rms)},
           {"slosh_torque_rms_N_m", pair(slosh_torque_rms)}};
@@ -424,6 +463,7 @@ nlohmann::json DockingAggregate::ToJson(bool timings) const {
 DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records) {
   DockingAggregate a;
   std::vector<double> lateral, closing, attitude, effort, time, slosh, torque, wall;
+  std::vector<double> floor, over_floor, effort_with_floor;
   std::vector<int> failure_counts(FailureKinds().size(), 0);
   for (const DockingEpisodeRecord* r : records) {
     const dynamics::DockingEpisodeMetrics& m = r->result.metrics;
@@ -437,6 +477,12 @@ DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>
       continue;
     }
     ++a.successes;
+    if (m.docked_precisely) ++a.precise;
+    if (std::isfinite(r->fuel_floor)) {
+      floor.push_back(r->fuel_floor);
+      over_floor.push_back(r->effort_over_floor());
+      effort_with_floor.push_back(m.control_effort);
+    }
     lateral.push_back(m.final_errors.lateral_misalignment);
     closing.push_back(m.final_errors.closing_speed);
     attitude.push_back(m.final_errors.attitude / kDegree);
@@ -448,7 +494,13 @@ DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>
   for (std::size_t k = 0; k < FailureKinds().size(); ++k) {
     if (failure_counts[k] > 0) a.failures.emplace_back(ToString(FailureKinds()[k]), failure_counts[k]);
   }
-  if (a.episodes > 0) std::tie(a.success_low, a.success_high) = WilsonInterval(a.successes, a.episodes);
+  if (a.episodes > 0) {
+    std::tie(a.success_low, a.success_high) = WilsonInterval(a.successes, a.episodes);
+    std::tie(a.precise_low, a.precise_high) = WilsonInterval(a.precise, a.episodes);
+  }
+  a.fuel_floor = ComputeMeanStd(floor);
+  a.effort_over_floor = ComputeMeanStd(over_floor);
+  if (!floor.empty()) a.mean_effort_over_mean_floor = ComputeMeanStd(effort_with_floor).mean / a.fuel_floor.mean;
   a.lateral_misalignment = ComputeMeanStd(lateral);
   a.closing_speed = ComputeMeanStd(closing);
   a.attitude_error_deg = ComputeMeanStd(attitude);

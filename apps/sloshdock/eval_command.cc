@@ -341,9 +341,10 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   timing["ranks"] = run.ranks;
   timing["resumed_episodes"] = run.resumed;
   std::string breakdown =
-      "| method | fill | success (95 % CI) | lateral misalignment (m) | attitude error (deg) | "
-      "control effort (N s) | effort / MPC-only | slosh force RMS last 100 s (N) | failures |\n"
-      "|---|---|---|---|---|---|---|---|---|\n";
+      "| method | fill | success (95 % CI) | docked precisely (95 % CI) | lateral misalignment (m) | "
+      "attitude error (deg) | control effort (N s) | effort / floor | effort / MPC-only | "
+      "slosh force RMS last 100 s (N) | failures |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t m = 0; m < methods.size(); ++m) {
     nlohmann::json entry;
     entry["source"] = flown[m].source();
@@ -357,10 +358,12 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
       const double ratio = mpc_index >= 0 ? a.control_effort.mean / by_fill[mpc_index][f].control_effort.mean
                                           : std::nan("");
       breakdown += fmt::format(
-          "| {} | {:.0f} % | {:.1f} % ({:.1f}-{:.1f}) | {} | {} | {} | {} | {} | {} |\n",
-          methods[m]->label, 100.0 * fills[f], 100.0 * a.success_ratio(), 100.0 * a.success_low,
-          100.0 * a.success_high, FormatMeanStd(a.lateral_misalignment, 4),
-          FormatMeanStd(a.attitude_error_deg, 3), FormatMeanStd(a.control_effort, 1),
+          "| {} | {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+          methods[m]->label, 100.0 * fills[f],
+          FormatRatio(a.success_ratio(), a.success_low, a.success_high),
+          FormatRatio(a.precise_ratio(), a.precise_low, a.precise_high),
+          FormatMeanStd(a.lateral_misalignment, 4), FormatMeanStd(a.attitude_error_deg, 3),
+          FormatMeanStd(a.control_effort, 1), FormatMeanStd(a.effort_over_floor, 2),
           std::isfinite(ratio) ? fmt::format("{:.2f}", ratio) : "-",
           FormatMeanStd(a.slosh_force_rms, 3), a.FailureText());
     }
@@ -390,6 +393,11 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
                          100.0 * a.success_high,
                          *methods[m]->paper_success ? fmt::format(" (paper {} %)", methods[m]->paper_success) : "");
   }
+  table += "\n| docked precisely (95 % CI) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const DockingAggregate& a = overall[m];
+    table += " " + FormatRatio(a.precise_ratio(), a.precise_low, a.precise_high) + " |";
+  }
   table += "\n| position error at contact (m) |";
   for (std::size_t m = 0; m < methods.size(); ++m) {
     table += " " + FormatMeanStd(overall[m].lateral_misalignment, 4) + paper(methods[m]->paper_position) + " |";
@@ -402,6 +410,10 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   for (std::size_t m = 0; m < methods.size(); ++m) {
     table += " " + FormatMeanStd(overall[m].control_effort, 1) + paper(methods[m]->paper_effort) + " |";
   }
+  table += "\n| fuel floor (N s) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].fuel_floor, 1) + " |";
+  table += "\n| effort / fuel floor |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].effort_over_floor, 2) + " |";
   table += "\n| closing speed at contact (m/s) |";
   for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].closing_speed, 4) + " |";
   table += "\n| time to dock (s) |";
@@ -410,8 +422,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].slosh_force_rms, 3) + " |";
   table += "\n| failures |";
   for (std::size_t m = 0; m < methods.size(); ++m) table += " " + overall[m].FailureText() + " |";
-  table += "\n\nMeans +- sample std over the successful episodes; success = contact within every "
-           "tolerance with no constraint violated (PHYSICS.md 5).\n\n## By fill level\n\n" + breakdown;
+  table += std::string("\n\n") + kDockingTableFootnote + "\n## By fill level\n\n" + breakdown;
 
   WriteFileAtomically(options.out_dir + "/episodes.csv", csv);
   WriteFileAtomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");

@@ -39,6 +39,11 @@ inline std::string FormatMeanStd(const MeanStd& a, int digits) {
   return fmt::format("{:.{}f} +- {:.{}f}", a.mean, digits, a.stddev, digits);
 }
 
+// "r % (low-high)" for a ratio and its interval, in percent with one decimal.
+inline std::string FormatRatio(double ratio, double low, double high) {
+  return fmt::format("{:.1f} % ({:.1f}-{:.1f})", 100.0 * ratio, 100.0 * low, 100.0 * high);
+}
+
 // 95 % Wilson score interval [low, high] of a ratio of `successes` in `trials` (> 0).
 inline std::pair<double, double> WilsonInterval(int successes, int trials) {
   constexpr double z = 1.959963984540054;

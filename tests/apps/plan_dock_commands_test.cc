@@ -2,6 +2,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "cli_test_support.h"
 
 namespace {
@@ -9,13 +13,20 @@ namespace {
 namespace fs = std::filesystem;
 using sloshdock::testing::ReadFile;
 
-// The one episode row of a dock episodes.csv, every column but the two timings (mean_qp_ms,
-// wall_time_s).
+// The rows of an episodes.csv without its two timing columns (found by name in the header).
 std::string WithoutTimings(const std::string& csv) {
-  std::stringstream in(csv.substr(csv.find('\n') + 1));
-  std::string cell, kept;
-  for (int column = 0; std::getline(in, cell, ','); ++column) {
-    if (column != 22 && column != 24) kept += cell + ",";
+  std::stringstream in(csv);
+  std::string line, cell, kept;
+  std::getline(in, line);
+  std::vector<bool> timing;
+  std::stringstream header(line);
+  while (std::getline(header, cell, ',')) timing.push_back(cell == "mean_qp_ms" || cell == "wall_time_s");
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    for (std::size_t column = 0; std::getline(row, cell, ','); ++column) {
+      if (column >= timing.size() || !timing[column]) kept += cell + ",";
+    }
+    kept += "\n";
   }
   return kept;
 }
@@ -46,7 +57,8 @@ class PlanDockCommands : public ::testing::Test {
 TEST_F(PlanDockCommands, PlanWritesTrajectoryAndSolverSummary) {
   ASSERT_EQ(Run("plan --config " + Config() + " --out " + (dir_ / "plan").string()), 0) << Stderr();
   const std::string csv = ReadFile(dir_ / "plan" / "plan.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 52);  // header + N + 1 stages
+  // Header + N + 1 stages: the default guidance's first plan is its transfer (60 stages).
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 62);
   const std::string summary = ReadFile(dir_ / "plan" / "summary.json");
   EXPECT_THAT(summary, ::testing::HasSubstr("\"status\": \"solved\""));
   EXPECT_THAT(summary, ::testing::HasSubstr("\"iterations\""));
@@ -80,7 +92,8 @@ TEST_F(PlanDockCommands, DockOneEpisodeWritesMetricsAndHistory) {
   ASSERT_EQ(Run("dock --controller mpc --config " + Config() + " --fill 0.3 --seed 5 --out " +
                 (dir_ / "dock").string()), 0) << Stderr();
   const std::string episodes = ReadFile(dir_ / "dock" / "episodes.csv");
-  EXPECT_THAT(episodes, ::testing::HasSubstr("\n0.3,5,docked,1,1,0,"));  // fill, seed, outcome, success, contact, no violation
+  // fill, seed, outcome, success, docked precisely, contact, no violation
+  EXPECT_THAT(episodes, ::testing::HasSubstr("\n0.3,5,docked,1,1,1,0,"));
   EXPECT_TRUE(fs::exists(dir_ / "dock" / "history.csv"));
   EXPECT_THAT(ReadFile(dir_ / "dock" / "summary.json"), ::testing::HasSubstr("\"success_ratio\": 1.0"));
   // Same seed, same result, whatever the thread count.

@@ -50,14 +50,19 @@ scenario:
   speed_limit_base: 0.050000000000000003
   speed_limit_slope: 0.01
   contact_face_radius: 1.5
-  success_lateral_misalignment: 0.050000000000000003
-  success_closing_speed: 0.02
-  success_lateral_speed: 0.01
-  success_attitude_deg: 0.5
-  success_rate_deg: 0.050000000000000003
+  capture_lateral_misalignment: 0.10000000000000001
+  capture_closing_speed: 0.10000000000000001
+  capture_lateral_speed: 0.040000000000000001
+  capture_attitude_deg: 4
+  capture_rate_deg: 0.20000000000000001
+  precision_lateral_misalignment: 0.050000000000000003
+  precision_closing_speed: 0.02
+  precision_lateral_speed: 0.01
+  precision_attitude_deg: 0.5
+  precision_rate_deg: 0.050000000000000003
   time_limit: 10000
-  start_min: [-60, -100, -10]
-  start_max: [60, -20, 10]
+  start_min: [-59, -99, -9]
+  start_max: [59, -20, 9]
   start_speed_per_axis: 0.050000000000000003
   start_attitude_error_deg: 30
   start_rate_deg: 0.5

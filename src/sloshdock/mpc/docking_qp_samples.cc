@@ -78,9 +78,9 @@ Vector6 SampleState(int index, const dynamics::DockingScenarioSpec& sc, Rng* rng
 }  // namespace
 
 std::vector<DockingQpSample> MakeDockingQpSamples(int count, int horizon, double stage_dt,
-                                                  std::uint64_t seed) {
+                                                  std::uint64_t seed, const MpcSpec& base) {
   const dynamics::TankerModel model = dynamics::BuildTankerModel(dynamics::TankerSpec());
-  MpcSpec spec;
+  MpcSpec spec = base;
   spec.horizon = horizon;
   spec.stage_dt = stage_dt;
   spec.replan_period = stage_dt;
@@ -99,9 +99,10 @@ std::vector<DockingQpSample> MakeDockingQpSamples(int count, int horizon, double
   return samples;
 }
 
-std::vector<DockingQp> MakeClosedLoopDockingQps(int count, int horizon, std::uint64_t seed) {
+std::vector<DockingQp> MakeClosedLoopDockingQps(int count, int horizon, std::uint64_t seed,
+                                                const MpcSpec& base) {
   const dynamics::TankerModel model = dynamics::BuildTankerModel(dynamics::TankerSpec());
-  MpcSpec spec;
+  MpcSpec spec = base;
   spec.horizon = horizon;
   const dynamics::DockingScenarioSpec scenario;
   Rng rng(seed);
@@ -112,9 +113,9 @@ std::vector<DockingQp> MakeClosedLoopDockingQps(int count, int horizon, std::uin
   std::vector<DockingQp> qps;
   dynamics::TankerStepOutput out;
   while (static_cast<int>(qps.size()) < count && state.time < scenario.time_limit) {
-    if (planner.ReplanDue(state.time)) {
-      Vector6 s;
-      s << state.r_rsw, state.v_rsw;
+    Vector6 s;
+    s << state.r_rsw, state.v_rsw;
+    if (planner.ReplanDue(state.time, s)) {
       planner.Plan(state.time, s);
       qps.push_back(planner.last_qp());
     }

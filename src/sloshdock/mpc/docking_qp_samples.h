@@ -17,12 +17,13 @@ struct DockingQpSample {
 };
 
 // `count` QPs with horizon `horizon` and stage length `stage_dt` [s], for the default tanker
-// at 50 % fill, from `seed`.
+// at 50 % fill, from `seed`; the other planner settings (the input cost among them) from `base`.
 std::vector<DockingQpSample> MakeDockingQpSamples(int count, int horizon, double stage_dt,
-                                                  std::uint64_t seed);
+                                                  std::uint64_t seed, const MpcSpec& base = MpcSpec());
 
 // A closed-loop sequence: the QPs an MPC re-solves while flying the coupled slosh simulator
 // from one random start (one QP per re-plan, at most `count`), for warm-start studies.
-std::vector<DockingQp> MakeClosedLoopDockingQps(int count, int horizon, std::uint64_t seed);
+std::vector<DockingQp> MakeClosedLoopDockingQps(int count, int horizon, std::uint64_t seed,
+                                                const MpcSpec& base = MpcSpec());
 
 }  // namespace sloshdock::mpc

@@ -16,11 +16,9 @@ void MpcDockingController::Reset(const dynamics::TankerState&) {
 
 dynamics::TankerWrench MpcDockingController::Act(const dynamics::TankerState& state) {
   // Re-plan from the measured dry-CoM state when due.
-  if (planner_->ReplanDue(state.time)) {
-    Vector6 s;
-    s << state.r_rsw, state.v_rsw;
-    planner_->Plan(state.time, s);
-  }
+  Vector6 s;
+  s << state.r_rsw, state.v_rsw;
+  if (planner_->ReplanDue(state.time, s)) planner_->Plan(state.time, s);
   // The planned force in body axes, and the torque that tracks the docking attitude.
   const Eigen::Vector3d force_body = state.q_rsw_body.conjugate() * planner_->Force(state.time);
   dynamics::TankerWrench wrench;

@@ -5,13 +5,133 @@
 
 namespace sloshdock::mpc {
 
+namespace {
+
+// The transfer phase's planner settings: coarse shrinking-horizon stages, the l1 input cost,
+// and the gate weights as the terminal weights (the stage weights before the arrival are a
+// millionth of them: a faint pull that keeps the plan unique without paying for haste).
+MpcSpec TransferSpec(const MpcSpec& spec) {
+  constexpr double kTerminalFactor = 1e6;
+  MpcSpec t = spec;
+  t.input_cost = InputCost::kL1;
+  t.horizon = spec.transfer_horizon;
+  t.stage_dt = spec.transfer_stage_dt;
+  t.replan_period = spec.transfer_replan_period;
+  t.max_speed = spec.transfer_max_speed;
+  t.mode = HorizonMode::kArrival;
+  t.terminal_weight_factor = kTerminalFactor;
+  t.position_weight = spec.gate_position_weight / kTerminalFactor;
+  t.velocity_weight = spec.gate_velocity_weight / kTerminalFactor;
+  t.transfer_distance = 0.0;
+  return t;
+}
+
+bool HasTransfer(const MpcSpec& spec) {
+  return spec.input_cost == InputCost::kL1 && spec.transfer_distance > 0.0;
+}
+
+// The final approach after a transfer flies on at most the gate speed per axis: it enters at
+// that speed and only slows down from there (a planner free to speed up again pays twice).
+// Its input cost is approach_input_cost (the 1-norm's deadband costs contact precision).
+MpcSpec FinalApproachSpec(const MpcSpec& spec) {
+  MpcSpec f = spec;
+  if (HasTransfer(spec)) {
+    f.max_speed = std::min(spec.max_speed, std::max(std::min(spec.gate_speed, spec.transfer_speed), 0.01));
+    f.input_cost = spec.approach_input_cost;
+  }
+  return f;
+}
+
+}  // namespace
+
 MpcPlanner::MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario,
                        double mass, double mean_motion)
-    : spec_(spec), builder_(spec, scenario, mass, mean_motion) {
+    : spec_(spec), scenario_(scenario), builder_(FinalApproachSpec(spec), scenario, mass, mean_motion) {
   ValidateMpcSpec(spec);
   const CwContinuous& c = builder_.continuous_model();
   augmented_.topLeftCorner<6, 6>() = c.A;
   augmented_.topRightCorner<6, 3>() = c.B;
+  if (HasTransfer(spec)) {
+    transfer_.reset(new MpcPlanner(TransferSpec(spec), scenario, mass, mean_motion,
+                                   GateState(spec, scenario)));
+  }
+}
+
+MpcPlanner::MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario,
+                       double mass, double mean_motion, const Vector6& target)
+    : spec_(spec), scenario_(scenario), builder_(spec, scenario, mass, mean_motion, target) {
+  const CwContinuous& c = builder_.continuous_model();
+  augmented_.topLeftCorner<6, 6>() = c.A;
+  augmented_.topRightCorner<6, 3>() = c.B;
+}
+
+MpcPlanner::~MpcPlanner() = default;
+
+Vector6 MpcPlanner::GateState(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario) {
+  Vector6 gate = Vector6::Zero();
+  gate.head<3>() = dynamics::DockedPosition(scenario) - Eigen::Vector3d(0.0, spec.transfer_distance, 0.0);
+  // Never faster than the transfer's mean speed: a transfer that had to speed up at its end
+  // for the gate would pay for it twice (the final approach brakes again).
+  gate(4) = std::min(spec.gate_speed, spec.transfer_speed);
+  return gate;
+}
+
+void MpcPlanner::PrepareStorage(double t, const Vector6& s) {
+  // Everything the first plan of this phase would allocate: the QP, the solver's workspace,
+  // the solutions and the plan (so that the handover from the transfer allocates nothing).
+  LinearisationPositions(t, s, &positions_);
+  builder_.Build(s, positions_, t, &qp_);
+  if (spec_.backend == QpBackend::kRiccatiIpm && !solver_ready_) {
+    IpmSettings settings;
+    settings.tolerance = spec_.solver_tolerance;
+    settings.max_iterations = spec_.max_iterations;
+    solver_ready_ = riccati_.Setup(qp_, settings).status != QpStatus::kInvalidInput;
+    last_solution_ = riccati_.solution();
+    accepted_ = last_solution_;
+    warm_start_ = last_solution_;
+  }
+  plan_.states.reserve(spec_.horizon + 1);
+  plan_.forces.reserve(spec_.horizon);
+}
+
+MpcPlannerStats MpcPlanner::stats() const {
+  if (!transfer_) return stats_;
+  MpcPlannerStats total = stats_;
+  const MpcPlannerStats& t = transfer_->stats_;
+  total.plans += t.plans;
+  total.qp_solves += t.qp_solves;
+  total.failures += t.failures;
+  total.cold_retries += t.cold_retries;
+  total.total_iterations += t.total_iterations;
+  total.total_solve_time_s += t.total_solve_time_s;
+  total.max_slack = std::max(total.max_slack, t.max_slack);
+  return total;
+}
+
+void MpcPlanner::UpdatePhase(double t, const Vector6& s) {
+  if (!transfer_) return;
+  const Eigen::Vector3d docked = dynamics::DockedPosition(scenario_);
+  const double distance = (s.head<3>() - docked).norm();
+  if (!phase_decided_) {
+    // Farther out than the gate (with a metre to spare): fly the transfer, arriving at the gate
+    // after the distance to it at transfer_speed (at least one transfer stage).
+    phase_decided_ = true;
+    transfer_active_ = distance > spec_.transfer_distance + 1.0;
+    if (transfer_active_) {
+      PrepareStorage(t, s);
+      const Vector6 gate = GateState(spec_, scenario_);
+      const double to_gate = (s.head<3>() - gate.head<3>()).norm();
+      // A whole number of transfer stages, so that re-plans every stage keep the gate on a stage.
+      const double stages = std::max(1.0, std::ceil(to_gate / spec_.transfer_speed / spec_.transfer_stage_dt));
+      arrival_time_ = t + stages * spec_.transfer_stage_dt;
+      transfer_->builder_.SetArrivalTime(arrival_time_);
+    }
+    return;
+  }
+  // Hand over to the final approach at the gate, or at the arrival time wherever it is.
+  if (transfer_active_ && (distance <= spec_.transfer_distance + 1.0 || t >= arrival_time_)) {
+    transfer_active_ = false;
+  }
 }
 
 namespace {
@@ -77,6 +197,13 @@ void MpcPlanner::Save(StateWriter* out) const {
   SaveSolution(last_solution_, out);
   out->Value(stats_);
   out->Value(last_plan_time_);
+  // The transfer phase (planners without one keep the format of earlier versions).
+  if (transfer_) {
+    out->Value(transfer_active_);
+    out->Value(phase_decided_);
+    out->Value(arrival_time_);
+    transfer_->Save(out);
+  }
 }
 
 void MpcPlanner::Load(StateReader* in) {
@@ -94,10 +221,27 @@ void MpcPlanner::Load(StateReader* in) {
   accepted_in_sync_ = false;
   stats_ = in->Value<MpcPlannerStats>("planner counters");
   last_plan_time_ = in->Value<double>("last plan time");
+  if (transfer_) {
+    transfer_active_ = in->Value<bool>("transfer phase");
+    phase_decided_ = in->Value<bool>("transfer phase decided");
+    arrival_time_ = in->Value<double>("transfer arrival time");
+    transfer_->builder_.SetArrivalTime(arrival_time_);
+    transfer_->Load(in);
+  }
 }
 
 bool MpcPlanner::ReplanDue(double t) const {
+  if (transfer_active_) return transfer_->ReplanDue(t);
   return !plan_.valid || t - last_plan_time_ >= spec_.replan_period - 1e-9;
+}
+
+bool MpcPlanner::ReplanDue(double t, const Vector6& s) const {
+  if (ReplanDue(t)) return true;
+  if (!transfer_active_) return false;
+  Vector6 planned, unused;
+  transfer_->Reference(t, &planned, &unused);
+  return (s.head<3>() - planned.head<3>()).cwiseAbs().maxCoeff() > spec_.transfer_tube_position ||
+         (s.tail<3>() - planned.tail<3>()).cwiseAbs().maxCoeff() > spec_.transfer_tube_speed;
 }
 
 void MpcPlanner::LinearisationPositions(double t, const Vector6& s,
@@ -152,6 +296,8 @@ QpResult MpcPlanner::SolveQp(bool warm) {
     result = ipopt_.Solve();
     last_solution_ = ipopt_.solution();
   }
+  // The l1 input rows are soft rows too; what the plan's slack reports is the state rows'.
+  if (builder_.spec().input_cost == InputCost::kL1) result.max_slack = builder_.StateRowSlack(last_solution_);
   ++stats_.qp_solves;
   stats_.total_iterations += result.iterations;
   stats_.total_solve_time_s += result.solve_time_s;
@@ -167,6 +313,8 @@ void MpcPlanner::StoreSolution(double t, const DockingQpSolution& solution) {
 }
 
 const QpResult& MpcPlanner::Plan(double t, const Vector6& s) {
+  if (s.allFinite() && std::isfinite(t)) UpdatePhase(t, s);
+  if (transfer_active_) return transfer_->Plan(t, s);
   ++stats_.plans;
   if (!s.allFinite() || !std::isfinite(t)) {
     // What the solver's validation would say of the problem built from it.
@@ -214,6 +362,7 @@ const QpResult& MpcPlanner::Plan(double t, const Vector6& s) {
 }
 
 Eigen::Vector3d MpcPlanner::Force(double t) const {
+  if (transfer_active_) return transfer_->Force(t);
   if (!plan_.valid) return Eigen::Vector3d::Zero();
   const int N = static_cast<int>(plan_.forces.size());
   const int stage = std::clamp(static_cast<int>(std::floor((t - plan_.start_time) / plan_.stage_dt + 1e-9)),
@@ -222,6 +371,7 @@ Eigen::Vector3d MpcPlanner::Force(double t) const {
 }
 
 void MpcPlanner::Reference(double t, Vector6* s_hat, Vector6* s_hat_dot) const {
+  if (transfer_active_) return transfer_->Reference(t, s_hat, s_hat_dot);
   if (!plan_.valid) {
     s_hat->setZero();
     s_hat_dot->setZero();

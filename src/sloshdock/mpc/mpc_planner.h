@@ -34,17 +34,26 @@ struct MpcPlannerStats {
   double max_slack = 0.0;      // largest soft-constraint slack any accepted plan used
 };
 
+// With input_cost l1 and transfer_distance > 0 the planner has two phases (mpc_spec.h): the
+// far-range fuel-optimal transfer to the approach gate (a second planner of its own, the
+// transfer, with a shrinking horizon of coarse stages) and then the final approach to contact.
+// Plan, Force, Reference, plan() and last_qp() are those of the phase in flight.
 class MpcPlanner {
  public:
   // mass [kg] of the vehicle with rigid liquid, mean_motion [rad/s].
   MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario, double mass,
              double mean_motion);
+  ~MpcPlanner();
 
   // Plans from state s (dry CoM [r, v], RSW) at time t [s]. Returns the last QP result; on a
   // failed solve the previous plan is kept (shifted in time) and the failure is counted.
   const QpResult& Plan(double t, const Vector6& s);
   // True when no plan exists or replan_period has passed since the last plan.
   bool ReplanDue(double t) const;
+  // The same, and during the transfer also when the state s (dry CoM [r, v], RSW) has left the
+  // tube about the plan (mpc.transfer_tube_position, mpc.transfer_tube_speed): the transfer
+  // re-plans rarely, so a disturbance is answered when it shows, not at the next stage.
+  bool ReplanDue(double t, const Vector6& s) const;
   // Planned force at time t [N, RSW] (zero without a plan; the last stage's beyond it).
   Eigen::Vector3d Force(double t) const;
   // Reference state and its time derivative at time t (exact CW propagation inside a stage).
@@ -55,12 +64,28 @@ class MpcPlanner {
   void Save(StateWriter* out) const;
   void Load(StateReader* in);
 
-  const MpcPlan& plan() const { return plan_; }
-  const MpcPlannerStats& stats() const { return stats_; }
-  const DockingQp& last_qp() const { return qp_; }
-  const DockingQpBuilder& builder() const { return builder_; }
+  const MpcPlan& plan() const { return active().plan_; }
+  // Counters over both phases.
+  MpcPlannerStats stats() const;
+  const DockingQp& last_qp() const { return active().qp_; }
+  const DockingQpBuilder& builder() const { return active().builder_; }
+  // True while the far-range transfer is the phase in flight.
+  bool in_transfer() const { return transfer_active_; }
+
+  // The approach gate of `spec` (dry CoM [r, v], RSW): transfer_distance behind the docked
+  // position along -S, closing at gate_speed.
+  static Vector6 GateState(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario);
 
  private:
+  // The transfer phase's own planner: target `target`, no transfer of its own, `spec` as given.
+  MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario, double mass,
+             double mean_motion, const Vector6& target);
+  const MpcPlanner& active() const { return transfer_active_ ? *transfer_ : *this; }
+  // Decides at the first plan whether the transfer flies, and when it hands over.
+  void UpdatePhase(double t, const Vector6& s);
+  // Allocates this planner's QP, solver workspace, solutions and plan for state s at time t.
+  void PrepareStorage(double t, const Vector6& s);
+
   QpResult SolveQp(bool warm);
   void StoreSolution(double t, const DockingQpSolution& solution);
   // The linearisation positions for a plan at time t: the previous plan at the new stage
@@ -68,7 +93,14 @@ class MpcPlanner {
   void LinearisationPositions(double t, const Vector6& s, std::vector<Eigen::Vector3d>* out) const;
 
   MpcSpec spec_;
+  dynamics::DockingScenarioSpec scenario_;
   DockingQpBuilder builder_;
+  // The far-range transfer (null without one), whether it is in flight, whether the first plan
+  // has decided that, and the transfer's arrival time at the gate [s].
+  std::unique_ptr<MpcPlanner> transfer_;
+  bool transfer_active_ = false;
+  bool phase_decided_ = false;
+  double arrival_time_ = 0.0;
   DockingQp qp_;
   DockingQpSolution warm_start_;
   RiccatiIpmSolver<6, 3> riccati_;

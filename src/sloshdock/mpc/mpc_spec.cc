@@ -8,7 +8,16 @@
 namespace sloshdock::mpc {
 
 const char* ToString(HorizonMode mode) {
-  return mode == HorizonMode::kReceding ? "receding" : "shrinking";
+  switch (mode) {
+    case HorizonMode::kReceding: return "receding";
+    case HorizonMode::kShrinking: return "shrinking";
+    case HorizonMode::kArrival: return "arrival";
+  }
+  return "receding";
+}
+
+const char* ToString(InputCost cost) {
+  return cost == InputCost::kQuadratic ? "quadratic" : "l1";
 }
 
 const char* ToString(QpBackend backend) {
@@ -16,24 +25,55 @@ const char* ToString(QpBackend backend) {
 }
 
 void ValidateHorizonTiming(int horizon, double stage_dt, double replan_period,
-                           double min_stage_dt, double max_stage_dt) {
+                           double min_stage_dt, double max_stage_dt, bool replan_within_stage) {
   RequireInRange("mpc.horizon", horizon, 2, 1000);
   RequireInRange("mpc.stage_dt", stage_dt, min_stage_dt, max_stage_dt);
+  auto whole = [](double ratio) { return std::fabs(ratio - std::round(ratio)) <= 1e-9; };
+  if (replan_within_stage && replan_period < stage_dt) {
+    // Re-planning inside a stage: the stage must hold a whole number of re-plan periods.
+    RequireInRange("mpc.replan_period", replan_period, 0.01, stage_dt);
+    if (!whole(stage_dt / replan_period)) {
+      ThrowOutOfRange("mpc.replan_period", replan_period,
+                      "a whole multiple or a whole fraction of mpc.stage_dt = " + FormatNumber(stage_dt));
+    }
+    return;
+  }
   RequireInRange("mpc.replan_period", replan_period, stage_dt, stage_dt * horizon);
-  const double ratio = replan_period / stage_dt;
-  if (std::fabs(ratio - std::round(ratio)) > 1e-9) {
+  if (!whole(replan_period / stage_dt)) {
     ThrowOutOfRange("mpc.replan_period", replan_period,
-                    "a whole multiple of mpc.stage_dt = " + FormatNumber(stage_dt));
+                    std::string("a whole multiple ") + (replan_within_stage ? "or a whole fraction " : "") +
+                        "of mpc.stage_dt = " + FormatNumber(stage_dt));
   }
 }
 
 void ValidateMpcSpec(const MpcSpec& s) {
-  ValidateHorizonTiming(s.horizon, s.stage_dt, s.replan_period, 0.01, 100.0);
+  ValidateHorizonTiming(s.horizon, s.stage_dt, s.replan_period, 0.01, 100.0, true);
   RequirePositive("mpc.docking_time", s.docking_time);
   RequirePositive("mpc.max_force", s.max_force);
   RequirePositive("mpc.position_weight", s.position_weight);
   RequireNonNegative("mpc.velocity_weight", s.velocity_weight);
   RequirePositive("mpc.force_weight", s.force_weight);
+  RequireInRange("mpc.l1_force_weight", s.l1_force_weight, 1e-6, 1e6);
+  RequireInRange("mpc.l1_force_quadratic_weight", s.l1_force_quadratic_weight, 1e-12, 1e3);
+  RequireInRange("mpc.transfer_distance", s.transfer_distance, 0.0, 1000.0);
+  RequireInRange("mpc.transfer_speed", s.transfer_speed, 1e-3, 1.0);
+  RequireInRange("mpc.transfer_horizon", s.transfer_horizon, 2, 1000);
+  RequireInRange("mpc.transfer_stage_dt", s.transfer_stage_dt, 0.1, 1000.0);
+  // The transfer's timing, checked as the planner's own but named as the transfer's.
+  try {
+    ValidateHorizonTiming(s.transfer_horizon, s.transfer_stage_dt, s.transfer_replan_period, 0.1,
+                          1000.0, true);
+  } catch (const InputError&) {
+    ThrowOutOfRange("mpc.transfer_replan_period", s.transfer_replan_period,
+                    "a whole multiple or a whole fraction of mpc.transfer_stage_dt = " +
+                        FormatNumber(s.transfer_stage_dt) + " within the transfer horizon");
+  }
+  RequireInRange("mpc.transfer_max_speed", s.transfer_max_speed, 1e-3, 1.0);
+  RequireInRange("mpc.transfer_tube_position", s.transfer_tube_position, 1e-3, 100.0);
+  RequireInRange("mpc.transfer_tube_speed", s.transfer_tube_speed, 1e-5, 1.0);
+  RequireInRange("mpc.gate_speed", s.gate_speed, 0.0, 0.2);
+  RequireInRange("mpc.gate_position_weight", s.gate_position_weight, 1e-6, 1e6);
+  RequireInRange("mpc.gate_velocity_weight", s.gate_velocity_weight, 1e-6, 1e8);
   RequireInRange("mpc.terminal_weight_factor", s.terminal_weight_factor, 1e-3, 1e6);
   RequirePositive("mpc.max_speed", s.max_speed);
   RequirePositive("mpc.slack_l1", s.slack_l1);
@@ -41,6 +81,7 @@ void ValidateMpcSpec(const MpcSpec& s) {
   RequireNonNegative("mpc.activation_margin", s.activation_margin);
   RequireInRange("mpc.constraint_margin", s.constraint_margin, 0.0, 10.0);
   RequireInRange("mpc.speed_margin", s.speed_margin, 0.0, 0.9);
+  RequireInRange("mpc.speed_box_axial_share", s.speed_box_axial_share, 0.0, 0.99);
   RequireInRange("mpc.contact_speed", s.contact_speed, 0.0, 0.05);
   RequireInRange("mpc.contact_overshoot", s.contact_overshoot, 0.0, 5.0);
   RequireInRange("mpc.initial_rounds", s.initial_rounds, 1, 20);
@@ -68,6 +109,25 @@ void ReadMpcSpec(const ConfigNode& root, MpcSpec* s) {
     n.Read("position_weight", &s->position_weight);
     n.Read("velocity_weight", &s->velocity_weight);
     n.Read("force_weight", &s->force_weight);
+    std::string input_cost = ToString(s->input_cost);
+    n.ReadChoice("input_cost", {"quadratic", "l1"}, &input_cost);
+    s->input_cost = input_cost == "quadratic" ? InputCost::kQuadratic : InputCost::kL1;
+    std::string approach_cost = ToString(s->approach_input_cost);
+    n.ReadChoice("approach_input_cost", {"quadratic", "l1"}, &approach_cost);
+    s->approach_input_cost = approach_cost == "quadratic" ? InputCost::kQuadratic : InputCost::kL1;
+    n.Read("l1_force_weight", &s->l1_force_weight);
+    n.Read("l1_force_quadratic_weight", &s->l1_force_quadratic_weight);
+    n.Read("transfer_distance", &s->transfer_distance);
+    n.Read("transfer_speed", &s->transfer_speed);
+    n.Read("transfer_stage_dt", &s->transfer_stage_dt);
+    n.Read("transfer_horizon", &s->transfer_horizon);
+    n.Read("transfer_replan_period", &s->transfer_replan_period);
+    n.Read("transfer_max_speed", &s->transfer_max_speed);
+    n.Read("transfer_tube_position", &s->transfer_tube_position);
+    n.Read("transfer_tube_speed", &s->transfer_tube_speed);
+    n.Read("gate_speed", &s->gate_speed);
+    n.Read("gate_position_weight", &s->gate_position_weight);
+    n.Read("gate_velocity_weight", &s->gate_velocity_weight);
     n.Read("terminal_weight_factor", &s->terminal_weight_factor);
     n.Read("max_speed", &s->max_speed);
     n.Read("slack_l1", &s->slack_l1);
@@ -75,6 +135,7 @@ void ReadMpcSpec(const ConfigNode& root, MpcSpec* s) {
     n.Read("activation_margin", &s->activation_margin);
     n.Read("constraint_margin", &s->constraint_margin);
     n.Read("speed_margin", &s->speed_margin);
+    n.Read("speed_box_axial_share", &s->speed_box_axial_share);
     n.Read("contact_speed", &s->contact_speed);
     n.Read("contact_overshoot", &s->contact_overshoot);
     n.Read("initial_rounds", &s->initial_rounds);
@@ -85,6 +146,11 @@ void ReadMpcSpec(const ConfigNode& root, MpcSpec* s) {
     n.Read("max_iterations", &s->max_iterations);
   }
   ValidateMpcSpec(*s);
+}
+
+void PinPreFuelGuidanceDefaults(MpcSpec* spec) {
+  spec->input_cost = InputCost::kQuadratic;
+  spec->speed_box_axial_share = 0.0;
 }
 
 void ReadAttitudeTrackerSpec(const ConfigNode& root, AttitudeTrackerSpec* s) {
@@ -110,6 +176,21 @@ std::string MpcSpecToYaml(const MpcSpec& s, const AttitudeTrackerSpec& a) {
       << "  position_weight: " << s.position_weight << "\n"
       << "  velocity_weight: " << s.velocity_weight << "\n"
       << "  force_weight: " << s.force_weight << "\n"
+      << "  input_cost: " << ToString(s.input_cost) << "\n"
+      << "  approach_input_cost: " << ToString(s.approach_input_cost) << "\n"
+      << "  l1_force_weight: " << s.l1_force_weight << "\n"
+      << "  l1_force_quadratic_weight: " << s.l1_force_quadratic_weight << "\n"
+      << "  transfer_distance: " << s.transfer_distance << "\n"
+      << "  transfer_speed: " << s.transfer_speed << "\n"
+      << "  transfer_stage_dt: " << s.transfer_stage_dt << "\n"
+      << "  transfer_horizon: " << s.transfer_horizon << "\n"
+      << "  transfer_replan_period: " << s.transfer_replan_period << "\n"
+      << "  transfer_max_speed: " << s.transfer_max_speed << "\n"
+      << "  transfer_tube_position: " << s.transfer_tube_position << "\n"
+      << "  transfer_tube_speed: " << s.transfer_tube_speed << "\n"
+      << "  gate_speed: " << s.gate_speed << "\n"
+      << "  gate_position_weight: " << s.gate_position_weight << "\n"
+      << "  gate_velocity_weight: " << s.gate_velocity_weight << "\n"
       << "  terminal_weight_factor: " << s.terminal_weight_factor << "\n"
       << "  max_speed: " << s.max_speed << "\n"
       << "  slack_l1: " << s.slack_l1 << "\n"
@@ -117,6 +198,7 @@ std::string MpcSpecToYaml(const MpcSpec& s, const AttitudeTrackerSpec& a) {
       << "  activation_margin: " << s.activation_margin << "\n"
       << "  constraint_margin: " << s.constraint_margin << "\n"
       << "  speed_margin: " << s.speed_margin << "\n"
+      << "  speed_box_axial_share: " << s.speed_box_axial_share << "\n"
       << "  contact_speed: " << s.contact_speed << "\n"
       << "  contact_overshoot: " << s.contact_overshoot << "\n"
       << "  initial_rounds: " << s.initial_rounds << "\n"

@@ -11,11 +11,20 @@ namespace sloshdock::mpc {
 enum class HorizonMode {
   kReceding,   // fixed horizon that moves with time
   kShrinking,  // stages after docking_time carry the terminal weight (the horizon "shrinks")
+  kArrival,    // the stage nearest the arrival time carries the terminal weight, later stages
+               // none (the transfer phase; the arrival is the builder's, see docking_qp.h)
 };
 
 enum class QpBackend {
   kRiccatiIpm,  // our structured interior-point solver (default)
   kIpopt,       // Ipopt on the same QP (oracle, baseline)
+};
+
+// The planner's cost on the planned force u (RSW, per axis).
+enum class InputCost {
+  kQuadratic,  // ||u||^2_R (paper eq. 5): spreads thrust over the whole approach
+  kL1,         // fuel: l1_force_weight * stage_dt * sum |u_i| (+ a small quadratic term),
+               // which gives bang-coast-bang burns
 };
 
 struct MpcSpec {
@@ -27,7 +36,39 @@ struct MpcSpec {
   double max_force = 10.0;             // input box per RSW axis [N] (half the thrusters' 20 N)
   double position_weight = 1.0;        // Omega, position part [1/m^2]
   double velocity_weight = 0.1;        // Omega, velocity part [s^2/m^2]
-  double force_weight = 0.1;           // R [1/N^2]
+  double force_weight = 0.1;           // R [1/N^2] (input_cost quadratic)
+  // quadratic: ||u||^2_R all the way (paper eq. 5). l1: the fuel-optimal guidance, a
+  // 1-norm transfer followed by the final approach (below).
+  InputCost input_cost = InputCost::kL1;
+  // input_cost l1: the weight of the planned impulse sum_k sum_i |u_k,i| stage_dt [1/(N s)],
+  // and the quadratic term kept for conditioning, ||u||^2 times this [1/N^2].
+  double l1_force_weight = 1.0;
+  double l1_force_quadratic_weight = 1e-4;
+  // input_cost l1, the far range: while the chaser is more than transfer_distance + 1 m from
+  // the docked position, the planner flies a fuel-optimal transfer to the approach gate, the
+  // V-bar point transfer_distance behind the docked position, reached closing at
+  // min(gate_speed, transfer_speed)
+  // at the arrival time (first plan + distance to the gate / transfer_speed, in whole
+  // transfer stages): transfer_horizon stages of transfer_stage_dt, re-planned every
+  // transfer_replan_period, the 1-norm input cost, per-axis speeds up to transfer_max_speed,
+  // and the gate as the arrival stage's target (weights gate_position_weight and
+  // gate_velocity_weight). Then (and for starts nearer than that) the planner above flies
+  // the final approach to contact with approach_input_cost and per-axis speeds up to
+  // min(max_speed, that gate speed). transfer_distance 0: no transfer (the 1-norm all the way).
+  InputCost approach_input_cost = InputCost::kQuadratic;
+  double transfer_distance = 15.0;       // [m]
+  double transfer_speed = 0.1;           // mean speed of the transfer [m/s]: time against fuel
+  double transfer_stage_dt = 20.0;       // [s]
+  int transfer_horizon = 60;             // stages
+  double transfer_replan_period = 20.0;  // [s], a whole multiple or fraction of transfer_stage_dt
+  double transfer_max_speed = 0.2;       // the transfer's per-axis speed bound [m/s]
+  // Between its re-plans the transfer re-plans as soon as the state is this far from the plan
+  // on any axis [m, m/s].
+  double transfer_tube_position = 1.0;
+  double transfer_tube_speed = 0.01;
+  double gate_speed = 0.08;              // closing speed along +S at the gate [m/s]
+  double gate_position_weight = 1e3;     // [1/m^2]
+  double gate_velocity_weight = 1e6;     // [s^2/m^2]
   double terminal_weight_factor = 10.0;  // terminal cost = factor * Omega
   double max_speed = 0.1;              // per-axis relative speed bound everywhere [m/s]
   double slack_l1 = 1e5;               // exact-penalty weight of soft state rows [per m or m/s]
@@ -39,6 +80,10 @@ struct MpcSpec {
   // The plan's speed limit near the target is this fraction below the scenario's (the box
   // inscribed in the speed ball touches it at its corners) [-].
   double speed_margin = 0.1;
+  // How the plan's speed-limit box fits inside the speed ball: 0 gives every axis the same
+  // share 1/sqrt(3); a in (0, 1) gives S (the approach axis) the share a and R, W
+  // sqrt((1 - a^2) / 2) each, so that a V-bar approach may use most of the limit [-].
+  double speed_box_axial_share = 0.8;
   // The planner flies to contact (PHYSICS.md 5): its target state s_f is the docked position
   // moved contact_overshoot beyond the port plane along +S, with velocity contact_speed along
   // +S, so the port crosses the plane still closing slowly instead of stopping short of it.
@@ -60,15 +105,21 @@ struct AttitudeTrackerSpec {
 void ReadMpcSpec(const ConfigNode& root, MpcSpec* spec);
 void ReadAttitudeTrackerSpec(const ConfigNode& root, AttitudeTrackerSpec* spec);
 void ValidateMpcSpec(const MpcSpec& spec);
+// The settings a config written before the fuel-optimal guidance (issue 19) meant by leaving
+// its keys out: the quadratic input cost and the isotropic speed box. A trained policy's task
+// config pins its planner, so these are set before such a file is read.
+void PinPreFuelGuidanceDefaults(MpcSpec* spec);
 // The horizon checks every planner shares (InputError naming the field): mpc.horizon in
 // [2, 1000], mpc.stage_dt in [min_stage_dt, max_stage_dt] [s], and mpc.replan_period [s] a whole
-// multiple of the stage length within the horizon.
+// multiple of the stage length within the horizon, or, with `replan_within_stage`, also a
+// whole fraction of it (re-plans inside a stage: each plan's first stage starts at the re-plan).
 void ValidateHorizonTiming(int horizon, double stage_dt, double replan_period,
-                           double min_stage_dt, double max_stage_dt);
+                           double min_stage_dt, double max_stage_dt, bool replan_within_stage);
 void ValidateAttitudeTrackerSpec(const AttitudeTrackerSpec& spec);
 std::string MpcSpecToYaml(const MpcSpec& spec, const AttitudeTrackerSpec& attitude);
 
 const char* ToString(HorizonMode mode);
 const char* ToString(QpBackend backend);
+const char* ToString(InputCost cost);
 
 }  // namespace sloshdock::mpc

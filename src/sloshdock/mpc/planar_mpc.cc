@@ -62,7 +62,7 @@ void ReadSolution(StateReader* r, PlanarQpSolution* s) {
 }  // namespace
 
 void ValidatePlanarMpcSpec(const PlanarMpcSpec& s) {
-  ValidateHorizonTiming(s.horizon, s.stage_dt, s.replan_period, 1e-3, 10.0);
+  ValidateHorizonTiming(s.horizon, s.stage_dt, s.replan_period, 1e-3, 10.0, false);
   RequirePositive("mpc.position_weight", s.position_weight);
   RequireNonNegative("mpc.velocity_weight", s.velocity_weight);
   RequirePositive("mpc.angle_weight", s.angle_weight);

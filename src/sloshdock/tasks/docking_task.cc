@@ -49,6 +49,17 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
   DockingTaskSpec spec;
   spec.kind = kind;
   if (kind != DockingTaskKind::kResidual) spec.reward.penalty_saturation = 50.0;
+  // The residual task flies the MPC-only controller plus a bounded learned correction, so its
+  // base controller must reject a constant correction: the quadratic planner's 2 s re-plans do;
+  // the fuel guidance's transfer, whose first stage lasts 20 s, leaves the zone under a constant
+  // full correction along W (DockingTask.ResidualWithAConstantFullCorrectionStillDocks, measured).
+  // Its corrections are a disturbance the planner does not model, so its speed limit keeps a
+  // wider margin: at 0.1 a constant full correction toward the target breaks the limit by
+  // 0.5 mm/s in 1 of 96 episodes (seeds 1-8, every axis and sign), at 0.2 in none (measured).
+  if (kind == DockingTaskKind::kResidual) {
+    mpc::PinPreFuelGuidanceDefaults(&spec.mpc);
+    spec.mpc.speed_margin = 0.2;
+  }
   return spec;
 }
 
@@ -204,7 +215,9 @@ void DockingTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::Vec
 void DockingTask::PrepareReference() {
   planner_iterations_ = 0;
   if (!controller_) return;
-  const bool replan = controller_->planner().ReplanDue(state_.time);
+  mpc::Vector6 measured;
+  measured << state_.r_rsw, state_.v_rsw;
+  const bool replan = controller_->planner().ReplanDue(state_.time, measured);
   const long iterations_before = controller_->planner().stats().total_iterations;
   mpc_wrench_ = controller_->Act(state_);
   planner_iterations_ = static_cast<int>(controller_->planner().stats().total_iterations - iterations_before);

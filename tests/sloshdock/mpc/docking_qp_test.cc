@@ -23,11 +23,27 @@ const char* RowGroup(int row) {
   if (row < 6) return "max_speed";
   if (row < 10) return "corridor";
   if (row == 10) return "keep_out";
-  return "speed_limit";
+  if (row < DockingQpBuilder::kRowsPerStage) return "speed_limit";
+  return "input_l1";
 }
 
-void CompareWithIpopt(int horizon) {
-  const std::vector<DockingQpSample> samples = MakeDockingQpSamples(200, horizon, 2.0, 77);
+// The quadratic planner of paper eq. 5 (the settings before the fuel guidance).
+MpcSpec QuadraticSpec() {
+  MpcSpec spec;
+  PinPreFuelGuidanceDefaults(&spec);
+  return spec;
+}
+
+// The 1-norm input cost on the docking QP itself (no transfer phase: every sample is this QP).
+MpcSpec L1Spec() {
+  MpcSpec spec;
+  spec.input_cost = InputCost::kL1;
+  spec.transfer_distance = 0.0;
+  return spec;
+}
+
+void CompareWithIpopt(int horizon, const MpcSpec& base, bool every_group_active = true) {
+  const std::vector<DockingQpSample> samples = MakeDockingQpSamples(200, horizon, 2.0, 77, base);
   std::map<std::string, int> active;
   double worst_objective = 0.0, worst_violation = 0.0;
   int ipopt_failures = 0;
@@ -37,9 +53,13 @@ void CompareWithIpopt(int horizon) {
     // the objective error at 1e-9 reaches 1.1e-6 relative for our solver and 2.3e-6 for Ipopt at
     // 1e-10 (sample 3, horizon 100: optimum 9.8109051, measured with tolerance 1e-12), which
     // this 1e-6 comparison cannot resolve.
+    // The 1-norm rows make the QP nearly a linear programme, whose degenerate optimum the
+    // interior point approaches more slowly: those QPs are solved with the planner's own
+    // settings (tolerance 1e-9, 100 iterations).
     RiccatiIpmSolver<6, 3> own;
     IpmSettings own_settings;
-    own_settings.tolerance = 1e-10;
+    own_settings.tolerance = base.input_cost == InputCost::kL1 ? base.solver_tolerance : 1e-10;
+    own_settings.max_iterations = base.max_iterations;
     ASSERT_EQ(own.Setup(qp, own_settings).status, QpStatus::kSolved);
     const QpResult mine = own.Solve();
     ASSERT_EQ(mine.status, QpStatus::kSolved) << "sample " << i << " (" << samples[i].region << ")";
@@ -83,18 +103,52 @@ void CompareWithIpopt(int horizon) {
     EXPECT_LT(soft_beyond_slack, 1e-7) << "sample " << i;
   }
   EXPECT_EQ(ipopt_failures, 0);
-  for (const char* group : {"zone", "max_speed", "corridor", "keep_out", "speed_limit", "input_box"}) {
-    EXPECT_GT(active[group], 0) << group << " never active";
+  if (every_group_active) {
+    for (const char* group : {"zone", "max_speed", "corridor", "keep_out", "speed_limit", "input_box"}) {
+      EXPECT_GT(active[group], 0) << group << " never active";
+    }
+  }
+  if (base.input_cost == InputCost::kL1 && base.transfer_distance == 0.0) {
+    EXPECT_GT(active["input_l1"], 0) << "no planned force is zero";
   }
   ::testing::Test::RecordProperty("worst_relative_objective_gap", FormatNumber(worst_objective));
   ::testing::Test::RecordProperty("worst_constraint_violation", FormatNumber(worst_violation));
 }
 
-TEST(DockingQp, OwnSolverMatchesIpoptOn200ProblemsHorizon50) { CompareWithIpopt(50); }
-TEST(DockingQp, OwnSolverMatchesIpoptOn200ProblemsHorizon100) { CompareWithIpopt(100); }
+TEST(DockingQp, OwnSolverMatchesIpoptOn200ProblemsHorizon50) { CompareWithIpopt(50, QuadraticSpec()); }
+TEST(DockingQp, OwnSolverMatchesIpoptOn200ProblemsHorizon100) { CompareWithIpopt(100, QuadraticSpec()); }
+// The fuel (1-norm) input cost: the same 200 states, every constraint type still active.
+TEST(DockingQp, L1InputCostMatchesIpoptOn200ProblemsHorizon50) { CompareWithIpopt(50, L1Spec()); }
+// The default guidance's first plans: the 1-norm transfer QP (60 stages of 20 s) for the
+// states beyond the gate, the final approach's QP for the others.
+TEST(DockingQp, DefaultGuidanceQpsMatchIpoptOn200Problems) { CompareWithIpopt(50, MpcSpec(), false); }
+
+TEST(DockingQp, L1InputCostPricesThePlannedImpulse) {
+  // The objective's input part is l1_force_weight * stage_dt * sum |u| plus the small quadratic
+  // term: recompute it from the solution and compare with the solver's slack penalties.
+  const MpcSpec spec = L1Spec();
+  const std::vector<DockingQpSample> samples = MakeDockingQpSamples(6, 50, 2.0, 3, spec);
+  IpmSettings settings;
+  settings.tolerance = spec.solver_tolerance;
+  settings.max_iterations = spec.max_iterations;
+  for (const DockingQpSample& sample : samples) {
+    RiccatiIpmSolver<6, 3> solver;
+    ASSERT_EQ(solver.Setup(sample.qp, settings).status, QpStatus::kSolved);
+    ASSERT_EQ(solver.Solve().status, QpStatus::kSolved);
+    const DockingQpSolution& s = solver.solution();
+    for (int k = 0; k < sample.qp.horizon; ++k) {
+      const int first = DockingQpBuilder::kRowsPerStage;
+      for (int i = 0; i < 3; ++i) {
+        // The two slacks of an input row are its force's positive and negative parts.
+        EXPECT_NEAR(s.slack_upper[k](first + i) - s.slack_lower[k](first + i), s.u[k](i), 1e-6);
+        EXPECT_NEAR(s.slack_upper[k](first + i) + s.slack_lower[k](first + i), std::fabs(s.u[k](i)), 1e-6);
+      }
+    }
+  }
+}
 
 TEST(DockingQp, WarmStartsAlongAClosedLoopTakeAThirdOfColdIterations) {
-  const std::vector<DockingQp> sequence = MakeClosedLoopDockingQps(120, 50, 5);
+  const std::vector<DockingQp> sequence = MakeClosedLoopDockingQps(120, 50, 5, QuadraticSpec());
   ASSERT_GE(sequence.size(), 100u);
   RiccatiIpmSolver<6, 3> warm;
   ASSERT_EQ(warm.Setup(sequence[0], IpmSettings()).status, QpStatus::kSolved);
@@ -122,7 +176,7 @@ TEST(DockingQp, WarmStartsAlongAClosedLoopTakeAThirdOfColdIterations) {
 
 TEST(DockingQp, ExactPenaltyUsesNoSlackWhenFeasible) {
   // From rest in the start box every state row can hold: no slack at all.
-  const std::vector<DockingQpSample> samples = MakeDockingQpSamples(6, 50, 2.0, 3);
+  const std::vector<DockingQpSample> samples = MakeDockingQpSamples(6, 50, 2.0, 3, QuadraticSpec());
   const DockingQp& qp = samples[0].qp;  // "start_box"
   RiccatiIpmSolver<6, 3> solver;
   solver.Setup(qp, IpmSettings());
@@ -146,7 +200,7 @@ TEST(DockingQp, DisturbedStateIsStillFeasibleThroughSlack) {
   // Inside the keep-out sphere and outside the corridor: the hard problem has no solution,
   // the soft one reports the violation as slack.
   const dynamics::TankerModel model = dynamics::BuildTankerModel(dynamics::TankerSpec());
-  MpcSpec spec;
+  const MpcSpec spec = QuadraticSpec();
   const dynamics::DockingScenarioSpec scenario;
   DockingQpBuilder builder(spec, scenario, model.total_mass, model.orbit.mean_motion);
   Vector6 s0;
@@ -163,7 +217,7 @@ TEST(DockingQp, DisturbedStateIsStillFeasibleThroughSlack) {
 
 TEST(DockingQp, RowsFollowTheLinearisationPoint) {
   const dynamics::TankerModel model = dynamics::BuildTankerModel(dynamics::TankerSpec());
-  MpcSpec spec;
+  MpcSpec spec = QuadraticSpec();
   spec.horizon = 3;
   const dynamics::DockingScenarioSpec scenario;
   DockingQpBuilder builder(spec, scenario, model.total_mass, model.orbit.mean_motion);

@@ -35,8 +35,12 @@ TEST(MpcDockingController, DocksAtEveryFillWithoutViolatingConstraints) {
 }
 
 TEST(MpcPlanner, ReferenceTrajectoryIsThePlanAndItsDerivative) {
+  // The quadratic planner's 2 s stages, and the default guidance's transfer (20 s stages).
+  for (const InputCost cost : {InputCost::kQuadratic, InputCost::kL1}) {
+  MpcSpec spec;
+  spec.input_cost = cost;
   const dynamics::TankerModel model = dynamics::BuildTankerModel(dynamics::TankerSpec());
-  MpcPlanner planner(MpcSpec(), dynamics::DockingScenarioSpec(), model.total_mass, model.orbit.mean_motion);
+  MpcPlanner planner(spec, dynamics::DockingScenarioSpec(), model.total_mass, model.orbit.mean_motion);
   Vector6 s0;
   s0 << 20.0, -60.0, 3.0, 0.01, 0.02, 0.0;
   ASSERT_EQ(planner.Plan(100.0, s0).status, QpStatus::kSolved);
@@ -48,14 +52,16 @@ TEST(MpcPlanner, ReferenceTrajectoryIsThePlanAndItsDerivative) {
     EXPECT_EQ(planner.Force(100.0 + k * plan.stage_dt + 0.5), plan.forces[k]);
   }
   // Inside a stage: the derivative is the finite difference of the reference.
-  const double t = 100.0 + 3.3, h = 1e-4;
+  const double t = 100.0 + 1.65 * plan.stage_dt, h = 1e-4;
   Vector6 before, after, unused;
   planner.Reference(t - h, &before, &unused);
   planner.Reference(t + h, &after, &unused);
   planner.Reference(t, &s_hat, &s_dot);
   EXPECT_LT((s_dot - (after - before) / (2 * h)).norm(), 1e-8);
-  EXPECT_FALSE(planner.ReplanDue(101.0));
-  EXPECT_TRUE(planner.ReplanDue(102.0));
+  const double period = cost == InputCost::kL1 ? spec.transfer_replan_period : spec.replan_period;
+  EXPECT_FALSE(planner.ReplanDue(100.0 + period - 1.0));
+  EXPECT_TRUE(planner.ReplanDue(100.0 + period));
+  }
 }
 
 TEST(MpcPlanner, NanStateGivesAStatusNotACrash) {

@@ -7,19 +7,22 @@
 namespace sloshdock::mpc::testing {
 
 struct SeededEpisode {
+  dynamics::TankerState start;
   dynamics::DockingEpisodeResult result;
   MpcPlannerStats planner;
 };
 
-// Random initial state of PHYSICS.md 5 from `seed`, default MPC and attitude settings.
+// Random initial state of PHYSICS.md 5 from `seed`, the MPC settings `mpc` (default: the
+// defaults) and the default attitude settings.
 inline SeededEpisode RunSeededMpcEpisode(const dynamics::TankerModel& model,
                                          const dynamics::DockingScenarioSpec& scenario,
-                                         std::uint64_t seed) {
+                                         std::uint64_t seed, const MpcSpec& mpc = MpcSpec()) {
   Rng rng(seed);
   const dynamics::TankerState start =
       dynamics::SampleDockingInitialState(scenario, model.orbit.mean_motion, &rng);
-  MpcDockingController controller(MpcSpec(), AttitudeTrackerSpec(), scenario, model);
+  MpcDockingController controller(mpc, AttitudeTrackerSpec(), scenario, model);
   SeededEpisode episode;
+  episode.start = start;
   episode.result = dynamics::RunDockingEpisode(model, scenario, &controller, start, seed, nullptr);
   episode.planner = controller.planner().stats();
   return episode;

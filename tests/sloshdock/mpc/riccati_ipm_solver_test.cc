@@ -19,18 +19,24 @@
 #include <random>
 #include <vector>
 
-// Heap-allocation counter for the no-allocation test. malloc is interposed (every C++ and
-// Eigen allocation goes through it) and forwards to glibc's own; the definition is weak so that
-// another test file of the same program may define its own, and absent under sanitizers, which
-// interpose malloc themselves (the test skips itself when its probe allocation is not seen).
-namespace {
+#include "malloc_counter.h"
+
+// Heap-allocation counter of this test program's no-allocation tests (malloc_counter.h).
+// malloc is interposed (every C++ and Eigen allocation goes through it) and forwards to glibc's
+// own; the definition is weak so that another test file of the same program may define its
+// own, and absent under sanitizers, which interpose malloc themselves (the tests skip
+// themselves when their probe allocation is not seen).
+namespace sloshdock::mpc::testing {
 std::atomic<bool> g_count_mallocs{false};
 std::atomic<long> g_mallocs{0};
-}  // namespace
+}  // namespace sloshdock::mpc::testing
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 extern "C" void* __libc_malloc(std::size_t size) noexcept;
 extern "C" __attribute__((weak)) void* malloc(std::size_t size) noexcept {
-  if (g_count_mallocs.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  using sloshdock::mpc::testing::g_count_mallocs;
+  if (g_count_mallocs.load(std::memory_order_relaxed)) {
+    sloshdock::mpc::testing::g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  }
   return __libc_malloc(size);
 }
 #endif
@@ -38,6 +44,8 @@ extern "C" __attribute__((weak)) void* malloc(std::size_t size) noexcept {
 namespace sloshdock::mpc {
 namespace {
 
+using testing::g_count_mallocs;
+using testing::g_mallocs;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 

@@ -181,10 +181,19 @@ TEST(DockingTask, RewardTermsAddUpToTheRewardAndTrackingOnlyWithMpc) {
       EXPECT_EQ(tracking, 0.0);
     } else {
       EXPECT_LT(tracking, 0.0);
-      // Re-planned after the second step (mpc.replan_period 2 s), not after the first.
-      EXPECT_EQ(info[task.InfoIndex("planner_iterations")], 0.0);
-      task.Step(ActionAt(1, obs), obs, info);
-      EXPECT_GT(info[task.InfoIndex("planner_iterations")], 0.0);
+      // planner_iterations counts the QP iterations of the step's re-plan, if there was one:
+      // over 30 steps they add up to the planner's own count since the reset's first plan.
+      const long after_reset = task.controller()->planner().stats().total_iterations -
+                               static_cast<long>(info[task.InfoIndex("planner_iterations")]);
+      long counted = static_cast<long>(info[task.InfoIndex("planner_iterations")]);
+      int replans = 0;
+      for (int k = 1; k < 30; ++k) {
+        task.Step(ActionAt(k, obs), obs, info);
+        counted += static_cast<long>(info[task.InfoIndex("planner_iterations")]);
+        replans += info[task.InfoIndex("planner_iterations")] > 0.0 ? 1 : 0;
+      }
+      EXPECT_GT(replans, 0);
+      EXPECT_EQ(counted, task.controller()->planner().stats().total_iterations - after_reset);
     }
     EXPECT_GT(info[task.InfoIndex("impulse")], 0.0);
   }
@@ -253,15 +262,18 @@ TEST(DockingTask, ResidualWithAConstantFullCorrectionStillDocks) {
   Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
   for (int axis = 0; axis < 6; ++axis) {
     for (double sign : {1.0, -1.0}) {
+      for (std::uint64_t seed : {2u, 3u}) {
       Eigen::VectorXd action = Eigen::VectorXd::Zero(6);
       action[axis] = sign;
-      task.Reset(2, obs);
+      task.Reset(seed, obs);
       StepOutcome o;
       do {
         o = task.Step(action, obs, info);
       } while (!o.terminated && !o.truncated);
       EXPECT_EQ(task.metrics().outcome, dynamics::DockingOutcome::kDocked)
-          << "axis " << axis << " sign " << sign << ": " << dynamics::ToString(task.metrics().outcome);
+          << "seed " << seed << " axis " << axis << " sign " << sign << ": "
+          << dynamics::ToString(task.metrics().outcome);
+      }
     }
   }
 }
@@ -301,7 +313,7 @@ TEST(DockingTask, TheFailurePenaltyIsChargedOnceWhenTheFailureIsDecided) {
   push[0] = 1.0;
   const int terminal = task.InfoIndex("reward_terminal");
   int charged_before_the_end = 0;
-  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 120; ++seed) {
     task.Reset(seed, obs);
     int charges = 0, charge_step = -1, first_violation_step = -1, step = 0;
     StepOutcome o;

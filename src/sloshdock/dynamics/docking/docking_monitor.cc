@@ -88,7 +88,7 @@ DockingOutcome DockingMonitor::Update(const TankerState& state, const TankerStep
         f * (last_errors_.lateral_misalignment - previous.lateral_misalignment);
     metrics_.final_errors = last_errors_;
     metrics_.contact_lateral_misalignment = last_errors_.lateral_misalignment;
-    if (!ContactWithinTolerances(scenario_, last_errors_)) {
+    if (!ContactWithinEnvelope(scenario_.capture, last_errors_)) {
       outcome = DockingOutcome::kContactOutOfTolerance;
     } else if (v.zone > 0.0 || v.keep_out > 0.0) {
       outcome = v.zone > 0.0 ? DockingOutcome::kLeftZone : DockingOutcome::kKeepOut;
@@ -96,6 +96,7 @@ DockingOutcome DockingMonitor::Update(const TankerState& state, const TankerStep
       outcome = DockingOutcome::kSpeedViolation;
     } else {
       outcome = DockingOutcome::kDocked;
+      metrics_.docked_precisely = ContactWithinEnvelope(scenario_.precision, last_errors_);
     }
   } else if (v.zone > 0.0) {
     outcome = DockingOutcome::kLeftZone;

@@ -20,9 +20,9 @@ namespace sloshdock::dynamics {
 // How a docking episode ended.
 enum class DockingOutcome {
   kRunning,                 // not ended yet
-  kDocked,                  // contact within every tolerance, no constraint ever violated
-  kContactOutOfTolerance,   // contact with a tolerance missed (a collision)
-  kSpeedViolation,          // contact within tolerances, but the speed limit was broken on the way
+  kDocked,                  // contact inside the capture envelope, no constraint ever violated
+  kContactOutOfTolerance,   // contact outside the capture envelope (a collision)
+  kSpeedViolation,          // contact inside the capture envelope, but the speed limit was broken on the way
   kLeftZone,                // the dry CoM left the admissible zone
   kKeepOut,                 // the dry CoM entered the keep-out sphere outside the corridor
   kTimeLimit,               // no contact within the time limit
@@ -43,6 +43,8 @@ struct DockingEpisodeMetrics {
   DockingOutcome outcome = DockingOutcome::kRunning;
   bool contact = false;             // the port reached the plane
   bool violated = false;            // a constraint was violated at some step
+  // Docked (success) with the contact inside the precision envelope as well.
+  bool docked_precisely = false;
   DockingErrors final_errors;       // at the last step (at contact when there was one)
   double contact_lateral_misalignment = 0.0;  // [m] (0 without contact)
   double elapsed_time = 0.0;        // [s] since the start (time to dock when docked)

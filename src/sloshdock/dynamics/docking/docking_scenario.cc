@@ -17,6 +17,44 @@ constexpr double kDegree = M_PI / 180.0;
 void RequireFinite3(const std::string& field, const Eigen::Vector3d& v) {
   for (int i = 0; i < 3; ++i) RequireFinite(field + "[" + std::to_string(i) + "]", v(i));
 }
+void ValidateEnvelope(const std::string& prefix, const ContactEnvelope& e) {
+  RequirePositive(prefix + "lateral_misalignment", e.lateral_misalignment);
+  RequirePositive(prefix + "closing_speed", e.closing_speed);
+  RequirePositive(prefix + "lateral_speed", e.lateral_speed);
+  RequireInOpenRange(prefix + "attitude_deg", e.attitude_deg, 0.0, 180.0);
+  RequirePositive(prefix + "rate_deg", e.rate_deg);
+}
+
+void ReadEnvelope(const ConfigNode& n, const std::string& prefix, ContactEnvelope* e) {
+  n.Read(prefix + "lateral_misalignment", &e->lateral_misalignment);
+  n.Read(prefix + "closing_speed", &e->closing_speed);
+  n.Read(prefix + "lateral_speed", &e->lateral_speed);
+  n.Read(prefix + "attitude_deg", &e->attitude_deg);
+  n.Read(prefix + "rate_deg", &e->rate_deg);
+}
+
+void WriteEnvelope(const std::string& prefix, const ContactEnvelope& e, std::ostream& out) {
+  out << "  " << prefix << "lateral_misalignment: " << e.lateral_misalignment << "\n"
+      << "  " << prefix << "closing_speed: " << e.closing_speed << "\n"
+      << "  " << prefix << "lateral_speed: " << e.lateral_speed << "\n"
+      << "  " << prefix << "attitude_deg: " << e.attitude_deg << "\n"
+      << "  " << prefix << "rate_deg: " << e.rate_deg << "\n";
+}
+
+// The single contact test of earlier versions became two envelopes (PHYSICS.md 5): its keys
+// are refused with the names of the new ones rather than silently ignored or reinterpreted.
+void RefuseRenamedContactKeys(const ConfigNode& n) {
+  for (const char* quantity :
+       {"lateral_misalignment", "closing_speed", "lateral_speed", "attitude_deg", "rate_deg"}) {
+    const std::string old_key = std::string("success_") + quantity;
+    if (n.Has(old_key)) {
+      throw InputError(n.PathOf(old_key) + " is no longer a setting: contact is judged by two "
+                       "envelopes, scenario.capture_" + quantity + " (success, default " +
+                       "IDSS capture) and scenario.precision_" + quantity +
+                       " (docked precisely, the old success test)");
+    }
+  }
+}
 }  // namespace
 
 void ValidateDockingScenarioSpec(const DockingScenarioSpec& s) {
@@ -40,11 +78,8 @@ void ValidateDockingScenarioSpec(const DockingScenarioSpec& s) {
   RequirePositive("scenario.speed_limit_base", s.speed_limit_base);
   RequireNonNegative("scenario.speed_limit_slope", s.speed_limit_slope);
   RequirePositive("scenario.contact_face_radius", s.contact_face_radius);
-  RequirePositive("scenario.success_lateral_misalignment", s.success_lateral_misalignment);
-  RequirePositive("scenario.success_closing_speed", s.success_closing_speed);
-  RequirePositive("scenario.success_lateral_speed", s.success_lateral_speed);
-  RequirePositive("scenario.success_attitude_deg", s.success_attitude_deg);
-  RequirePositive("scenario.success_rate_deg", s.success_rate_deg);
+  ValidateEnvelope("scenario.capture_", s.capture);
+  ValidateEnvelope("scenario.precision_", s.precision);
   RequireInRange("scenario.time_limit", s.time_limit, 1.0, 1e6);
   RequireNonNegative("scenario.start_speed_per_axis", s.start_speed_per_axis);
   RequireInRange("scenario.start_attitude_error_deg", s.start_attitude_error_deg, 0.0, 180.0);
@@ -64,11 +99,9 @@ void ReadDockingScenarioSpec(const ConfigNode& root, DockingScenarioSpec* s) {
     n.Read("speed_limit_base", &s->speed_limit_base);
     n.Read("speed_limit_slope", &s->speed_limit_slope);
     n.Read("contact_face_radius", &s->contact_face_radius);
-    n.Read("success_lateral_misalignment", &s->success_lateral_misalignment);
-    n.Read("success_closing_speed", &s->success_closing_speed);
-    n.Read("success_lateral_speed", &s->success_lateral_speed);
-    n.Read("success_attitude_deg", &s->success_attitude_deg);
-    n.Read("success_rate_deg", &s->success_rate_deg);
+    RefuseRenamedContactKeys(n);
+    ReadEnvelope(n, "capture_", &s->capture);
+    ReadEnvelope(n, "precision_", &s->precision);
     n.Read("time_limit", &s->time_limit);
     n.Read("start_min", &s->start_min);
     n.Read("start_max", &s->start_max);
@@ -92,13 +125,10 @@ std::string DockingScenarioSpecToYaml(const DockingScenarioSpec& s) {
       << "  corridor_half_angle_deg: " << s.corridor_half_angle_deg << "\n"
       << "  speed_limit_base: " << s.speed_limit_base << "\n"
       << "  speed_limit_slope: " << s.speed_limit_slope << "\n"
-      << "  contact_face_radius: " << s.contact_face_radius << "\n"
-      << "  success_lateral_misalignment: " << s.success_lateral_misalignment << "\n"
-      << "  success_closing_speed: " << s.success_closing_speed << "\n"
-      << "  success_lateral_speed: " << s.success_lateral_speed << "\n"
-      << "  success_attitude_deg: " << s.success_attitude_deg << "\n"
-      << "  success_rate_deg: " << s.success_rate_deg << "\n"
-      << "  time_limit: " << s.time_limit << "\n"
+      << "  contact_face_radius: " << s.contact_face_radius << "\n";
+  WriteEnvelope("capture_", s.capture, out);
+  WriteEnvelope("precision_", s.precision, out);
+  out << "  time_limit: " << s.time_limit << "\n"
       << "  start_min: " << YamlList(s.start_min) << "\n"
       << "  start_max: " << YamlList(s.start_max) << "\n"
       << "  start_speed_per_axis: " << s.start_speed_per_axis << "\n"
@@ -170,12 +200,10 @@ bool OnTargetFace(const DockingScenarioSpec& spec, const DockingErrors& e) {
   return e.lateral_misalignment <= spec.contact_face_radius;
 }
 
-bool ContactWithinTolerances(const DockingScenarioSpec& spec, const DockingErrors& e) {
-  return e.lateral_misalignment <= spec.success_lateral_misalignment &&
-         e.closing_speed <= spec.success_closing_speed &&
-         e.lateral_speed <= spec.success_lateral_speed &&
-         e.attitude <= spec.success_attitude_deg * kDegree &&
-         e.rate <= spec.success_rate_deg * kDegree;
+bool ContactWithinEnvelope(const ContactEnvelope& envelope, const DockingErrors& e) {
+  return e.lateral_misalignment <= envelope.lateral_misalignment &&
+         e.closing_speed <= envelope.closing_speed && e.lateral_speed <= envelope.lateral_speed &&
+         e.attitude <= envelope.attitude_deg * kDegree && e.rate <= envelope.rate_deg * kDegree;
 }
 
 TankerState SampleDockingInitialState(const DockingScenarioSpec& spec, double mean_motion, Rng* rng) {

@@ -16,6 +16,19 @@
 
 namespace sloshdock::dynamics {
 
+// Bounds on the contact state (PHYSICS.md 5), each an upper bound on a DockingErrors field.
+struct ContactEnvelope {
+  double lateral_misalignment = 0.0;  // port offset within the plane [m]
+  double closing_speed = 0.0;         // port speed along +S [m/s]
+  double lateral_speed = 0.0;         // port speed within the plane [m/s]
+  double attitude_deg = 0.0;          // attitude error [deg]
+  double rate_deg = 0.0;              // body rate relative to RSW [deg/s]
+};
+// The IDSS initial-contact bounds (success): 0.10 m, 0.10 m/s, 0.04 m/s, 4 deg, 0.2 deg/s.
+constexpr ContactEnvelope CaptureEnvelope() { return {0.10, 0.10, 0.04, 4.0, 0.2}; }
+// The stricter envelope ("docked precisely"): 0.05 m, 0.02 m/s, 0.01 m/s, 0.5 deg, 0.05 deg/s.
+constexpr ContactEnvelope PrecisionEnvelope() { return {0.05, 0.02, 0.01, 0.5, 0.05}; }
+
 struct DockingScenarioSpec {
   Eigen::Vector3d target_port = Eigen::Vector3d(0.0, -1.5, 0.0);  // target's port [m, RSW]
   Eigen::Vector3d chaser_port = Eigen::Vector3d(1.0, 0.0, 0.0);   // chaser's port [m, body]
@@ -33,16 +46,17 @@ struct DockingScenarioSpec {
   // on the target's -S face [assumption: PHYSICS.md does not bound the plane; crossing it
   // beside the target, tens of metres away, is flying past, not contact].
   double contact_face_radius = 1.5;            // [m]
-  // Contact tolerances, tested at that instant.
-  double success_lateral_misalignment = 0.05;  // port offset within the plane [m]
-  double success_closing_speed = 0.02;         // port speed along +S [m/s]
-  double success_lateral_speed = 0.01;         // port speed within the plane [m/s]
-  double success_attitude_deg = 0.5;           // [deg]
-  double success_rate_deg = 0.05;              // relative to RSW [deg/s]
+  // The two contact envelopes of PHYSICS.md 5, tested at that instant: contact inside the
+  // capture envelope (the IDSS initial-contact bounds) is success ("docked"); inside the
+  // precision envelope as well, the episode also "docked precisely".
+  ContactEnvelope capture = CaptureEnvelope();
+  ContactEnvelope precision = PrecisionEnvelope();
   double time_limit = 10000.0;              // episode length for tests [s] (training: 5000)
-  // Random initial states (uniform), PHYSICS.md section 5.
-  Eigen::Vector3d start_min = Eigen::Vector3d(-60.0, -100.0, -10.0);  // [m, RSW]
-  Eigen::Vector3d start_max = Eigen::Vector3d(60.0, -20.0, 10.0);     // [m, RSW]
+  // Random initial states (uniform), PHYSICS.md section 5: behind the target, at least 1 m
+  // inside every zone boundary (a start on the boundary moving out leaves the zone in its
+  // first second whatever the controller does).
+  Eigen::Vector3d start_min = Eigen::Vector3d(-59.0, -99.0, -9.0);  // [m, RSW]
+  Eigen::Vector3d start_max = Eigen::Vector3d(59.0, -20.0, 9.0);    // [m, RSW]
   double start_speed_per_axis = 0.05;       // [m/s]
   double start_attitude_error_deg = 30.0;   // [deg]
   double start_rate_deg = 0.5;              // per axis [deg/s]
@@ -88,8 +102,8 @@ DockingErrors ComputeDockingErrors(const DockingScenarioSpec& spec, const Tanker
 bool PortPlaneReached(const DockingErrors& errors);
 // True when `errors` lies on the target's face: lateral_misalignment <= contact_face_radius.
 bool OnTargetFace(const DockingScenarioSpec& spec, const DockingErrors& errors);
-// The contact test: every tolerance of the spec met by `errors` (taken at contact).
-bool ContactWithinTolerances(const DockingScenarioSpec& spec, const DockingErrors& errors);
+// The contact test: every bound of `envelope` met by `errors` (taken at contact).
+bool ContactWithinEnvelope(const ContactEnvelope& envelope, const DockingErrors& errors);
 
 // True when `point` [m, RSW] is inside the approach cone (apex at the target port, axis -S).
 bool InsideCorridor(const DockingScenarioSpec& spec, const Eigen::Vector3d& point);

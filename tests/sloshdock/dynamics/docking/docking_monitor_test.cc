@@ -61,6 +61,7 @@ TEST(DockingContact, SlowAlignedContactDocks) {
       Coast(spec, Approach(spec, MeanMotion(), 0.105, 0.02, Eigen::Vector3d(0, 0.01, 0)));
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kDocked);
   EXPECT_TRUE(r.success);
+  EXPECT_TRUE(r.metrics.docked_precisely);
   EXPECT_TRUE(r.metrics.contact);
   EXPECT_FALSE(r.metrics.violated);
   // 0.105 m at 0.01 m/s: the port reaches the plane during the 11th one-second step.
@@ -77,45 +78,82 @@ TEST(DockingContact, SlowAlignedContactDocks) {
   EXPECT_EQ(r.metrics.control_effort, 0.0);
 }
 
-TEST(DockingContact, TooFastIsOutOfTolerance) {
-  const DockingScenarioSpec spec;
-  const DockingEpisodeResult r =
-      Coast(spec, Approach(spec, MeanMotion(), 0.1, 0.0, Eigen::Vector3d(0, 0.03, 0)));
+// A contact inside the capture envelope but outside the precision one docks (success) without
+// "docked precisely"; beyond the capture envelope it is a collision.
+void ExpectCapturedNotPrecise(const DockingEpisodeResult& r) {
+  EXPECT_EQ(r.metrics.outcome, DockingOutcome::kDocked);
+  EXPECT_TRUE(r.success);
+  EXPECT_FALSE(r.metrics.docked_precisely);
+}
+void ExpectCollision(const DockingEpisodeResult& r) {
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kContactOutOfTolerance);
   EXPECT_FALSE(r.success);
-  EXPECT_NEAR(r.metrics.final_errors.closing_speed, 0.03, 1e-5);
+  EXPECT_FALSE(r.metrics.docked_precisely);
 }
 
-TEST(DockingContact, MisalignedIsOutOfTolerance) {
-  const DockingScenarioSpec spec;
-  const DockingEpisodeResult r =
-      Coast(spec, Approach(spec, MeanMotion(), 0.105, 0.08, Eigen::Vector3d(0, 0.01, 0)));
-  EXPECT_EQ(r.metrics.outcome, DockingOutcome::kContactOutOfTolerance);
-  EXPECT_NEAR(r.metrics.contact_lateral_misalignment, 0.08 + MeanMotion() * 0.01 * 10.5 * 10.5, 2e-5);
-}
-
-TEST(DockingContact, LateralDriftIsOutOfTolerance) {
-  const DockingScenarioSpec spec;
-  // Aligned at the crossing but drifting along W at 0.015 m/s.
-  TankerState start = Approach(spec, MeanMotion(), 0.1, 0.0, Eigen::Vector3d(0, 0.01, 0.015));
-  start.r_rsw.z() -= 0.15;
-  const DockingEpisodeResult r = Coast(spec, start);
-  EXPECT_EQ(r.metrics.outcome, DockingOutcome::kContactOutOfTolerance);
-  EXPECT_LT(r.metrics.contact_lateral_misalignment, 0.05);
-  EXPECT_NEAR(r.metrics.final_errors.lateral_speed, 0.015, 1e-5);
-}
-
-TEST(DockingContact, WrongAttitudeIsOutOfTolerance) {
+TEST(DockingContact, ClosingSpeedDecidesBetweenPreciseCapturedAndCollision) {
   const DockingScenarioSpec spec;
   const double n = MeanMotion();
-  TankerState start = Approach(spec, n, 0.1, 0.0, Eigen::Vector3d(0, 0.01, 0));
-  // Turned 1 deg about body y (pitch), holding that attitude in RSW.
-  start.q_rsw_body = DockingAttitude() * math::QuatFromAxisAngle(Eigen::Vector3d::UnitY(), 1.0 * kDegree);
-  start.w_body = RswHoldingRate(start.q_rsw_body, n);
-  const DockingEpisodeResult r = Coast(spec, start);
-  EXPECT_EQ(r.metrics.outcome, DockingOutcome::kContactOutOfTolerance);
-  EXPECT_NEAR(r.metrics.final_errors.attitude, 1.0 * kDegree, 1e-6);
-  EXPECT_LT(r.metrics.final_errors.rate, 1e-6);  // a slight nutation: not about a principal axis
+  // 0.03 m/s: above the precision envelope's 0.02, inside IDSS capture's 0.10.
+  DockingEpisodeResult r = Coast(spec, Approach(spec, n, 0.1, 0.0, Eigen::Vector3d(0, 0.03, 0)));
+  ExpectCapturedNotPrecise(r);
+  EXPECT_NEAR(r.metrics.final_errors.closing_speed, 0.03, 1e-5);
+  r = Coast(spec, Approach(spec, n, 0.1, 0.0, Eigen::Vector3d(0, 0.12, 0)));
+  ExpectCollision(r);
+  EXPECT_NEAR(r.metrics.final_errors.closing_speed, 0.12, 1e-5);
+}
+
+TEST(DockingContact, MisalignmentDecidesBetweenPreciseCapturedAndCollision) {
+  const DockingScenarioSpec spec;
+  const double n = MeanMotion();
+  // An offset x0 along R at the crossing (t = 10.5 s) has grown by CW's 3 n^2 x term and the
+  // Coriolis push: x0 (1 + 1.5 n^2 t^2) + n v t^2 (to second order in n t).
+  const double t = 10.5;
+  DockingEpisodeResult r = Coast(spec, Approach(spec, n, 0.105, 0.08, Eigen::Vector3d(0, 0.01, 0)));
+  ExpectCapturedNotPrecise(r);
+  EXPECT_NEAR(r.metrics.contact_lateral_misalignment, 0.08 * (1 + 1.5 * n * n * t * t) + n * 0.01 * t * t, 2e-5);
+  r = Coast(spec, Approach(spec, n, 0.105, 0.13, Eigen::Vector3d(0, 0.01, 0)));
+  ExpectCollision(r);
+  EXPECT_NEAR(r.metrics.contact_lateral_misalignment, 0.13 * (1 + 1.5 * n * n * t * t) + n * 0.01 * t * t, 2e-5);
+}
+
+TEST(DockingContact, LateralDriftDecidesBetweenPreciseCapturedAndCollision) {
+  const DockingScenarioSpec spec;
+  // Aligned at the crossing (5 s away) but drifting along W at 0.015 m/s (captured) or 0.05 m/s
+  // (not); the start stays inside the approach corridor.
+  for (const double drift : {0.015, 0.05}) {
+    TankerState start = Approach(spec, MeanMotion(), 0.05, 0.0, Eigen::Vector3d(0, 0.01, drift));
+    start.r_rsw.z() -= 5.0 * drift;
+    const DockingEpisodeResult r = Coast(spec, start);
+    if (drift < 0.04) {
+      ExpectCapturedNotPrecise(r);
+    } else {
+      ExpectCollision(r);
+    }
+    EXPECT_LT(r.metrics.contact_lateral_misalignment, 0.05);
+    EXPECT_NEAR(r.metrics.final_errors.lateral_speed, drift, 1e-5);
+  }
+}
+
+TEST(DockingContact, AttitudeDecidesBetweenPreciseCapturedAndCollision) {
+  const DockingScenarioSpec spec;
+  const double n = MeanMotion();
+  // Turned about body y (pitch), holding that attitude in RSW: 1 deg is captured (4 deg
+  // envelope) but not precise (0.5 deg); 5 deg is not captured.
+  for (const double degrees : {1.0, 5.0}) {
+    TankerState start = Approach(spec, n, 0.1, 0.0, Eigen::Vector3d(0, 0.01, 0));
+    start.q_rsw_body =
+        DockingAttitude() * math::QuatFromAxisAngle(Eigen::Vector3d::UnitY(), degrees * kDegree);
+    start.w_body = RswHoldingRate(start.q_rsw_body, n);
+    const DockingEpisodeResult r = Coast(spec, start);
+    if (degrees < 4.0) {
+      ExpectCapturedNotPrecise(r);
+    } else {
+      ExpectCollision(r);
+    }
+    EXPECT_NEAR(r.metrics.final_errors.attitude, degrees * kDegree, 1e-6 * degrees);
+    EXPECT_LT(r.metrics.final_errors.rate, 1e-6);  // a slight nutation: not about a principal axis
+  }
 }
 
 TEST(DockingContact, CuttingThroughTheKeepOutSphereFailsBeforeContact) {

@@ -34,33 +34,84 @@ TEST(DockingScenario, DockedPositionPutsThePortsTogether) {
   EXPECT_LT(e.rate, 1e-18);
   EXPECT_LT(std::fabs(e.port_s_gap), 1e-15);
   EXPECT_TRUE(PortPlaneReached(e));
-  EXPECT_TRUE(ContactWithinTolerances(spec, e));
+  EXPECT_TRUE(ContactWithinEnvelope(spec.capture, e));
+  EXPECT_TRUE(ContactWithinEnvelope(spec.precision, e));
 }
 
-TEST(DockingScenario, ContactTolerancesAreEachEnforced) {
+// Each bound of an envelope on its own decides, just inside passes and just outside fails.
+void ExpectEveryBoundEnforced(const ContactEnvelope& envelope) {
+  DockingErrors inside;
+  inside.lateral_misalignment = 0.99 * envelope.lateral_misalignment;
+  inside.closing_speed = 0.99 * envelope.closing_speed;
+  inside.lateral_speed = 0.99 * envelope.lateral_speed;
+  inside.attitude = 0.99 * envelope.attitude_deg * kDegree;
+  inside.rate = 0.99 * envelope.rate_deg * kDegree;
+  EXPECT_TRUE(ContactWithinEnvelope(envelope, inside));
+  DockingErrors e = inside;
+  e.lateral_misalignment = 1.01 * envelope.lateral_misalignment;
+  EXPECT_FALSE(ContactWithinEnvelope(envelope, e));
+  e = inside;
+  e.closing_speed = 1.01 * envelope.closing_speed;
+  EXPECT_FALSE(ContactWithinEnvelope(envelope, e));
+  e = inside;
+  e.lateral_speed = 1.01 * envelope.lateral_speed;
+  EXPECT_FALSE(ContactWithinEnvelope(envelope, e));
+  e = inside;
+  e.attitude = 1.01 * envelope.attitude_deg * kDegree;
+  EXPECT_FALSE(ContactWithinEnvelope(envelope, e));
+  e = inside;
+  e.rate = 1.01 * envelope.rate_deg * kDegree;
+  EXPECT_FALSE(ContactWithinEnvelope(envelope, e));
+}
+
+TEST(DockingScenario, BothContactEnvelopesEnforceEveryBound) {
   const DockingScenarioSpec spec;
-  DockingErrors good;
-  good.lateral_misalignment = 0.04;
-  good.closing_speed = 0.015;
-  good.lateral_speed = 0.008;
-  good.attitude = 0.4 * kDegree;
-  good.rate = 0.04 * kDegree;
-  EXPECT_TRUE(ContactWithinTolerances(spec, good));
-  DockingErrors e = good;
-  e.lateral_misalignment = 0.06;
-  EXPECT_FALSE(ContactWithinTolerances(spec, e));
-  e = good;
-  e.closing_speed = 0.03;
-  EXPECT_FALSE(ContactWithinTolerances(spec, e));
-  e = good;
-  e.lateral_speed = 0.012;
-  EXPECT_FALSE(ContactWithinTolerances(spec, e));
-  e = good;
-  e.attitude = 0.6 * kDegree;
-  EXPECT_FALSE(ContactWithinTolerances(spec, e));
-  e = good;
-  e.rate = 0.06 * kDegree;
-  EXPECT_FALSE(ContactWithinTolerances(spec, e));
+  ExpectEveryBoundEnforced(spec.capture);
+  ExpectEveryBoundEnforced(spec.precision);
+  // The defaults of PHYSICS.md 5: IDSS capture, and the stricter precision envelope.
+  EXPECT_EQ(spec.capture.lateral_misalignment, 0.10);
+  EXPECT_EQ(spec.capture.closing_speed, 0.10);
+  EXPECT_EQ(spec.capture.lateral_speed, 0.04);
+  EXPECT_EQ(spec.capture.attitude_deg, 4.0);
+  EXPECT_EQ(spec.capture.rate_deg, 0.2);
+  EXPECT_EQ(spec.precision.lateral_misalignment, 0.05);
+  EXPECT_EQ(spec.precision.closing_speed, 0.02);
+  EXPECT_EQ(spec.precision.lateral_speed, 0.01);
+  EXPECT_EQ(spec.precision.attitude_deg, 0.5);
+  EXPECT_EQ(spec.precision.rate_deg, 0.05);
+  // A contact the IDSS mechanism captures but outside the precision envelope.
+  DockingErrors e;
+  e.lateral_misalignment = 0.07;
+  e.closing_speed = 0.05;
+  EXPECT_TRUE(ContactWithinEnvelope(spec.capture, e));
+  EXPECT_FALSE(ContactWithinEnvelope(spec.precision, e));
+}
+
+TEST(DockingScenario, EnvelopeBoundsAreConfigurableAndOldKeysAreRefused) {
+  DockingScenarioSpec spec;
+  ReadDockingScenarioSpec(ConfigNode::Parse("scenario:\n  capture_closing_speed: 0.08\n"
+                                            "  precision_attitude_deg: 1.0\n", "t"), &spec);
+  EXPECT_EQ(spec.capture.closing_speed, 0.08);
+  EXPECT_EQ(spec.precision.attitude_deg, 1.0);
+  for (const char* quantity :
+       {"lateral_misalignment", "closing_speed", "lateral_speed", "attitude_deg", "rate_deg"}) {
+    const std::string yaml = std::string("scenario:\n  success_") + quantity + ": 0.05\n";
+    DockingScenarioSpec old;
+    try {
+      ReadDockingScenarioSpec(ConfigNode::Parse(yaml, "old.yaml"), &old);
+      ADD_FAILURE() << "old key success_" << quantity << " was accepted";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_THAT(message, ::testing::HasSubstr(std::string("success_") + quantity));
+      EXPECT_THAT(message, ::testing::HasSubstr(std::string("scenario.capture_") + quantity));
+      EXPECT_THAT(message, ::testing::HasSubstr(std::string("scenario.precision_") + quantity));
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+  }
+  spec = DockingScenarioSpec();
+  spec.precision.rate_deg = -1.0;
+  EXPECT_THAT([&] { ValidateDockingScenarioSpec(spec); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("scenario.precision_rate_deg")));
 }
 
 TEST(DockingScenario, PortVelocityIncludesTheRotation) {
@@ -124,6 +175,11 @@ TEST(DockingScenario, InitialStatesFollowTheirRangesAndSeeds) {
     EXPECT_NEAR(s.pendulum_rate_body.dot(s.pendulum_direction_body), 0.0, 1e-15);
   }
   EXPECT_GT(largest_attitude, 0.9 * spec.start_attitude_error_deg * kDegree);
+  // The default start region keeps 1 m from every zone boundary (PHYSICS.md 5).
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(spec.start_min(a), spec.zone_min(a) + 1.0);
+    EXPECT_LE(spec.start_max(a), spec.zone_max(a) - 1.0);
+  }
   Rng a(9), b(9);
   EXPECT_EQ(PackTankerState(SampleDockingInitialState(spec, n, &a)),
             PackTankerState(SampleDockingInitialState(spec, n, &b)));
