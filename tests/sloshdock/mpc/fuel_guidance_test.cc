@@ -191,3 +191,25 @@ TEST(FuelGuidance, PinnedEarlierSettingsKeepThePaperPlanner) {
 
 }  // namespace
 }  // namespace sloshdock::mpc
+
+namespace sloshdock::mpc {
+namespace {
+
+TEST(FuelGuidance, ShippedConfigMirrorsTheInClassDefaults) {
+  // configs/mpc_docking.yaml is the defaults written out (DESIGN.md rule 8): its mpc, attitude
+  // and scenario sections read back to the structs' own defaults.
+  const ConfigNode root =
+      ConfigNode::LoadFile(std::string(SLOSHDOCK_SOURCE_DIR) + "/configs/mpc_docking.yaml");
+  MpcSpec mpc;
+  AttitudeTrackerSpec attitude;
+  dynamics::DockingScenarioSpec scenario;
+  ReadMpcSpec(root, &mpc);
+  ReadAttitudeTrackerSpec(root, &attitude);
+  dynamics::ReadDockingScenarioSpec(root, &scenario);
+  EXPECT_EQ(MpcSpecToYaml(mpc, attitude), MpcSpecToYaml(MpcSpec(), AttitudeTrackerSpec()));
+  EXPECT_EQ(dynamics::DockingScenarioSpecToYaml(scenario),
+            dynamics::DockingScenarioSpecToYaml(dynamics::DockingScenarioSpec()));
+}
+
+}  // namespace
+}  // namespace sloshdock::mpc
