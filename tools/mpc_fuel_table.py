@@ -6,7 +6,6 @@
 WORK holds one `sloshdock dock` output folder per run (quadratic, l1, l1_two_body and
 l1_transfer_speed_<SPEED>); the table goes to TABLE, the figure to FIGURE_STEM.{png,svg}.
 """
-import csv
 import math
 import os
 import statistics
@@ -18,19 +17,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results_tables import episode_rows as episodes  # noqa: E402
+
 
 def fail(message):
     print(f"mpc_fuel_table: error: {message}", file=sys.stderr)
     sys.exit(2)
-
-
-def episodes(folder):
-    path = Path(folder) / "episodes.csv"
-    try:
-        with open(path, newline="") as f:
-            return list(csv.DictReader(f))
-    except OSError as e:
-        fail(f"cannot read {path}: {e.strerror}")
 
 
 def mean_std(values, digits):

@@ -46,23 +46,30 @@ MpcSpec FinalApproachSpec(const MpcSpec& spec) {
 
 MpcPlanner::MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario,
                        double mass, double mean_motion)
-    : spec_(spec), scenario_(scenario), builder_(FinalApproachSpec(spec), scenario, mass, mean_motion) {
+    : MpcPlanner(spec, FinalApproachSpec(spec), scenario, mass, mean_motion,
+                 DockingQpBuilder::ContactTarget(spec, scenario)) {
   ValidateMpcSpec(spec);
-  const CwContinuous& c = builder_.continuous_model();
-  augmented_.topLeftCorner<6, 6>() = c.A;
-  augmented_.topRightCorner<6, 3>() = c.B;
   if (HasTransfer(spec)) {
-    transfer_.reset(new MpcPlanner(TransferSpec(spec), scenario, mass, mean_motion,
+    const MpcSpec transfer = TransferSpec(spec);
+    transfer_.reset(new MpcPlanner(transfer, transfer, scenario, mass, mean_motion,
                                    GateState(spec, scenario)));
   }
 }
 
-MpcPlanner::MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario,
-                       double mass, double mean_motion, const Vector6& target)
-    : spec_(spec), scenario_(scenario), builder_(spec, scenario, mass, mean_motion, target) {
+MpcPlanner::MpcPlanner(const MpcSpec& spec, const MpcSpec& builder_spec,
+                       const dynamics::DockingScenarioSpec& scenario, double mass,
+                       double mean_motion, const Vector6& target)
+    : spec_(spec), scenario_(scenario), builder_(builder_spec, scenario, mass, mean_motion, target) {
   const CwContinuous& c = builder_.continuous_model();
   augmented_.topLeftCorner<6, 6>() = c.A;
   augmented_.topRightCorner<6, 3>() = c.B;
+}
+
+IpmSettings MpcPlanner::SolverSettings() const {
+  IpmSettings settings;
+  settings.tolerance = spec_.solver_tolerance;
+  settings.max_iterations = spec_.max_iterations;
+  return settings;
 }
 
 MpcPlanner::~MpcPlanner() = default;
@@ -82,10 +89,7 @@ void MpcPlanner::PrepareStorage(double t, const Vector6& s) {
   LinearisationPositions(t, s, &positions_);
   builder_.Build(s, positions_, t, &qp_);
   if (spec_.backend == QpBackend::kRiccatiIpm && !solver_ready_) {
-    IpmSettings settings;
-    settings.tolerance = spec_.solver_tolerance;
-    settings.max_iterations = spec_.max_iterations;
-    solver_ready_ = riccati_.Setup(qp_, settings).status != QpStatus::kInvalidInput;
+    solver_ready_ = riccati_.Setup(qp_, SolverSettings()).status != QpStatus::kInvalidInput;
     last_solution_ = riccati_.solution();
     accepted_ = last_solution_;
     warm_start_ = last_solution_;
@@ -123,13 +127,13 @@ void MpcPlanner::UpdatePhase(double t, const Vector6& s) {
       const double to_gate = (s.head<3>() - gate.head<3>()).norm();
       // A whole number of transfer stages, so that re-plans every stage keep the gate on a stage.
       const double stages = std::max(1.0, std::ceil(to_gate / spec_.transfer_speed / spec_.transfer_stage_dt));
-      arrival_time_ = t + stages * spec_.transfer_stage_dt;
-      transfer_->builder_.SetArrivalTime(arrival_time_);
+      transfer_->builder_.SetArrivalTime(t + stages * spec_.transfer_stage_dt);
     }
     return;
   }
   // Hand over to the final approach at the gate, or at the arrival time wherever it is.
-  if (transfer_active_ && (distance <= spec_.transfer_distance + 1.0 || t >= arrival_time_)) {
+  if (transfer_active_ &&
+      (distance <= spec_.transfer_distance + 1.0 || t >= transfer_->builder_.arrival_time())) {
     transfer_active_ = false;
   }
 }
@@ -201,7 +205,7 @@ void MpcPlanner::Save(StateWriter* out) const {
   if (transfer_) {
     out->Value(transfer_active_);
     out->Value(phase_decided_);
-    out->Value(arrival_time_);
+    out->Value(transfer_->builder_.arrival_time());
     transfer_->Save(out);
   }
 }
@@ -224,8 +228,7 @@ void MpcPlanner::Load(StateReader* in) {
   if (transfer_) {
     transfer_active_ = in->Value<bool>("transfer phase");
     phase_decided_ = in->Value<bool>("transfer phase decided");
-    arrival_time_ = in->Value<double>("transfer arrival time");
-    transfer_->builder_.SetArrivalTime(arrival_time_);
+    transfer_->builder_.SetArrivalTime(in->Value<double>("transfer arrival time"));
     transfer_->Load(in);
   }
 }
@@ -260,10 +263,7 @@ QpResult MpcPlanner::SolveQp(bool warm) {
   QpResult result;
   if (spec_.backend == QpBackend::kRiccatiIpm) {
     if (!solver_ready_) {
-      IpmSettings settings;
-      settings.tolerance = spec_.solver_tolerance;
-      settings.max_iterations = spec_.max_iterations;
-      result = riccati_.Setup(qp_, settings);
+      result = riccati_.Setup(qp_, SolverSettings());
       if (result.status == QpStatus::kInvalidInput) return result;
       solver_ready_ = true;
     } else {

@@ -77,9 +77,13 @@ class MpcPlanner {
   static Vector6 GateState(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario);
 
  private:
-  // The transfer phase's own planner: target `target`, no transfer of its own, `spec` as given.
-  MpcPlanner(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario, double mass,
-             double mean_motion, const Vector6& target);
+  // A planner of one phase (no transfer of its own): settings `spec`, its QP built with
+  // `builder_spec` (the final approach's speed bound and input cost) toward `target`.
+  MpcPlanner(const MpcSpec& spec, const MpcSpec& builder_spec,
+             const dynamics::DockingScenarioSpec& scenario, double mass, double mean_motion,
+             const Vector6& target);
+  // The interior point's settings from mpc.solver_tolerance and mpc.max_iterations.
+  IpmSettings SolverSettings() const;
   const MpcPlanner& active() const { return transfer_active_ ? *transfer_ : *this; }
   // Decides at the first plan whether the transfer flies, and when it hands over.
   void UpdatePhase(double t, const Vector6& s);
@@ -95,12 +99,11 @@ class MpcPlanner {
   MpcSpec spec_;
   dynamics::DockingScenarioSpec scenario_;
   DockingQpBuilder builder_;
-  // The far-range transfer (null without one), whether it is in flight, whether the first plan
-  // has decided that, and the transfer's arrival time at the gate [s].
+  // The far-range transfer (null without one; its builder holds the arrival time at the gate),
+  // whether it is in flight, and whether the first plan has decided that.
   std::unique_ptr<MpcPlanner> transfer_;
   bool transfer_active_ = false;
   bool phase_decided_ = false;
-  double arrival_time_ = 0.0;
   DockingQp qp_;
   DockingQpSolution warm_start_;
   RiccatiIpmSolver<6, 3> riccati_;
