@@ -1,6 +1,7 @@
 // Speed of the coupled tanker dynamics (issue 2 acceptance 7): one control step of the
-// coupled model (1 s, 10 RK4 substeps, PWM thrusters), one bare RK4 substep, and the rigid-
-// liquid step as the in-process baseline.
+// coupled model (1 s, 10 RK4 substeps, PWM thrusters), the same with the CFD-calibrated damping
+// law (issue 23: c ~ a^p, evaluated once per step), one bare RK4 substep, and the rigid-liquid
+// step as the in-process baseline.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -39,9 +40,10 @@ TankerWrench BenchCommand() {
   return command;
 }
 
-void StepBenchmark(benchmark::State& bench, SloshModelKind slosh_model) {
+void StepBenchmark(benchmark::State& bench, SloshModelKind slosh_model, double damping_exponent = -1.0) {
   TankerSpec spec;
   spec.slosh.model = slosh_model;
+  spec.slosh.damping_exponent = damping_exponent;
   const TankerModel model = BuildTankerModel(spec);
   TankerState state = BenchState();
   const TankerState start = state;
@@ -66,6 +68,11 @@ void BM_CoupledTankerControlStep(benchmark::State& bench) {
   StepBenchmark(bench, SloshModelKind::kCoupled);
 }
 BENCHMARK(BM_CoupledTankerControlStep);
+
+void BM_CoupledTankerControlStepDampingLaw(benchmark::State& bench) {
+  StepBenchmark(bench, SloshModelKind::kCoupled, 0.5);
+}
+BENCHMARK(BM_CoupledTankerControlStepDampingLaw);
 
 void BM_RigidLiquidTankerControlStep(benchmark::State& bench) {
   StepBenchmark(bench, SloshModelKind::kRigid);

@@ -37,12 +37,25 @@ struct CalibrateOptions {
   std::string out_dir = "out/cfd_calibrate";
   std::string fills = "0.1,0.3,0.5,0.7,0.9";
   int replays = 2;
-  double duration = 120.0;
+  double duration = -1.0;  // [s]; < 0 = 120 s of thrust, or the whole docking episode
   std::string mesh = "coarse";
   std::uint64_t seed = 1;
   int jobs = 2;
+  std::string excitation = "thrust";  // thrust | docking
+  std::string damping_law = "viscous";  // viscous (constant hinge coefficient) | power (c ~ a^p, p fitted)
   bool quiet = false;
 };
+
+enum class Excitation {
+  kThrust,   // open-loop forward-thrust sequences (issue 11)
+  kDocking,  // MPC-only docking episodes: burns along every axis, braking, slews and coasts
+};
+
+Excitation ParseExcitation(const std::string& text) {
+  if (text == "thrust") return Excitation::kThrust;
+  if (text == "docking") return Excitation::kDocking;
+  throw InputError("option '--excitation' = '" + text + "' is not allowed: allowed thrust, docking");
+}
 
 // A simulate config of an open-loop excitation run: bang-bang thrust segments of 4-15 s, forward
 // (body +x) at 0.25-1 of the limit and sideways at up to a quarter of it, and small torques, from rest
@@ -69,22 +82,39 @@ std::string ExcitationConfig(double fill, double duration, std::uint64_t seed) {
       seed, fill, duration, commands);
 }
 
-// Runs `sloshdock simulate` (this program) on a config.
-void RunSimulate(const std::string& config, const std::string& out_dir) {
+// Runs this program with `arguments` (already quoted) and `--out out_dir`, its output in
+// out_dir.log; the run goes to out_dir.tmp first, so a cut run never looks complete.
+void RunSelf(const std::string& arguments, const std::string& out_dir) {
   const fs::path self = fs::read_symlink("/proc/self/exe");
-  const std::string command =
-      "'" + self.string() + "' simulate --config '" + config + "' --out '" + out_dir + "' > '" + out_dir + ".log' 2>&1";
+  const std::string command = "'" + self.string() + "' " + arguments + " --out '" + out_dir + ".tmp' > '" + out_dir +
+                              ".log' 2>&1";
   CreateDirectories(fs::path(out_dir).parent_path().string());
+  fs::remove_all(out_dir + ".tmp");
   if (std::system(command.c_str()) != 0) {
-    throw InputError("the excitation run '" + config + "' failed; see " + out_dir + ".log");
+    throw InputError("the excitation run `sloshdock " + arguments + "` failed; see " + out_dir + ".log");
   }
+  fs::remove_all(out_dir);
+  fs::rename(out_dir + ".tmp", out_dir);
+}
+
+// The episode run of a docking excitation: MPC-only on the SP-106 pendulum (the model the
+// controllers flew before issue 23), the episode's history kept.
+std::string DockingExcitationArguments(double fill, std::uint64_t seed) {
+  return fmt::format("dock --controller mpc --fill {:g} --seed {} --episodes 1 --history --threads 1 --slosh-table '{}'",
+                     fill, seed, ShippedDataDirectory() + "/configs/reference/sphere_pendulum_first_mode.csv");
 }
 
 void RunCalibrate(const CalibrateOptions& o) {
   const std::vector<double> fills = ParseFillList("--fills", o.fills, 0.5);
   RequireInRange("option '--replays'", o.replays, 1, 20);
-  RequireInRange("option '--duration'", o.duration, 10.0, 3600.0);
+  if (o.duration >= 0.0 || !std::isfinite(o.duration)) RequireInRange("option '--duration'", o.duration, 10.0, 3600.0);
   RequireInRange("option '--jobs'", o.jobs, 1, 64);
+  const Excitation excitation = ParseExcitation(o.excitation);
+  if (o.damping_law != "viscous" && o.damping_law != "power") {
+    throw InputError("option '--damping-law' = '" + o.damping_law + "' is not allowed: allowed viscous, power");
+  }
+  const bool fit_exponent = o.damping_law == "power";
+  const double thrust_duration = o.duration > 0.0 ? o.duration : 120.0;
   const cfd::CfdMesh mesh = cfd::ParseCfdMesh("--mesh", o.mesh);
   cfd::RequireOpenFoam();
   CreateDirectories(o.out_dir);
@@ -103,7 +133,8 @@ void RunCalibrate(const CalibrateOptions& o) {
       Item item;
       item.fill = fill;
       item.replay = r;
-      item.dir = fmt::format("{}/fill{:02.0f}/excitation{}", o.out_dir, 100.0 * fill, r);
+      item.dir = fmt::format("{}/fill{:02.0f}/{}{}", o.out_dir, 100.0 * fill,
+                             excitation == Excitation::kThrust ? "excitation" : "docking", r);
       items.push_back(item);
     }
   }
@@ -119,9 +150,20 @@ void RunCalibrate(const CalibrateOptions& o) {
         const std::uint64_t seed = o.seed * 1000003ull + static_cast<std::uint64_t>(std::lround(item.fill * 1000)) * 101 +
                                    static_cast<std::uint64_t>(item.replay);
         CreateDirectories(item.dir);
-        WriteFileAtomically(item.dir + "/config.yaml", ExcitationConfig(item.fill, o.duration, seed));
-        if (!fs::exists(item.dir + "/run/history.csv")) RunSimulate(item.dir + "/config.yaml", item.dir + "/run");
         CfdReplayOptions replay;
+        if (excitation == Excitation::kThrust) {
+          WriteFileAtomically(item.dir + "/config.yaml", ExcitationConfig(item.fill, thrust_duration, seed));
+          if (!fs::exists(item.dir + "/run/history.csv")) {
+            RunSelf("simulate --config '" + item.dir + "/config.yaml'", item.dir + "/run");
+          }
+        } else {
+          // Docking episodes of seeds seed, seed + 1, ... at every fill; --duration caps the replay.
+          if (!fs::exists(item.dir + "/run/history.csv")) {
+            RunSelf(DockingExcitationArguments(item.fill, o.seed + static_cast<std::uint64_t>(item.replay)),
+                    item.dir + "/run");
+          }
+          replay.duration = o.duration;  // < 0: the whole episode
+        }
         replay.run_dir = item.dir + "/run";
         replay.out_dir = item.dir + "/cfd";
         replay.mesh = mesh;
@@ -148,15 +190,26 @@ void RunCalibrate(const CalibrateOptions& o) {
   for (std::thread& t : threads) t.join();
   if (!first_error.empty()) throw InputError(first_error);
 
+  const std::string command_line =
+      fmt::format("sloshdock cfd calibrate --excitation {} --damping-law {} --fills {} --replays {}{} --mesh {} --seed {} "
+                  "--out {}",
+                  o.excitation, o.damping_law, o.fills, o.replays,
+                  o.duration > 0.0 ? fmt::format(" --duration {:g}", o.duration) : "", o.mesh, o.seed, o.out_dir);
   // The fit per fill, from the built-in table's values.
   const dynamics::SpherePendulumTable& builtin = dynamics::SpherePendulumTable::BuiltIn();
   std::string table = fmt::format(
       "# Calibrated first-mode pendulum of the spherical tank: m1/mL, L1/R and the damping ratio fitted by least\n"
-      "# squares to OpenFOAM interFoam force histories ({} mesh, {} excitation replays of {:g} s per fill).\n"
-      "# Made by: sloshdock cfd calibrate --fills {} --replays {} --duration {:g} --mesh {} --seed {} --out {}\n"
+      "# squares to OpenFOAM interFoam force histories ({} mesh, {} {} excitation replays per fill{}).\n"
+      "# Made by: {}\n"
       "# Load it with tank.slosh_table: FILE (freq_param = R / L1, the fixed-tank pendulum's).\n"
-      "fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R,damping_ratio\n",
-      o.mesh, o.replays, o.duration, o.fills, o.replays, o.duration, o.mesh, o.seed, o.out_dir);
+      "fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R,damping_ratio{}\n",
+      o.mesh, o.replays, o.excitation,
+      excitation == Excitation::kThrust ? fmt::format(" of {:g} s", thrust_duration)
+      : o.duration > 0.0                ? fmt::format(", the first {:g} s of MPC-only docking episodes of seeds {}-{}",
+                                                      o.duration, o.seed, o.seed + o.replays - 1)
+                                        : fmt::format(", MPC-only docking episodes of seeds {}-{}", o.seed,
+                                                      o.seed + o.replays - 1),
+      command_line, fit_exponent ? ",damping_exponent" : "");
   nlohmann::json rows = nlohmann::json::array();
   for (double fill : fills) {
     std::vector<cfd::CalibrationReplay> replays;
@@ -179,31 +232,34 @@ void RunCalibrate(const CalibrateOptions& o) {
     start.length_over_radius = builtin.LengthOverRadius(fill);
     start.damping_ratio = model.slosh.damping_ratio;
     start.force_rms_error = cfd::PendulumForceRmsError(replays, tank, start);
-    const cfd::PendulumFit fit = cfd::FitPendulum(replays, tank, start);
+    const cfd::PendulumFit fit = cfd::FitPendulum(replays, tank, start, fit_exponent);
     auto params = [](const cfd::PendulumFit& p) {
       return nlohmann::json{{"slosh_mass_fraction", p.slosh_mass_fraction},
                             {"length_over_radius", p.length_over_radius},
                             {"damping_ratio", p.damping_ratio},
+                            {"damping_exponent", p.damping_exponent},
                             {"force_rms_error", p.force_rms_error}};
     };
     rows.push_back({{"fill", fill}, {"default", params(start)}, {"calibrated", params(fit)},
                     {"iterations", fit.iterations},
                     {"cfd_slosh_force_rms", std::sqrt(cfd_slosh_square_sum / replays.size())}});
-    table += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n",
+    table += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}{}\n",
                          dynamics::SphereFillHeight(1.0, fill) / 2.0, fill, 1.0 / fit.length_over_radius,
-                         fit.slosh_mass_fraction, fit.length_over_radius, fit.damping_ratio);
+                         fit.slosh_mass_fraction, fit.length_over_radius, fit.damping_ratio,
+                         fit_exponent ? fmt::format(",{:.6g}", fit.damping_exponent) : "");
     if (!o.quiet) {
-      std::printf("fill %3.0f %%: m1/mL %.3f -> %.3f, L1/R %.3f -> %.3f, zeta %.4f -> %.4f, RMS force error %.4g -> %.4g N\n",
+      std::printf("fill %3.0f %%: m1/mL %.3f -> %.3f, L1/R %.3f -> %.3f, zeta %.4f -> %.4f, damping exponent %.3f, RMS "
+                  "force error %.4g -> %.4g N\n",
                   100.0 * fill, start.slosh_mass_fraction, fit.slosh_mass_fraction, start.length_over_radius,
-                  fit.length_over_radius, start.damping_ratio, fit.damping_ratio, start.force_rms_error,
-                  fit.force_rms_error);
+                  fit.length_over_radius, start.damping_ratio, fit.damping_ratio, fit.damping_exponent,
+                  start.force_rms_error, fit.force_rms_error);
     }
   }
   const nlohmann::json summary = {
-      {"fills", fills}, {"rows", rows}, {"mesh", o.mesh}, {"replays", o.replays}, {"duration", o.duration},
+      {"fills", fills}, {"rows", rows}, {"mesh", o.mesh}, {"replays", o.replays}, {"excitation", o.excitation},
+      {"duration", excitation == Excitation::kThrust ? thrust_duration : o.duration},
       {"seed", o.seed},
-      {"command", fmt::format("sloshdock cfd calibrate --fills {} --replays {} --duration {:g} --mesh {} --seed {} --out {}",
-                              o.fills, o.replays, o.duration, o.mesh, o.seed, o.out_dir)},
+      {"command", command_line},
       {"wall_time_s", std::chrono::duration<double>(Clock::now() - began).count()}};
   WriteFileAtomically(o.out_dir + "/calibration.json", summary.dump(2) + "\n");
   WriteFileAtomically(o.out_dir + "/calibrated_slosh_table.csv", table);
@@ -262,7 +318,14 @@ void RegisterCfdCommand(CLI::App* app) {
   c->add_option("--out", calibrate->out_dir, "output folder (default out/cfd_calibrate); reruns resume");
   c->add_option("--fills", calibrate->fills, "fills (default 0.1,0.3,0.5,0.7,0.9)");
   c->add_option("--replays", calibrate->replays, "excitation runs per fill (default 2)");
-  c->add_option("--duration", calibrate->duration, "seconds per excitation run (default 120)");
+  c->add_option("--excitation", calibrate->excitation,
+                "thrust (open-loop forward-thrust sequences, issue 11; default) or docking (MPC-only docking episodes of "
+                "seeds --seed, --seed + 1, ...: burns on every axis, braking, slews and coasts)");
+  c->add_option("--damping-law", calibrate->damping_law,
+                "viscous (a constant hinge coefficient, default) or power (c proportional to a^p with the exponent p "
+                "fitted per fill as well: tank.damping_exponent)");
+  c->add_option("--duration", calibrate->duration,
+                "seconds per excitation run (default: 120 for thrust, the whole episode for docking)");
   c->add_option("--mesh", calibrate->mesh, "coarse or fine (default coarse)");
   c->add_option("--seed", calibrate->seed, "seed of the excitation sequences (default 1)");
   c->add_option("--jobs", calibrate->jobs, "replays run at once (default 2)");

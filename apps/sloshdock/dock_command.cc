@@ -176,7 +176,17 @@ void RunDock(const DockOptions& options) {
   WriteFileAtomically(options.out_dir + "/episodes.csv", csv);
   WriteFileAtomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
   WriteFileAtomically(options.out_dir + "/table.md", table);
-  WriteFileAtomically(options.out_dir + "/resolved_config.yaml", method.ResolvedConfigYaml());
+  // The settings as flown: with one fill, tank.fill is that fill (`cfd replay` reads the liquid
+  // from it); with several, resolved_config.yaml keeps the config's and each fill with histories
+  // gets its own resolved_config_fillNN.yaml.
+  WriteFileAtomically(options.out_dir + "/resolved_config.yaml",
+                      method.ResolvedConfigYaml(fills.size() == 1 ? fills[0] : -1.0));
+  if (write_history && fills.size() > 1) {
+    for (double fill : fills) {
+      WriteFileAtomically(fmt::format("{}/resolved_config_fill{:.0f}.yaml", options.out_dir, 100.0 * fill),
+                          method.ResolvedConfigYaml(fill));
+    }
+  }
   if (write_history) {
     for (int index = 0; index < total; ++index) {
       const std::string name = total == 1 ? "history.csv"

@@ -189,11 +189,17 @@ bool DockingMethod::thread_safe() const {
   return impl_->policy || impl_->setup.mpc.backend != mpc::QpBackend::kIpopt;
 }
 
-std::string DockingMethod::ResolvedConfigYaml() const {
+std::string DockingMethod::ResolvedConfigYaml(double fill) const {
 #if defined(SLOSHDOCK_HAVE_RL)
-  if (impl_->policy) return tasks::DockingTaskSpecToYaml(impl_->task);
+  if (impl_->policy) {
+    tasks::DockingTaskSpec task = impl_->task;
+    if (fill > 0.0) task.fill = task.tanker.slosh.fill = fill;
+    return tasks::DockingTaskSpecToYaml(task);
+  }
 #endif
-  return DockingSetupToYaml(impl_->setup);
+  DockingSetup setup = impl_->setup;
+  if (fill > 0.0) setup.tanker.slosh.fill = fill;
+  return DockingSetupToYaml(setup);
 }
 
 std::string DockingMethod::source() const {

@@ -48,8 +48,9 @@ class DockingMethod {
   double default_fill() const;
   // Ipopt's sequential MUMPS is not thread-safe: such a method's episodes run one at a time.
   bool thread_safe() const;
-  // The resolved settings (DockingSetupToYaml or the task's YAML).
-  std::string ResolvedConfigYaml() const;
+  // The resolved settings (DockingSetupToYaml or the task's YAML); with fill > 0, those of the
+  // episodes flown at that fill (tank.fill set to it: what `cfd replay` reads for the liquid).
+  std::string ResolvedConfigYaml(double fill = -1.0) const;
   // The config or policy file the method was made from.
   std::string source() const;
   // The equivalent-pendulum table file of the method's vehicle (tank.slosh_table), "" for the

@@ -95,6 +95,8 @@ TEST_F(PlanDockCommands, DockOneEpisodeWritesMetricsAndHistory) {
   // fill, seed, outcome, success, docked precisely, contact, no violation
   EXPECT_THAT(episodes, ::testing::HasSubstr("\n0.3,5,docked,1,1,1,0,"));
   EXPECT_TRUE(fs::exists(dir_ / "dock" / "history.csv"));
+  // The resolved config is the one flown: the --fill, not the config's 0.5 (`cfd replay` reads it).
+  EXPECT_THAT(ReadFile(dir_ / "dock" / "resolved_config.yaml"), ::testing::ContainsRegex("\n  fill: 0\\.(3|29999+)\n"));
   EXPECT_THAT(ReadFile(dir_ / "dock" / "summary.json"), ::testing::HasSubstr("\"success_ratio\": 1.0"));
   // Same seed, same result, whatever the thread count.
   ASSERT_EQ(Run("dock --config " + Config() + " --fill 0.3 --seed 5 --threads 1 --out " +

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/slosh/slosh_damping.h"
 
 namespace sloshdock::cfd {
 
@@ -18,7 +19,9 @@ struct RodState {
 void RodAcceleration(const PendulumParameters& p, const RodState& x, const TankKinematics& k,
                      Eigen::Vector3d* beta, Eigen::Vector3d* damping_torque) {
   const Eigen::Vector3d relative = x.omega - k.w_body;
-  *damping_torque = -p.hinge_damping * (relative - x.u * x.u.dot(relative));
+  const double c = dynamics::HingeDampingAtAcceleration(p.hinge_damping, p.damping_exponent, p.reference_acceleration,
+                                                        p.damping_floor_acceleration, k.accel_body.norm());
+  *damping_torque = -c * (relative - x.u * x.u.dot(relative));
   *beta = *damping_torque / (p.slosh_mass * p.length * p.length) - x.u.cross(k.accel_body) / p.length;
 }
 
@@ -65,6 +68,9 @@ PendulumParameters PendulumParametersOf(const dynamics::TankerModel& model) {
   p.slosh_mass = model.slosh.slosh_mass;
   p.length = model.slosh.pendulum_length;
   p.hinge_damping = model.slosh.hinge_damping;
+  p.damping_exponent = model.slosh.damping_exponent;
+  p.reference_acceleration = model.slosh.reference_acceleration;
+  p.damping_floor_acceleration = model.slosh.damping_floor_acceleration;
   p.tank_offset = model.tank_offset;
   return p;
 }

@@ -19,7 +19,12 @@ struct PendulumParameters {
   double liquid_mass = 0.0;      // m_L [kg]
   double slosh_mass = 0.0;       // m1 [kg]
   double length = 0.0;           // L1 [m]
-  double hinge_damping = 0.0;    // c [N m s/rad]
+  double hinge_damping = 0.0;    // c at the reference acceleration [N m s/rad]
+  // The damping law c(a) = c (max(a, floor) / a_ref)^exponent, a = |the tank centre's specific
+  // acceleration| (slosh_damping.h); exponent 0 = a constant c.
+  double damping_exponent = 0.0;
+  double reference_acceleration = 1.0;        // a_ref [m/s^2]
+  double damping_floor_acceleration = 1e-3;   // [m/s^2]
   Eigen::Vector3d tank_offset = Eigen::Vector3d::Zero();  // b, tank centre from the dry CoM [m, body]
 };
 

@@ -1,8 +1,9 @@
-// Least-squares fit of the equivalent pendulum (slosh mass fraction m1/m_L, length L1/R and
-// damping ratio zeta) to CFD force histories of one fill: the pendulum is replayed on each
-// trajectory (driven_pendulum.h) and the sum over samples of |F_model - F_cfd|^2 is minimised by
-// Levenberg-Marquardt with a finite-difference Jacobian, within m1/m_L in [0.01, 1],
-// L1/R in [0.05, 1] and zeta in [1e-4, 0.5], from the best point of a grid over L1/R and zeta
+// Least-squares fit of the equivalent pendulum (slosh mass fraction m1/m_L, length L1/R,
+// damping ratio zeta and, optionally, the damping law's acceleration exponent) to CFD force
+// histories of one fill: the pendulum is replayed on each trajectory (driven_pendulum.h) and the
+// sum over samples of |F_model - F_cfd|^2 is minimised by Levenberg-Marquardt with a
+// finite-difference Jacobian, within m1/m_L in [0.01, 1], L1/R in [0.05, 1], zeta in [1e-4, 0.5]
+// and the exponent in [0, 1], from the best point of a grid over L1/R, zeta and the exponent
 // (m1 in closed form there: the force is linear in it).
 #pragma once
 
@@ -24,6 +25,7 @@ struct PendulumFit {
   double slosh_mass_fraction = 0.0;  // m1 / m_L [-]
   double length_over_radius = 0.0;   // L1 / R [-]
   double damping_ratio = 0.0;        // zeta at the reference acceleration [-]
+  double damping_exponent = 0.0;     // c(a) proportional to a^exponent (slosh_damping.h) [-]
   double force_rms_error = 0.0;      // over every replay's samples [N]
   int iterations = 0;
 };
@@ -37,14 +39,16 @@ struct PendulumTank {
 };
 
 PendulumParameters ToPendulumParameters(const PendulumTank& tank, double slosh_mass_fraction,
-                                        double length_over_radius, double damping_ratio);
+                                        double length_over_radius, double damping_ratio,
+                                        double damping_exponent = 0.0);
 
 // RMS force error of a parameter set over the replays (fills fit.force_rms_error).
 double PendulumForceRmsError(const std::vector<CalibrationReplay>& replays, const PendulumTank& tank,
                              const PendulumFit& params);
 
-// The fit from `start` (e.g. the built-in table's values).
+// The fit from `start` (e.g. the built-in table's values). Without fit_damping_exponent the
+// exponent stays at start's.
 PendulumFit FitPendulum(const std::vector<CalibrationReplay>& replays, const PendulumTank& tank,
-                        const PendulumFit& start, int max_iterations = 60);
+                        const PendulumFit& start, bool fit_damping_exponent = false, int max_iterations = 60);
 
 }  // namespace sloshdock::cfd

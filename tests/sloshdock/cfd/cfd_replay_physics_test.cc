@@ -175,6 +175,35 @@ TEST(SloshCalibration, RecoversKnownPendulumParameters) {
   EXPECT_LT(fit.force_rms_error, 1e-3 * PendulumForceRmsError({replay}, tank, start));
 }
 
+// The same with the damping law's acceleration exponent fitted too (issue 23): data made with
+// c proportional to a^0.5 (a constant damping ratio) under forward thrust of changing level (0.5-8 N).
+TEST(SloshCalibration, RecoversKnownDampingExponent) {
+  const RecordedEpisode e = Record(dynamics::OrbitModelKind::kInertial, 0.5, 200, 1.0, 7, 8.0, 0.05, 0.5);
+  const TankMotion motion(e.history, e.model, 0, 200);
+  const PendulumTank tank{e.model.slosh.liquid_mass, 0.5, e.model.slosh.reference_acceleration, e.model.tank_offset};
+  const std::vector<double> times = SampleTimes(0.0, 200.0, 1.0);
+  const Eigen::Vector3d u0 = e.history.rows[0].pendulum_direction_body;
+  CalibrationReplay replay{&motion, u0, times, {}, 1.0};
+  replay.cfd = PendulumWindowMeans(motion, ToPendulumParameters(tank, 0.45, 0.52, 0.08, 0.5), u0,
+                                   Eigen::Vector3d::Zero(), times, 1.0);
+  PendulumFit start;
+  start.slosh_mass_fraction = 0.58;
+  start.length_over_radius = 0.641;
+  start.damping_ratio = 0.01;
+  // Held at a constant coefficient, the fit cannot explain the data; with the exponent free it
+  // recovers every parameter.
+  const PendulumFit viscous = FitPendulum({replay}, tank, start);
+  const PendulumFit fit = FitPendulum({replay}, tank, start, true);
+  SCOPED_TRACE(::testing::Message() << "fit " << fit.slosh_mass_fraction << " " << fit.length_over_radius << " "
+                                     << fit.damping_ratio << " " << fit.damping_exponent << " it " << fit.iterations);
+  EXPECT_NEAR(fit.slosh_mass_fraction, 0.45, 1e-3);
+  EXPECT_NEAR(fit.length_over_radius, 0.52, 1e-3);
+  EXPECT_NEAR(fit.damping_ratio, 0.08, 1e-3);
+  EXPECT_NEAR(fit.damping_exponent, 0.5, 1e-2);
+  EXPECT_EQ(viscous.damping_exponent, 0.0);
+  EXPECT_LT(fit.force_rms_error, 1e-2 * viscous.force_rms_error);
+}
+
 TEST(OpenFoamCase, CubeFractionBeyondAPlane) {
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
   EXPECT_DOUBLE_EQ(CubeFractionBeyondPlane(Eigen::Vector3d::Zero(), 1.0, x, 0.0), 0.5);

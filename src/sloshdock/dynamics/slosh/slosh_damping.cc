@@ -21,6 +21,13 @@ double SphereFillHeight(double radius, double volume_fraction) {
   return 0.5 * (low + high);
 }
 
+double HingeDampingAtAcceleration(double reference_coefficient, double exponent, double reference_acceleration,
+                                  double floor_acceleration, double acceleration) {
+  if (exponent == 0.0) return reference_coefficient;
+  return reference_coefficient *
+         portable::Pow(std::max(acceleration, floor_acceleration) / reference_acceleration, exponent);
+}
+
 double SphereSloshDampingRatio(double radius, double nu, double h, double acceleration) {
   const double a = std::max(acceleration, 1e-3);
   const double diameter = 2.0 * radius;

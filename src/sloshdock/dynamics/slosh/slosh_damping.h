@@ -13,4 +13,11 @@ double SphereFillHeight(double radius, double volume_fraction);
 double SphereSloshDampingRatio(double radius, double kinematic_viscosity, double fill_height,
                                double acceleration);
 
+// The hinge coefficient of the pendulum's damping law at apparent acceleration a [m/s^2]:
+// c(a) = c_ref (max(a, floor) / a_ref)^exponent. Exponent 0 is a constant coefficient (a linear
+// viscous hinge, exactly c_ref); 0.5 keeps the damping ratio constant at every acceleration (c
+// grows with the pendulum's frequency sqrt(a / L1)); SP-106's ratio falls as a^-0.18, i.e. 0.32.
+double HingeDampingAtAcceleration(double reference_coefficient, double exponent, double reference_acceleration,
+                                  double floor_acceleration, double acceleration);
+
 }  // namespace sloshdock::dynamics

@@ -64,6 +64,9 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
   if (spec.damping_ratio >= 0.0 || !std::isfinite(spec.damping_ratio)) {
     RequireInRange(prefix + ".damping_ratio", spec.damping_ratio, 0.0, 1.0);
   }
+  if (spec.damping_exponent >= 0.0 || !std::isfinite(spec.damping_exponent)) {
+    RequireInRange(prefix + ".damping_exponent", spec.damping_exponent, 0.0, 1.0);
+  }
   if (spec.damping_reference_acceleration >= 0.0 ||
       !std::isfinite(spec.damping_reference_acceleration)) {
     RequirePositive(prefix + ".damping_reference_acceleration",
@@ -110,6 +113,7 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
         SphereSloshDampingRatio(spec.radius, kinematic_viscosity, params.fill_height,
                                 params.reference_acceleration);
   }
+  params.damping_exponent = spec.damping_exponent >= 0.0 ? spec.damping_exponent : table.DampingExponent(spec.fill);
   const double omega_fixed_tank = std::sqrt(params.reference_acceleration / params.pendulum_length);
   params.hinge_damping = 2.0 * params.damping_ratio * params.slosh_mass * params.pendulum_length *
                          params.pendulum_length * omega_fixed_tank;

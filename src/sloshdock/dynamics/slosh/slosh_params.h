@@ -31,6 +31,9 @@ struct SloshSpec {
   // Apparent acceleration [m/s^2] at which the damping ratio is evaluated and converted into a
   // hinge coefficient. Negative = the vehicle's single-axis full-thrust acceleration.
   double damping_reference_acceleration = -1.0;
+  // Exponent of the damping law c(a) = c_ref (max(a, 1e-3 m/s^2) / a_ref)^exponent (slosh_damping.h),
+  // in [0, 1]. Negative = the table's damping_exponent column, else 0 (a constant coefficient).
+  double damping_exponent = -1.0;
   // kFrozen only: body-frame direction from the tank centre to the locked slosh mass [-].
   Eigen::Vector3d frozen_direction = Eigen::Vector3d(-1.0, 0.0, 0.0);
 };
@@ -45,7 +48,11 @@ struct SloshParams {
   double fill_height = 0.0;          // liquid depth h [m]
   double reference_acceleration = 0.0;  // a_ref [m/s^2]
   double damping_ratio = 0.0;        // zeta at a_ref [-]
-  double hinge_damping = 0.0;        // c = 2 zeta m1 L1^2 sqrt(a_ref / L1) [N m s/rad]
+  double hinge_damping = 0.0;        // c = 2 zeta m1 L1^2 sqrt(a_ref / L1) [N m s/rad], at a_ref
+  // The damping law (slosh_damping.h): c(a) = hinge_damping (max(a, floor) / a_ref)^exponent with a
+  // the control step's mean thrust acceleration. 0 = a constant coefficient.
+  double damping_exponent = 0.0;     // [-]
+  double damping_floor_acceleration = 1e-3;  // [m/s^2]
   double bond_number = 0.0;          // rho a_ref R^2 / sigma [-]
   Eigen::Vector3d frozen_direction = Eigen::Vector3d(-1.0, 0.0, 0.0);  // unit, body (kFrozen)
 };

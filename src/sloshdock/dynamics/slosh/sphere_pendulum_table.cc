@@ -25,18 +25,19 @@ namespace {
 // The column names of the header line; the sixth is optional.
 constexpr const char* kColumns[] = {"fill_height", "volume_fraction", "freq_param",
                                     "slosh_mass_fraction", "pendulum_length_over_R",
-                                    "damping_ratio"};
+                                    "damping_ratio", "damping_exponent"};
 constexpr std::size_t kRequiredColumns = 5;
-constexpr std::size_t kAllColumns = 6;
+constexpr std::size_t kDampingColumns = 6;
+constexpr std::size_t kAllColumns = 7;
 
 // "fill_height,...,pendulum_length_over_R[,damping_ratio]", for messages.
 std::string ExpectedHeader() {
   std::string header;
   for (std::size_t c = 0; c < kAllColumns; ++c) {
-    if (c == kRequiredColumns) header += "[";
+    if (c == kRequiredColumns || c == kDampingColumns) header += "[";
     header += (c > 0 ? "," : "") + std::string(kColumns[c]);
   }
-  return header + "]";
+  return header + "]]";
 }
 
 // A line's comma-separated cells, with surrounding spaces trimmed.
@@ -73,14 +74,14 @@ SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
     if (!header_seen) {
       header_seen = true;
       const std::vector<std::string> names = SplitCells(line);
-      bool match = names.size() == kRequiredColumns || names.size() == kAllColumns;
+      bool match = names.size() >= kRequiredColumns && names.size() <= kAllColumns;
       for (std::size_t c = 0; match && c < names.size(); ++c) match = names[c] == kColumns[c];
       if (!match) {
         throw InputError(where + ": header '" + line + "' is not allowed: expected " +
                          ExpectedHeader());
       }
       columns = names.size();
-      table.has_damping_ratio_ = columns == kAllColumns;
+      table.has_damping_ratio_ = columns >= kDampingColumns;
       continue;
     }
 
@@ -111,6 +112,13 @@ SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
       if (!(row.damping_ratio > 0.0 && row.damping_ratio <= 1.0)) {
         throw InputError(where + ": damping_ratio = " + FormatNumber(row.damping_ratio) +
                          " is out of range: allowed (0, 1]");
+      }
+    }
+    if (columns == kAllColumns) {
+      row.damping_exponent = values[6];
+      if (!(row.damping_exponent >= 0.0 && row.damping_exponent <= 1.0)) {
+        throw InputError(where + ": damping_exponent = " + FormatNumber(row.damping_exponent) +
+                         " is out of range: allowed [0, 1]");
       }
     }
     if (!table.rows_.empty() && row.volume_fraction <= table.rows_.back().volume_fraction) {
@@ -151,6 +159,10 @@ double SpherePendulumTable::LengthOverRadius(double v) const {
 double SpherePendulumTable::FrequencyParameter(double v) const {
   return Interpolate(v, &SpherePendulumRow::frequency_parameter);
 }
+double SpherePendulumTable::DampingExponent(double v) const {
+  return Interpolate(v, &SpherePendulumRow::damping_exponent);
+}
+
 double SpherePendulumTable::DampingRatio(double v) const {
   SLOSHDOCK_ASSERT(has_damping_ratio_, "DampingRatio() of a table without a damping_ratio column");
   return Interpolate(v, &SpherePendulumRow::damping_ratio);

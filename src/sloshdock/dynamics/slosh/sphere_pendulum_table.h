@@ -1,7 +1,8 @@
 // First lateral slosh mode of a spherical tank as an equivalent pendulum, by fill fraction
 // (configs/reference/sphere_pendulum_first_mode.csv, a copy of shared/reference; PHYSICS.md 4).
 // A calibrated table (tank.slosh_table) has the same columns plus an optional sixth,
-// damping_ratio.
+// damping_ratio, and after it an optional seventh, damping_exponent (the damping law's, see
+// slosh_damping.h).
 #pragma once
 
 #include <string>
@@ -16,6 +17,7 @@ struct SpherePendulumRow {
   double slosh_mass_fraction = 0.0;        // m1 / m_L [-]
   double length_over_radius = 0.0;         // L1 / R [-]
   double damping_ratio = 0.0;              // zeta of the first mode [-]; 0 when not tabulated
+  double damping_exponent = 0.0;           // c(a) proportional to a^exponent [-]; 0 when not tabulated
 };
 
 class SpherePendulumTable {
@@ -24,8 +26,9 @@ class SpherePendulumTable {
   static const SpherePendulumTable& BuiltIn();
   // Parses CSV text: comment lines start with '#', then one header line that must read
   // fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R with an
-  // optional sixth column damping_ratio, then at least two data rows with every value finite
-  // and > 0, damping ratios in (0, 1] and volume fractions increasing. Throws InputError naming
+  // optional sixth column damping_ratio and, after it, an optional seventh damping_exponent,
+  // then at least two data rows with every value finite and > 0, damping ratios in (0, 1],
+  // damping exponents in [0, 1] and volume fractions increasing. Throws InputError naming
   // `origin` and the line on a wrong header or malformed or non-monotonic data.
   static SpherePendulumTable Parse(const std::string& csv_text, const std::string& origin);
   // Reads and parses a CSV file; throws InputError naming `path` when it cannot be read or
@@ -42,6 +45,9 @@ class SpherePendulumTable {
   // Damping ratio zeta [-] of the first mode, interpolated like the other columns. Only valid
   // when has_damping_ratio() (SLOSHDOCK_ASSERT).
   double DampingRatio(double volume_fraction) const;
+  // The damping law's exponent, interpolated; 0 (a constant hinge coefficient) when the table
+  // has no damping_exponent column.
+  double DampingExponent(double volume_fraction) const;
 
   const std::vector<SpherePendulumRow>& rows() const { return rows_; }
 

@@ -92,6 +92,7 @@ void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string&
     ReadNumberOrAuto(tank, "damping_ratio", -1.0, &spec->slosh.damping_ratio);
     ReadNumberOrAuto(tank, "damping_reference_acceleration", -1.0,
                      &spec->slosh.damping_reference_acceleration);
+    ReadNumberOrAuto(tank, "damping_exponent", -1.0, &spec->slosh.damping_exponent);
     tank.Read("frozen_direction", &spec->slosh.frozen_direction);
   }
   if (root.Has("thrusters")) ReadThrusterSpec(root.Child("thrusters"), &spec->thrusters);
@@ -182,8 +183,9 @@ std::string TankerSpecToYaml(const TankerSpec& spec) {
   }
   out << "  damping_ratio: " << number_or_auto(spec.slosh.damping_ratio) << "\n"
       << "  damping_reference_acceleration: "
-      << number_or_auto(spec.slosh.damping_reference_acceleration) << "\n"
-      << "  frozen_direction: " << vec(spec.slosh.frozen_direction) << "\n"
+      << number_or_auto(spec.slosh.damping_reference_acceleration) << "\n";
+  if (spec.slosh.damping_exponent >= 0.0) out << "  damping_exponent: " << spec.slosh.damping_exponent << "\n";
+  out << "  frozen_direction: " << vec(spec.slosh.frozen_direction) << "\n"
       << "thrusters:\n"
       << "  max_thrust: " << spec.thrusters.max_thrust << "\n"
       << "  arm: " << spec.thrusters.arm << "\n"

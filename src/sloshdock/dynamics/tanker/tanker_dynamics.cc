@@ -36,6 +36,11 @@ using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 void TankerDerivative(const TankerModel& model, const TankerVector& x, const TankerWrench& applied,
                       TankerVector* dx, SloshLoads* loads) {
+  TankerDerivative(model, x, applied, model.slosh.hinge_damping, dx, loads);
+}
+
+void TankerDerivative(const TankerModel& model, const TankerVector& x, const TankerWrench& applied,
+                      double hinge_damping, TankerVector* dx, SloshLoads* loads) {
   const Eigen::Vector3d v = x.segment<3>(3);
   const Eigen::Vector4d q = x.segment<4>(6);
   const Eigen::Vector3d w = x.segment<3>(10);
@@ -61,7 +66,7 @@ void TankerDerivative(const TankerModel& model, const TankerVector& x, const Tan
     // Hinge damping torque on the rod, opposing the rod's motion relative to the tank.
     const Eigen::Vector3d relative_rate = rod_rate - w;
     const Eigen::Vector3d damping_torque =
-        -model.slosh.hinge_damping * (relative_rate - u * u.dot(relative_rate));
+        -hinge_damping * (relative_rate - u * u.dot(relative_rate));
     const Eigen::Vector3d rod_centripetal = rod_rate.cross(rod_rate.cross(u));
 
     hub_rhs.head<3>() -= m1l * rod_centripetal;

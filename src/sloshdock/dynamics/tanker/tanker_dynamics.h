@@ -30,6 +30,10 @@ struct SloshLoads {
 // the slosh loads at x when `loads` is not null. Allocation-free.
 void TankerDerivative(const TankerModel& model, const TankerVector& x, const TankerWrench& applied,
                       TankerVector* dx, SloshLoads* loads);
+// The same with the hinge coefficient c [N m s/rad] given (the damping law's value for the
+// step, tanker_step.cc); the overload above uses model.slosh.hinge_damping.
+void TankerDerivative(const TankerModel& model, const TankerVector& x, const TankerWrench& applied,
+                      double hinge_damping, TankerVector* dx, SloshLoads* loads);
 
 // Restores the constraints after an integrator substep: unit quaternion, unit pendulum
 // direction, rod rate perpendicular to the rod (and locked for a rigid or frozen liquid).

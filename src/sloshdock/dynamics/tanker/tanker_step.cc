@@ -5,6 +5,7 @@
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/dynamics/rk4.h"
+#include "sloshdock/dynamics/slosh/slosh_damping.h"
 
 namespace sloshdock::dynamics {
 
@@ -33,7 +34,22 @@ void ActuateThrusters(const TankerModel& model, const TankerWrench& commanded, W
 
 // Phases 2-3: slosh/hub coupling inside the derivative, RK4 substeps within each window. The
 // slosh loads are sampled at the start of every substep for the step average.
-int IntegrateWindows(const TankerModel& model, const Windows& windows, TankerVector* x,
+// The hinge coefficient of the step (the damping law of slosh_params.h): at the step's mean
+// thrust acceleration, the apparent gravity that the liquid's first mode feels (its period is
+// many control steps; the thrust pulses within one are not resolved by it).
+double StepHingeDamping(const TankerModel& model, const Windows& windows) {
+  const SloshParams& s = model.slosh;
+  if (s.damping_exponent == 0.0) return s.hinge_damping;
+  const double dt = model.spec.integrator.control_step;
+  Eigen::Vector3d mean_force = Eigen::Vector3d::Zero();
+  for (int k = 0; k < windows.window_count; ++k) {
+    mean_force += (windows.start[k + 1] - windows.start[k]) / dt * windows.wrench[k].head<3>();
+  }
+  return HingeDampingAtAcceleration(s.hinge_damping, s.damping_exponent, s.reference_acceleration,
+                                    s.damping_floor_acceleration, mean_force.norm() / model.total_mass);
+}
+
+int IntegrateWindows(const TankerModel& model, const Windows& windows, double hinge_damping, TankerVector* x,
                      SloshLoads* mean_loads) {
   const double dt = model.spec.integrator.control_step;
   const double max_substep = model.spec.integrator.max_substep;
@@ -50,7 +66,7 @@ int IntegrateWindows(const TankerModel& model, const Windows& windows, TankerVec
       int stage = 0;
       SloshLoads loads;
       Rk4Step(x, h, [&](const TankerVector& state, TankerVector* dx) {
-        TankerDerivative(model, state, wrench, dx, stage == 0 ? &loads : nullptr);
+        TankerDerivative(model, state, wrench, hinge_damping, dx, stage == 0 ? &loads : nullptr);
         ++stage;
       });
       ProjectTankerConstraints(model, x);
@@ -76,14 +92,15 @@ void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, Ta
 
   TankerVector x = PackTankerState(*state);
   const TankerVector start = x;
-  out->substeps = IntegrateWindows(model, windows, &x, &out->slosh_mean);
+  const double hinge_damping = StepHingeDamping(model, windows);
+  out->substeps = IntegrateWindows(model, windows, hinge_damping, &x, &out->slosh_mean);
 
   // Phase 4: derived outputs, or a reported failure that leaves the state untouched.
   out->state_finite = x.allFinite();
   if (!out->state_finite) x = start;
   TankerVector dx;
   const TankerWrench& last_wrench = windows.wrench[windows.window_count - 1];
-  TankerDerivative(model, x, last_wrench, &dx, &out->slosh_end);
+  TankerDerivative(model, x, last_wrench, hinge_damping, &dx, &out->slosh_end);
   UnpackTankerState(x, state);
   if (out->state_finite) state->time += model.spec.integrator.control_step;
 }

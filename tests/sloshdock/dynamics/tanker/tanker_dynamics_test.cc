@@ -42,11 +42,14 @@ double RelativeChange(const Eigen::Vector3d& now, const Eigen::Vector3d& start) 
 }
 
 // Acceptance 2: no thrust, no damping, 1000 s: momentum, angular momentum about the system CoM
-// and energy conserved to 1e-9 relative (inertial frame, orbital terms off).
+// and energy conserved to 1e-9 relative (inertial frame, orbital terms off), with either damping
+// law (issue 23: the acceleration exponent must not add or remove energy when damping is off).
 TEST(TankerDynamics, UndampedFreeMotionConservesMomentumAndEnergy) {
   for (double fill : {0.1, 0.5, 0.9}) {
+   for (double exponent : {0.0, 0.5}) {
     TankerSpec spec = TestTankerSpec(fill);
     spec.slosh.damping_ratio = 0.0;
+    spec.slosh.damping_exponent = exponent;
     const TankerModel model = BuildTankerModel(spec);
     TankerState state = TumblingState();
     const TankerInvariants start = ComputeTankerInvariants(model, state);
@@ -71,12 +74,16 @@ TEST(TankerDynamics, UndampedFreeMotionConservesMomentumAndEnergy) {
     const double swing = std::acos(state.pendulum_direction_body.dot(
         TumblingState().pendulum_direction_body));
     EXPECT_GT(swing, 0.1);
+   }
   }
 }
 
 TEST(TankerDynamics, DampedFreeMotionLosesEnergyMonotonicallyAndKeepsMomentum) {
+ for (double exponent : {0.0, 0.5}) {
+  SCOPED_TRACE("damping exponent " + std::to_string(exponent));
   TankerSpec spec = TestTankerSpec(0.5);
   spec.slosh.damping_ratio = 0.1;
+  spec.slosh.damping_exponent = exponent;  // no thrust: the law's floor acceleration sets c
   const TankerModel model = BuildTankerModel(spec);
   ASSERT_GT(model.slosh.hinge_damping, 0.0);
   TankerState state = TumblingState();
@@ -98,6 +105,7 @@ TEST(TankerDynamics, DampedFreeMotionLosesEnergyMonotonicallyAndKeepsMomentum) {
   EXPECT_LT(previous_energy, start.kinetic_energy * (1.0 - 1e-4));  // damping did dissipate
   EXPECT_LT(worst_p, 1e-9);
   EXPECT_LT(worst_l, 1e-9);
+ }
 }
 
 // Pendulum deflection in the body x-y plane relative to the tank, from the body -x axis [rad].
@@ -199,6 +207,43 @@ TEST(TankerDynamics, FixedHubSloshFrequencyAndDampingMatchLinearisation) {
                    FormatNumber(measured_zeta / zeta));
     // Sanity of the coupling: faster than the fixed-tank pendulum sqrt(a / L1).
     EXPECT_GT(measured_omega_n, std::sqrt(a / length) * (1.0 + 0.25 * m1 / hub_mass));
+  }
+}
+
+// Issue 23, the damping law c(a) = c_ref (a / a_ref)^p: under constant thrust the fixed-hub
+// linearisation's damping ratio is c(a) / (2 sqrt(k m_eff)) with the thrust's acceleration a, at
+// every thrust level. With p = 0.5 the ratio is the same at every level; with p = 0 (a constant
+// coefficient) it halves when the thrust is four times larger.
+TEST(TankerDynamics, DampingLawSetsTheDampingRatioAtEveryThrustLevel) {
+  for (double exponent : {0.0, 0.5}) {
+    TankerSpec spec = TestTankerSpec(0.5);
+    spec.body.dry_inertia = Eigen::Vector3d(1e12, 1e12, 1e12);  // rotation held fixed
+    spec.integrator.control_step = 0.05;
+    spec.integrator.max_substep = 0.05;
+    spec.slosh.damping_ratio = 0.05;
+    spec.slosh.damping_exponent = exponent;
+    const TankerModel model = BuildTankerModel(spec);
+    ASSERT_EQ(model.slosh.damping_exponent, exponent);
+    const double m1 = model.slosh.slosh_mass;
+    const double length = model.slosh.pendulum_length;
+    const double hub_mass = model.dry_mass + model.slosh.fixed_mass;
+    std::vector<double> measured;
+    for (double force : {5.0, 20.0}) {
+      const double a = force / model.total_mass;
+      const double omega_n = std::sqrt(a / length * (1.0 + m1 / hub_mass));
+      const double effective_inertia = m1 * length * length * hub_mass / (hub_mass + m1);
+      const double stiffness = m1 * a * length;
+      const double c = model.slosh.hinge_damping * std::pow(a / model.slosh.reference_acceleration, exponent);
+      const double zeta = c / (2.0 * std::sqrt(stiffness * effective_inertia));
+      const MeasuredOscillation m =
+          SimulateThrustOscillation(model, force, 16.0 * M_PI / omega_n, DeflectedPendulum(0.5 * M_PI / 180.0));
+      ASSERT_GE(m.half_periods, 4) << "force " << force;
+      const double measured_omega_n = std::sqrt(m.damped_frequency * m.damped_frequency + m.decay_rate * m.decay_rate);
+      measured.push_back(m.decay_rate / measured_omega_n);
+      EXPECT_NEAR(measured.back() / zeta, 1.0, 0.05) << "exponent " << exponent << ", force " << force;
+    }
+    const double ratio = measured[0] / measured[1];  // 5 N over 20 N
+    EXPECT_NEAR(ratio, exponent == 0.0 ? 2.0 : 1.0, 0.1) << "exponent " << exponent;
   }
 }
 
