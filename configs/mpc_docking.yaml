@@ -14,7 +14,10 @@ tank:
   radius: 0.5               # [m]
   fill: 0.5                 # volume fraction in (0, 1)
   slosh_model: coupled      # coupled | rigid | frozen
-  damping_ratio: auto       # auto = NASA SP-106
+  # Equivalent-pendulum table: builtin:cfd (the CFD-calibrated one, results/cfd/validation.md;
+  # the docking default), builtin:sp106 (the SP-106 / literature table) or a CSV file.
+  slosh_table: builtin:cfd
+  damping_ratio: auto       # auto = the table's damping_ratio column, else NASA SP-106
 thrusters:
   max_thrust: 10            # [N]
   arm: 0.5                  # [m]

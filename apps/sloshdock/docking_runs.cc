@@ -150,6 +150,9 @@ DockingMethod DockingMethod::Policy(const std::string& policy_path,
     // A policy keeps the planner it was trained with: a task config written before
     // mpc.input_cost existed meant the quadratic planner by its missing keys.
     mpc::PinPreFuelGuidanceDefaults(&spec.mpc);
+    // And the slosh model: one written before issue 23 meant the SP-106 pendulum by its missing
+    // tank.slosh_table.
+    spec.tanker.slosh.table_path.clear();
     const ConfigNode root = ConfigNode::LoadFile(config);
     tasks::ReadDockingTaskSpec(root, &spec, std::filesystem::path(config).parent_path().string());
     root.RequireAllKeysUsed();
@@ -224,6 +227,7 @@ void DockingMethod::SetSloshTable(const std::string& path) {
 }
 
 std::string ResolveSloshTableOption(const std::string& option, const std::string& path) {
+  if (dynamics::SpherePendulumTable::Named(path, option) != nullptr) return path;  // builtin:sp106, builtin:cfd
   // Absolute, so that the resolved configs and the job fingerprint name one file.
   const std::string absolute = std::filesystem::absolute(path).lexically_normal().string();
   try {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "data_paths.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 
 namespace sloshdock::cli {
 
@@ -10,6 +11,8 @@ DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fil
   const ConfigNode root = path.empty() ? ConfigNode::Parse(BuiltInMpcDockingYaml(), kBuiltInMpcDockingName)
                                        : ConfigNode::LoadFile(path);
   DockingSetup setup;
+  // Docking flies the CFD-calibrated pendulum unless the config names another table (issue 23).
+  setup.tanker.slosh.table_path = dynamics::kCfdTableName;
   std::string vehicle = "tanker";
   root.ReadChoice("vehicle", {"tanker"}, &vehicle);
   // A relative tank.slosh_table is taken from the config file's folder.

@@ -6,8 +6,10 @@
 #include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/state_archive.h"
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 #include "sloshdock/dynamics/tanker/tanker_config.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
 
@@ -48,6 +50,9 @@ const char* ToString(TaskMode mode) { return mode == TaskMode::kTrain ? "train" 
 DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
   DockingTaskSpec spec;
   spec.kind = kind;
+  // The slosh model that best matches CFD on replays it was not fitted to
+  // (results/cfd/validation.md, issue 23).
+  spec.tanker.slosh.table_path = dynamics::kCfdTableName;
   if (kind != DockingTaskKind::kResidual) spec.reward.penalty_saturation = 50.0;
   // The residual task flies the MPC-only controller plus a bounded learned correction, so its
   // base controller must reject a constant correction: the quadratic planner's 2 s re-plans do;
@@ -70,7 +75,19 @@ double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
          std::clamp((port_distance - spec.residual_off_distance) / span, 0.0, 1.0);
 }
 
+bool RandomizesSlosh(const DockingTaskSpec& spec) {
+  return spec.mode == TaskMode::kTrain && (spec.slosh_mass_scale != Eigen::Vector2d::Ones() ||
+                                           spec.slosh_length_scale != Eigen::Vector2d::Ones() ||
+                                           spec.slosh_damping_scale != Eigen::Vector2d::Ones());
+}
+
 void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
+  for (const auto& [name, range] : {std::pair<const char*, const Eigen::Vector2d*>{"slosh_mass_scale", &s.slosh_mass_scale},
+                                    {"slosh_length_scale", &s.slosh_length_scale},
+                                    {"slosh_damping_scale", &s.slosh_damping_scale}}) {
+    RequireInRange(std::string("task.") + name + "[0]", (*range)(0), 0.05, 20.0);
+    RequireInRange(std::string("task.") + name + "[1]", (*range)(1), (*range)(0), 20.0);
+  }
   if (s.fill != 0.0) RequireInOpenRange("task.fill", s.fill, 0.0, 1.0);
   RequireInOpenRange("task.fill_min", s.fill_min, 0.0, 1.0);
   RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
@@ -111,6 +128,13 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
     n.Read("residual_fraction", &s->residual_fraction);
     n.Read("residual_taper_distance", &s->residual_taper_distance);
     n.Read("residual_off_distance", &s->residual_off_distance);
+    for (const auto& [name, range] : {std::pair<const char*, Eigen::Vector2d*>{"slosh_mass_scale", &s->slosh_mass_scale},
+                                      {"slosh_length_scale", &s->slosh_length_scale},
+                                      {"slosh_damping_scale", &s->slosh_damping_scale}}) {
+      Eigen::VectorXd value = *range;
+      n.ReadVector(name, 2, &value);
+      *range = value;
+    }
   }
   dynamics::ReadTankerSpec(root, &s->tanker, config_folder);
   dynamics::ReadDockingScenarioSpec(root, &s->scenario);
@@ -135,7 +159,10 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
       << "  observe_pendulum: " << (s.observe_pendulum ? "true" : "false") << "\n"
       << "  residual_fraction: " << s.residual_fraction << "\n"
       << "  residual_taper_distance: " << s.residual_taper_distance << "\n"
-      << "  residual_off_distance: " << s.residual_off_distance << "\n";
+      << "  residual_off_distance: " << s.residual_off_distance << "\n"
+      << "  slosh_mass_scale: [" << s.slosh_mass_scale(0) << ", " << s.slosh_mass_scale(1) << "]\n"
+      << "  slosh_length_scale: [" << s.slosh_length_scale(0) << ", " << s.slosh_length_scale(1) << "]\n"
+      << "  slosh_damping_scale: [" << s.slosh_damping_scale(0) << ", " << s.slosh_damping_scale(1) << "]\n";
   return out.str() + dynamics::TankerSpecToYaml(s.tanker) +
          dynamics::DockingScenarioSpecToYaml(s.scenario) + mpc::MpcSpecToYaml(s.mpc, s.attitude) +
          DockingRewardWeightsToYaml(s.reward);
@@ -168,15 +195,19 @@ DockingTask::DockingTask(const DockingTaskSpec& spec)
   BuildForFill(spec_.fill != 0.0 ? spec_.fill : spec_.fill_min);
 }
 
-void DockingTask::BuildForFill(double fill) {
+void DockingTask::BuildForFill(double fill, const Eigen::Vector3d& slosh_scales) {
   // The same fill (a fixed-fill task): the model stays; the controller starts a fresh plan.
-  if (model_ && fill == fill_) {
+  if (model_ && fill == fill_ && slosh_scales == slosh_scales_) {
     if (controller_) controller_->Reset(state_);
     return;
   }
   dynamics::TankerSpec vehicle = spec_.tanker;
   vehicle.slosh.fill = fill;
+  vehicle.slosh.slosh_mass_scale = slosh_scales(0);
+  vehicle.slosh.length_scale = slosh_scales(1);
+  vehicle.slosh.damping_scale = slosh_scales(2);
   fill_ = fill;
+  slosh_scales_ = slosh_scales;
   controller_.reset();
   model_ = std::make_unique<dynamics::TankerModel>(dynamics::BuildTankerModel(vehicle));
   monitor_ = dynamics::DockingMonitor(scenario_, model_->orbit.mean_motion,
@@ -200,7 +231,15 @@ void DockingTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::Vec
   const dynamics::TankerState start =
       dynamics::SampleDockingInitialState(scenario_, model_->orbit.mean_motion, &rng_);
   const double fill = spec_.fill != 0.0 ? spec_.fill : rng_.Uniform(spec_.fill_min, spec_.fill_max);
-  BuildForFill(fill);
+  // Then the slosh scales, when randomised (log-uniform in each range).
+  Eigen::Vector3d scales = Eigen::Vector3d::Ones();
+  if (RandomizesSlosh(spec_)) {
+    const Eigen::Vector2d* ranges[3] = {&spec_.slosh_mass_scale, &spec_.slosh_length_scale, &spec_.slosh_damping_scale};
+    for (int k = 0; k < 3; ++k) {
+      scales(k) = portable::Exp(rng_.Uniform(portable::Log((*ranges[k])(0)), portable::Log((*ranges[k])(1))));
+    }
+  }
+  BuildForFill(fill, scales);
   state_ = start;
   step_output_ = dynamics::TankerStepOutput();
   previous_action_.setZero();
@@ -402,6 +441,7 @@ std::string DockingTask::SaveState() const {
   StateWriter out(std::string(kStateTagPrefix) + name());
   out.String(rng_.SaveState());
   out.Value(fill_);
+  if (RandomizesSlosh(spec_)) out.Matrix(slosh_scales_);
   out.Value(state_.time);
   out.Matrix(state_.r_rsw);
   out.Matrix(state_.v_rsw);
@@ -436,7 +476,12 @@ void DockingTask::LoadState(const std::string& bytes) {
   }
   const double fill = in.Value<double>("fill");
   if (!(fill > 0.0 && fill < 1.0)) in.Fail("fill out of range");
-  loaded.BuildForFill(fill);
+  Eigen::Vector3d scales = Eigen::Vector3d::Ones();
+  if (RandomizesSlosh(spec_)) {
+    in.Matrix("slosh scales", &scales);
+    if (!(scales.minCoeff() > 0.0 && scales.maxCoeff() < 1e3)) in.Fail("slosh scales out of range");
+  }
+  loaded.BuildForFill(fill, scales);
   loaded.rng_ = rng;
   dynamics::TankerState& s = loaded.state_;
   s.time = in.Value<double>("time");

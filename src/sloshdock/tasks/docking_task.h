@@ -86,7 +86,16 @@ struct DockingTaskSpec {
   double residual_fraction = 0.25;        // docking_residual: correction bound per axis [-]
   double residual_taper_distance = 10.0;  // docking_residual: the bound tapers inside this [m]
   double residual_off_distance = 3.0;     // docking_residual: and is zero inside this [m]
+  // Domain randomisation of the slosh model, train mode only (issue 23): each episode multiplies
+  // the table's m1/mL, L1/R and damping ratio by factors drawn log-uniformly from these ranges
+  // [low, high]; [1, 1] = off (default). Test mode flies the table's values.
+  Eigen::Vector2d slosh_mass_scale = Eigen::Vector2d::Ones();
+  Eigen::Vector2d slosh_length_scale = Eigen::Vector2d::Ones();
+  Eigen::Vector2d slosh_damping_scale = Eigen::Vector2d::Ones();
 };
+
+// True when spec randomises the slosh model in its episodes (train mode and a range not [1, 1]).
+bool RandomizesSlosh(const DockingTaskSpec& spec);
 
 // The residual correction's bound, a share of each axis limit: residual_fraction beyond
 // residual_taper_distance from the port, falling linearly to zero at residual_off_distance and
@@ -155,7 +164,8 @@ class DockingTask : public Task {
  private:
   // (Re)builds the model for `fill` (kept when the fill is the current one) and, for the MPC
   // kinds, starts the controller afresh on it.
-  void BuildForFill(double fill);
+  // The model (and controller) of the episode's fill and slosh scales (1 = the table's values).
+  void BuildForFill(double fill, const Eigen::Vector3d& slosh_scales = Eigen::Vector3d::Ones());
   // MPC kinds: re-plans when due (translation and attitude reference) and caches the MPC-only
   // wrench for the coming step.
   void PrepareReference();
@@ -173,6 +183,7 @@ class DockingTask : public Task {
   // Episode state.
   Rng rng_{0};
   double fill_ = 0.0;
+  Eigen::Vector3d slosh_scales_ = Eigen::Vector3d::Ones();  // m1, L1, zeta multipliers of the episode
   std::unique_ptr<dynamics::TankerModel> model_;  // stable address: the controller refers to it
   std::unique_ptr<mpc::MpcDockingController> controller_;
   mpc::AttitudeReference attitude_reference_;

@@ -124,6 +124,61 @@ TEST(DockingTask, FillIsDrawnPerEpisodeInItsRange) {
   EXPECT_GT(high, 0.7);
 }
 
+// Issue 23: the slosh model's domain randomisation. In train mode each episode's m1/mL, L1/R and
+// damping ratio are the table's times factors from their ranges, and they vary between
+// episodes; test mode flies the table's values; a saved mid-episode state keeps its factors.
+TEST(DockingTask, SloshParametersAreRandomisedPerTrainingEpisodeInTheirRanges) {
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kMpcGuided);
+  spec.fill = 0.5;
+  spec.slosh_mass_scale = Eigen::Vector2d(0.8, 1.25);
+  spec.slosh_length_scale = Eigen::Vector2d(0.9, 1.1);
+  spec.slosh_damping_scale = Eigen::Vector2d(0.5, 2.0);
+  DockingTaskSpec fixed = spec;
+  fixed.slosh_mass_scale = fixed.slosh_length_scale = fixed.slosh_damping_scale = Eigen::Vector2d::Ones();
+  DockingTask reference(fixed);
+  Eigen::VectorXd obs(reference.observation_space().dim());
+  reference.Reset(1, obs);
+  const dynamics::SloshParams table = reference.model().slosh;
+  DockingTask task(spec);
+  double low[3] = {10, 10, 10}, high[3] = {0, 0, 0};
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    task.Reset(seed, obs);
+    const dynamics::SloshParams& s = task.model().slosh;
+    const double ratios[3] = {s.slosh_mass / table.slosh_mass, s.pendulum_length / table.pendulum_length,
+                              s.damping_ratio / table.damping_ratio};
+    for (int k = 0; k < 3; ++k) {
+      low[k] = std::min(low[k], ratios[k]);
+      high[k] = std::max(high[k], ratios[k]);
+    }
+  }
+  const Eigen::Vector2d* ranges[3] = {&spec.slosh_mass_scale, &spec.slosh_length_scale, &spec.slosh_damping_scale};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GE(low[k], (*ranges[k])(0) - 1e-12) << k;
+    EXPECT_LE(high[k], (*ranges[k])(1) + 1e-12) << k;
+    // Spread over most of the (log) range in 40 episodes.
+    EXPECT_LT(std::log(low[k] / (*ranges[k])(0)), 0.2 * std::log((*ranges[k])(1) / (*ranges[k])(0))) << k;
+    EXPECT_GT(std::log(high[k] / (*ranges[k])(0)), 0.8 * std::log((*ranges[k])(1) / (*ranges[k])(0))) << k;
+  }
+  // Mid-episode save and load: the same factors, and the same continuation.
+  RunSteps(&task, 10, 7);
+  const std::string saved = task.SaveState();
+  DockingTask loaded(spec);
+  loaded.LoadState(saved);
+  EXPECT_EQ(loaded.model().slosh.slosh_mass, task.model().slosh.slosh_mass);
+  EXPECT_EQ(loaded.model().slosh.hinge_damping, task.model().slosh.hinge_damping);
+  ExpectIdentical(RunSteps(&task, 10, std::nullopt, false), RunSteps(&loaded, 10, std::nullopt, false));
+  // Test mode: the table's values.
+  spec.mode = TaskMode::kTest;
+  DockingTask test(spec);
+  test.Reset(3, obs);
+  EXPECT_EQ(test.model().slosh.slosh_mass, table.slosh_mass);
+  EXPECT_EQ(test.model().slosh.damping_ratio, table.damping_ratio);
+  // A range that is not one names the field.
+  const ConfigNode bad = ConfigNode::Parse("task:\n  slosh_damping_scale: [2, 1]\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking", &bad); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.slosh_damping_scale[1]")));
+}
+
 TEST(DockingTask, SaveAndLoadMidEpisodeContinueBitIdentically) {
   for (DockingTaskKind kind : kKinds) {
     DockingTask a(SpecOf(kind));

@@ -1,5 +1,6 @@
 #include "sloshdock/dynamics/slosh/slosh_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -17,6 +18,9 @@ namespace {
 // process (thousands of episodes build models, from several threads).
 const SpherePendulumTable& PendulumTableOf(const SloshSpec& spec, const std::string& prefix) {
   if (spec.table_path.empty()) return SpherePendulumTable::BuiltIn();
+  if (const SpherePendulumTable* named = SpherePendulumTable::Named(spec.table_path, prefix + ".slosh_table")) {
+    return *named;
+  }
   static std::mutex mutex;
   static std::map<std::string, std::unique_ptr<const SpherePendulumTable>> tables;
   std::lock_guard<std::mutex> lock(mutex);
@@ -73,6 +77,9 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
                     spec.damping_reference_acceleration);
   }
 
+  RequireInRange(prefix + " slosh mass scale", spec.slosh_mass_scale, 1e-3, 1e3);
+  RequireInRange(prefix + " pendulum length scale", spec.length_scale, 1e-3, 1e3);
+  RequireInRange(prefix + " damping ratio scale", spec.damping_scale, 1e-3, 1e3);
   for (int i = 0; i < 3; ++i) {
     RequireFinite(prefix + ".frozen_direction[" + std::to_string(i) + "]", spec.frozen_direction(i));
   }
@@ -91,10 +98,10 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
   // slosh mass.
   const SpherePendulumTable& table = PendulumTableOf(spec, prefix);
   const double mass_fraction =
-      spec.model == SloshModelKind::kRigid ? 0.0 : table.SloshMassFraction(spec.fill);
+      spec.model == SloshModelKind::kRigid ? 0.0 : std::min(1.0, spec.slosh_mass_scale * table.SloshMassFraction(spec.fill));
   params.slosh_mass = mass_fraction * params.liquid_mass;
   params.fixed_mass = params.liquid_mass - params.slosh_mass;
-  params.pendulum_length = table.LengthOverRadius(spec.fill) * spec.radius;
+  params.pendulum_length = std::min(1.0, spec.length_scale * table.LengthOverRadius(spec.fill)) * spec.radius;
 
   // Damping: the override, else the table's damping_ratio column, else SP-106 at a_ref; turned
   // into a constant hinge coefficient.
@@ -113,6 +120,7 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
         SphereSloshDampingRatio(spec.radius, kinematic_viscosity, params.fill_height,
                                 params.reference_acceleration);
   }
+  params.damping_ratio = std::min(1.0, spec.damping_scale * params.damping_ratio);
   params.damping_exponent = spec.damping_exponent >= 0.0 ? spec.damping_exponent : table.DampingExponent(spec.fill);
   const double omega_fixed_tank = std::sqrt(params.reference_acceleration / params.pendulum_length);
   params.hinge_damping = 2.0 * params.damping_ratio * params.slosh_mass * params.pendulum_length *

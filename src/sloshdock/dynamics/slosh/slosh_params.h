@@ -23,7 +23,9 @@ struct SloshSpec {
   double surface_tension = 0.03;     // [N/m]; used for the Bond number in summaries
   SloshModelKind model = SloshModelKind::kCoupled;
   // Equivalent-pendulum table (CSV, see SpherePendulumTable::Parse) giving m1/mL, L1/R and
-  // optionally the damping ratio by fill. Empty = the built-in table (default).
+  // optionally the damping ratio by fill: a file, or a compiled-in table by keyword
+  // (builtin:sp106, builtin:cfd; sphere_pendulum_table.h). Empty = builtin:sp106 (default of the
+  // tanker; the docking tasks and commands default to builtin:cfd).
   std::string table_path;
   // Damping ratio of the fixed-tank pendulum at the reference acceleration. Negative = from the
   // table's damping_ratio column when it has one, else the SP-106 correlation (default).
@@ -34,6 +36,12 @@ struct SloshSpec {
   // Exponent of the damping law c(a) = c_ref (max(a, 1e-3 m/s^2) / a_ref)^exponent (slosh_damping.h),
   // in [0, 1]. Negative = the table's damping_exponent column, else 0 (a constant coefficient).
   double damping_exponent = -1.0;
+  // Multipliers of the table's slosh mass fraction, pendulum length and damping ratio (the
+  // docking tasks' per-episode domain randomisation, task.slosh_*_scale; not config keys of the
+  // tank). 1 = the table's values; the products are clamped to m1 <= m_L, L1 <= R, zeta <= 1.
+  double slosh_mass_scale = 1.0;
+  double length_scale = 1.0;
+  double damping_scale = 1.0;
   // kFrozen only: body-frame direction from the tank centre to the locked slosh mass [-].
   Eigen::Vector3d frozen_direction = Eigen::Vector3d(-1.0, 0.0, 0.0);
 };

@@ -10,6 +10,7 @@
 
 namespace sloshdock::embedded {
 extern const char* const kSpherePendulumFirstModeCsv;
+extern const char* const kCfdCalibratedSloshCsv;
 }
 
 namespace sloshdock::dynamics {
@@ -18,6 +19,20 @@ const SpherePendulumTable& SpherePendulumTable::BuiltIn() {
   static const SpherePendulumTable table =
       Parse(embedded::kSpherePendulumFirstModeCsv, "built-in sphere_pendulum_first_mode.csv");
   return table;
+}
+
+const SpherePendulumTable& SpherePendulumTable::CfdCalibrated() {
+  static const SpherePendulumTable table =
+      Parse(embedded::kCfdCalibratedSloshCsv, "built-in cfd_calibrated_slosh_table.csv");
+  return table;
+}
+
+const SpherePendulumTable* SpherePendulumTable::Named(const std::string& name, const std::string& field) {
+  if (name.rfind("builtin:", 0) != 0) return nullptr;
+  if (name == kSp106TableName) return &BuiltIn();
+  if (name == kCfdTableName) return &CfdCalibrated();
+  throw InputError("field '" + field + "' = '" + name + "' is not allowed: allowed " + kSp106TableName + ", " +
+                   kCfdTableName + " or a table file");
 }
 
 namespace {

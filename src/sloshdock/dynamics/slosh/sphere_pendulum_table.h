@@ -10,6 +10,10 @@
 
 namespace sloshdock::dynamics {
 
+// tank.slosh_table keywords for the compiled-in tables ("" is the SP-106 one as well).
+inline constexpr const char* kSp106TableName = "builtin:sp106";
+inline constexpr const char* kCfdTableName = "builtin:cfd";
+
 struct SpherePendulumRow {
   double fill_height_over_diameter = 0.0;  // h / (2R) [-]
   double volume_fraction = 0.0;            // V / V_tank [-]
@@ -22,8 +26,16 @@ struct SpherePendulumRow {
 
 class SpherePendulumTable {
  public:
-  // The table compiled into the library.
+  // The table compiled into the library: the SP-106 first-mode pendulum.
   static const SpherePendulumTable& BuiltIn();
+  // The CFD-calibrated table compiled into the library
+  // (configs/reference/cfd_calibrated_slosh_table.csv; provenance in its comment lines).
+  static const SpherePendulumTable& CfdCalibrated();
+  // The compiled-in table a tank.slosh_table keyword names (kSp106TableName, kCfdTableName), or
+  // null when `name` is not a keyword (a file path). Throws InputError naming `field` for an
+  // unknown "builtin:" name.
+  static const SpherePendulumTable* Named(const std::string& name, const std::string& field);
+
   // Parses CSV text: comment lines start with '#', then one header line that must read
   // fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R with an
   // optional sixth column damping_ratio and, after it, an optional seventh damping_exponent,

@@ -87,7 +87,8 @@ void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string&
     if (tank.Has("slosh_table")) {
       std::string table;
       tank.Read("slosh_table", &table);
-      spec->slosh.table_path = table.empty() ? std::string() : ResolvePath(config_folder, table);
+      // A keyword (builtin:...) names a compiled-in table; anything else is a file.
+      spec->slosh.table_path = table.empty() || table.rfind("builtin:", 0) == 0 ? table : ResolvePath(config_folder, table);
     }
     ReadNumberOrAuto(tank, "damping_ratio", -1.0, &spec->slosh.damping_ratio);
     ReadNumberOrAuto(tank, "damping_reference_acceleration", -1.0,
