@@ -1,7 +1,7 @@
 // Speed of the coupled tanker dynamics (issue 2 acceptance 7): one control step of the
-// coupled model (1 s, 10 RK4 substeps, PWM thrusters), the same with the CFD-calibrated damping
-// law (issue 23: c ~ a^p, evaluated once per step), one bare RK4 substep, and the rigid-liquid
-// step as the in-process baseline.
+// coupled model (1 s, 10 RK4 substeps, PWM thrusters), the same with the damping terms of issue 23
+// (c ~ a^p, evaluated once per step; the quadratic hinge damping, once per derivative), one bare
+// RK4 substep, and the rigid-liquid step as the in-process baseline.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -40,10 +40,12 @@ TankerWrench BenchCommand() {
   return command;
 }
 
-void StepBenchmark(benchmark::State& bench, SloshModelKind slosh_model, double damping_exponent = -1.0) {
+void StepBenchmark(benchmark::State& bench, SloshModelKind slosh_model, double damping_exponent = -1.0,
+                   double quadratic_damping = -1.0) {
   TankerSpec spec;
   spec.slosh.model = slosh_model;
   spec.slosh.damping_exponent = damping_exponent;
+  spec.slosh.quadratic_damping = quadratic_damping;
   const TankerModel model = BuildTankerModel(spec);
   TankerState state = BenchState();
   const TankerState start = state;
@@ -73,6 +75,12 @@ void BM_CoupledTankerControlStepDampingLaw(benchmark::State& bench) {
   StepBenchmark(bench, SloshModelKind::kCoupled, 0.5);
 }
 BENCHMARK(BM_CoupledTankerControlStepDampingLaw);
+
+// The CFD-calibrated model's linear + quadratic hinge damping (a norm per derivative).
+void BM_CoupledTankerControlStepQuadraticDamping(benchmark::State& bench) {
+  StepBenchmark(bench, SloshModelKind::kCoupled, -1.0, 0.7);
+}
+BENCHMARK(BM_CoupledTankerControlStepQuadraticDamping);
 
 void BM_RigidLiquidTankerControlStep(benchmark::State& bench) {
   StepBenchmark(bench, SloshModelKind::kRigid);

@@ -122,7 +122,7 @@ def main():
     p = lines.append
     p("# Slosh models against interFoam on held-out docking episodes")
     p("")
-    p(f"Made by `tools/make_cfd_validation` at revision `{revision}` (resumable; about 40 min on 2 cores). "
+    p(f"Made by `tools/make_cfd_validation` at revision `{revision}` (resumable; about 80 min on 2 cores). "
       "The episodes are seed 5000 (`sloshdock dock --method METHOD --fill FILL --seed 5000`, flown on the SP-106 "
       "pendulum), listed in [validation_set.txt](validation_set.txt); no calibration used them. Each is replayed "
       "through interFoam (`sloshdock cfd replay`), and every slosh model below is driven by the same tank motion "
@@ -216,13 +216,73 @@ def main():
 
     p("## Summary")
     p("")
-    p("| model | replays meeting the target | windows meeting the target | worst window (error, corr, replay, start) |")
-    p("|---|---|---|---|")
+    p("| model | mean force error over the replays | best on replays | replays meeting the target | windows meeting the "
+      "target | worst window (error, corr, replay, start) |")
+    p("|---|---|---|---|---|---|")
+    relative = {name: [] for name, _, _ in models}
+    for c, summary, history, comps in per_case:
+        for name, lab, prefix in models:
+            relative[name].append(metrics(comps[lab], prefix)["relative"])
+    best_count = {name: 0 for name, _, _ in models}
+    for k in range(len(per_case)):
+        best_count[min(relative, key=lambda n: relative[n][k])] += 1
     for name, _, _ in models:
         wst = worst[name]
         wtext = f"{fmt_pct(wst[0])}, {wst[1]:.3f}, {wst[2]}, {wst[3]:.0f} s" if wst else "-"
-        p(f"| {name} | {totals[name][1]} of {totals[name][0]} | {wtotals[name][1]} of {wtotals[name][0]} | {wtext} |")
+        p(f"| {name} | {fmt_pct(sum(relative[name]) / len(relative[name]))} | {best_count[name]} of {len(per_case)} | "
+          f"{totals[name][1]} of {totals[name][0]} | {wtotals[name][1]} of {wtotals[name][0]} | {wtext} |")
     p("")
+    best = min(relative, key=lambda n: sum(relative[n]))
+    p(f"The smallest mean force error is **{best}**'s. The docking default `tank.slosh_table: builtin:cfd` "
+      "(configs/reference/cfd_calibrated_slosh_table.csv) is a copy of the quadratic fit's table; the target above "
+      "is missed by every model at every fill, so training randomises the default over the spread below (README, "
+      "\"The slosh model of the docking tasks\").")
+    p("")
+
+    # The spread of the best fits (step 3 of the tool).
+    cal = os.path.join(out_dir, "calibrate_docking_quadratic", "calibration.json")
+    spreads = [("calibration (seed 1, MPC-only)", cal)] + [
+        (f"validation, {METHOD_NAMES[m]}", os.path.join(out_dir, f"spread_{m}", "calibration.json"))
+        for m in ("mpc", "residual_sac_mpc")]
+    if all(os.path.exists(path) for _, path in spreads):
+        fits = [(name, {r["fill"]: r["calibrated"] for r in json.load(open(path))["rows"]}) for name, path in spreads]
+        base = fits[0][1]
+        p("## Spread of the best fits (the domain randomisation's range)")
+        p("")
+        p("The quadratic-damping fit of the calibration, and the same fit on each validation replay of MPC-only and of "
+          "residual SAC-MPC by itself (`sloshdock cfd calibrate --excitation docking --damping-law quadratic` on "
+          "those replays; never used for the default). Each cell: m1/mL, L1/R, zeta, q, and the RMS force error of "
+          "that fit on its own replay; in brackets the ratio to the calibration's value.")
+        p("")
+        p("| fill | " + " | ".join(name for name, _ in fits) + " |")
+        p("|---|" + "---|" * len(fits))
+        ratios = {"m": [], "L": [], "d": []}
+        for fill in sorted(base):
+            row = f"| {100 * fill:.0f} % |"
+            b0 = base[fill]
+            for k, (name, f) in enumerate(fits):
+                r = f[fill]
+                if k == 0:
+                    row += (f" {r['slosh_mass_fraction']:.3f}, {r['length_over_radius']:.3f}, {r['damping_ratio']:.4f}, "
+                            f"{r['quadratic_damping']:.3f}; {r['force_rms_error']:.3f} N |")
+                    continue
+                rm = r["slosh_mass_fraction"] / b0["slosh_mass_fraction"]
+                rl = r["length_over_radius"] / b0["length_over_radius"]
+                rz = r["damping_ratio"] / b0["damping_ratio"]
+                rq = r["quadratic_damping"] / b0["quadratic_damping"] if b0["quadratic_damping"] > 0 else float("nan")
+                ratios["m"].append(rm)
+                ratios["L"].append(rl)
+                ratios["d"] += [rz, rq]
+                row += (f" {r['slosh_mass_fraction']:.3f} ({rm:.2f}), {r['length_over_radius']:.3f} ({rl:.2f}), "
+                        f"{r['damping_ratio']:.4f} ({rz:.2f}), {r['quadratic_damping']:.3f} ({rq:.2f}); "
+                        f"{r['force_rms_error']:.3f} N |")
+            p(row)
+        p("")
+        finite = lambda v: [x for x in v if x == x]
+        p(f"Ratios to the calibration over every fill and replay: m1/mL {min(ratios['m']):.2f}-{max(ratios['m']):.2f}, "
+          f"L1/R {min(ratios['L']):.2f}-{max(ratios['L']):.2f}, damping (zeta and q) "
+          f"{min(finite(ratios['d'])):.2f}-{max(finite(ratios['d'])):.2f}.")
+        p("")
     print("\n".join(lines))
 
 

@@ -83,7 +83,8 @@ def main():
               "QP iterations per solve | failures |\n" + "|---" * 14 + "|")
     lines = ["# MPC-only: quadratic input cost against the fuel-optimal guidance (l1)", "",
              "Made by `tools/make_mpc_fuel` (about 2 minutes on 2 cores): `sloshdock dock` on "
-             "configs/mpc_docking.yaml, 100 episodes per fill, seeds 5000-5099 at every fill, the "
+             "configs/mpc_docking.yaml (its slosh model: the CFD-calibrated pendulum, `builtin:cfd`, "
+             "since issue 23), 100 episodes per fill, seeds 5000-5099 at every fill, the "
              "same start states for every planner. quadratic = `mpc.input_cost: quadratic` (the "
              "paper's eq. 5 planner, the default before issue 19); l1 = the default, a 1-norm "
              "transfer to the approach gate and the quadratic final approach (README, \"MPC\"); "

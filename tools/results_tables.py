@@ -132,7 +132,10 @@ def docking(work, command):
           "start states; success = contact inside the capture envelope (the IDSS initial-contact "
           "bounds) with no constraint violated, docked precisely = inside the precision envelope "
           "as well (PHYSICS.md 5); effort / floor = control effort over the episode's fuel floor "
-          "(PHYSICS.md 5a). Means +- sample std over the successful episodes. Made by:\n")
+          "(PHYSICS.md 5a). Means +- sample std over the successful episodes. MPC-only flies the docking "
+          "default slosh model, the CFD-calibrated pendulum (`tank.slosh_table: builtin:cfd`, results/cfd/"
+          "validation.md); a shipped policy flies the SP-106 pendulum it was trained on (its task_config.yaml "
+          "names no table). Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
 
     print("## All fills pooled, beside the paper\n")

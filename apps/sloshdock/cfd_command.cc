@@ -110,10 +110,16 @@ void RunCalibrate(const CalibrateOptions& o) {
   if (o.duration >= 0.0 || !std::isfinite(o.duration)) RequireInRange("option '--duration'", o.duration, 10.0, 3600.0);
   RequireInRange("option '--jobs'", o.jobs, 1, 64);
   const Excitation excitation = ParseExcitation(o.excitation);
-  if (o.damping_law != "viscous" && o.damping_law != "power") {
-    throw InputError("option '--damping-law' = '" + o.damping_law + "' is not allowed: allowed viscous, power");
+  if (o.damping_law != "viscous" && o.damping_law != "power" && o.damping_law != "quadratic" &&
+      o.damping_law != "power-quadratic") {
+    throw InputError("option '--damping-law' = '" + o.damping_law +
+                     "' is not allowed: allowed viscous, power, quadratic, power-quadratic");
   }
-  const bool fit_exponent = o.damping_law == "power";
+  const cfd::PendulumFitForm form{o.damping_law == "power" || o.damping_law == "power-quadratic",
+                                  o.damping_law == "quadratic" || o.damping_law == "power-quadratic"};
+  const std::string extra_columns = form.quadratic_damping ? ",damping_exponent,quadratic_damping"
+                                    : form.damping_exponent ? ",damping_exponent"
+                                                            : "";
   const double thrust_duration = o.duration > 0.0 ? o.duration : 120.0;
   const cfd::CfdMesh mesh = cfd::ParseCfdMesh("--mesh", o.mesh);
   cfd::RequireOpenFoam();
@@ -198,18 +204,18 @@ void RunCalibrate(const CalibrateOptions& o) {
   // The fit per fill, from the built-in table's values.
   const dynamics::SpherePendulumTable& builtin = dynamics::SpherePendulumTable::BuiltIn();
   std::string table = fmt::format(
-      "# Calibrated first-mode pendulum of the spherical tank: m1/mL, L1/R and the damping ratio fitted by least\n"
+      "# Calibrated first-mode pendulum of the spherical tank: m1/mL, L1/R and the damping ({} law) fitted by least\n"
       "# squares to OpenFOAM interFoam force histories ({} mesh, {} {} excitation replays per fill{}).\n"
       "# Made by: {}\n"
       "# Load it with tank.slosh_table: FILE (freq_param = R / L1, the fixed-tank pendulum's).\n"
       "fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R,damping_ratio{}\n",
-      o.mesh, o.replays, o.excitation,
+      o.damping_law, o.mesh, o.replays, o.excitation,
       excitation == Excitation::kThrust ? fmt::format(" of {:g} s", thrust_duration)
       : o.duration > 0.0                ? fmt::format(", the first {:g} s of MPC-only docking episodes of seeds {}-{}",
                                                       o.duration, o.seed, o.seed + o.replays - 1)
                                         : fmt::format(", MPC-only docking episodes of seeds {}-{}", o.seed,
                                                       o.seed + o.replays - 1),
-      command_line, fit_exponent ? ",damping_exponent" : "");
+      command_line, extra_columns);
   nlohmann::json rows = nlohmann::json::array();
   for (double fill : fills) {
     std::vector<cfd::CalibrationReplay> replays;
@@ -232,12 +238,13 @@ void RunCalibrate(const CalibrateOptions& o) {
     start.length_over_radius = builtin.LengthOverRadius(fill);
     start.damping_ratio = model.slosh.damping_ratio;
     start.force_rms_error = cfd::PendulumForceRmsError(replays, tank, start);
-    const cfd::PendulumFit fit = cfd::FitPendulum(replays, tank, start, fit_exponent);
+    const cfd::PendulumFit fit = cfd::FitPendulum(replays, tank, start, form);
     auto params = [](const cfd::PendulumFit& p) {
       return nlohmann::json{{"slosh_mass_fraction", p.slosh_mass_fraction},
                             {"length_over_radius", p.length_over_radius},
                             {"damping_ratio", p.damping_ratio},
                             {"damping_exponent", p.damping_exponent},
+                            {"quadratic_damping", p.quadratic_damping},
                             {"force_rms_error", p.force_rms_error}};
     };
     rows.push_back({{"fill", fill}, {"default", params(start)}, {"calibrated", params(fit)},
@@ -246,13 +253,15 @@ void RunCalibrate(const CalibrateOptions& o) {
     table += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}{}\n",
                          dynamics::SphereFillHeight(1.0, fill) / 2.0, fill, 1.0 / fit.length_over_radius,
                          fit.slosh_mass_fraction, fit.length_over_radius, fit.damping_ratio,
-                         fit_exponent ? fmt::format(",{:.6g}", fit.damping_exponent) : "");
+                         form.quadratic_damping ? fmt::format(",{:.6g},{:.6g}", fit.damping_exponent, fit.quadratic_damping)
+                         : form.damping_exponent ? fmt::format(",{:.6g}", fit.damping_exponent)
+                                                 : "");
     if (!o.quiet) {
-      std::printf("fill %3.0f %%: m1/mL %.3f -> %.3f, L1/R %.3f -> %.3f, zeta %.4f -> %.4f, damping exponent %.3f, RMS "
-                  "force error %.4g -> %.4g N\n",
+      std::printf("fill %3.0f %%: m1/mL %.3f -> %.3f, L1/R %.3f -> %.3f, zeta %.4f -> %.4f, damping exponent %.3f, "
+                  "quadratic damping %.3f, RMS force error %.4g -> %.4g N\n",
                   100.0 * fill, start.slosh_mass_fraction, fit.slosh_mass_fraction, start.length_over_radius,
                   fit.length_over_radius, start.damping_ratio, fit.damping_ratio, fit.damping_exponent,
-                  start.force_rms_error, fit.force_rms_error);
+                  fit.quadratic_damping, start.force_rms_error, fit.force_rms_error);
     }
   }
   const nlohmann::json summary = {
@@ -322,8 +331,9 @@ void RegisterCfdCommand(CLI::App* app) {
                 "thrust (open-loop forward-thrust sequences, issue 11; default) or docking (MPC-only docking episodes of "
                 "seeds --seed, --seed + 1, ...: burns on every axis, braking, slews and coasts)");
   c->add_option("--damping-law", calibrate->damping_law,
-                "viscous (a constant hinge coefficient, default) or power (c proportional to a^p with the exponent p "
-                "fitted per fill as well: tank.damping_exponent)");
+                "viscous (a constant hinge coefficient, default), power (c proportional to a^p, the exponent p "
+                "fitted per fill as well), quadratic (plus a hinge torque q m1 L1^2 |w| w, q fitted) or "
+                "power-quadratic (both)");
   c->add_option("--duration", calibrate->duration,
                 "seconds per excitation run (default: 120 for thrust, the whole episode for docking)");
   c->add_option("--mesh", calibrate->mesh, "coarse or fine (default coarse)");

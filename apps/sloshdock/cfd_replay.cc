@@ -255,7 +255,8 @@ CfdReplayResult RunCfdReplay(const CfdReplayOptions& o) {
     calibrated = cfd::PendulumWindowMeans(
         motion,
         cfd::ToPendulumParameters(pendulum_tank, table.SloshMassFraction(tank.fill), table.LengthOverRadius(tank.fill),
-                                  table.DampingRatio(tank.fill), table.DampingExponent(tank.fill)),
+                                  table.DampingRatio(tank.fill), table.DampingExponent(tank.fill),
+                                  table.QuadraticDamping(tank.fill)),
         result.initial_direction, Eigen::Vector3d::Zero(), result.times, result.sample_step);
     result.calibrated = cfd::CompareLoads(result.cfd_loads, calibrated);
     result.has_calibrated = true;

@@ -33,6 +33,7 @@
 #include "sloshdock/common/content_hash.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 
 namespace sloshdock::cli {
 
@@ -232,7 +233,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
     const std::string table = flown[m].slosh_table();
     if (table.empty()) continue;
     episodes += fmt::format(" | {} slosh_table {} {}", methods[m]->name, table,
-                            ContentHash(ReadTextFile(table, "slosh table")));
+                            ContentHash(dynamics::SpherePendulumTable::SourceText(table)));
   }
 
   // Work items in table order (method-major, then fill, then seed); results by index, so the

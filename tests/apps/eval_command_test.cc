@@ -260,10 +260,10 @@ TEST_F(EvalCommand, SloshTableReplacesTheVehiclesPendulumAndNamesItself) {
   const std::string with_table = ReadFile(dir_ / "table" / "episodes.csv");
   ASSERT_EQ(Rows(with_table).size(), 6u);
   EXPECT_NE(with_table, built_in);
-  // Only the run with the table names one.
+  // Each run names its table: the given file, or the docking default (issue 23).
   EXPECT_THAT(ReadFile(dir_ / "table" / "summary.json"),
               HasSubstr("\"slosh_table\": \"" + table.string() + "\""));
-  EXPECT_THAT(ReadFile(dir_ / "built_in" / "summary.json"), ::testing::Not(HasSubstr("slosh_table")));
+  EXPECT_THAT(ReadFile(dir_ / "built_in" / "summary.json"), HasSubstr("\"slosh_table\": \"builtin:cfd\""));
   // A resumed run cannot mix the two models.
   EXPECT_EQ(Run(job + " --slosh-table " + table.string() + " --out " + (dir_ / "built_in").string() +
                 " --resume"), 2);

@@ -21,7 +21,8 @@ void RodAcceleration(const PendulumParameters& p, const RodState& x, const TankK
   const Eigen::Vector3d relative = x.omega - k.w_body;
   const double c = dynamics::HingeDampingAtAcceleration(p.hinge_damping, p.damping_exponent, p.reference_acceleration,
                                                         p.damping_floor_acceleration, k.accel_body.norm());
-  *damping_torque = -c * (relative - x.u * x.u.dot(relative));
+  const Eigen::Vector3d swing = relative - x.u * x.u.dot(relative);
+  *damping_torque = -(c + p.quadratic_damping * swing.norm()) * swing;
   *beta = *damping_torque / (p.slosh_mass * p.length * p.length) - x.u.cross(k.accel_body) / p.length;
 }
 
@@ -71,6 +72,7 @@ PendulumParameters PendulumParametersOf(const dynamics::TankerModel& model) {
   p.damping_exponent = model.slosh.damping_exponent;
   p.reference_acceleration = model.slosh.reference_acceleration;
   p.damping_floor_acceleration = model.slosh.damping_floor_acceleration;
+  p.quadratic_damping = model.slosh.quadratic_damping;
   p.tank_offset = model.tank_offset;
   return p;
 }

@@ -25,6 +25,8 @@ struct PendulumParameters {
   double damping_exponent = 0.0;
   double reference_acceleration = 1.0;        // a_ref [m/s^2]
   double damping_floor_acceleration = 1e-3;   // [m/s^2]
+  // Quadratic hinge damping: the torque adds -c2 |w_rel| w_rel [N m s^2/rad^2] (0 = linear only).
+  double quadratic_damping = 0.0;
   Eigen::Vector3d tank_offset = Eigen::Vector3d::Zero();  // b, tank centre from the dry CoM [m, body]
 };
 

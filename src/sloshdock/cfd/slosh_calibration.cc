@@ -15,38 +15,45 @@ constexpr double kMinFraction = 0.01, kMaxFraction = 1.0;
 constexpr double kMinLength = 0.05, kMaxLength = 1.0;
 constexpr double kMinZeta = 1e-4, kMaxZeta = 0.5;
 constexpr double kMinExponent = 0.0, kMaxExponent = 1.0;
+constexpr double kMinQuadratic = 0.0, kMaxQuadratic = 20.0;
 
-// Fit variables: m1/m_L, L1/R, log(zeta) and, when fitted, the damping exponent; clamped to the
-// bounds. A fixed exponent rides along in `fixed_exponent`.
-struct Variables {
-  Eigen::VectorXd x;
-  double fixed_exponent = 0.0;
+// Fit variables: m1/m_L, L1/R, log(zeta), then the damping exponent and the quadratic damping
+// when they are fitted (the others ride along at their start values); clamped to the bounds.
+struct Layout {
+  bool exponent = false, quadratic = false;
+  int size() const { return 3 + (exponent ? 1 : 0) + (quadratic ? 1 : 0); }
+  int exponent_index() const { return 3; }
+  int quadratic_index() const { return exponent ? 4 : 3; }
 };
 
-Eigen::VectorXd Lower(int n) {
-  Eigen::VectorXd v(n);
-  v.head<3>() << kMinFraction, kMinLength, std::log(kMinZeta);
-  if (n == 4) v(3) = kMinExponent;
+Eigen::VectorXd Bound(const Layout& layout, bool upper) {
+  Eigen::VectorXd v(layout.size());
+  v.head<3>() << (upper ? kMaxFraction : kMinFraction), (upper ? kMaxLength : kMinLength),
+      std::log(upper ? kMaxZeta : kMinZeta);
+  if (layout.exponent) v(layout.exponent_index()) = upper ? kMaxExponent : kMinExponent;
+  if (layout.quadratic) v(layout.quadratic_index()) = upper ? kMaxQuadratic : kMinQuadratic;
   return v;
 }
 
-Eigen::VectorXd Upper(int n) {
-  Eigen::VectorXd v(n);
-  v.head<3>() << kMaxFraction, kMaxLength, std::log(kMaxZeta);
-  if (n == 4) v(3) = kMaxExponent;
-  return v;
+Eigen::VectorXd Clamp(const Layout& layout, const Eigen::VectorXd& x) {
+  return x.cwiseMax(Bound(layout, false)).cwiseMin(Bound(layout, true));
 }
 
-Eigen::VectorXd Clamp(const Eigen::VectorXd& x) {
-  return x.cwiseMax(Lower(static_cast<int>(x.size()))).cwiseMin(Upper(static_cast<int>(x.size())));
+Eigen::VectorXd ToVariables(const Layout& layout, const PendulumFit& p) {
+  Eigen::VectorXd x(layout.size());
+  x.head<3>() << p.slosh_mass_fraction, p.length_over_radius, std::log(std::max(p.damping_ratio, kMinZeta));
+  if (layout.exponent) x(layout.exponent_index()) = p.damping_exponent;
+  if (layout.quadratic) x(layout.quadratic_index()) = p.quadratic_damping;
+  return Clamp(layout, x);
 }
 
-PendulumFit FromVariables(const Eigen::VectorXd& x, double fixed_exponent) {
+PendulumFit FromVariables(const Layout& layout, const Eigen::VectorXd& x, const PendulumFit& fixed) {
   PendulumFit fit;
   fit.slosh_mass_fraction = x(0);
   fit.length_over_radius = x(1);
   fit.damping_ratio = std::exp(x(2));
-  fit.damping_exponent = x.size() == 4 ? x(3) : fixed_exponent;
+  fit.damping_exponent = layout.exponent ? x(layout.exponent_index()) : fixed.damping_exponent;
+  fit.quadratic_damping = layout.quadratic ? x(layout.quadratic_index()) : fixed.quadratic_damping;
   return fit;
 }
 
@@ -57,7 +64,8 @@ Eigen::VectorXd Residuals(const std::vector<CalibrationReplay>& replays, const P
   Eigen::VectorXd out(size);
   std::size_t i = 0;
   const PendulumParameters params =
-      ToPendulumParameters(tank, p.slosh_mass_fraction, p.length_over_radius, p.damping_ratio, p.damping_exponent);
+      ToPendulumParameters(tank, p.slosh_mass_fraction, p.length_over_radius, p.damping_ratio, p.damping_exponent,
+                           p.quadratic_damping);
   for (const CalibrationReplay& r : replays) {
     const std::vector<LiquidLoads> model =
         PendulumWindowMeans(*r.motion, params, r.initial_direction, Eigen::Vector3d::Zero(), r.times, r.step);
@@ -69,13 +77,15 @@ Eigen::VectorXd Residuals(const std::vector<CalibrationReplay>& replays, const P
 }  // namespace
 
 PendulumParameters ToPendulumParameters(const PendulumTank& tank, double slosh_mass_fraction,
-                                        double length_over_radius, double damping_ratio, double damping_exponent) {
+                                        double length_over_radius, double damping_ratio, double damping_exponent,
+                                        double quadratic_damping) {
   PendulumParameters p;
   p.liquid_mass = tank.liquid_mass;
   p.slosh_mass = slosh_mass_fraction * tank.liquid_mass;
   p.length = length_over_radius * tank.radius;
   p.hinge_damping = HingeDampingFromRatio(damping_ratio, p.slosh_mass, p.length, tank.reference_acceleration);
   p.damping_exponent = damping_exponent;
+  p.quadratic_damping = quadratic_damping * p.slosh_mass * p.length * p.length;
   p.reference_acceleration = tank.reference_acceleration;
   p.tank_offset = tank.tank_offset;
   return p;
@@ -93,9 +103,9 @@ namespace {
 // rod's motion does not depend on m1 (the hinge coefficient scales with it), and the force
 // -m_L a_c + m1 g (g = the slosh part per kg of slosh mass) is linear in m1. Returns the cost.
 double BestSloshMass(const std::vector<CalibrationReplay>& replays, const PendulumTank& tank, double length_over_radius,
-                     double damping_ratio, double damping_exponent, double* fraction) {
-  const PendulumParameters params =
-      ToPendulumParameters(tank, 1.0 / tank.liquid_mass, length_over_radius, damping_ratio, damping_exponent);
+                     double damping_ratio, double damping_exponent, double quadratic_damping, double* fraction) {
+  const PendulumParameters params = ToPendulumParameters(tank, 1.0 / tank.liquid_mass, length_over_radius, damping_ratio,
+                                                         damping_exponent, quadratic_damping);
   double gg = 0.0, gr = 0.0, rr = 0.0;
   for (const CalibrationReplay& r : replays) {
     const std::vector<LiquidLoads> model =
@@ -116,43 +126,46 @@ double BestSloshMass(const std::vector<CalibrationReplay>& replays, const Pendul
 }  // namespace
 
 PendulumFit FitPendulum(const std::vector<CalibrationReplay>& replays, const PendulumTank& tank,
-                        const PendulumFit& start, bool fit_damping_exponent, int max_iterations) {
+                        const PendulumFit& start, const PendulumFitForm& form, int max_iterations) {
   SLOSHDOCK_ASSERT(!replays.empty(), "no replays to fit");
-  // Start: the best of the given values and a grid over L1/R, zeta (and the exponent) with m1 in
-  // closed form. The cost is not convex in L1 (a frequency error turns into a phase error that
-  // grows over the replay), so a local method alone can stop in a side valley.
+  const Layout layout{form.damping_exponent, form.quadratic_damping};
+  // Start: the best of the given values and a grid over L1/R, zeta (and the exponent and the
+  // quadratic term) with m1 in closed form. The cost is not convex in L1 (a frequency error
+  // turns into a phase error that grows over the replay), so a local method alone can stop in a
+  // side valley.
   PendulumFit best = start;
   double best_cost = std::pow(PendulumForceRmsError(replays, tank, start), 2);
   std::size_t samples = 0;
   for (const CalibrationReplay& r : replays) samples += r.times.size();
   const std::vector<double> exponents =
-      fit_damping_exponent ? std::vector<double>{0.0, 0.25, 0.5, 0.75} : std::vector<double>{start.damping_exponent};
+      form.damping_exponent ? std::vector<double>{0.0, 0.25, 0.5, 0.75} : std::vector<double>{start.damping_exponent};
+  const std::vector<double> quadratics =
+      form.quadratic_damping ? std::vector<double>{0.0, 0.3, 1.0, 3.0} : std::vector<double>{start.quadratic_damping};
   for (double exponent : exponents) {
-    for (double length = kMinLength + 0.05; length <= kMaxLength + 1e-9; length += 0.02) {
-      for (double zeta : {0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2}) {
-        double fraction = 0.0;
-        const double cost = BestSloshMass(replays, tank, length, zeta, exponent, &fraction);
-        if (cost / samples < best_cost) {
-          best_cost = cost / samples;
-          best.slosh_mass_fraction = fraction;
-          best.length_over_radius = length;
-          best.damping_ratio = zeta;
-          best.damping_exponent = exponent;
+    for (double quadratic : quadratics) {
+      for (double length = kMinLength + 0.05; length <= kMaxLength + 1e-9; length += 0.02) {
+        for (double zeta : {0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2}) {
+          double fraction = 0.0;
+          const double cost = BestSloshMass(replays, tank, length, zeta, exponent, quadratic, &fraction);
+          if (cost / samples < best_cost) {
+            best_cost = cost / samples;
+            best.slosh_mass_fraction = fraction;
+            best.length_over_radius = length;
+            best.damping_ratio = zeta;
+            best.damping_exponent = exponent;
+            best.quadratic_damping = quadratic;
+          }
         }
       }
     }
   }
-  const int n = fit_damping_exponent ? 4 : 3;
-  Eigen::VectorXd x(n);
-  x.head<3>() << best.slosh_mass_fraction, best.length_over_radius, std::log(std::max(best.damping_ratio, kMinZeta));
-  if (n == 4) x(3) = best.damping_exponent;
-  x = Clamp(x);
-  const double fixed_exponent = start.damping_exponent;
-  Eigen::VectorXd r = Residuals(replays, tank, FromVariables(x, fixed_exponent));
+  const int n = layout.size();
+  Eigen::VectorXd x = ToVariables(layout, best);
+  Eigen::VectorXd r = Residuals(replays, tank, FromVariables(layout, x, start));
   double cost = r.squaredNorm();
   double lambda = 1e-3;
   int iteration = 0;
-  const Eigen::VectorXd upper = Upper(n);
+  const Eigen::VectorXd upper = Bound(layout, true);
   for (; iteration < max_iterations; ++iteration) {
     // Jacobian by forward differences (steps relative to each variable's range).
     Eigen::MatrixXd jacobian(r.size(), n);
@@ -160,7 +173,7 @@ PendulumFit FitPendulum(const std::vector<CalibrationReplay>& replays, const Pen
       const double step = j == 2 ? 1e-3 : 1e-4;
       Eigen::VectorXd xj = x;
       xj(j) += x(j) + step > upper(j) ? -step : step;
-      jacobian.col(j) = (Residuals(replays, tank, FromVariables(xj, fixed_exponent)) - r) / (xj(j) - x(j));
+      jacobian.col(j) = (Residuals(replays, tank, FromVariables(layout, xj, start)) - r) / (xj(j) - x(j));
     }
     const Eigen::MatrixXd jtj = jacobian.transpose() * jacobian;
     const Eigen::VectorXd gradient = jacobian.transpose() * r;
@@ -169,8 +182,8 @@ PendulumFit FitPendulum(const std::vector<CalibrationReplay>& replays, const Pen
     for (int attempt = 0; attempt < 12 && !improved; ++attempt) {
       Eigen::MatrixXd a = jtj;
       a.diagonal() += lambda * jtj.diagonal().cwiseMax(1e-12);
-      const Eigen::VectorXd candidate = Clamp(x - a.ldlt().solve(gradient));
-      const Eigen::VectorXd rc = Residuals(replays, tank, FromVariables(candidate, fixed_exponent));
+      const Eigen::VectorXd candidate = Clamp(layout, x - a.ldlt().solve(gradient));
+      const Eigen::VectorXd rc = Residuals(replays, tank, FromVariables(layout, candidate, start));
       const double cost_candidate = rc.squaredNorm();
       if (cost_candidate < cost) {
         const bool converged = (cost - cost_candidate) < 1e-9 * cost || (candidate - x).norm() < 1e-7;
@@ -186,7 +199,7 @@ PendulumFit FitPendulum(const std::vector<CalibrationReplay>& replays, const Pen
     }
     if (!improved) break;
   }
-  PendulumFit fit = FromVariables(x, fixed_exponent);
+  PendulumFit fit = FromVariables(layout, x, start);
   fit.iterations = std::min(iteration, max_iterations);
   fit.force_rms_error = std::sqrt(cost / (static_cast<double>(r.size()) / 3.0));
   return fit;

@@ -3,7 +3,8 @@
 // histories of one fill: the pendulum is replayed on each trajectory (driven_pendulum.h) and the
 // sum over samples of |F_model - F_cfd|^2 is minimised by Levenberg-Marquardt with a
 // finite-difference Jacobian, within m1/m_L in [0.01, 1], L1/R in [0.05, 1], zeta in [1e-4, 0.5]
-// and the exponent in [0, 1], from the best point of a grid over L1/R, zeta and the exponent
+// the exponent in [0, 1] and the quadratic term in [0, 20], from the best point of a grid over
+// L1/R, zeta, the exponent and the quadratic term
 // (m1 in closed form there: the force is linear in it).
 #pragma once
 
@@ -26,6 +27,7 @@ struct PendulumFit {
   double length_over_radius = 0.0;   // L1 / R [-]
   double damping_ratio = 0.0;        // zeta at the reference acceleration [-]
   double damping_exponent = 0.0;     // c(a) proportional to a^exponent (slosh_damping.h) [-]
+  double quadratic_damping = 0.0;    // q: the hinge's quadratic term q m1 L1^2 |w_rel| w_rel [-]
   double force_rms_error = 0.0;      // over every replay's samples [N]
   int iterations = 0;
 };
@@ -40,15 +42,20 @@ struct PendulumTank {
 
 PendulumParameters ToPendulumParameters(const PendulumTank& tank, double slosh_mass_fraction,
                                         double length_over_radius, double damping_ratio,
-                                        double damping_exponent = 0.0);
+                                        double damping_exponent = 0.0, double quadratic_damping = 0.0);
 
 // RMS force error of a parameter set over the replays (fills fit.force_rms_error).
 double PendulumForceRmsError(const std::vector<CalibrationReplay>& replays, const PendulumTank& tank,
                              const PendulumFit& params);
 
-// The fit from `start` (e.g. the built-in table's values). Without fit_damping_exponent the
-// exponent stays at start's.
+// Which of the damping law's extra parameters the fit varies (the others stay at start's).
+struct PendulumFitForm {
+  bool damping_exponent = false;
+  bool quadratic_damping = false;
+};
+
+// The fit from `start` (e.g. the built-in table's values).
 PendulumFit FitPendulum(const std::vector<CalibrationReplay>& replays, const PendulumTank& tank,
-                        const PendulumFit& start, bool fit_damping_exponent = false, int max_iterations = 60);
+                        const PendulumFit& start, const PendulumFitForm& form = {}, int max_iterations = 60);
 
 }  // namespace sloshdock::cfd

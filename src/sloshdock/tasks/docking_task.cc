@@ -53,6 +53,12 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
   // The slosh model that best matches CFD on replays it was not fitted to
   // (results/cfd/validation.md, issue 23).
   spec.tanker.slosh.table_path = dynamics::kCfdTableName;
+  // It misses the validation's target at every fill, so training randomises it per episode over
+  // the spread of the best fits on the held-out replays (results/cfd/validation.md: m1/mL 0.82-1.53,
+  // L1/R 0.83-1.22, the damping mostly 0.4-2.6 times the calibration's).
+  spec.slosh_mass_scale = Eigen::Vector2d(0.8, 1.5);
+  spec.slosh_length_scale = Eigen::Vector2d(0.8, 1.25);
+  spec.slosh_damping_scale = Eigen::Vector2d(0.4, 2.5);
   if (kind != DockingTaskKind::kResidual) spec.reward.penalty_saturation = 50.0;
   // The residual task flies the MPC-only controller plus a bounded learned correction, so its
   // base controller must reject a constant correction: the quadratic planner's 2 s re-plans do;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <memory>
 
 #include "sloshdock/cfd/driven_pendulum.h"
 #include "sloshdock/cfd/openfoam_case.h"
@@ -153,55 +154,71 @@ TEST(DrivenPendulum, ReproducesTheCoupledSimulatorsSloshForce) {
   }
 }
 
-// The fit recovers the parameters that made the data (model data in place of CFD), from the
-// reference table's start values.
-TEST(SloshCalibration, RecoversKnownPendulumParameters) {
-  const RecordedEpisode e = Record(dynamics::OrbitModelKind::kInertial, 0.5, 150, 1.0, 5, 6.0, 0.05);
-  const TankMotion motion(e.history, e.model, 0, 150);
-  const PendulumTank tank{e.model.slosh.liquid_mass, 0.5, e.model.slosh.reference_acceleration, e.model.tank_offset};
-  const std::vector<double> times = SampleTimes(0.0, 150.0, 1.0);
-  const Eigen::Vector3d u0 = e.history.rows[0].pendulum_direction_body;
-  CalibrationReplay replay{&motion, u0, times, {}, 1.0};
-  replay.cfd = PendulumWindowMeans(motion, ToPendulumParameters(tank, 0.45, 0.52, 0.04), u0, Eigen::Vector3d::Zero(),
-                                   times, 1.0);
+// Model data in place of CFD for the fit tests: a recorded episode replayed by a pendulum of
+// known parameters, and the fit's start (the reference table's 50 % values).
+struct KnownFitCase {
+  RecordedEpisode episode;
+  std::unique_ptr<TankMotion> motion;
+  PendulumTank tank;
+  CalibrationReplay replay;
   PendulumFit start;
-  start.slosh_mass_fraction = 0.58;
-  start.length_over_radius = 0.641;
-  start.damping_ratio = 0.01;
-  const PendulumFit fit = FitPendulum({replay}, tank, start);
+
+  KnownFitCase(RecordedEpisode e, int steps, double fraction, double length, double zeta, double exponent,
+               double quadratic)
+      : episode(std::move(e)) {
+    motion = std::make_unique<TankMotion>(episode.history, episode.model, 0, steps);
+    tank = PendulumTank{episode.model.slosh.liquid_mass, 0.5, episode.model.slosh.reference_acceleration,
+                        episode.model.tank_offset};
+    const std::vector<double> times = SampleTimes(0.0, steps, 1.0);
+    const Eigen::Vector3d u0 = episode.history.rows[0].pendulum_direction_body;
+    replay = CalibrationReplay{motion.get(), u0, times, {}, 1.0};
+    replay.cfd = PendulumWindowMeans(*motion, ToPendulumParameters(tank, fraction, length, zeta, exponent, quadratic),
+                                     u0, Eigen::Vector3d::Zero(), times, 1.0);
+    start.slosh_mass_fraction = 0.58;
+    start.length_over_radius = 0.641;
+    start.damping_ratio = 0.01;
+  }
+  PendulumFit Fit(const PendulumFitForm& form = {}) const { return FitPendulum({replay}, tank, start, form); }
+};
+
+// The fit recovers the parameters that made the data, from the reference table's start values.
+TEST(SloshCalibration, RecoversKnownPendulumParameters) {
+  const KnownFitCase c(Record(dynamics::OrbitModelKind::kInertial, 0.5, 150, 1.0, 5, 6.0, 0.05), 150, 0.45, 0.52,
+                       0.04, 0.0, 0.0);
+  const PendulumFit fit = c.Fit();
   EXPECT_NEAR(fit.slosh_mass_fraction, 0.45, 1e-3);
   EXPECT_NEAR(fit.length_over_radius, 0.52, 1e-3);
   EXPECT_NEAR(fit.damping_ratio, 0.04, 1e-3);
-  EXPECT_LT(fit.force_rms_error, 1e-3 * PendulumForceRmsError({replay}, tank, start));
+  EXPECT_LT(fit.force_rms_error, 1e-3 * PendulumForceRmsError({c.replay}, c.tank, c.start));
 }
 
 // The same with the damping law's acceleration exponent fitted too (issue 23): data made with
 // c proportional to a^0.5 (a constant damping ratio) under forward thrust of changing level (0.5-8 N).
 TEST(SloshCalibration, RecoversKnownDampingExponent) {
-  const RecordedEpisode e = Record(dynamics::OrbitModelKind::kInertial, 0.5, 200, 1.0, 7, 8.0, 0.05, 0.5);
-  const TankMotion motion(e.history, e.model, 0, 200);
-  const PendulumTank tank{e.model.slosh.liquid_mass, 0.5, e.model.slosh.reference_acceleration, e.model.tank_offset};
-  const std::vector<double> times = SampleTimes(0.0, 200.0, 1.0);
-  const Eigen::Vector3d u0 = e.history.rows[0].pendulum_direction_body;
-  CalibrationReplay replay{&motion, u0, times, {}, 1.0};
-  replay.cfd = PendulumWindowMeans(motion, ToPendulumParameters(tank, 0.45, 0.52, 0.08, 0.5), u0,
-                                   Eigen::Vector3d::Zero(), times, 1.0);
-  PendulumFit start;
-  start.slosh_mass_fraction = 0.58;
-  start.length_over_radius = 0.641;
-  start.damping_ratio = 0.01;
+  const KnownFitCase c(Record(dynamics::OrbitModelKind::kInertial, 0.5, 200, 1.0, 7, 8.0, 0.05, 0.5), 200, 0.45, 0.52,
+                       0.08, 0.5, 0.0);
   // Held at a constant coefficient, the fit cannot explain the data; with the exponent free it
   // recovers every parameter.
-  const PendulumFit viscous = FitPendulum({replay}, tank, start);
-  const PendulumFit fit = FitPendulum({replay}, tank, start, true);
-  SCOPED_TRACE(::testing::Message() << "fit " << fit.slosh_mass_fraction << " " << fit.length_over_radius << " "
-                                     << fit.damping_ratio << " " << fit.damping_exponent << " it " << fit.iterations);
+  const PendulumFit viscous = c.Fit();
+  const PendulumFit fit = c.Fit(PendulumFitForm{true, false});
   EXPECT_NEAR(fit.slosh_mass_fraction, 0.45, 1e-3);
   EXPECT_NEAR(fit.length_over_radius, 0.52, 1e-3);
   EXPECT_NEAR(fit.damping_ratio, 0.08, 1e-3);
   EXPECT_NEAR(fit.damping_exponent, 0.5, 1e-2);
   EXPECT_EQ(viscous.damping_exponent, 0.0);
   EXPECT_LT(fit.force_rms_error, 1e-2 * viscous.force_rms_error);
+}
+
+// And the quadratic hinge damping (issue 23): data made with q = 1 on a random-thrust episode.
+TEST(SloshCalibration, RecoversKnownQuadraticDamping) {
+  const KnownFitCase c(Record(dynamics::OrbitModelKind::kInertial, 0.5, 150, 1.0, 5, 6.0, 0.05), 150, 0.45, 0.52,
+                       0.03, 0.0, 1.0);
+  const PendulumFit fit = c.Fit(PendulumFitForm{false, true});
+  EXPECT_NEAR(fit.slosh_mass_fraction, 0.45, 1e-3);
+  EXPECT_NEAR(fit.length_over_radius, 0.52, 1e-3);
+  EXPECT_NEAR(fit.damping_ratio, 0.03, 1e-3);
+  EXPECT_NEAR(fit.quadratic_damping, 1.0, 1e-2);
+  EXPECT_LT(fit.force_rms_error, 1e-2 * c.Fit().force_rms_error);
 }
 
 TEST(OpenFoamCase, CubeFractionBeyondAPlane) {

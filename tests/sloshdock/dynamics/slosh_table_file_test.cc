@@ -167,9 +167,9 @@ TEST_F(SloshTableFile, BadFilesAreInputErrorsNamingTheFile) {
        "0.5,0.5,1.5,0.2,0.7\n",
        "line 1: header 'fill_height,volume_fraction,freq_param,slosh_mass_fraction,L1' is not "
        "allowed: expected fill_height,volume_fraction,freq_param,slosh_mass_fraction,"
-       "pendulum_length_over_R[,damping_ratio[,damping_exponent]]"},
+       "pendulum_length_over_R[,damping_ratio[,damping_exponent[,quadratic_damping]]]"},
       {"seventh.csv", std::string(kHeader6) + ",extra\n", "line 1: header"},
-      {"eighth.csv", std::string(kHeader6) + ",damping_exponent,extra\n", "line 1: header"},
+      {"ninth.csv", std::string(kHeader6) + ",damping_exponent,quadratic_damping,extra\n", "line 1: header"},
       {"exponent.csv", std::string(kHeader6) + ",damping_exponent\n0.3,0.2,1,0.3,0.8,0.02,0.5\n0.5,0.5,1.5,0.2,0.7,0.04,1.5\n",
        "line 3: damping_exponent = 1.5 is out of range: allowed [0, 1]"},
       {"text.csv", std::string(kHeader6) + "\n0.3,0.2,1,0.3,0.8,0.02\n0.5,0.5,1.5,0.2,abc,0.04\n",

@@ -71,6 +71,9 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
   if (spec.damping_exponent >= 0.0 || !std::isfinite(spec.damping_exponent)) {
     RequireInRange(prefix + ".damping_exponent", spec.damping_exponent, 0.0, 1.0);
   }
+  if (spec.quadratic_damping >= 0.0 || !std::isfinite(spec.quadratic_damping)) {
+    RequireInRange(prefix + ".quadratic_damping", spec.quadratic_damping, 0.0, 100.0);
+  }
   if (spec.damping_reference_acceleration >= 0.0 ||
       !std::isfinite(spec.damping_reference_acceleration)) {
     RequirePositive(prefix + ".damping_reference_acceleration",
@@ -122,6 +125,9 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
   }
   params.damping_ratio = std::min(1.0, spec.damping_scale * params.damping_ratio);
   params.damping_exponent = spec.damping_exponent >= 0.0 ? spec.damping_exponent : table.DampingExponent(spec.fill);
+  const double quadratic = spec.quadratic_damping >= 0.0 ? spec.quadratic_damping : table.QuadraticDamping(spec.fill);
+  params.quadratic_damping = spec.damping_scale * quadratic * params.slosh_mass * params.pendulum_length *
+                             params.pendulum_length;
   const double omega_fixed_tank = std::sqrt(params.reference_acceleration / params.pendulum_length);
   params.hinge_damping = 2.0 * params.damping_ratio * params.slosh_mass * params.pendulum_length *
                          params.pendulum_length * omega_fixed_tank;

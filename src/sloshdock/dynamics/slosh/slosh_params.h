@@ -36,6 +36,10 @@ struct SloshSpec {
   // Exponent of the damping law c(a) = c_ref (max(a, 1e-3 m/s^2) / a_ref)^exponent (slosh_damping.h),
   // in [0, 1]. Negative = the table's damping_exponent column, else 0 (a constant coefficient).
   double damping_exponent = -1.0;
+  // Quadratic hinge damping q [-]: the hinge torque adds -q m1 L1^2 |w_rel| w_rel (w_rel the rod's
+  // swing rate relative to the tank), dissipation that grows with the slosh speed. Negative = the
+  // table's quadratic_damping column, else 0.
+  double quadratic_damping = -1.0;
   // Multipliers of the table's slosh mass fraction, pendulum length and damping ratio (the
   // docking tasks' per-episode domain randomisation, task.slosh_*_scale; not config keys of the
   // tank). 1 = the table's values; the products are clamped to m1 <= m_L, L1 <= R, zeta <= 1.
@@ -61,6 +65,7 @@ struct SloshParams {
   // the control step's mean thrust acceleration. 0 = a constant coefficient.
   double damping_exponent = 0.0;     // [-]
   double damping_floor_acceleration = 1e-3;  // [m/s^2]
+  double quadratic_damping = 0.0;    // c2 = q m1 L1^2 of the torque -c2 |w_rel| w_rel [N m s^2/rad^2]
   double bond_number = 0.0;          // rho a_ref R^2 / sigma [-]
   Eigen::Vector3d frozen_direction = Eigen::Vector3d(-1.0, 0.0, 0.0);  // unit, body (kFrozen)
 };

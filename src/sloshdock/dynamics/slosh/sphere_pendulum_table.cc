@@ -35,24 +35,31 @@ const SpherePendulumTable* SpherePendulumTable::Named(const std::string& name, c
                    kCfdTableName + " or a table file");
 }
 
+std::string SpherePendulumTable::SourceText(const std::string& table_path) {
+  if (table_path.empty() || table_path == kSp106TableName) return embedded::kSpherePendulumFirstModeCsv;
+  if (table_path == kCfdTableName) return embedded::kCfdCalibratedSloshCsv;
+  return ReadTextFile(table_path, "slosh table");
+}
+
 namespace {
 
 // The column names of the header line; the sixth is optional.
 constexpr const char* kColumns[] = {"fill_height", "volume_fraction", "freq_param",
                                     "slosh_mass_fraction", "pendulum_length_over_R",
-                                    "damping_ratio", "damping_exponent"};
+                                    "damping_ratio", "damping_exponent", "quadratic_damping"};
 constexpr std::size_t kRequiredColumns = 5;
 constexpr std::size_t kDampingColumns = 6;
-constexpr std::size_t kAllColumns = 7;
+constexpr std::size_t kExponentColumns = 7;
+constexpr std::size_t kAllColumns = 8;
 
 // "fill_height,...,pendulum_length_over_R[,damping_ratio]", for messages.
 std::string ExpectedHeader() {
   std::string header;
   for (std::size_t c = 0; c < kAllColumns; ++c) {
-    if (c == kRequiredColumns || c == kDampingColumns) header += "[";
+    if (c >= kRequiredColumns) header += "[";
     header += (c > 0 ? "," : "") + std::string(kColumns[c]);
   }
-  return header + "]]";
+  return header + "]]]";
 }
 
 // A line's comma-separated cells, with surrounding spaces trimmed.
@@ -130,6 +137,13 @@ SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
       }
     }
     if (columns == kAllColumns) {
+      row.quadratic_damping = values[7];
+      if (!(row.quadratic_damping >= 0.0 && row.quadratic_damping <= 100.0)) {
+        throw InputError(where + ": quadratic_damping = " + FormatNumber(row.quadratic_damping) +
+                         " is out of range: allowed [0, 100]");
+      }
+    }
+    if (columns >= kExponentColumns) {
       row.damping_exponent = values[6];
       if (!(row.damping_exponent >= 0.0 && row.damping_exponent <= 1.0)) {
         throw InputError(where + ": damping_exponent = " + FormatNumber(row.damping_exponent) +
@@ -174,6 +188,10 @@ double SpherePendulumTable::LengthOverRadius(double v) const {
 double SpherePendulumTable::FrequencyParameter(double v) const {
   return Interpolate(v, &SpherePendulumRow::frequency_parameter);
 }
+double SpherePendulumTable::QuadraticDamping(double v) const {
+  return Interpolate(v, &SpherePendulumRow::quadratic_damping);
+}
+
 double SpherePendulumTable::DampingExponent(double v) const {
   return Interpolate(v, &SpherePendulumRow::damping_exponent);
 }

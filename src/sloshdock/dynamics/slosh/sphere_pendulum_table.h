@@ -2,7 +2,7 @@
 // (configs/reference/sphere_pendulum_first_mode.csv, a copy of shared/reference; PHYSICS.md 4).
 // A calibrated table (tank.slosh_table) has the same columns plus an optional sixth,
 // damping_ratio, and after it an optional seventh, damping_exponent (the damping law's, see
-// slosh_damping.h).
+// slosh_damping.h), and an eighth, quadratic_damping.
 #pragma once
 
 #include <string>
@@ -22,6 +22,7 @@ struct SpherePendulumRow {
   double length_over_radius = 0.0;         // L1 / R [-]
   double damping_ratio = 0.0;              // zeta of the first mode [-]; 0 when not tabulated
   double damping_exponent = 0.0;           // c(a) proportional to a^exponent [-]; 0 when not tabulated
+  double quadratic_damping = 0.0;          // q of the hinge torque q m1 L1^2 |w| w [-]; 0 when not tabulated
 };
 
 class SpherePendulumTable {
@@ -35,6 +36,9 @@ class SpherePendulumTable {
   // null when `name` is not a keyword (a file path). Throws InputError naming `field` for an
   // unknown "builtin:" name.
   static const SpherePendulumTable* Named(const std::string& name, const std::string& field);
+  // The CSV text behind a tank.slosh_table value: the compiled-in text of a keyword (or of "",
+  // the SP-106 table), else the file's (InputError when it cannot be read).
+  static std::string SourceText(const std::string& table_path);
 
   // Parses CSV text: comment lines start with '#', then one header line that must read
   // fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R with an
@@ -60,6 +64,9 @@ class SpherePendulumTable {
   // The damping law's exponent, interpolated; 0 (a constant hinge coefficient) when the table
   // has no damping_exponent column.
   double DampingExponent(double volume_fraction) const;
+  // The quadratic hinge damping q (torque q m1 L1^2 |w_rel| w_rel), interpolated; 0 without the
+  // eighth column quadratic_damping.
+  double QuadraticDamping(double volume_fraction) const;
 
   const std::vector<SpherePendulumRow>& rows() const { return rows_; }
 

@@ -94,6 +94,7 @@ void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string&
     ReadNumberOrAuto(tank, "damping_reference_acceleration", -1.0,
                      &spec->slosh.damping_reference_acceleration);
     ReadNumberOrAuto(tank, "damping_exponent", -1.0, &spec->slosh.damping_exponent);
+    ReadNumberOrAuto(tank, "quadratic_damping", -1.0, &spec->slosh.quadratic_damping);
     tank.Read("frozen_direction", &spec->slosh.frozen_direction);
   }
   if (root.Has("thrusters")) ReadThrusterSpec(root.Child("thrusters"), &spec->thrusters);
@@ -186,6 +187,7 @@ std::string TankerSpecToYaml(const TankerSpec& spec) {
       << "  damping_reference_acceleration: "
       << number_or_auto(spec.slosh.damping_reference_acceleration) << "\n";
   if (spec.slosh.damping_exponent >= 0.0) out << "  damping_exponent: " << spec.slosh.damping_exponent << "\n";
+  if (spec.slosh.quadratic_damping >= 0.0) out << "  quadratic_damping: " << spec.slosh.quadratic_damping << "\n";
   out << "  frozen_direction: " << vec(spec.slosh.frozen_direction) << "\n"
       << "thrusters:\n"
       << "  max_thrust: " << spec.thrusters.max_thrust << "\n"

@@ -65,8 +65,11 @@ void TankerDerivative(const TankerModel& model, const TankerVector& x, const Tan
     const double m1l = m1 * length;
     // Hinge damping torque on the rod, opposing the rod's motion relative to the tank.
     const Eigen::Vector3d relative_rate = rod_rate - w;
+    const Eigen::Vector3d swing_rate = relative_rate - u * u.dot(relative_rate);
     const Eigen::Vector3d damping_torque =
-        -hinge_damping * (relative_rate - u * u.dot(relative_rate));
+        model.slosh.quadratic_damping == 0.0
+            ? Eigen::Vector3d(-hinge_damping * swing_rate)
+            : Eigen::Vector3d(-(hinge_damping + model.slosh.quadratic_damping * swing_rate.norm()) * swing_rate);
     const Eigen::Vector3d rod_centripetal = rod_rate.cross(rod_rate.cross(u));
 
     hub_rhs.head<3>() -= m1l * rod_centripetal;

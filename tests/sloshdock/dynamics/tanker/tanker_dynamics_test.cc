@@ -79,13 +79,15 @@ TEST(TankerDynamics, UndampedFreeMotionConservesMomentumAndEnergy) {
 }
 
 TEST(TankerDynamics, DampedFreeMotionLosesEnergyMonotonicallyAndKeepsMomentum) {
- for (double exponent : {0.0, 0.5}) {
+ // Linear damping with either law, and quadratic damping alone (issue 23).
+ for (double exponent : {0.0, 0.5, -1.0}) {
   SCOPED_TRACE("damping exponent " + std::to_string(exponent));
   TankerSpec spec = TestTankerSpec(0.5);
-  spec.slosh.damping_ratio = 0.1;
-  spec.slosh.damping_exponent = exponent;  // no thrust: the law's floor acceleration sets c
+  spec.slosh.damping_ratio = exponent < 0.0 ? 0.0 : 0.1;
+  spec.slosh.damping_exponent = std::max(exponent, 0.0);  // no thrust: the law's floor acceleration sets c
+  spec.slosh.quadratic_damping = exponent < 0.0 ? 2.0 : 0.0;
   const TankerModel model = BuildTankerModel(spec);
-  ASSERT_GT(model.slosh.hinge_damping, 0.0);
+  ASSERT_GT(model.slosh.hinge_damping + model.slosh.quadratic_damping, 0.0);
   TankerState state = TumblingState();
   const TankerInvariants start = ComputeTankerInvariants(model, state);
   double previous_energy = start.kinetic_energy;
@@ -245,6 +247,47 @@ TEST(TankerDynamics, DampingLawSetsTheDampingRatioAtEveryThrustLevel) {
     const double ratio = measured[0] / measured[1];  // 5 N over 20 N
     EXPECT_NEAR(ratio, exponent == 0.0 ? 2.0 : 1.0, 0.1) << "exponent " << exponent;
   }
+}
+
+// Issue 23, quadratic hinge damping q m1 L1^2 |w| w: it vanishes in the small-oscillation limit
+// (frequency and damping ratio those of the linear hinge alone, as linearised above) and damps a
+// large swing faster, by at most the harmonic-balance equivalent c_eq = 8 / (3 pi) c2 w_n A.
+TEST(TankerDynamics, QuadraticDampingVanishesForSmallSwingsAndGrowsWithAmplitude) {
+  TankerSpec spec = TestTankerSpec(0.5);
+  spec.body.dry_inertia = Eigen::Vector3d(1e12, 1e12, 1e12);  // rotation held fixed
+  spec.integrator.control_step = 0.05;
+  spec.integrator.max_substep = 0.05;
+  spec.slosh.damping_ratio = 0.02;
+  spec.slosh.quadratic_damping = 2.0;
+  const TankerModel model = BuildTankerModel(spec);
+  TankerSpec linear_spec = spec;
+  linear_spec.slosh.quadratic_damping = 0.0;
+  const TankerModel linear = BuildTankerModel(linear_spec);
+  ASSERT_GT(model.slosh.quadratic_damping, 0.0);
+  const double force = 20.0;
+  const double m1 = model.slosh.slosh_mass, length = model.slosh.pendulum_length;
+  const double hub_mass = model.dry_mass + model.slosh.fixed_mass;
+  const double a = force / model.total_mass;
+  const double omega_n = std::sqrt(a / length * (1.0 + m1 / hub_mass));
+  const double duration = 8.0 * 2.0 * M_PI / omega_n;
+  auto zeta_of = [&](const TankerModel& m, double amplitude_deg) {
+    const MeasuredOscillation o =
+        SimulateThrustOscillation(m, force, duration, DeflectedPendulum(amplitude_deg * M_PI / 180.0));
+    EXPECT_GE(o.half_periods, 4);
+    return o.decay_rate / std::sqrt(o.damped_frequency * o.damped_frequency + o.decay_rate * o.decay_rate);
+  };
+  // 0.01 deg: the quadratic term is 1e-3 of the linear one.
+  EXPECT_NEAR(zeta_of(model, 0.01) / zeta_of(linear, 0.01), 1.0, 0.01);
+  // 10 deg: a faster decay than the linear hinge's, but below the harmonic-balance estimate at the
+  // starting amplitude (an upper bound: the amplitude, and with it c_eq, falls over the run).
+  const double effective_inertia = m1 * length * length * hub_mass / (hub_mass + m1);
+  const double stiffness = m1 * a * length;
+  const double rate_amplitude = 10.0 * M_PI / 180.0 * omega_n;  // relative swing rate ~ A w_n
+  const double c_eq = 8.0 / (3.0 * M_PI) * model.slosh.quadratic_damping * rate_amplitude;
+  const double zeta_upper = (model.slosh.hinge_damping + c_eq) / (2.0 * std::sqrt(stiffness * effective_inertia));
+  const double zeta_large = zeta_of(model, 10.0);
+  EXPECT_GT(zeta_large, 1.5 * zeta_of(linear, 10.0));
+  EXPECT_LT(zeta_large, zeta_upper);
 }
 
 // Acceptance 3, hub free to rotate: planar linearisation derived by hand.
