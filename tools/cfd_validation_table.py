@@ -5,9 +5,9 @@ Usage: cfd_validation_table.py OUT_DIR SET_FILE MODELS REVISION
   OUT_DIR   the tool's work folder: OUT_DIR/NAME/{run/history.csv, cfd/summary.json,
             comparison_LABEL.csv, summary_LABEL.json}
   SET_FILE  results/cfd/validation_set.txt (name method fill mesh start duration)
-  MODELS    LABEL=TABLE,... as given to the tool (the first is the one its replay's
-            "model" columns do not hold: every LABEL's comparison carries the flown model
-            (SP-106) in its model_* columns and the table's in its calibrated_* columns)
+  MODELS    LABEL=TABLE,... as given to the tool. Each LABEL's comparison_LABEL.csv holds the
+            flown model (SP-106, the same in every file) in its model_* columns and TABLE's in
+            its calibrated_* columns; the SP-106 columns are read from the first LABEL's file.
 
 Metrics are those of `sloshdock cfd replay` (slosh_loads_comparison.cc), on 1 s means: RMS of
 the force error |F_model - F_cfd| over the samples, that over the CFD slosh force's RMS, the
@@ -104,6 +104,12 @@ def fmt_pct(x):
     return f"{100 * x:.0f} %"
 
 
+def table_head(fixed, per_model, models):
+    """The header and separator lines of a table: the fixed columns, then one per model."""
+    head = "| " + " | ".join(fixed) + " |" + "".join(f" {name}: {per_model} |" for name, _, _ in models)
+    return [head, "|" + "---|" * (len(fixed) + len(models))]
+
+
 def main():
     out_dir, set_file, models_arg, revision = sys.argv[1:5]
     labels = [m.split("=", 1) for m in models_arg.split(",") if m]
@@ -152,23 +158,18 @@ def main():
 
     p("## Every replay")
     p("")
-    head = "| replay | method | fill | mesh | replayed (s) | CFD wall time (min) | CFD slosh force RMS (N) |"
-    sep = "|---|---|---|---|---|---|---|"
-    for name, _, _ in models:
-        head += f" {name}: force error (N, %), corr, torque error (N m) |"
-        sep += "---|"
-    p(head)
-    p(sep)
+    for line in table_head(["replay", "method", "fill", "mesh", "replayed (s)", "CFD wall time (min)",
+                            "CFD slosh force RMS (N)"], "force error (N, %), corr, torque error (N m)", models):
+        p(line)
     totals = {name: [0, 0] for name, _, _ in models}
+    relative = {name: [] for name, _, _ in models}  # per replay, for the summary
     for c, summary, history, comps in per_case:
+        replay_metrics = [metrics(comps[lab], prefix) for _, lab, prefix in models]
         row = (f"| {c['name']} | {METHOD_NAMES.get(c['method'], c['method'])} | {100 * c['fill']:.0f} % | {c['mesh']} | "
-               f"{summary['duration']:.0f} | {summary['solver_wall_time_s'] / 60:.1f} |")
-        first = True
-        for name, lab, prefix in models:
-            m = metrics(comps[lab], prefix)
-            if first:
-                row += f" {m['cfd_slosh_force_rms']:.3f} |"
-                first = False
+               f"{summary['duration']:.0f} | {summary['solver_wall_time_s'] / 60:.1f} | "
+               f"{replay_metrics[0]['cfd_slosh_force_rms']:.3f} |")
+        for (name, _, _), m in zip(models, replay_metrics):
+            relative[name].append(m["relative"])
             mark = "" if m["cfd_slosh_force_rms"] <= ACTIVE_N else (" ✓" if m["meets"] else " ✗")
             row += (f" {m['force_rms_error']:.3f} ({fmt_pct(m['relative'])}), {m['correlation']:.3f}, "
                     f"{m['torque_rms_error']:.3f}{mark} |")
@@ -183,13 +184,9 @@ def main():
     # Windows.
     p(f"## {WINDOW_S:.0f} s windows where the CFD slosh force exceeds {ACTIVE_N} N RMS")
     p("")
-    head = "| replay | window (s) | what the thrusters did | CFD slosh force RMS (N) |"
-    sep = "|---|---|---|---|"
-    for name, _, _ in models:
-        head += f" {name}: error %, corr |"
-        sep += "---|"
-    p(head)
-    p(sep)
+    for line in table_head(["replay", "window (s)", "what the thrusters did", "CFD slosh force RMS (N)"],
+                           "error %, corr", models):
+        p(line)
     wtotals = {name: [0, 0] for name, _, _ in models}
     worst = {name: None for name, _, _ in models}
     for c, summary, history, comps in per_case:
@@ -219,10 +216,6 @@ def main():
     p("| model | mean force error over the replays | best on replays | replays meeting the target | windows meeting the "
       "target | worst window (error, corr, replay, start) |")
     p("|---|---|---|---|---|---|")
-    relative = {name: [] for name, _, _ in models}
-    for c, summary, history, comps in per_case:
-        for name, lab, prefix in models:
-            relative[name].append(metrics(comps[lab], prefix)["relative"])
     best_count = {name: 0 for name, _, _ in models}
     for k in range(len(per_case)):
         best_count[min(relative, key=lambda n: relative[n][k])] += 1

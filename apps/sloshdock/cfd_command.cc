@@ -42,7 +42,7 @@ struct CalibrateOptions {
   std::uint64_t seed = 1;
   int jobs = 2;
   std::string excitation = "thrust";  // thrust | docking
-  std::string damping_law = "viscous";  // viscous (constant hinge coefficient) | power (c ~ a^p, p fitted)
+  std::string damping_law = "viscous";  // viscous | quadratic | power | power-quadratic (ParseDampingLaw)
   bool quiet = false;
 };
 
@@ -55,6 +55,16 @@ Excitation ParseExcitation(const std::string& text) {
   if (text == "thrust") return Excitation::kThrust;
   if (text == "docking") return Excitation::kDocking;
   throw InputError("option '--excitation' = '" + text + "' is not allowed: allowed thrust, docking");
+}
+
+// The extra damping parameters a --damping-law fits beside m1, L1 and zeta.
+cfd::PendulumFitForm ParseDampingLaw(const std::string& text) {
+  if (text == "viscous") return {false, false};
+  if (text == "power") return {true, false};
+  if (text == "quadratic") return {false, true};
+  if (text == "power-quadratic") return {true, true};
+  throw InputError("option '--damping-law' = '" + text +
+                   "' is not allowed: allowed viscous, power, quadratic, power-quadratic");
 }
 
 // A simulate config of an open-loop excitation run: bang-bang thrust segments of 4-15 s, forward
@@ -110,16 +120,11 @@ void RunCalibrate(const CalibrateOptions& o) {
   if (o.duration >= 0.0 || !std::isfinite(o.duration)) RequireInRange("option '--duration'", o.duration, 10.0, 3600.0);
   RequireInRange("option '--jobs'", o.jobs, 1, 64);
   const Excitation excitation = ParseExcitation(o.excitation);
-  if (o.damping_law != "viscous" && o.damping_law != "power" && o.damping_law != "quadratic" &&
-      o.damping_law != "power-quadratic") {
-    throw InputError("option '--damping-law' = '" + o.damping_law +
-                     "' is not allowed: allowed viscous, power, quadratic, power-quadratic");
-  }
-  const cfd::PendulumFitForm form{o.damping_law == "power" || o.damping_law == "power-quadratic",
-                                  o.damping_law == "quadratic" || o.damping_law == "power-quadratic"};
-  const std::string extra_columns = form.quadratic_damping ? ",damping_exponent,quadratic_damping"
-                                    : form.damping_exponent ? ",damping_exponent"
-                                                            : "";
+  const cfd::PendulumFitForm form = ParseDampingLaw(o.damping_law);
+  // The table's optional columns are positional: a quadratic term needs the exponent column too.
+  const bool exponent_column = form.damping_exponent || form.quadratic_damping;
+  const std::string extra_columns =
+      std::string(exponent_column ? ",damping_exponent" : "") + (form.quadratic_damping ? ",quadratic_damping" : "");
   const double thrust_duration = o.duration > 0.0 ? o.duration : 120.0;
   const cfd::CfdMesh mesh = cfd::ParseCfdMesh("--mesh", o.mesh);
   cfd::RequireOpenFoam();
@@ -253,9 +258,8 @@ void RunCalibrate(const CalibrateOptions& o) {
     table += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}{}\n",
                          dynamics::SphereFillHeight(1.0, fill) / 2.0, fill, 1.0 / fit.length_over_radius,
                          fit.slosh_mass_fraction, fit.length_over_radius, fit.damping_ratio,
-                         form.quadratic_damping ? fmt::format(",{:.6g},{:.6g}", fit.damping_exponent, fit.quadratic_damping)
-                         : form.damping_exponent ? fmt::format(",{:.6g}", fit.damping_exponent)
-                                                 : "");
+                         (exponent_column ? fmt::format(",{:.6g}", fit.damping_exponent) : "") +
+                             (form.quadratic_damping ? fmt::format(",{:.6g}", fit.quadratic_damping) : ""));
     if (!o.quiet) {
       std::printf("fill %3.0f %%: m1/mL %.3f -> %.3f, L1/R %.3f -> %.3f, zeta %.4f -> %.4f, damping exponent %.3f, "
                   "quadratic damping %.3f, RMS force error %.4g -> %.4g N\n",

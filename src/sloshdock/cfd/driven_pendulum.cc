@@ -21,8 +21,7 @@ void RodAcceleration(const PendulumParameters& p, const RodState& x, const TankK
   const Eigen::Vector3d relative = x.omega - k.w_body;
   const double c = dynamics::HingeDampingAtAcceleration(p.hinge_damping, p.damping_exponent, p.reference_acceleration,
                                                         p.damping_floor_acceleration, k.accel_body.norm());
-  const Eigen::Vector3d swing = relative - x.u * x.u.dot(relative);
-  *damping_torque = -(c + p.quadratic_damping * swing.norm()) * swing;
+  *damping_torque = dynamics::HingeDampingTorque(c, p.quadratic_damping, relative - x.u * x.u.dot(relative));
   *beta = *damping_torque / (p.slosh_mass * p.length * p.length) - x.u.cross(k.accel_body) / p.length;
 }
 

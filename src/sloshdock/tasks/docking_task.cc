@@ -1,6 +1,7 @@
 #include "sloshdock/tasks/docking_task.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -81,16 +82,30 @@ double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
          std::clamp((port_distance - spec.residual_off_distance) / span, 0.0, 1.0);
 }
 
+namespace {
+
+// The slosh randomisation's ranges by key, in draw order (m1, L1, damping), of a spec or a const
+// spec.
+template <typename Spec>
+auto SloshScaleRanges(Spec& s) {
+  using Range = decltype(&s.slosh_mass_scale);
+  return std::array<std::pair<const char*, Range>, 3>{{{"slosh_mass_scale", &s.slosh_mass_scale},
+                                                       {"slosh_length_scale", &s.slosh_length_scale},
+                                                       {"slosh_damping_scale", &s.slosh_damping_scale}}};
+}
+
+}  // namespace
+
 bool RandomizesSlosh(const DockingTaskSpec& spec) {
-  return spec.mode == TaskMode::kTrain && (spec.slosh_mass_scale != Eigen::Vector2d::Ones() ||
-                                           spec.slosh_length_scale != Eigen::Vector2d::Ones() ||
-                                           spec.slosh_damping_scale != Eigen::Vector2d::Ones());
+  if (spec.mode != TaskMode::kTrain) return false;
+  for (const auto& [name, range] : SloshScaleRanges(spec)) {
+    if (*range != Eigen::Vector2d::Ones()) return true;
+  }
+  return false;
 }
 
 void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
-  for (const auto& [name, range] : {std::pair<const char*, const Eigen::Vector2d*>{"slosh_mass_scale", &s.slosh_mass_scale},
-                                    {"slosh_length_scale", &s.slosh_length_scale},
-                                    {"slosh_damping_scale", &s.slosh_damping_scale}}) {
+  for (const auto& [name, range] : SloshScaleRanges(s)) {
     RequireInRange(std::string("task.") + name + "[0]", (*range)(0), 0.05, 20.0);
     RequireInRange(std::string("task.") + name + "[1]", (*range)(1), (*range)(0), 20.0);
   }
@@ -134,9 +149,7 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
     n.Read("residual_fraction", &s->residual_fraction);
     n.Read("residual_taper_distance", &s->residual_taper_distance);
     n.Read("residual_off_distance", &s->residual_off_distance);
-    for (const auto& [name, range] : {std::pair<const char*, Eigen::Vector2d*>{"slosh_mass_scale", &s->slosh_mass_scale},
-                                      {"slosh_length_scale", &s->slosh_length_scale},
-                                      {"slosh_damping_scale", &s->slosh_damping_scale}}) {
+    for (const auto& [name, range] : SloshScaleRanges(*s)) {
       Eigen::VectorXd value = *range;
       n.ReadVector(name, 2, &value);
       *range = value;
@@ -165,10 +178,10 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
       << "  observe_pendulum: " << (s.observe_pendulum ? "true" : "false") << "\n"
       << "  residual_fraction: " << s.residual_fraction << "\n"
       << "  residual_taper_distance: " << s.residual_taper_distance << "\n"
-      << "  residual_off_distance: " << s.residual_off_distance << "\n"
-      << "  slosh_mass_scale: [" << s.slosh_mass_scale(0) << ", " << s.slosh_mass_scale(1) << "]\n"
-      << "  slosh_length_scale: [" << s.slosh_length_scale(0) << ", " << s.slosh_length_scale(1) << "]\n"
-      << "  slosh_damping_scale: [" << s.slosh_damping_scale(0) << ", " << s.slosh_damping_scale(1) << "]\n";
+      << "  residual_off_distance: " << s.residual_off_distance << "\n";
+  for (const auto& [name, range] : SloshScaleRanges(s)) {
+    out << "  " << name << ": [" << (*range)(0) << ", " << (*range)(1) << "]\n";
+  }
   return out.str() + dynamics::TankerSpecToYaml(s.tanker) +
          dynamics::DockingScenarioSpecToYaml(s.scenario) + mpc::MpcSpecToYaml(s.mpc, s.attitude) +
          DockingRewardWeightsToYaml(s.reward);
@@ -240,9 +253,9 @@ void DockingTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::Vec
   // Then the slosh scales, when randomised (log-uniform in each range).
   Eigen::Vector3d scales = Eigen::Vector3d::Ones();
   if (RandomizesSlosh(spec_)) {
-    const Eigen::Vector2d* ranges[3] = {&spec_.slosh_mass_scale, &spec_.slosh_length_scale, &spec_.slosh_damping_scale};
-    for (int k = 0; k < 3; ++k) {
-      scales(k) = portable::Exp(rng_.Uniform(portable::Log((*ranges[k])(0)), portable::Log((*ranges[k])(1))));
+    int k = 0;
+    for (const auto& [name, range] : SloshScaleRanges(spec_)) {
+      scales(k++) = portable::Exp(rng_.Uniform(portable::Log((*range)(0)), portable::Log((*range)(1))));
     }
   }
   BuildForFill(fill, scales);

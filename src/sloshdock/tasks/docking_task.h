@@ -162,9 +162,8 @@ class DockingTask : public Task {
   int InfoIndex(const std::string& info_name) const;
 
  private:
-  // (Re)builds the model for `fill` (kept when the fill is the current one) and, for the MPC
-  // kinds, starts the controller afresh on it.
-  // The model (and controller) of the episode's fill and slosh scales (1 = the table's values).
+  // (Re)builds the model for `fill` and the slosh scales (m1, L1, damping multipliers; kept when
+  // both are the current ones) and, for the MPC kinds, starts the controller afresh on it.
   void BuildForFill(double fill, const Eigen::Vector3d& slosh_scales = Eigen::Vector3d::Ones());
   // MPC kinds: re-plans when due (translation and attitude reference) and caches the MPC-only
   // wrench for the coming step.

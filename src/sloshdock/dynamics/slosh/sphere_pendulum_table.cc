@@ -28,7 +28,7 @@ const SpherePendulumTable& SpherePendulumTable::CfdCalibrated() {
 }
 
 const SpherePendulumTable* SpherePendulumTable::Named(const std::string& name, const std::string& field) {
-  if (name.rfind("builtin:", 0) != 0) return nullptr;
+  if (!IsBuiltInTableName(name)) return nullptr;
   if (name == kSp106TableName) return &BuiltIn();
   if (name == kCfdTableName) return &CfdCalibrated();
   throw InputError("field '" + field + "' = '" + name + "' is not allowed: allowed " + kSp106TableName + ", " +
@@ -43,7 +43,7 @@ std::string SpherePendulumTable::SourceText(const std::string& table_path) {
 
 namespace {
 
-// The column names of the header line; the sixth is optional.
+// The column names of the header line; the sixth to eighth are optional, in order.
 constexpr const char* kColumns[] = {"fill_height", "volume_fraction", "freq_param",
                                     "slosh_mass_fraction", "pendulum_length_over_R",
                                     "damping_ratio", "damping_exponent", "quadratic_damping"};
@@ -52,7 +52,8 @@ constexpr std::size_t kDampingColumns = 6;
 constexpr std::size_t kExponentColumns = 7;
 constexpr std::size_t kAllColumns = 8;
 
-// "fill_height,...,pendulum_length_over_R[,damping_ratio]", for messages.
+// "fill_height,...,pendulum_length_over_R[,damping_ratio[,damping_exponent[,quadratic_damping]]]",
+// for messages.
 std::string ExpectedHeader() {
   std::string header;
   for (std::size_t c = 0; c < kAllColumns; ++c) {
@@ -136,18 +137,18 @@ SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
                          " is out of range: allowed (0, 1]");
       }
     }
-    if (columns == kAllColumns) {
-      row.quadratic_damping = values[7];
-      if (!(row.quadratic_damping >= 0.0 && row.quadratic_damping <= 100.0)) {
-        throw InputError(where + ": quadratic_damping = " + FormatNumber(row.quadratic_damping) +
-                         " is out of range: allowed [0, 100]");
-      }
-    }
     if (columns >= kExponentColumns) {
       row.damping_exponent = values[6];
       if (!(row.damping_exponent >= 0.0 && row.damping_exponent <= 1.0)) {
         throw InputError(where + ": damping_exponent = " + FormatNumber(row.damping_exponent) +
                          " is out of range: allowed [0, 1]");
+      }
+    }
+    if (columns == kAllColumns) {
+      row.quadratic_damping = values[7];
+      if (!(row.quadratic_damping >= 0.0 && row.quadratic_damping <= 100.0)) {
+        throw InputError(where + ": quadratic_damping = " + FormatNumber(row.quadratic_damping) +
+                         " is out of range: allowed [0, 100]");
       }
     }
     if (!table.rows_.empty() && row.volume_fraction <= table.rows_.back().volume_fraction) {

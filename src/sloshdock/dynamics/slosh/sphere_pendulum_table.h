@@ -13,6 +13,8 @@ namespace sloshdock::dynamics {
 // tank.slosh_table keywords for the compiled-in tables ("" is the SP-106 one as well).
 inline constexpr const char* kSp106TableName = "builtin:sp106";
 inline constexpr const char* kCfdTableName = "builtin:cfd";
+// True when a tank.slosh_table value is a keyword ("builtin:..."), not a file path.
+inline bool IsBuiltInTableName(const std::string& name) { return name.rfind("builtin:", 0) == 0; }
 
 struct SpherePendulumRow {
   double fill_height_over_diameter = 0.0;  // h / (2R) [-]
@@ -42,9 +44,10 @@ class SpherePendulumTable {
 
   // Parses CSV text: comment lines start with '#', then one header line that must read
   // fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R with an
-  // optional sixth column damping_ratio and, after it, an optional seventh damping_exponent,
-  // then at least two data rows with every value finite and > 0, damping ratios in (0, 1],
-  // damping exponents in [0, 1] and volume fractions increasing. Throws InputError naming
+  // optional sixth column damping_ratio and, after it, an optional seventh damping_exponent and
+  // eighth quadratic_damping, then at least two data rows with every value finite and > 0,
+  // damping ratios in (0, 1], damping exponents in [0, 1], quadratic damping in [0, 100] and
+  // volume fractions increasing. Throws InputError naming
   // `origin` and the line on a wrong header or malformed or non-monotonic data.
   static SpherePendulumTable Parse(const std::string& csv_text, const std::string& origin);
   // Reads and parses a CSV file; throws InputError naming `path` when it cannot be read or

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 #include "sloshdock/dynamics/thrusters/thruster_config.h"
 #include "sloshdock/math/rotation.h"
 
@@ -88,7 +89,7 @@ void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string&
       std::string table;
       tank.Read("slosh_table", &table);
       // A keyword (builtin:...) names a compiled-in table; anything else is a file.
-      spec->slosh.table_path = table.empty() || table.rfind("builtin:", 0) == 0 ? table : ResolvePath(config_folder, table);
+      spec->slosh.table_path = table.empty() || IsBuiltInTableName(table) ? table : ResolvePath(config_folder, table);
     }
     ReadNumberOrAuto(tank, "damping_ratio", -1.0, &spec->slosh.damping_ratio);
     ReadNumberOrAuto(tank, "damping_reference_acceleration", -1.0,

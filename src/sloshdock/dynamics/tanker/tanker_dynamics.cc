@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
+#include "sloshdock/dynamics/slosh/slosh_damping.h"
 #include "sloshdock/math/rotation.h"
 
 // Derivation of the coupled equations (body components throughout; ' is the time derivative
@@ -67,9 +68,7 @@ void TankerDerivative(const TankerModel& model, const TankerVector& x, const Tan
     const Eigen::Vector3d relative_rate = rod_rate - w;
     const Eigen::Vector3d swing_rate = relative_rate - u * u.dot(relative_rate);
     const Eigen::Vector3d damping_torque =
-        model.slosh.quadratic_damping == 0.0
-            ? Eigen::Vector3d(-hinge_damping * swing_rate)
-            : Eigen::Vector3d(-(hinge_damping + model.slosh.quadratic_damping * swing_rate.norm()) * swing_rate);
+        HingeDampingTorque(hinge_damping, model.slosh.quadratic_damping, swing_rate);
     const Eigen::Vector3d rod_centripetal = rod_rate.cross(rod_rate.cross(u));
 
     hub_rhs.head<3>() -= m1l * rod_centripetal;
