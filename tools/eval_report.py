@@ -10,7 +10,9 @@ progress.csv give the training curves). Writes into EVAL_DIR/figures/ (PNG and S
                           mean effort / fuel floor against the fill, one line per method
                           (effort over successful episodes only);
   training_curves         validation success and validation return against environment steps
-                          of every shipped model of the task (the paper's Figs. 4-5);
+                          of every shipped model of the task;
+  sample_efficiency       docking: the same for SAC next to SAC-MPC and PPO next to PPO-MPC
+                          (the paper's Figs. 4-5), PPO's guided pre-training steps included;
   trajectories            docking: every history's docking-port path in the three RSW planes with
                           the admissible zone, the keep-out sphere and the approach corridor, and
                           the last metres before the target port to scale;
@@ -155,6 +157,61 @@ def training_figure(models, task, folder):
     if drawn:
         ax_success.legend(fontsize=8)
     return save(fig, folder, "training_curves")
+
+
+def guided_pretrain_steps(model_folder):
+    """PPO's guided pre-training steps (flown before its first rollout, not in progress.csv's
+    steps) from the run's resolved_config.yaml; 0 when there are none."""
+    try:
+        for line in (model_folder / "resolved_config.yaml").read_text().splitlines():
+            key, sep, rest = line.partition(":")
+            if sep and key.strip() == "guide_pretrain_steps":
+                return int(float(rest.split("#")[0].strip() or 0))
+    except (OSError, ValueError):
+        pass
+    return 0
+
+
+def validation_curve(model_folder):
+    """(environment steps, success %, return) of a run's validations; PPO's guided pre-training
+    steps are added, so that every method is placed by the environment steps it used."""
+    progress = model_folder / "progress.csv"
+    steps, success, returns = [], [], []
+    if not progress.exists():
+        return steps, success, returns
+    offset = guided_pretrain_steps(model_folder)
+    with open(progress, newline="") as f:
+        for row in csv.DictReader(f):
+            if row.get("validation_success_ratio") not in ("", None):
+                steps.append(float(row["steps"]) + offset)
+                success.append(100 * float(row["validation_success_ratio"]))
+                returns.append(float(row["validation_return_mean"]))
+    return steps, success, returns
+
+
+def sample_efficiency_figure(models, folder):
+    """The paper's Figs. 4-5 for the docking models: validation success and return against the
+    environment steps, SAC next to SAC-MPC (top) and PPO next to PPO-MPC (bottom)."""
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    for row, pair in enumerate((("sac", "sac_mpc"), ("ppo", "ppo_mpc"))):
+        ax_success, ax_return = axes[row]
+        for name in pair:
+            steps, success, returns = validation_curve(Path(models) / "docking" / name)
+            if steps:
+                ax_success.plot(steps, success, **{**style(name), "markersize": 4})
+                ax_return.plot(steps, returns, **{**style(name), "markersize": 4})
+        title = " vs ".join(LABELS[n] for n in pair)
+        ax_success.set(xscale="log", xlabel="environment steps (incl. guided ones)",
+                       ylabel="validation success (%)", ylim=(-5, 105), title=f"{title}: validation success")
+        ax_return.set(xscale="log", xlabel="environment steps (incl. guided ones)", ylabel="validation return",
+                      title=f"{title}: validation return (symmetric log)")
+        ax_return.set_yscale("symlog", linthresh=100)
+        for ax in (ax_success, ax_return):
+            ax.grid(alpha=0.3)
+            if ax.get_lines():
+                ax.legend(fontsize=8)
+    fig.tight_layout()
+    return save(fig, Path(folder), "sample_efficiency")
 
 
 # Columns every history CSV of a task must have (besides thruster_1, thruster_2, ...).
@@ -517,6 +574,10 @@ def make_figures(task, summary, histories, eval_dir, models):
                          success_effort_figure(summary, folder)))
     kind = "docking" if task == "docking" else "planar lab"
     overview.append((f"Training curves of the shipped {kind} models", training_figure(models, task, folder)))
+    if task == "docking":
+        overview.append(("Sample efficiency (the paper's Figs. 4-5): validation success and return against "
+                         "environment steps, SAC next to SAC-MPC and PPO next to PPO-MPC (PPO-MPC's guided "
+                         "pre-training steps included)", sample_efficiency_figure(models, folder)))
     sections = [("Figures", overview)]
     if histories:
         episodes = []

@@ -238,10 +238,8 @@ def steps_to_criterion(progress, by_success):
     return "-"
 
 
-def guided_steps(resolved_config):
-    """The MPC-guided steps of a run from its resolved_config.yaml: SAC's guided warm-up
-    (learning_starts, inside its steps) or PPO's guided pre-training (before them); "-" when
-    unguided."""
+def resolved_values(resolved_config):
+    """The top-level `key: value` pairs of a run's resolved_config.yaml ({} when unreadable)."""
     values = {}
     try:
         for line in Path(resolved_config).read_text().splitlines():
@@ -249,13 +247,30 @@ def guided_steps(resolved_config):
             if sep and not line.startswith("#"):
                 values[key.strip()] = rest.split("#")[0].strip()
     except OSError:
-        return "-"
+        pass
+    return values
+
+
+def guided_steps(resolved_config):
+    """The MPC-guided steps of a run from its resolved_config.yaml: SAC's guided warm-up
+    (learning_starts, inside its steps) or PPO's guided pre-training (before them); "-" when
+    unguided."""
+    values = resolved_values(resolved_config)
     if values.get("guide_warmup") == "true":
         return f"{int(values.get('learning_starts', '0'))} warm-up (included)"
     pretrain = int(values.get("guide_pretrain_steps", "0") or 0)
     if pretrain > 0:
         return f"{pretrain} pre-training (extra)"
     return "-"
+
+
+def with_pretraining(steps, folder):
+    """`steps` to a criterion, with PPO's guided pre-training steps added when the run had them
+    (they are environment steps the method used, before its first rollout)."""
+    pretrain = int(float(resolved_values(folder / "resolved_config.yaml").get("guide_pretrain_steps", "0") or 0))
+    if pretrain <= 0 or not steps.isdigit():
+        return steps
+    return f"{int(steps) + pretrain} ({steps} + {pretrain} pre-training)"
 
 
 def training(models, command):
@@ -290,8 +305,12 @@ def training(models, command):
             print(f"| {group}/{m} | {s['task']} | {s['algorithm']} | {s['steps']} | "
                   f"{guided_steps(folder / 'resolved_config.yaml')} | "
                   f"{s['wall_seconds'] / 60:.1f} | {s['steps'] / s['wall_seconds']:.0f} | {final_success} | "
-                  f"{steps_to_criterion(folder / 'progress.csv', True)} | "
+                  f"{with_pretraining(steps_to_criterion(folder / 'progress.csv', True), folder)} | "
                   f"{steps_to_criterion(folder / 'progress.csv', False)} |")
+    print("\nSample efficiency (the paper's Figs. 4-5; `tools/training_curves.py models results`, run by "
+          "`tools/make_results training`): validation success and return against environment steps, "
+          "SAC next to SAC-MPC and PPO next to PPO-MPC, PPO-MPC's guided pre-training steps included.\n")
+    print("![sample efficiency](sample_efficiency.png)")
 
 
 def main(argv):

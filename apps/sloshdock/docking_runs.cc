@@ -153,6 +153,9 @@ DockingMethod DockingMethod::Policy(const std::string& policy_path,
     // And the slosh model: one written before issue 23 meant the SP-106 pendulum by its missing
     // tank.slosh_table.
     spec.tanker.slosh.table_path.clear();
+    // And the reward and action: one written before issue 20 meant eq. 15's literal per-step
+    // bonuses and the wrench action.
+    tasks::PinPreShapingTaskDefaults(&spec);
     const ConfigNode root = ConfigNode::LoadFile(config);
     tasks::ReadDockingTaskSpec(root, &spec, std::filesystem::path(config).parent_path().string());
     root.RequireAllKeysUsed();

@@ -16,6 +16,12 @@ task:
   residual_fraction: 0.25   # docking_residual only: correction bound, share of each axis limit
   residual_taper_distance: 10 # docking_residual only: the bound shrinks linearly inside this [m] (0 = no taper)
   residual_off_distance: 3  # docking_residual only: ... to 0 at this port distance, and stays 0 inside it [m]
+  action_mode: wrench  # docking only: velocity = the agent commands a velocity that a fixed inner loop tracks (velocity_command_loop.h); wrench = the paper's normalised body wrench
+  velocity_speed_limit: 0.2 # action_mode velocity: commanded speed per axis at |a| = 1 [m/s]
+  velocity_exponent: 2      # action_mode velocity: v = limit sign(a) |a|^exponent (finer near zero)
+  velocity_gain: 0.2        # action_mode velocity: velocity loop gain [1/s]
+  curriculum_fraction: 0  # train mode: starts move out from the port to the full region over this fraction of training (0 = off; docking_curriculum.h)
+  curriculum_start_scale: 0.05 # the first starts' scale of their offset from the docked position
 reward:                     # paper eqs. 15-16, Table IV weights, plus the scales and end terms below
   action: [10, 10, 10, 10, 10, 10]  # P on the normalised wrench
   attitude_bonus: 100       # Psi1
@@ -39,4 +45,11 @@ reward:                     # paper eqs. 15-16, Table IV weights, plus the scale
   docking_bonus: 10000      # added on a successful contact
   failure_penalty: 10000    # subtracted on a failed end (not on the time limit)
   penalty_saturation: 50    # the step's penalties enter as -S tanh(-P / S) (0 = off; paper silent; see docking_reward.h)
-  impulse: 0                # fuel: penalty per N s of thruster impulse in the step (0 = off; beyond the paper; see docking_reward.h)
+  impulse: 1                # fuel: penalty per N s of thruster impulse in the step (0 = off; beyond the paper; see docking_reward.h)
+  # No income for loitering (issue 20; see docking_reward.h). per_step, 0, 0 = the paper's literal eq. 15.
+  bonus_form: potential     # potential = the bonuses as shaping gamma Phi(s') - Phi(s); per_step = paid every step
+  shaping_discount: 0.99    # gamma of the shaping: the learner's discount
+  docking_time_bonus: 5000  # B (1 - t / T_episode) added on a successful contact
+  time_penalty: 1           # cost per control step
+  approach_potential: 0    # docking: shaping w per metre of approach (port distance + 2 x lateral offset; 0 = off)
+  precision_bonus: 5000     # added on a contact inside the precision envelope as well ("docked precisely")

@@ -65,11 +65,12 @@ TEST_F(ReportCommand, WritesOneHtmlPageWithTablesAndDecodableFigures) {
     EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
     ++images;
   }
-  // Success and effort by fill, training curves, trajectories, one history per method, and the
-  // shipped liquid snapshots of the OpenFOAM replays (results/cfd/snapshots, two).
-  EXPECT_EQ(images, 7);
+  // Success and effort by fill, training curves, the sample-efficiency pairs, trajectories, one
+  // history per method, and the shipped liquid snapshots of the OpenFOAM replays
+  // (results/cfd/snapshots, two).
+  EXPECT_EQ(images, 8);
   EXPECT_THAT(page, HasSubstr("Liquid in the tank (OpenFOAM replay)"));
-  for (const char* name : {"success_effort_vs_fill", "training_curves", "trajectories", "history_mpc",
+  for (const char* name : {"success_effort_vs_fill", "training_curves", "sample_efficiency", "trajectories", "history_mpc",
                            "history_sac"}) {
     EXPECT_GT(fs::file_size(dir_ / "eval" / "figures" / (std::string(name) + ".png")), 1000u);
     EXPECT_THAT(ReadFile(dir_ / "eval" / "figures" / (std::string(name) + ".svg")), HasSubstr("<svg"));

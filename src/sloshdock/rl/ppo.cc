@@ -162,6 +162,8 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   columns.insert(columns.end(), {"steps_per_second", "wall_seconds"});
   ProgressLog log(run.FilePath("progress.csv"), columns);
   std::int64_t iteration = 0;
+  // A curriculum task starts at its first level (Task::SetTrainingProgress).
+  env.SetTrainingProgress(0.0);
   env.Reset();
 
   // Rollout storage, time-major: index t * n_envs + n.
@@ -350,7 +352,9 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
           args.learning_rate * (1.0 - static_cast<double>(iteration - 1) / iterations));
     }
 
-    // ---- Rollout: n_steps steps of every copy with the current stochastic policy.
+    // ---- Rollout: n_steps steps of every copy with the current stochastic policy, at the
+    // curriculum level of the steps done before it.
+    env.SetTrainingProgress(static_cast<double>(iteration - 1) * batch / static_cast<double>(args.total_steps));
     for (int t = 0; t < n_steps; ++t) {
       const std::int64_t row0 = static_cast<std::int64_t>(t) * n_envs;
       CopyRows(normalized, step_input.data_ptr<float>());

@@ -414,6 +414,8 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
            std::max(0.0, 1.0 - static_cast<double>(step) / args.guide_bc_decay_steps);
   };
   std::int64_t updates = 0;
+  // A curriculum task starts at its first level (Task::SetTrainingProgress).
+  env.SetTrainingProgress(0.0);
   env.Reset();
 
   // ---- Resume: everything the loop depends on comes back from the checkpoint.
@@ -497,6 +499,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
         env_actions(n, i) = ScaleAction(squashed(n, i), action_low[i], action_high[i]);
       }
     }
+    env.SetTrainingProgress(static_cast<double>(steps) / static_cast<double>(args.total_steps));
     env.Step(env_actions);
     buffer.AddVectorStep(observations, squashed, env);
     episodes.Add(env.finished_episodes());

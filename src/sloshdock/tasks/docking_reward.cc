@@ -1,5 +1,6 @@
 #include "sloshdock/tasks/docking_reward.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -9,6 +10,18 @@
 #include "sloshdock/math/rotation.h"
 
 namespace sloshdock::tasks {
+
+const char* ToString(DockingBonusForm form) {
+  return form == DockingBonusForm::kPerStep ? "per_step" : "potential";
+}
+
+void PinPreShapingRewardDefaults(DockingRewardWeights* w) {
+  w->bonus_form = DockingBonusForm::kPerStep;
+  w->docking_time_bonus = 0.0;
+  w->time_penalty = 0.0;
+  w->approach_potential = 0.0;
+  w->precision_bonus = 0.0;
+}
 
 void ValidateDockingRewardWeights(const DockingRewardWeights& w) {
   for (int i = 0; i < 6; ++i) {
@@ -32,6 +45,13 @@ void ValidateDockingRewardWeights(const DockingRewardWeights& w) {
   RequireNonNegative("reward.failure_penalty", w.failure_penalty);
   RequireNonNegative("reward.penalty_saturation", w.penalty_saturation);
   RequireNonNegative("reward.impulse", w.impulse);
+  if (!(w.shaping_discount > 0.0 && w.shaping_discount <= 1.0)) {
+    ThrowOutOfRange("reward.shaping_discount", w.shaping_discount, "(0, 1]");
+  }
+  RequireNonNegative("reward.docking_time_bonus", w.docking_time_bonus);
+  RequireNonNegative("reward.time_penalty", w.time_penalty);
+  RequireNonNegative("reward.approach_potential", w.approach_potential);
+  RequireNonNegative("reward.precision_bonus", w.precision_bonus);
 }
 
 void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
@@ -58,6 +78,14 @@ void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
     n.Read("failure_penalty", &w->failure_penalty);
     n.Read("penalty_saturation", &w->penalty_saturation);
     n.Read("impulse", &w->impulse);
+    std::string form = ToString(w->bonus_form);
+    n.ReadChoice("bonus_form", {"per_step", "potential"}, &form);
+    w->bonus_form = form == "per_step" ? DockingBonusForm::kPerStep : DockingBonusForm::kPotential;
+    n.Read("shaping_discount", &w->shaping_discount);
+    n.Read("docking_time_bonus", &w->docking_time_bonus);
+    n.Read("time_penalty", &w->time_penalty);
+    n.Read("approach_potential", &w->approach_potential);
+    n.Read("precision_bonus", &w->precision_bonus);
   }
   ValidateDockingRewardWeights(*w);
 }
@@ -85,7 +113,13 @@ std::string DockingRewardWeightsToYaml(const DockingRewardWeights& w) {
       << "  docking_bonus: " << FormatNumber(w.docking_bonus) << "\n"
       << "  failure_penalty: " << FormatNumber(w.failure_penalty) << "\n"
       << "  penalty_saturation: " << FormatNumber(w.penalty_saturation) << "\n"
-      << "  impulse: " << FormatNumber(w.impulse) << "\n";
+      << "  impulse: " << FormatNumber(w.impulse) << "\n"
+      << "  bonus_form: " << ToString(w.bonus_form) << "\n"
+      << "  shaping_discount: " << FormatNumber(w.shaping_discount) << "\n"
+      << "  docking_time_bonus: " << FormatNumber(w.docking_time_bonus) << "\n"
+      << "  time_penalty: " << FormatNumber(w.time_penalty) << "\n"
+      << "  approach_potential: " << FormatNumber(w.approach_potential) << "\n"
+      << "  precision_bonus: " << FormatNumber(w.precision_bonus) << "\n";
   return out.str();
 }
 
@@ -120,6 +154,15 @@ RateGroups MeanRates(const KinematicSample& start, const KinematicSample& end, d
   return r;
 }
 
+double ContactPrecisionScore(const dynamics::ContactEnvelope& b, const dynamics::DockingErrors& e) {
+  const double ratios[] = {e.lateral_misalignment / b.lateral_misalignment, e.closing_speed / b.closing_speed,
+                           e.lateral_speed / b.lateral_speed, e.attitude / (b.attitude_deg * M_PI / 180.0),
+                           e.rate / (b.rate_deg * M_PI / 180.0)};
+  double sum = 0.0;
+  for (double r : ratios) sum += std::clamp(r, 0.0, 1.0);
+  return 1.0 - sum / 5.0;
+}
+
 double SigmoidSteepness(double k0, double time_in_episode, double episode_duration) {
   SLOSHDOCK_ASSERT(episode_duration > 0.0, "the episode duration must be positive");
   return k0 * (1.0 + time_in_episode / episode_duration);
@@ -135,17 +178,41 @@ double SigmoidBonus(double bonus, double steepness, double error) {
   return bonus / (1.0 + portable::Exp(z));
 }
 
+Eigen::Vector2d BonusPotential(const DockingRewardWeights& w, double attitude_error, double position_error,
+                               double time_in_episode, double episode_duration) {
+  return Eigen::Vector2d(
+      SigmoidBonus(w.attitude_bonus, SigmoidSteepness(w.attitude_steepness, time_in_episode, episode_duration),
+                   attitude_error),
+      SigmoidBonus(w.position_bonus, SigmoidSteepness(w.position_steepness, time_in_episode, episode_duration),
+                   position_error));
+}
+
 DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const DockingRewardInputs& in) {
   DockingRewardTerms t;
   // Eq. 15: control effort, the two growing-steepness sigmoid bonuses, slosh penalties.
   t.control = -in.action.cwiseAbs2().dot(w.action);
   t.impulse = -w.impulse * in.impulse;
-  t.attitude = SigmoidBonus(w.attitude_bonus,
-                            SigmoidSteepness(w.attitude_steepness, in.time_in_episode, in.episode_duration),
-                            in.attitude_error);
-  t.position = SigmoidBonus(w.position_bonus,
-                            SigmoidSteepness(w.position_steepness, in.time_in_episode, in.episode_duration),
-                            in.position_error);
+  const Eigen::Vector2d bonus =
+      BonusPotential(w, in.attitude_error, in.position_error, in.time_in_episode, in.episode_duration);
+  if (w.bonus_form == DockingBonusForm::kPerStep) {
+    t.attitude = bonus(0);
+    t.position = bonus(1);
+  } else {
+    // Shaping: gamma Phi(s') - Phi(s), per bonus.
+    const Eigen::Vector2d before = BonusPotential(w, in.previous_attitude_error, in.previous_position_error,
+                                                  in.previous_time_in_episode, in.episode_duration);
+    t.attitude = w.shaping_discount * bonus(0) - before(0);
+    t.position = w.shaping_discount * bonus(1) - before(1);
+  }
+  if (w.approach_potential > 0.0) {
+    const double phi = -w.approach_potential * (in.position_error + 2.0 * in.lateral_offset);
+    const double phi_before =
+        -w.approach_potential * (in.previous_position_error + 2.0 * in.previous_lateral_offset);
+    // Undiscounted (gamma 1): Phi_d <= 0, so a discount would pay (1 - gamma) |Phi_d| per step
+    // for staying far out.
+    t.approach = phi - phi_before;
+  }
+  t.time = -w.time_penalty;
   t.slosh_force = -w.slosh_force * in.slosh_force.squaredNorm();
   t.slosh_torque = -w.slosh_torque * in.slosh_torque.squaredNorm();
   // Eq. 16: the weighted error between the reference's and the agent's step-mean rates, each
@@ -174,11 +241,15 @@ DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& w, const Doc
     const double s = w.penalty_saturation;
     t.saturation = -s * portable::Tanh(-penalties / s) - penalties;
   }
-  if (in.end == DockingStepEnd::kDocked) t.terminal = w.docking_bonus;
+  if (in.end == DockingStepEnd::kDocked) {
+    t.terminal = w.docking_bonus +
+                 w.docking_time_bonus * std::max(0.0, 1.0 - in.time_in_episode / in.episode_duration) +
+                 w.precision_bonus * in.precision_score;
+  }
   if (in.end == DockingStepEnd::kFailed) t.terminal = -w.failure_penalty;
   t.total = t.control + t.impulse + t.attitude + t.position + t.slosh_force + t.slosh_torque +
             t.tracking_position_rate + t.tracking_velocity_rate + t.tracking_quaternion_rate +
-            t.tracking_angular_acceleration + t.terminal + t.saturation;
+            t.tracking_angular_acceleration + t.approach + t.time + t.terminal + t.saturation;
   return t;
 }
 
@@ -194,6 +265,8 @@ const std::vector<std::string>& DockingRewardTermNames() {
       "reward_tracking_velocity_rate",
       "reward_tracking_quaternion_rate",
       "reward_tracking_angular_acceleration",
+      "reward_approach",
+      "reward_time",
       "reward_terminal",
       "reward_saturation",
   };
@@ -211,8 +284,10 @@ void WriteDockingRewardTerms(const DockingRewardTerms& t, double* out) {
   out[7] = t.tracking_velocity_rate;
   out[8] = t.tracking_quaternion_rate;
   out[9] = t.tracking_angular_acceleration;
-  out[10] = t.terminal;
-  out[11] = t.saturation;
+  out[10] = t.approach;
+  out[11] = t.time;
+  out[12] = t.terminal;
+  out[13] = t.saturation;
 }
 
 }  // namespace sloshdock::tasks

@@ -61,6 +61,40 @@
 // its penalties small (DefaultDockingTaskSpec). The removed part is its own term, saturation
 // (>= 0), so that the terms still add up to the reward.
 //
+// Loitering income and its remedy (issue 20) [beyond the paper]: even with the terminal terms,
+// eq. 15's per-step bonuses pay up to Psi1/2 + Psi2/2 = 55 for every step spent near the port,
+// and the time limit is free, so an agent whose contacts are not sure to be inside the envelope
+// earns most by hovering: every learned controller of issue 9 hovered 2 cm to 20 m short of the
+// port. bonus_form "potential" pays the two bonuses as potential-based shaping (Ng, Harada and
+// Russell 1999): gamma Phi(s') - Phi(s), with Phi(s) = the eq. 15 bonus of the state (same
+// weights and steepness, k(t) at the state's time) and gamma = shaping_discount (the learner's
+// discount). Over an undiscounted episode the shaping sums to Phi(end) - Phi(start), so it adds
+// nothing a policy can farm: holding still earns -(1 - gamma) Phi per step. The end state keeps
+// its potential (no absorbing-state zero): the last step's shaping differs from that convention
+// by at most gamma Phi(end) <= 55, against the 10 000 of the terminal terms. Beside it:
+//   docking_time_bonus  B (1 - t / T_episode) added on a successful contact: docking sooner pays
+//                       more, as in the AFRL safe-autonomy CWH docking task;
+//   time_penalty        a cost per control step, so that never docking costs what the agent
+//                       can see within its discount horizon;
+//   precision_bonus     B_p score added when the contact is inside the precision envelope as
+//                       well ("docked precisely", PHYSICS.md 5), with score = 1 - the mean over
+//                       the five contact errors of min(1, error / its precision bound)
+//                       (ContactPrecisionScore): 1 at a perfect contact, falling linearly toward
+//                       the envelope's edge. Success is judged by the wider capture envelope, so
+//                       without it nothing pays for docking precisely.
+// bonus_form "per_step" is the paper's literal eq. 15 (the ablation).
+//
+// Approach shaping [beyond the paper] for the standalone task, which has no MPC to follow:
+// eq. 15's position bonus changes by less than 5 over a 100 m approach (Psi2 = 10), less than
+// the thrust of starting and stopping the approach costs, so an unguided agent learns to hold
+// still. approach_potential w adds the potential Phi_d(s) = -w (sigma + 2 l), with sigma the port
+// distance and l the port's lateral offset from the approach axis (the corridor's axis), paid as
+// undiscounted shaping Phi_d(s') - Phi_d(s) (w per metre of approach; with gamma < 1 a negative
+// potential would pay (1 - gamma) |Phi_d| per step for staying far out): it is potential-based, so the optimal
+// policy is that of the rest of the reward (Ng et al. 1999); it only tells an exploring agent
+// which way is closer, and lining up with the axis counts double (the keep-out sphere must be
+// entered inside the corridor).
+//
 // Everything here is allocation-free except the YAML/config functions.
 #pragma once
 
@@ -70,6 +104,7 @@
 #include <vector>
 
 #include "sloshdock/common/config_node.h"
+#include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/dynamics/tanker/tanker_state.h"
 #include "sloshdock/mpc/attitude_reference.h"
 #include "sloshdock/mpc/cw_discretization.h"
@@ -79,6 +114,13 @@ namespace sloshdock::tasks {
 
 // Weights of eqs. 15 and 16; the defaults are Table IV's. Mirrored by the `reward` section of
 // the docking task configs.
+// How eq. 15's two sigmoid bonuses are paid (see above).
+enum class DockingBonusForm {
+  kPerStep,    // "per_step": the bonus of the state, every step (the paper's literal form)
+  kPotential,  // "potential": shaping gamma Phi(s') - Phi(s)
+};
+const char* ToString(DockingBonusForm form);
+
 struct DockingRewardWeights {
   // P, diagonal, on the normalised action [-] (forces R, S, W then torques x, y, z).
   Eigen::Matrix<double, 6, 1> action = Eigen::Matrix<double, 6, 1>::Constant(10.0);
@@ -119,7 +161,19 @@ struct DockingRewardWeights {
   // without showing in it: the first residual SAC-MPC (models/docking/residual_sac_mpc)
   // docked every test episode but spent 1.5-4 times the MPC's impulse.
   double impulse = 0.0;
+  // Loitering remedies (see above); the struct's defaults are the paper's literal eq. 15.
+  DockingBonusForm bonus_form = DockingBonusForm::kPerStep;
+  double shaping_discount = 0.99;  // gamma of the shaping, in (0, 1] [-]
+  double docking_time_bonus = 0.0; // B of B (1 - t / T_episode) on a successful contact [-]
+  double time_penalty = 0.0;       // cost per control step [-]
+  double approach_potential = 0.0; // w of the approach shaping [1/m]; 0 = off
+  double precision_bonus = 0.0;    // added on a contact inside the precision envelope [-]
 };
+
+// A policy trained before issue 20 meant the literal per-step bonuses and no time terms by the
+// missing keys of its task config: sets bonus_form per_step, docking_time_bonus 0, time_penalty 0,
+// approach_potential 0, precision_bonus 0.
+void PinPreShapingRewardDefaults(DockingRewardWeights* weights);
 
 // Throws InputError naming "reward.<field>" (and "reward.action[i]") and the allowed range:
 // every weight finite and >= 0, the steepnesses and tracking scales > 0.
@@ -169,6 +223,14 @@ struct DockingRewardInputs {
   double position_error = 0.0;   // sigma [m]
   double attitude_error = 0.0;   // delta [rad], >= 0
   double time_in_episode = 0.0;  // t [s]
+  // The step's start state (bonus_form potential only): its errors and time.
+  double previous_position_error = 0.0;   // [m]
+  double previous_attitude_error = 0.0;   // [rad]
+  double previous_time_in_episode = 0.0;  // [s]
+  // The port's lateral offset from the approach axis, now and at the step's start (approach
+  // shaping only) [m].
+  double lateral_offset = 0.0;
+  double previous_lateral_offset = 0.0;
   double episode_duration = 1.0; // T_episode [s], > 0
   Eigen::Vector3d slosh_force = Eigen::Vector3d::Zero();   // step mean [N, body]
   Eigen::Vector3d slosh_torque = Eigen::Vector3d::Zero();  // step mean [N m, body]
@@ -176,6 +238,7 @@ struct DockingRewardInputs {
   RateGroups agent;              // the agent's step-mean rates (tracking only)
   RateGroups reference;          // the reference's step-mean rates (tracking only)
   DockingStepEnd end = DockingStepEnd::kRunning;
+  double precision_score = 0.0;  // kDocked inside the precision envelope: ContactPrecisionScore; else 0
 };
 
 // Each term as it enters the reward (penalties negative, bonuses positive); total is their
@@ -191,30 +254,39 @@ struct DockingRewardTerms {
   double tracking_velocity_rate = 0.0;
   double tracking_quaternion_rate = 0.0;
   double tracking_angular_acceleration = 0.0;
-  double terminal = 0.0;  // +docking_bonus, -failure_penalty or 0
+  double approach = 0.0;  // approach shaping Phi_d(s') - Phi_d(s)
+  double time = 0.0;      // -time_penalty
+  double terminal = 0.0;  // +docking_bonus (+ the time and precision bonuses), -failure_penalty or 0
   double saturation = 0.0;  // the penalties' part removed by the saturation (>= 0)
   double total = 0.0;
 };
+
+// 1 - mean over lateral misalignment, closing speed, lateral speed, attitude and rate of
+// min(1, error / bound), the bounds those of `precision` (see precision_bonus above).
+double ContactPrecisionScore(const dynamics::ContactEnvelope& precision, const dynamics::DockingErrors& contact);
 
 // k(t) = k0 (1 + t / T) [1/unit of the error].
 double SigmoidSteepness(double k0, double time_in_episode, double episode_duration);
 // Psi / (1 + exp(k e)), evaluated without overflow for any k e.
 double SigmoidBonus(double bonus, double steepness, double error);
+// The potential of a state: eq. 15's two bonuses at its errors and time, [attitude, position].
+Eigen::Vector2d BonusPotential(const DockingRewardWeights& weights, double attitude_error,
+                               double position_error, double time_in_episode, double episode_duration);
 
 // Eq. 15 (and eq. 16 when inputs.tracking), plus the terminal term. NaN inputs give a NaN total (the task checks its
 // state for NaN before it asks for a reward).
 DockingRewardTerms ComputeDockingReward(const DockingRewardWeights& weights,
                                         const DockingRewardInputs& inputs);
 
-// Number of values WriteDockingRewardTerms writes: the twelve terms, not the total (which is
+// Number of values WriteDockingRewardTerms writes: the fourteen terms, not the total (which is
 // the step's reward itself).
-constexpr int kDockingRewardTermCount = 12;
+constexpr int kDockingRewardTermCount = 14;
 // "reward_control", "reward_impulse", "reward_attitude", "reward_position", "reward_slosh_force",
 // "reward_slosh_torque", "reward_tracking_position_rate", "reward_tracking_velocity_rate",
-// "reward_tracking_quaternion_rate", "reward_tracking_angular_acceleration",
+// "reward_tracking_quaternion_rate", "reward_tracking_angular_acceleration", "reward_approach", "reward_time",
 // "reward_terminal", "reward_saturation" (the task's info names, in the struct's order).
 const std::vector<std::string>& DockingRewardTermNames();
-// Writes the twelve terms in DockingRewardTermNames() order to out[0..11].
+// Writes the fourteen terms in DockingRewardTermNames() order to out[0..13].
 void WriteDockingRewardTerms(const DockingRewardTerms& terms, double* out);
 
 }  // namespace sloshdock::tasks

@@ -13,6 +13,7 @@
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 #include "sloshdock/dynamics/tanker/tanker_config.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
+#include "sloshdock/tasks/docking_curriculum.h"
 
 namespace sloshdock::tasks {
 
@@ -46,6 +47,10 @@ const char* TaskName(DockingTaskKind kind) {
   return "docking";
 }
 
+const char* ToString(DockingActionMode mode) {
+  return mode == DockingActionMode::kWrench ? "wrench" : "velocity";
+}
+
 const char* ToString(TaskMode mode) { return mode == TaskMode::kTrain ? "train" : "test"; }
 
 DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
@@ -61,18 +66,36 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
   spec.slosh_length_scale = Eigen::Vector2d(0.8, 1.25);
   spec.slosh_damping_scale = Eigen::Vector2d(0.4, 2.5);
   if (kind != DockingTaskKind::kResidual) spec.reward.penalty_saturation = 50.0;
-  // The residual task flies the MPC-only controller plus a bounded learned correction, so its
-  // base controller must reject a constant correction: the quadratic planner's 2 s re-plans do;
-  // the fuel guidance's transfer, whose first stage lasts 20 s, leaves the zone under a constant
-  // full correction along W (DockingTask.ResidualWithAConstantFullCorrectionStillDocks, measured).
-  // Its corrections are a disturbance the planner does not model, so its speed limit keeps a
-  // wider margin: at 0.1 a constant full correction toward the target breaks the limit by
-  // 0.5 mm/s in 1 of 96 episodes (seeds 1-8, every axis and sign), at 0.2 in none (measured).
-  if (kind == DockingTaskKind::kResidual) {
-    mpc::PinPreFuelGuidanceDefaults(&spec.mpc);
-    spec.mpc.speed_margin = 0.2;
+  // No income for loitering (docking_reward.h, issue 20): the bonuses as potential-based
+  // shaping, a docking bonus that falls with time, a cost per step and one per newton-second.
+  spec.reward.bonus_form = DockingBonusForm::kPotential;
+  spec.reward.docking_time_bonus = 5000.0;
+  spec.reward.time_penalty = 1.0;
+  spec.reward.impulse = 1.0;
+  spec.reward.precision_bonus = 5000.0;
+  // Standalone RL flies the hierarchical action (velocity_command_loop.h) and discounts over
+  // the whole approach: an agent 100 m out needs about 600 s to dock, and at the paper's
+  // 0.98-0.99 the docking bonus is 0.99^600 = 0.2 % of itself from there.
+  if (kind == DockingTaskKind::kStandalone) {
+    spec.action_mode = DockingActionMode::kVelocity;
+    spec.reward.shaping_discount = 0.999;
+    // And it learns without guidance, so its starts move out from the port over the first half
+    // of training (docking_curriculum.h).
+    spec.curriculum_fraction = 0.5;
+    spec.reward.approach_potential = 10.0;
   }
+  // The residual task corrects the MPC-only controller itself (the fuel guidance of issue 19,
+  // issue 20), within 5 % of each axis limit: its transfer, whose first stage lasts 20 s, does
+  // not reject a constant lateral force along W well: a constant correction of 25 % left the zone
+  // in 11 of 48 episodes (seeds 2-5, every axis and sign), 10 % in 8, 5 % in 2, 3 % in none, all
+  // along W (DockingTask.ResidualWithAConstantFullCorrectionMostlyDocks, measured).
+  if (kind == DockingTaskKind::kResidual) spec.residual_fraction = 0.05;
   return spec;
+}
+
+void PinPreShapingTaskDefaults(DockingTaskSpec* spec) {
+  PinPreShapingRewardDefaults(&spec->reward);
+  spec->action_mode = DockingActionMode::kWrench;
 }
 
 double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
@@ -122,6 +145,15 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
     ThrowOutOfRange("task.residual_off_distance", s.residual_off_distance,
                     "[0, task.residual_taper_distance)");
   }
+  if (s.action_mode == DockingActionMode::kVelocity && s.kind != DockingTaskKind::kStandalone) {
+    throw InputError(std::string("task.action_mode: 'velocity' is for task 'docking' only (task '") +
+                     TaskName(s.kind) + "' flies the MPC's wrench); allowed here: wrench");
+  }
+  ValidateVelocityCommandSpec(s.velocity);
+  RequireInRange("task.curriculum_fraction", s.curriculum_fraction, 0.0, 1.0);
+  if (!(s.curriculum_start_scale > 0.0 && s.curriculum_start_scale <= 1.0)) {
+    ThrowOutOfRange("task.curriculum_start_scale", s.curriculum_start_scale, "(0, 1]");
+  }
   ValidateDockingScenarioSpec(s.scenario);
   mpc::ValidateMpcSpec(s.mpc);
   mpc::ValidateAttitudeTrackerSpec(s.attitude);
@@ -149,6 +181,14 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
     n.Read("residual_fraction", &s->residual_fraction);
     n.Read("residual_taper_distance", &s->residual_taper_distance);
     n.Read("residual_off_distance", &s->residual_off_distance);
+    std::string action_mode = ToString(s->action_mode);
+    n.ReadChoice("action_mode", {"wrench", "velocity"}, &action_mode);
+    s->action_mode = action_mode == "wrench" ? DockingActionMode::kWrench : DockingActionMode::kVelocity;
+    n.Read("velocity_speed_limit", &s->velocity.speed_limit);
+    n.Read("velocity_exponent", &s->velocity.exponent);
+    n.Read("velocity_gain", &s->velocity.gain);
+    n.Read("curriculum_fraction", &s->curriculum_fraction);
+    n.Read("curriculum_start_scale", &s->curriculum_start_scale);
     for (const auto& [name, range] : SloshScaleRanges(*s)) {
       Eigen::VectorXd value = *range;
       n.ReadVector(name, 2, &value);
@@ -178,7 +218,13 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
       << "  observe_pendulum: " << (s.observe_pendulum ? "true" : "false") << "\n"
       << "  residual_fraction: " << s.residual_fraction << "\n"
       << "  residual_taper_distance: " << s.residual_taper_distance << "\n"
-      << "  residual_off_distance: " << s.residual_off_distance << "\n";
+      << "  residual_off_distance: " << s.residual_off_distance << "\n"
+      << "  action_mode: " << ToString(s.action_mode) << "\n"
+      << "  velocity_speed_limit: " << s.velocity.speed_limit << "\n"
+      << "  velocity_exponent: " << s.velocity.exponent << "\n"
+      << "  velocity_gain: " << s.velocity.gain << "\n"
+      << "  curriculum_fraction: " << s.curriculum_fraction << "\n"
+      << "  curriculum_start_scale: " << s.curriculum_start_scale << "\n";
   for (const auto& [name, range] : SloshScaleRanges(s)) {
     out << "  " << name << ": [" << (*range)(0) << ", " << (*range)(1) << "]\n";
   }
@@ -204,8 +250,9 @@ DockingTask::DockingTask(const DockingTaskSpec& spec)
   const double inf = std::numeric_limits<double>::infinity();
   observation_space_.low = Eigen::VectorXd::Constant(observation_dim_, -inf);
   observation_space_.high = Eigen::VectorXd::Constant(observation_dim_, inf);
-  action_space_.low = Eigen::VectorXd::Constant(6, -1.0);
-  action_space_.high = Eigen::VectorXd::Constant(6, 1.0);
+  const int action_dim = spec_.action_mode == DockingActionMode::kVelocity ? 3 : 6;
+  action_space_.low = Eigen::VectorXd::Constant(action_dim, -1.0);
+  action_space_.high = Eigen::VectorXd::Constant(action_dim, 1.0);
   info_names_ = {"success", "outcome"};
   for (const std::string& term : DockingRewardTermNames()) info_names_.push_back(term);
   for (const std::string& metric : MetricInfoNames()) info_names_.push_back(metric);
@@ -228,13 +275,21 @@ void DockingTask::BuildForFill(double fill, const Eigen::Vector3d& slosh_scales)
   fill_ = fill;
   slosh_scales_ = slosh_scales;
   controller_.reset();
+  velocity_loop_.reset();
   model_ = std::make_unique<dynamics::TankerModel>(dynamics::BuildTankerModel(vehicle));
+  if (spec_.action_mode == DockingActionMode::kVelocity) {
+    velocity_loop_ = std::make_unique<VelocityCommandLoop>(spec_.velocity, spec_.attitude, *model_);
+  }
   monitor_ = dynamics::DockingMonitor(scenario_, model_->orbit.mean_motion,
                                       model_->spec.integrator.control_step, time_limit_);
   if (UsesMpc(spec_.kind)) {
     controller_ = std::make_unique<mpc::MpcDockingController>(spec_.mpc, spec_.attitude, scenario_,
                                                               *model_);
   }
+}
+
+void DockingTask::SetTrainingProgress(double progress) {
+  training_progress_ = std::clamp(progress, 0.0, 1.0);
 }
 
 int DockingTask::InfoIndex(const std::string& info_name) const {
@@ -247,8 +302,17 @@ void DockingTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::Vec
   SLOSHDOCK_ASSERT(observation.size() == observation_dim_, "docking observation size");
   if (seed.has_value()) rng_ = Rng(*seed);
   // The start state first (as `sloshdock dock` draws it), then the fill.
-  const dynamics::TankerState start =
-      dynamics::SampleDockingInitialState(scenario_, model_->orbit.mean_motion, &rng_);
+  // In training, at the curriculum's level (docking_curriculum.h; 1 = the full region).
+  const double scale = spec_.mode == TaskMode::kTrain
+                           ? CurriculumScale(spec_.curriculum_start_scale, spec_.curriculum_fraction, training_progress_)
+                           : 1.0;
+  dynamics::TankerState start;
+  if (scale < 1.0) {
+    start = dynamics::SampleDockingInitialState(CurriculumScenario(scenario_, scale), model_->orbit.mean_motion, &rng_);
+    ApplyCurriculumScale(scenario_, scale, &start);
+  } else {
+    start = dynamics::SampleDockingInitialState(scenario_, model_->orbit.mean_motion, &rng_);
+  }
   const double fill = spec_.fill != 0.0 ? spec_.fill : rng_.Uniform(spec_.fill_min, spec_.fill_max);
   // Then the slosh scales, when randomised (log-uniform in each range).
   Eigen::Vector3d scales = Eigen::Vector3d::Ones();
@@ -291,11 +355,11 @@ void DockingTask::PrepareReference() {
 StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
                               Eigen::Ref<Eigen::VectorXd> observation,
                               Eigen::Ref<Eigen::VectorXd> info) {
-  SLOSHDOCK_ASSERT(action.size() == 6, "docking action must have 6 entries");
+  SLOSHDOCK_ASSERT(action.size() == action_space_.dim(), "docking action size");
   SLOSHDOCK_ASSERT(observation.size() == observation_dim_, "docking observation size");
   SLOSHDOCK_ASSERT(info.size() == static_cast<Eigen::Index>(info_names_.size()), "docking info size");
   SLOSHDOCK_ASSERT(episode_running_, "docking Step() before Reset() or after the episode ended");
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < action.size(); ++i) {
     if (std::isnan(action[i])) {
       throw InputError("action[" + std::to_string(i) + "] of task '" + name() + "' is NaN");
     }
@@ -307,11 +371,16 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
 
   // Action -> wrench. Residual: the MPC-only wrench plus the bounded correction; the control
   // penalty is on the whole applied wrench, normalised (it pays for every newton).
-  const Eigen::Matrix<double, 6, 1> a = action.cwiseMax(-1.0).cwiseMin(1.0);
+  Eigen::Matrix<double, 6, 1> a = Eigen::Matrix<double, 6, 1>::Zero();
+  a.head(action.size()) = action.cwiseMax(-1.0).cwiseMin(1.0);
   const dynamics::TankerWrench& limits = model.thrusters.wrench_limit;
   dynamics::TankerWrench command;
   Eigen::Matrix<double, 6, 1> normalised_command;
-  if (spec_.kind == DockingTaskKind::kResidual) {
+  if (velocity_loop_) {
+    // The inner loop's wrench; the control penalty is on it, normalised.
+    command = velocity_loop_->Wrench(state_, CommandedVelocity(spec_.velocity, a.head<3>()));
+    normalised_command = command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0);
+  } else if (spec_.kind == DockingTaskKind::kResidual) {
     command = mpc_wrench_ + ResidualBound(spec_, monitor_.last_errors().position) *
                                 dynamics::TankerWrenchFromAction(model, a);
     normalised_command = command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0);
@@ -331,7 +400,9 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
     attitude_reference_.Evaluate(state_.time + dt, &attitude_after);
   }
 
-  // Physics and the judgement.
+  // Physics and the judgement (the errors and time before the step for the shaping).
+  const dynamics::DockingErrors errors_before = monitor_.last_errors();
+  const double time_before = monitor_.metrics().elapsed_time;
   dynamics::StepTanker(model, command, &state_, &step_output_);
   ++elapsed_steps_;
   const bool violated_before = monitor_.metrics().violated;
@@ -346,6 +417,11 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   inputs.attitude_error = errors.attitude;
   inputs.time_in_episode = monitor_.metrics().elapsed_time;
   inputs.episode_duration = time_limit_;
+  inputs.previous_position_error = errors_before.position;
+  inputs.previous_attitude_error = errors_before.attitude;
+  inputs.previous_time_in_episode = time_before;
+  inputs.lateral_offset = errors.lateral_misalignment;
+  inputs.previous_lateral_offset = errors_before.lateral_misalignment;
   inputs.slosh_force = step_output_.slosh_mean.force_body;
   inputs.slosh_torque = step_output_.slosh_mean.torque_body;
   if (controller_) {
@@ -359,6 +435,9 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   // longer succeed), else the failed end.
   if (outcome == dynamics::DockingOutcome::kDocked) {
     inputs.end = DockingStepEnd::kDocked;
+    if (monitor_.metrics().docked_precisely) {
+      inputs.precision_score = ContactPrecisionScore(scenario_.precision, monitor_.metrics().final_errors);
+    }
   } else if (!violated_before && (dynamics::IsTerminal(outcome) || monitor_.metrics().violated)) {
     inputs.end = DockingStepEnd::kFailed;
   }
@@ -530,6 +609,7 @@ void DockingTask::LoadState(const std::string& bytes) {
 std::unique_ptr<Task> DockingTask::Clone() const {
   auto copy = std::make_unique<DockingTask>(spec_);
   copy->LoadState(SaveState());
+  copy->training_progress_ = training_progress_;
   return copy;
 }
 

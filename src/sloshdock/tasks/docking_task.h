@@ -25,7 +25,7 @@
 //   [6, 9)   attitude error: rotation vector of q_e = q_dock^-1 (x) q [rad, body]
 //   [9, 12)  body rate relative to RSW [rad/s, body]
 //   12       fill fraction [-]
-//   [13, 19) previous action [-]
+//   [13, 19) previous action [-] (action_mode velocity: the 3 actions, then 3 zeros)
 //   [19, 25) slosh force and torque of the last step [N, N m, body] (observe_slosh_loads; what
 //            a tanker can estimate from its accelerometers and its commanded thrust)
 //   then     the pendulum's direction and relative rate [-, rad/s, body] (observe_pendulum,
@@ -54,6 +54,7 @@
 #include "sloshdock/mpc/mpc_docking_controller.h"
 #include "sloshdock/tasks/docking_reward.h"
 #include "sloshdock/tasks/task.h"
+#include "sloshdock/tasks/velocity_command_loop.h"
 
 namespace sloshdock::tasks {
 
@@ -63,6 +64,13 @@ enum class DockingTaskKind {
   kResidual,    // "docking_residual"
 };
 const char* TaskName(DockingTaskKind kind);
+
+// What the standalone agent's action commands (task.action_mode).
+enum class DockingActionMode {
+  kWrench,    // "wrench": the normalised body wrench (6), the paper's action
+  kVelocity,  // "velocity": a velocity (3) that a fixed inner loop tracks (velocity_command_loop.h)
+};
+const char* ToString(DockingActionMode mode);
 
 // Episode length: training 5000 s, tests 10000 s (PHYSICS.md 5).
 enum class TaskMode { kTrain, kTest };
@@ -86,6 +94,13 @@ struct DockingTaskSpec {
   double residual_fraction = 0.25;        // docking_residual: correction bound per axis [-]
   double residual_taper_distance = 10.0;  // docking_residual: the bound tapers inside this [m]
   double residual_off_distance = 3.0;     // docking_residual: and is zero inside this [m]
+  // docking only: the hierarchical action (velocity) or the paper's wrench.
+  DockingActionMode action_mode = DockingActionMode::kWrench;
+  VelocityCommandSpec velocity;           // task.velocity_speed_limit, _exponent, _gain
+  // Start-distance curriculum, train mode only (docking_curriculum.h): the starts reach the full
+  // region after this fraction of the training steps; 0 = off.
+  double curriculum_fraction = 0.0;
+  double curriculum_start_scale = 0.05;   // the scale of the first starts, in (0, 1]
   // Domain randomisation of the slosh model, train mode only (issue 23): each episode multiplies
   // the table's m1/mL, L1/R and damping ratio by factors drawn log-uniformly from these ranges
   // [low, high]; [1, 1] = off (default). Test mode flies the table's values.
@@ -113,6 +128,10 @@ double ResidualBound(const DockingTaskSpec& spec, double port_distance);
 // The defaults of a docking task of `kind`: the struct's, with the penalty saturation of
 // docking_reward.h at 50 for docking and docking_mpc (off for docking_residual).
 DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind);
+
+// A policy trained before issue 20 flew the wrench action on the literal reward by the missing
+// keys of its task config: PinPreShapingRewardDefaults and action_mode wrench.
+void PinPreShapingTaskDefaults(DockingTaskSpec* spec);
 
 // Reads the sections of a docking task file (task, orbit, tanker, tank, thrusters, simulation,
 // scenario, mpc, attitude, reward) into `spec` and validates it; InputError names the field.
@@ -147,6 +166,7 @@ class DockingTask : public Task {
   // docking_mpc: the MPC-only controller's normalised wrench (the observation's last 6
   // entries); -1 for docking and docking_residual (whose action is a correction).
   int guide_action_offset() const override;
+  void SetTrainingProgress(double progress) override;
 
   const DockingTaskSpec& spec() const { return spec_; }
   const dynamics::TankerModel& model() const { return *model_; }
@@ -183,8 +203,10 @@ class DockingTask : public Task {
   Rng rng_{0};
   double fill_ = 0.0;
   Eigen::Vector3d slosh_scales_ = Eigen::Vector3d::Ones();  // m1, L1, zeta multipliers of the episode
+  double training_progress_ = 1.0;  // the curriculum's p (SetTrainingProgress)
   std::unique_ptr<dynamics::TankerModel> model_;  // stable address: the controller refers to it
   std::unique_ptr<mpc::MpcDockingController> controller_;
+  std::unique_ptr<VelocityCommandLoop> velocity_loop_;  // action_mode velocity
   mpc::AttitudeReference attitude_reference_;
   dynamics::DockingMonitor monitor_;
   dynamics::TankerState state_;

@@ -79,6 +79,12 @@ class Task {
   // planar_lab_mpc), the index of its first entry; its action_space().dim() entries are in
   // the action space. -1 for a task without a guide.
   virtual int guide_action_offset() const { return -1; }
+
+  // The trainer's progress, the fraction of its environment steps done, in [0, 1], for tasks
+  // with a curriculum (docking_curriculum.h); it takes effect at the next Reset. A task never
+  // told its progress (validation, evaluation, tests) flies at 1, the full task. The trainers
+  // set it from their step count before every rollout or step, so it needs no saved state.
+  virtual void SetTrainingProgress(double /*progress*/) {}
 };
 
 }  // namespace sloshdock::tasks

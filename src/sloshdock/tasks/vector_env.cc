@@ -150,6 +150,10 @@ VectorEnv::~VectorEnv() = default;
 
 int VectorEnv::observation_dim() const { return static_cast<int>(observations_.cols()); }
 
+void VectorEnv::SetTrainingProgress(double progress) {
+  for (auto& task : tasks_) task->SetTrainingProgress(progress);
+}
+
 int VectorEnv::action_dim() const { return tasks_[0]->action_space().dim(); }
 
 void VectorEnv::Reset() {

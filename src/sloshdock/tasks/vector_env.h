@@ -55,6 +55,8 @@ class VectorEnv {
   // Resets every copy (the first call seeds copy i with DeriveSeed(seed, i); later calls
   // continue each copy's stream) and clears the episode statistics.
   void Reset();
+  // Task::SetTrainingProgress on every copy.
+  void SetTrainingProgress(double progress);
   // Steps every copy with its row of `actions` (num_envs x action_dim), then autoresets the
   // copies whose episode ended. Throws InputError when the shape is wrong or an action is NaN.
   void Step(const RowMatrix& actions);

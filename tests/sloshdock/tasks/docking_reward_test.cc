@@ -299,13 +299,13 @@ TEST(DockingReward, TermNamesMatchTheWrittenOrder) {
   const double expected[] = {t.control, t.impulse, t.attitude, t.position, t.slosh_force, t.slosh_torque,
                              t.tracking_position_rate, t.tracking_velocity_rate,
                              t.tracking_quaternion_rate, t.tracking_angular_acceleration,
-                             t.terminal, t.saturation};
+                             t.approach, t.time, t.terminal, t.saturation};
   const char* expected_names[] = {"reward_control", "reward_impulse", "reward_attitude", "reward_position",
                                   "reward_slosh_force", "reward_slosh_torque",
                                   "reward_tracking_position_rate", "reward_tracking_velocity_rate",
                                   "reward_tracking_quaternion_rate",
-                                  "reward_tracking_angular_acceleration", "reward_terminal",
-                                  "reward_saturation"};
+                                  "reward_tracking_angular_acceleration", "reward_approach", "reward_time",
+                                  "reward_terminal", "reward_saturation"};
   double sum = 0.0;
   for (int i = 0; i < kDockingRewardTermCount; ++i) {
     EXPECT_EQ(out[i], expected[i]) << i;
@@ -352,6 +352,130 @@ TEST(DockingReward, ValidationNamesTheFieldAndTheRange) {
   w = DockingRewardWeights();
   w.failure_penalty = -1.0;
   EXPECT_EQ(ValidationMessage(w), "field 'reward.failure_penalty' = -1 is out of range: allowed >= 0");
+  w = DockingRewardWeights();
+  w.shaping_discount = 1.5;
+  EXPECT_EQ(ValidationMessage(w), "field 'reward.shaping_discount' = 1.5 is out of range: allowed (0, 1]");
+  w = DockingRewardWeights();
+  w.time_penalty = -1.0;
+  EXPECT_NE(ValidationMessage(w).find("reward.time_penalty"), std::string::npos);
+  w = DockingRewardWeights();
+  w.docking_time_bonus = std::nan("");
+  EXPECT_NE(ValidationMessage(w).find("reward.docking_time_bonus"), std::string::npos);
+}
+
+TEST(DockingReward, UnknownBonusFormIsRejectedWithTheChoices) {
+  const ConfigNode root = ConfigNode::Parse("reward:\n  bonus_form: hover\n", "test");
+  DockingRewardWeights w;
+  try {
+    ReadDockingRewardWeights(root, &w);
+    FAIL() << "accepted bonus_form hover";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("reward.bonus_form"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("potential"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 20: the shaped bonuses, the time cost and the time bonus against numbers worked by hand.
+TEST(DockingReward, ShapedBonusesTimeCostAndTimeBonusEqualTheHandComputation) {
+  DockingRewardWeights w;
+  w.bonus_form = DockingBonusForm::kPotential;
+  w.shaping_discount = 0.99;
+  w.time_penalty = 1.0;
+  w.docking_time_bonus = 5000.0;
+  DockingRewardInputs in = FixedInputs();
+  in.previous_attitude_error = 0.25;
+  in.previous_position_error = 40.1;
+  in.previous_time_in_episode = 999.0;
+  const DockingRewardTerms t = ComputeDockingReward(w, in);
+  // Phi(s') = 23.14752165009823 and 1.915453485614675 (the per-step values of the test above);
+  // Phi(s): k = 5 (1 + 999 / 5000) = 5.999, 100 / (1 + exp(5.999 * 0.25)) = 18.24628133797339;
+  // k = 0.03 * 1.1998 = 0.035994, 10 / (1 + exp(0.035994 * 40.1)) = 1.9102566522514284.
+  EXPECT_NEAR(t.attitude, 0.99 * 23.14752165009823 - 18.24628133797339, 1e-12);  // 4.66977
+  EXPECT_NEAR(t.position, 0.99 * 1.915453485614675 - 1.9102566522514284, 1e-12);  // -0.01396
+  EXPECT_EQ(t.time, -1.0);
+  EXPECT_EQ(t.terminal, 0.0);
+  // The other terms are those of the per-step form.
+  const DockingRewardTerms literal = ComputeDockingReward(DockingRewardWeights(), in);
+  EXPECT_EQ(t.control, literal.control);
+  EXPECT_EQ(t.tracking_quaternion_rate, literal.tracking_quaternion_rate);
+  EXPECT_EQ(literal.time, 0.0);
+  // Docked at t = 1000 of 5000 s: 10 000 + 5000 (1 - 0.2) = 14 000; at the time limit only 10 000.
+  in.end = DockingStepEnd::kDocked;
+  EXPECT_NEAR(ComputeDockingReward(w, in).terminal, 14000.0, 1e-9);
+  // Inside the precision envelope as well: + precision_bonus x score.
+  w.precision_bonus = 2500.0;
+  in.precision_score = 0.4;
+  EXPECT_NEAR(ComputeDockingReward(w, in).terminal, 15000.0, 1e-9);
+  in.precision_score = 0.0;
+  in.time_in_episode = in.episode_duration;
+  EXPECT_NEAR(ComputeDockingReward(w, in).terminal, 10000.0, 1e-9);
+  in.end = DockingStepEnd::kFailed;
+  EXPECT_EQ(ComputeDockingReward(w, in).terminal, -10000.0);
+}
+
+TEST(DockingReward, ApproachShapingEqualsTheHandComputation) {
+  DockingRewardWeights w;
+  w.approach_potential = 10.0;
+  DockingRewardInputs in = FixedInputs();
+  in.lateral_offset = 0.5;
+  in.previous_position_error = 40.1;
+  in.previous_lateral_offset = 0.6;
+  // Phi_d(s') = -10 (40 + 2 x 0.5) = -410, Phi_d(s) = -10 (40.1 + 1.2) = -413, undiscounted:
+  // -410 + 413 = 3.
+  EXPECT_NEAR(ComputeDockingReward(w, in).approach, 3.0, 1e-12);
+  EXPECT_EQ(ComputeDockingReward(DockingRewardWeights(), in).approach, 0.0);
+}
+
+TEST(DockingReward, ContactPrecisionScoreIsOneMinusTheMeanErrorRatio) {
+  const dynamics::ContactEnvelope b = dynamics::PrecisionEnvelope();  // 0.05 m, 0.02, 0.01 m/s, 0.5 deg, 0.05 deg/s
+  dynamics::DockingErrors e;
+  EXPECT_DOUBLE_EQ(ContactPrecisionScore(b, e), 1.0);
+  e.lateral_misalignment = 0.02;         // 0.4
+  e.closing_speed = 0.014;               // 0.7
+  e.lateral_speed = 0.002;               // 0.2
+  e.attitude = 0.25 * M_PI / 180.0;      // 0.5
+  e.rate = 0.2 * M_PI / 180.0;           // 4 -> 1 (capped)
+  EXPECT_NEAR(ContactPrecisionScore(b, e), 1.0 - (0.4 + 0.7 + 0.2 + 0.5 + 1.0) / 5.0, 1e-12);  // 0.44
+}
+
+// Over an undiscounted episode the shaping telescopes to Phi(end) - Phi(start), whatever the
+// path; a state held still earns exactly -(1 - gamma) Phi per step.
+TEST(DockingReward, ShapingSumsToThePotentialDifferenceAndPaysNothingForStandingStill) {
+  DockingRewardWeights w;
+  w.bonus_form = DockingBonusForm::kPotential;
+  w.shaping_discount = 1.0;
+  const double duration = 5000.0;
+  double attitude = 0.5, position = 90.0, time = 0.0, shaping = 0.0;
+  const Eigen::Vector2d start = BonusPotential(w, attitude, position, time, duration);
+  for (int k = 0; k < 700; ++k) {
+    DockingRewardInputs in;
+    in.episode_duration = duration;
+    in.previous_attitude_error = attitude;
+    in.previous_position_error = position;
+    in.previous_time_in_episode = time;
+    // An irregular path: errors that fall, rise and fall again.
+    attitude = std::abs(0.5 * std::cos(0.01 * k) + 0.05 * std::sin(0.3 * k));
+    position = std::max(0.0, 90.0 - 0.13 * k + 3.0 * std::sin(0.05 * k));
+    time += 1.0;
+    in.attitude_error = attitude;
+    in.position_error = position;
+    in.time_in_episode = time;
+    const DockingRewardTerms t = ComputeDockingReward(w, in);
+    shaping += t.attitude + t.position;
+  }
+  const Eigen::Vector2d end = BonusPotential(w, attitude, position, time, duration);
+  EXPECT_NEAR(shaping, end.sum() - start.sum(), 1e-9);
+
+  // Standing still at the port (errors 0, where the steepness does not matter): the per-step
+  // form pays Psi1 / 2 + Psi2 / 2 = 55 every step, the shaping -(1 - 0.99) 55 = -0.55.
+  DockingRewardInputs still;
+  still.time_in_episode = 101.0;
+  still.previous_time_in_episode = 100.0;
+  still.episode_duration = duration;
+  EXPECT_NEAR(ComputeDockingReward(DockingRewardWeights(), still).total, 55.0, 1e-12);
+  w.shaping_discount = 0.99;
+  const DockingRewardTerms t = ComputeDockingReward(w, still);
+  EXPECT_NEAR(t.attitude + t.position, -0.55, 1e-12);
 }
 
 TEST(DockingReward, YamlRoundTripsEveryField) {
@@ -375,6 +499,12 @@ TEST(DockingReward, YamlRoundTripsEveryField) {
   w.failure_penalty = 0.0;
   w.penalty_saturation = 12.5;
   w.impulse = 0.75;
+  w.bonus_form = DockingBonusForm::kPotential;
+  w.shaping_discount = 0.995;
+  w.docking_time_bonus = 1.0 / 7.0;
+  w.time_penalty = 0.3;
+  w.approach_potential = 2.5;
+  w.precision_bonus = 333.25;
   const std::string yaml = DockingRewardWeightsToYaml(w);
   const ConfigNode root = ConfigNode::Parse(yaml, "test");
   DockingRewardWeights back;
@@ -398,6 +528,12 @@ TEST(DockingReward, YamlRoundTripsEveryField) {
   EXPECT_EQ(back.docking_bonus, w.docking_bonus);
   EXPECT_EQ(back.failure_penalty, w.failure_penalty);
   EXPECT_EQ(back.penalty_saturation, w.penalty_saturation);
+  EXPECT_EQ(back.bonus_form, w.bonus_form);
+  EXPECT_EQ(back.shaping_discount, w.shaping_discount);
+  EXPECT_EQ(back.docking_time_bonus, w.docking_time_bonus);
+  EXPECT_EQ(back.time_penalty, w.time_penalty);
+  EXPECT_EQ(back.approach_potential, w.approach_potential);
+  EXPECT_EQ(back.precision_bonus, w.precision_bonus);
   EXPECT_EQ(back.impulse, w.impulse);
   EXPECT_EQ(DockingRewardWeightsToYaml(back), yaml);
 }

@@ -1,0 +1,168 @@
+// The standalone docking task's hierarchical action (task.action_mode: velocity, issue 20): the
+// commanded-velocity shape, the inner loop tracking a command, a hand-written guidance law
+// docking through it, and the shaped reward ranking docking above hovering.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/docking/docking_scenario.h"
+#include "sloshdock/tasks/docking_task.h"
+
+namespace sloshdock::tasks {
+namespace {
+
+DockingTaskSpec VelocitySpec(double fill) {
+  DockingTaskSpec spec = DefaultDockingTaskSpec(DockingTaskKind::kStandalone);
+  spec.action_mode = DockingActionMode::kVelocity;
+  spec.fill = fill;
+  spec.slosh_mass_scale = spec.slosh_length_scale = spec.slosh_damping_scale = Eigen::Vector2d::Ones();
+  return spec;
+}
+
+// The action that commands v [m/s] per axis (the inverse of CommandedVelocity).
+Eigen::Vector3d ActionFor(const VelocityCommandSpec& s, const Eigen::Vector3d& v) {
+  Eigen::Vector3d a;
+  for (int i = 0; i < 3; ++i) {
+    const double r = std::min(1.0, std::abs(v[i]) / s.speed_limit);
+    a[i] = std::copysign(std::pow(r, 1.0 / s.exponent), v[i]);
+  }
+  return a;
+}
+
+// A guidance law a controls engineer would write: close the lateral (R, W) offset first, then
+// approach along +S at a speed that falls with the distance and stays under the keep-out speed
+// limit.
+Eigen::Vector3d GuidanceVelocity(const DockingTask& task) {
+  const dynamics::DockingScenarioSpec& sc = task.spec().scenario;
+  const Eigen::Vector3d error = task.state().r_rsw - dynamics::DockedPosition(sc);
+  const double along = -error.y();  // distance still to go along +S [m]
+  Eigen::Vector3d v;
+  v.x() = std::clamp(-0.02 * error.x(), -0.15, 0.15);
+  v.z() = std::clamp(-0.02 * error.z(), -0.15, 0.15);
+  const double lateral = std::hypot(error.x(), error.z());
+  const bool aligned = lateral < 0.1 + 0.15 * std::max(0.0, along - 12.0);
+  v.y() = aligned ? std::clamp(0.004 * along + 0.02, 0.0, 0.12) : 0.0;
+  return v;
+}
+
+struct Flight {
+  double episode_return = 0.0;
+  dynamics::DockingOutcome outcome = dynamics::DockingOutcome::kRunning;
+  double attitude_deg = 0.0, lateral = 0.0;
+};
+
+template <typename Policy>
+Flight Fly(DockingTask* task, std::uint64_t seed, Policy policy) {
+  Eigen::VectorXd obs(task->observation_space().dim());
+  Eigen::VectorXd info(task->info_names().size());
+  task->Reset(seed, obs);
+  Flight f;
+  for (int k = 0; k < task->max_episode_steps(); ++k) {
+    const Eigen::VectorXd a = policy(*task);
+    const StepOutcome o = task->Step(a, obs, info);
+    f.episode_return += o.reward;
+    if (o.terminated || o.truncated) break;
+  }
+  f.outcome = task->metrics().outcome;
+  f.attitude_deg = info[task->InfoIndex("attitude_error_deg")];
+  f.lateral = task->metrics().contact_lateral_misalignment;
+  return f;
+}
+
+TEST(VelocityCommand, ShapeIsFinerNearZeroAndBoundedByTheLimit) {
+  VelocityCommandSpec s;  // 0.2 m/s, exponent 2
+  const Eigen::Vector3d v = CommandedVelocity(s, Eigen::Vector3d(0.5, -1.0, 3.0));
+  EXPECT_DOUBLE_EQ(v.x(), 0.2 * 0.25);
+  EXPECT_DOUBLE_EQ(v.y(), -0.2);
+  EXPECT_DOUBLE_EQ(v.z(), 0.2);  // clipped
+  s.exponent = 1.0;
+  EXPECT_DOUBLE_EQ(CommandedVelocity(s, Eigen::Vector3d(0.5, 0, 0)).x(), 0.1);
+  const Eigen::Vector3d back = CommandedVelocity(VelocityCommandSpec(), ActionFor(VelocityCommandSpec(),
+                                                                                 Eigen::Vector3d(0.03, -0.07, 0.0)));
+  EXPECT_NEAR(back.x(), 0.03, 1e-15);
+  EXPECT_NEAR(back.y(), -0.07, 1e-15);
+}
+
+TEST(VelocityCommand, TheActionHasThreeEntriesAndOnlyTheStandaloneTaskTakesIt) {
+  EXPECT_EQ(DefaultDockingTaskSpec(DockingTaskKind::kStandalone).action_mode, DockingActionMode::kVelocity);
+  EXPECT_EQ(DefaultDockingTaskSpec(DockingTaskKind::kMpcGuided).action_mode, DockingActionMode::kWrench);
+  DockingTask task(VelocitySpec(0.5));
+  EXPECT_EQ(task.action_space().dim(), 3);
+  EXPECT_EQ(task.observation_space().dim(), 25);
+  DockingTaskSpec mpc = DefaultDockingTaskSpec(DockingTaskKind::kMpcGuided);
+  mpc.action_mode = DockingActionMode::kVelocity;
+  try {
+    ValidateDockingTaskSpec(mpc);
+    FAIL() << "velocity action accepted for docking_mpc";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("task.action_mode"), std::string::npos) << e.what();
+  }
+  DockingTaskSpec bad = VelocitySpec(0.5);
+  bad.velocity.exponent = 0.5;
+  EXPECT_THROW(ValidateDockingTaskSpec(bad), InputError);
+}
+
+TEST(VelocityCommand, TheInnerLoopTracksAConstantCommand) {
+  DockingTask task(VelocitySpec(0.5));
+  Eigen::VectorXd obs(task.observation_space().dim());
+  Eigen::VectorXd info(task.info_names().size());
+  task.Reset(3, obs);
+  const Eigen::Vector3d v_cmd(0.05, 0.08, -0.03);
+  const Eigen::Vector3d a = ActionFor(task.spec().velocity, v_cmd);
+  for (int k = 0; k < 120; ++k) ASSERT_FALSE(task.Step(a, obs, info).terminated) << k;
+  // Time constant 1 / gain = 5 s: after 120 s only the on/off thrusters' ripple and the slosh
+  // remain.
+  EXPECT_LT((task.state().v_rsw - v_cmd).norm(), 0.005) << task.state().v_rsw.transpose();
+  EXPECT_LT(info[task.InfoIndex("attitude_error_deg")], 2.0);
+}
+
+TEST(VelocityCommand, AHandWrittenGuidanceLawDocksThroughTheInnerLoop) {
+  for (double fill : {0.1, 0.5, 0.9}) {
+    DockingTask task(VelocitySpec(fill));
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const Flight f = Fly(&task, seed, [&](const DockingTask& t) -> Eigen::VectorXd {
+        return ActionFor(t.spec().velocity, GuidanceVelocity(t));
+      });
+      EXPECT_EQ(f.outcome, dynamics::DockingOutcome::kDocked)
+          << "fill " << fill << " seed " << seed << ": " << dynamics::ToString(f.outcome) << ", attitude "
+          << f.attitude_deg << " deg, lateral " << f.lateral << " m";
+    }
+  }
+}
+
+// Issue 20's acceptance: on a fixed start, hovering (a zero velocity command: the inner loop
+// holds the start) returns less than docking under the default reward; under the paper's literal
+// per-step bonuses it returned more, which is what the agents of issue 9 learned.
+TEST(VelocityCommand, HoveringReturnsLessThanDockingUnderTheShapedRewardAndMoreUnderTheLiteral) {
+  for (const bool literal : {false, true}) {
+    DockingTaskSpec spec = VelocitySpec(0.5);
+    if (literal) PinPreShapingRewardDefaults(&spec.reward);
+    DockingTask task(spec);
+    const auto guide = [](const DockingTask& t) -> Eigen::VectorXd {
+      return ActionFor(t.spec().velocity, GuidanceVelocity(t));
+    };
+    const auto hover = [](const DockingTask&) -> Eigen::VectorXd { return Eigen::Vector3d::Zero(); };
+    for (std::uint64_t seed : {1, 2}) {
+      const Flight docking = Fly(&task, seed, guide);
+      const Flight hovering = Fly(&task, seed, hover);
+      ASSERT_EQ(docking.outcome, dynamics::DockingOutcome::kDocked);
+      ASSERT_EQ(hovering.outcome, dynamics::DockingOutcome::kTimeLimit);
+      if (literal) {
+        EXPECT_GT(hovering.episode_return, docking.episode_return) << "seed " << seed;
+      } else {
+        EXPECT_LT(hovering.episode_return, docking.episode_return) << "seed " << seed;
+        // Docking earns the terminal bonus; hovering pays the step cost for 5000 s.
+        EXPECT_GT(docking.episode_return, 5000.0);
+        EXPECT_LT(hovering.episode_return, -4000.0);
+      }
+      std::printf("%s seed %d: docking %.1f, hovering %.1f\n", literal ? "per_step " : "potential",
+                  static_cast<int>(seed), docking.episode_return, hovering.episode_return);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sloshdock::tasks

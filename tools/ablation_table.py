@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""results/ablation.md of tools/make_ablation: the shipped SAC-MPC (eq. 15's bonuses as
+potential-based shaping) against the same run with the bonuses paid every step (the paper's
+literal form), on the same test episodes, with both runs' validation curves.
+
+    /usr/bin/python3 tools/ablation_table.py WORK TRAIN_COMMAND EVAL_COMMAND > results/ablation.md
+
+WORK holds eval_shipped/ and eval_per_step/ (sloshdock eval folders) and models/docking/sac_mpc
+(the per-step run). Exit status 2 with one line on bad input.
+"""
+import csv
+import json
+import sys
+from collections import Counter
+from pathlib import Path
+
+
+def fail(message):
+    print(f"ablation_table: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def episodes(eval_dir):
+    try:
+        with open(Path(eval_dir) / "episodes.csv", newline="") as f:
+            return [r for r in csv.DictReader(f) if r["method"] == "sac_mpc"]
+    except OSError as error:
+        fail(f"cannot read {eval_dir}/episodes.csv: {error}")
+
+
+def validations(run):
+    try:
+        with open(Path(run) / "progress.csv", newline="") as f:
+            return [(int(r["validation_step"]), float(r["validation_success_ratio"]),
+                     float(r["validation_return_mean"]), float(r["validation_length_mean"]))
+                    for r in csv.DictReader(f) if r.get("validation_success_ratio") not in ("", None)]
+    except (OSError, KeyError, ValueError) as error:
+        fail(f"cannot read the validations of {run}: {error}")
+
+
+def mean(values):
+    return sum(values) / len(values) if values else float("nan")
+
+
+def row(label, rows):
+    docked = [r for r in rows if r["success"] == "1"]
+    failures = Counter(r["outcome"] for r in rows if r["success"] != "1")
+    reasons = ", ".join(f"{k} {v}" for k, v in failures.most_common()) or "none"
+    return (f"| {label} | {len(rows)} | {100 * len(docked) / len(rows):.1f} % | "
+            f"{100 * sum(r['docked_precisely'] == '1' for r in rows) / len(rows):.1f} % | "
+            f"{mean([float(r['time_to_dock_s']) for r in docked]):.0f} | "
+            f"{mean([float(r['control_effort_N_s']) for r in docked]):.0f} | "
+            f"{mean([float(r['final_port_distance_m']) for r in rows if r['success'] != '1']):.3f} | {reasons} |")
+
+
+def main(argv):
+    if len(argv) != 3:
+        sys.exit(__doc__)
+    work, train_command, eval_command = Path(argv[0]), argv[1], argv[2]
+    shipped, per_step = episodes(work / "eval_shipped"), episodes(work / "eval_per_step")
+    if not shipped or not per_step:
+        fail("no sac_mpc episodes in the eval folders")
+    print("# Ablation: eq. 15's bonuses as potential-based shaping against the paper's per-step form\n")
+    print("SAC-MPC trained twice with the same settings, seed and budget (configs/rl/sac_docking_mpc.yaml); "
+          "the runs differ only in `reward.bonus_form` (the shipped run: `potential`, the bonuses paid as "
+          "gamma Phi(s') - Phi(s); the ablation: `per_step`, the paper's literal eq. 15, "
+          "configs/tasks/ablation/docking_mpc_per_step_bonuses.yaml). Made by `tools/make_ablation`:\n")
+    print("```sh\n" + train_command + "\n" + eval_command + "\n```\n")
+    print("## Test episodes (test mode, 10 000 s limit)\n")
+    print("| bonuses | episodes | capture success | docked precisely | time to dock (s) | control effort (N s) "
+          "| port distance at a failed end (m) | failures |")
+    print("|---|---|---|---|---|---|---|---|")
+    print(row("potential-based shaping (shipped)", shipped))
+    print(row("per step (paper's literal eq. 15)", per_step))
+    print("\nMeans over the docked episodes (the port distance over the failed ones).\n")
+    print("## Validation during training (10 fixed episodes, train mode, 5000 s limit)\n")
+    print("| environment steps | shaping: success | shaping: mean length (s) | per step: success | "
+          "per step: mean length (s) | per step: mean return |")
+    print("|---|---|---|---|---|---|")
+    shipped_runs = dict((v[0], v) for v in validations(Path("models/docking/sac_mpc")))
+    for step, success, ret, length in validations(work / "models/docking/sac_mpc"):
+        s = shipped_runs.get(step)
+        shaped = f"{100 * s[1]:.0f} % | {s[3]:.0f}" if s else "- | -"
+        print(f"| {step} | {shaped} | {100 * success:.0f} % | {length:.0f} | {ret:.0f} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
