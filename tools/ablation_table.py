@@ -38,8 +38,8 @@ def validations(run):
         fail(f"cannot read the validations of {run}: {error}")
 
 
-def mean(values):
-    return sum(values) / len(values) if values else float("nan")
+def mean(values, digits):
+    return f"{sum(values) / len(values):.{digits}f}" if values else "-"
 
 
 def row(label, rows):
@@ -48,9 +48,9 @@ def row(label, rows):
     reasons = ", ".join(f"{k} {v}" for k, v in failures.most_common()) or "none"
     return (f"| {label} | {len(rows)} | {100 * len(docked) / len(rows):.1f} % | "
             f"{100 * sum(r['docked_precisely'] == '1' for r in rows) / len(rows):.1f} % | "
-            f"{mean([float(r['time_to_dock_s']) for r in docked]):.0f} | "
-            f"{mean([float(r['control_effort_N_s']) for r in docked]):.0f} | "
-            f"{mean([float(r['final_port_distance_m']) for r in rows if r['success'] != '1']):.3f} | {reasons} |")
+            f"{mean([float(r['time_to_dock_s']) for r in docked], 0)} | "
+            f"{mean([float(r['control_effort_N_s']) for r in docked], 0)} | "
+            f"{mean([float(r['final_port_distance_m']) for r in rows if r['success'] != '1'], 3)} | {reasons} |")
 
 
 def main(argv):

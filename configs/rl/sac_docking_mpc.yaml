@@ -12,7 +12,10 @@
 #     of 0.15 and the agent learned to loiter (140 000 steps, validation success 0 throughout,
 #     validation episodes of 1 450-5 000 s from 40 000 steps on); a pure clone (RMS 0.002)
 #     contacts with 0.8-1.1 deg attitude error against the 0.5 deg tolerance. The RL term was to correct what the clone misses;
-#     it did not: the agent learned to hover 2-7 cm short of the port (results/docking_table_v.md);
+#     it did not: the agent learned to hover 2-7 cm short of the port, paid by eq. 15's per-step
+#     bonuses. With issue 20's reward (no income for loitering, docking_reward.h) the same settings
+#     dock: validation success 0.9 at 40 000 steps and 1.0 from 60 000 on (models/docking/sac_mpc);
+#     at a cloning weight of 10 the agent hovered again (0 at 40 000 steps, 5000 s episodes);
 #   initial_alpha 0.001: at the default 1 the entropy bonus outweighs the scaled rewards (about
 #     +0.5 per step) for tens of thousands of updates and drives thrashing;
 #   total_steps 120 000 (about 25 minutes).

@@ -4,7 +4,7 @@ total_steps: 500000  # environment steps to train for (all copies)
 num_envs: 8  # environment copies stepped together
 num_threads: 1  # worker threads of the vector env (results do not depend on it)
 rollout_steps: 256  # steps per copy in one rollout
-gamma: 0.98  # discount factor
+gamma: 0.99  # discount factor
 gae_lambda: 0.95  # GAE(lambda) parameter (eq. 9)
 learning_rate: 1e-04  # Adam step size of actor and critic
 anneal_lr: false  # decay the learning rate linearly to zero over the run
@@ -15,7 +15,7 @@ clip_value_loss: false  # clip the value update around the old value
 value_coef: 0.5  # weight of the value loss (eq. 10)
 entropy_coef: 0  # weight of the entropy bonus (eq. 10)
 max_grad_norm: 0.5  # gradient-norm clipping threshold (0 = no clipping)
-target_kl: 0.02  # stop the epochs when the approximate KL of a minibatch exceeds it (0 = never)
+target_kl: 0  # stop the epochs when the approximate KL of a minibatch exceeds it (0 = never)
 normalize_advantages: true  # standardise advantages per minibatch
 normalize_observations: true  # running mean/std observation normalisation
 normalize_rewards: true  # divide rewards by the running std of the discounted return
@@ -23,7 +23,7 @@ observation_clip: 10  # clip normalised observations (and scaled rewards) to +-t
 actor_hidden: [128, 64]  # hidden layer widths of the actor
 critic_hidden: [128, 64, 8]  # hidden layer widths of the critic
 activation: tanh  # hidden-layer activation
-log_std_init: -2.3  # initial log standard deviation of the Gaussian policy (state-independent)
+log_std_init: -4  # initial log standard deviation of the Gaussian policy (state-independent)
 action_squash: clip  # map Gaussian samples to [-1, 1] by clipping or by tanh (with its log-det)
 guide_pretrain_steps: 20000  # before the first rollout, fly this many steps with the task's guide action plus noise and fit the actor's mean to the guide on them (0 = off)
 guide_pretrain_epochs: 30  # passes of the cloning fit over the guide_pretrain_steps transitions

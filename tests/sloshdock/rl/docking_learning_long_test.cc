@@ -1,12 +1,13 @@
-// Re-training a docking method for a short budget (label "long", `scripts/test --long`; issue
-// 9): residual SAC-MPC with the shipped settings (configs/rl/sac_docking.yaml,
+// Re-training docking methods for a short budget (label "long", `scripts/test --long`; issues
+// 9 and 20). First, residual SAC-MPC with the current settings (configs/rl/sac_docking.yaml,
 // configs/tasks/docking_residual.yaml, seed 1) for 30 000 environment steps, about 5 minutes.
 // Its validations (10 fixed episodes of the deterministic policy every 10 000 steps) must stay
 // at or above a success floor of 0.9 while the agent learns, and its final deterministic
 // policy must dock at least 9 of 10 test-mode episodes at 50 % fill. The run is the first
-// 30 000 steps of the shipped models/docking/residual_sac_mpc run (the same seed and settings;
-// validation leaves training bit-identical), whose validations there read 1.0 at 10 000, 20 000
-// and 30 000 steps.
+// 30 000 steps of issue 20's retraining of the residual on the l1 guidance (the same seed and
+// settings; validation leaves training bit-identical), whose validations there read 1.0 at
+// 10 000, 20 000 and 30 000 steps; that run is not shipped (README, results: it docked 86.2 % of
+// the 500 test episodes), models/docking/residual_sac_mpc is still issue 9's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +24,25 @@
 namespace sloshdock::rl {
 namespace {
 
-class DockingLearningLong : public train_test::RunFolderTest {};
+class DockingLearningLong : public train_test::RunFolderTest {
+ protected:
+  // Expects every validation in `run`'s progress.csv at or above `floor` and `count` of them;
+  // records each as a test property.
+  void ExpectValidationsAtLeast(const std::string& run, double floor, int count) {
+    const train_test::Csv csv = train_test::ReadCsv(Folder(run) + "/progress.csv");
+    const int ratio = csv.Column("validation_success_ratio");
+    const int step = csv.Column("validation_step");
+    int validations = 0;
+    for (const std::vector<double>& row : csv.rows) {
+      // Rows without a validation leave its cells empty (read as 0, or NaN).
+      if (!(row[step] > 0.0) || !std::isfinite(row[ratio])) continue;
+      ++validations;
+      EXPECT_GE(row[ratio], floor) << run << " validation " << validations;
+      RecordProperty(run + "_validation_" + std::to_string(validations), std::to_string(row[ratio]));
+    }
+    EXPECT_EQ(validations, count);
+  }
+};
 
 TEST_F(DockingLearningLong, ResidualSacMpcKeepsDockingWhileItLearns) {
   const std::string source = SLOSHDOCK_SOURCE_DIR;
@@ -33,17 +52,7 @@ TEST_F(DockingLearningLong, ResidualSacMpcKeepsDockingWhileItLearns) {
   args.total_steps = 30000;
   args.final_eval_episodes = 0;
   const TrainSummary summary = TrainSac(args, *task, train_test::QuietOptions(Folder("residual")));
-
-  const train_test::Csv csv = train_test::ReadCsv(Folder("residual") + "/progress.csv");
-  const int ratio = csv.Column("validation_success_ratio");
-  int validations = 0;
-  for (const std::vector<double>& row : csv.rows) {
-    if (!std::isfinite(row[ratio])) continue;
-    ++validations;
-    EXPECT_GE(row[ratio], 0.9) << "validation " << validations;
-    RecordProperty("validation_" + std::to_string(validations), std::to_string(row[ratio]));
-  }
-  EXPECT_EQ(validations, 3);
+  ExpectValidationsAtLeast("residual", 0.9, 3);
   RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
 
   // The final policy in test mode (10 000 s episodes) at 50 % fill on seeds it never trained on.
@@ -64,6 +73,23 @@ TEST_F(DockingLearningLong, ResidualSacMpcKeepsDockingWhileItLearns) {
   }
   RecordProperty("docked_of_10", std::to_string(docked));
   EXPECT_GE(docked, 9);
+}
+
+// Issue 20: the RL-MPC method PPO-MPC re-trained with the shipped settings
+// (configs/rl/ppo_docking_mpc.yaml, configs/tasks/docking_mpc.yaml, seed 1) for 100 000 steps
+// after its 20 000 guided pre-training steps, about 2 minutes: the first 100 000 steps of the
+// shipped models/docking/ppo_mpc run, whose validations there read 1.0 at 51 200 and 100 352
+// steps. Floor: both validations at least 0.8.
+TEST_F(DockingLearningLong, PpoMpcDocksAfterAShortBudget) {
+  const std::string source = SLOSHDOCK_SOURCE_DIR;
+  const ConfigNode task_config = ConfigNode::LoadFile(source + "/configs/tasks/docking_mpc.yaml");
+  const std::unique_ptr<tasks::Task> task = tasks::MakeTask("docking_mpc", &task_config);
+  PpoArgs args = LoadArgsFile<PpoArgs>(source + "/configs/rl/ppo_docking_mpc.yaml");
+  args.total_steps = 100352;
+  args.final_eval_episodes = 0;
+  const TrainSummary summary = TrainPpo(args, *task, train_test::QuietOptions(Folder("ppo_mpc")));
+  ExpectValidationsAtLeast("ppo_mpc", 0.8, 2);
+  RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
 }
 
 }  // namespace
