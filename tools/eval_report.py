@@ -51,6 +51,9 @@ from matplotlib.path import Path as MplPath  # noqa: E402
 from matplotlib.ticker import LogLocator  # noqa: E402
 from matplotlib.transforms import Bbox  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results_tables import guided_pretrain_steps  # noqa: E402
+
 LABELS = {"mpc": "MPC-only", "ppo": "PPO", "sac": "SAC", "ppo_mpc": "PPO-MPC",
           "sac_mpc": "SAC-MPC", "residual_sac_mpc": "residual SAC-MPC (ours)"}
 # One colour, marker and line style per method in every figure (lines at the same value stay
@@ -157,19 +160,6 @@ def training_figure(models, task, folder):
     if drawn:
         ax_success.legend(fontsize=8)
     return save(fig, folder, "training_curves")
-
-
-def guided_pretrain_steps(model_folder):
-    """PPO's guided pre-training steps (flown before its first rollout, not in progress.csv's
-    steps) from the run's resolved_config.yaml; 0 when there are none."""
-    try:
-        for line in (model_folder / "resolved_config.yaml").read_text().splitlines():
-            key, sep, rest = line.partition(":")
-            if sep and key.strip() == "guide_pretrain_steps":
-                return int(float(rest.split("#")[0].strip() or 0))
-    except (OSError, ValueError):
-        pass
-    return 0
 
 
 def validation_curve(model_folder):

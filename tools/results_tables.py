@@ -258,16 +258,25 @@ def guided_steps(resolved_config):
     values = resolved_values(resolved_config)
     if values.get("guide_warmup") == "true":
         return f"{int(values.get('learning_starts', '0'))} warm-up (included)"
-    pretrain = int(values.get("guide_pretrain_steps", "0") or 0)
+    pretrain = guided_pretrain_steps(Path(resolved_config).parent)
     if pretrain > 0:
         return f"{pretrain} pre-training (extra)"
     return "-"
 
 
+def guided_pretrain_steps(folder):
+    """PPO's guided pre-training steps of the run in `folder` (flown before its first rollout, not
+    in progress.csv's steps) from its resolved_config.yaml; 0 when there are none."""
+    try:
+        return int(float(resolved_values(Path(folder) / "resolved_config.yaml").get("guide_pretrain_steps", "0") or 0))
+    except ValueError:
+        return 0
+
+
 def with_pretraining(steps, folder):
     """`steps` to a criterion, with PPO's guided pre-training steps added when the run had them
     (they are environment steps the method used, before its first rollout)."""
-    pretrain = int(float(resolved_values(folder / "resolved_config.yaml").get("guide_pretrain_steps", "0") or 0))
+    pretrain = guided_pretrain_steps(folder)
     if pretrain <= 0 or not steps.isdigit():
         return steps
     return f"{int(steps) + pretrain} ({steps} + {pretrain} pre-training)"

@@ -34,7 +34,7 @@ void ApplyCurriculumScale(const dynamics::DockingScenarioSpec& scenario, double 
     const double allowed = 0.8 * depth * portable::Tan(scenario.corridor_half_angle_deg * M_PI / 180.0);
     const double lateral = std::hypot(offset.x(), offset.z());
     if (lateral > allowed) {
-      const double cut = lateral > 0.0 ? allowed / lateral : 0.0;
+      const double cut = allowed / lateral;  // lateral > allowed >= 0
       r.x() = docked.x() + offset.x() * cut;
       r.z() = docked.z() + offset.z() * cut;
     }

@@ -112,8 +112,6 @@
 
 namespace sloshdock::tasks {
 
-// Weights of eqs. 15 and 16; the defaults are Table IV's. Mirrored by the `reward` section of
-// the docking task configs.
 // How eq. 15's two sigmoid bonuses are paid (see above).
 enum class DockingBonusForm {
   kPerStep,    // "per_step": the bonus of the state, every step (the paper's literal form)
@@ -121,6 +119,8 @@ enum class DockingBonusForm {
 };
 const char* ToString(DockingBonusForm form);
 
+// Weights of eqs. 15 and 16; the defaults are Table IV's. Mirrored by the `reward` section of
+// the docking task configs.
 struct DockingRewardWeights {
   // P, diagonal, on the normalised action [-] (forces R, S, W then torques x, y, z).
   Eigen::Matrix<double, 6, 1> action = Eigen::Matrix<double, 6, 1>::Constant(10.0);

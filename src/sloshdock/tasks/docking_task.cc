@@ -302,17 +302,14 @@ void DockingTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::Vec
   SLOSHDOCK_ASSERT(observation.size() == observation_dim_, "docking observation size");
   if (seed.has_value()) rng_ = Rng(*seed);
   // The start state first (as `sloshdock dock` draws it), then the fill.
-  // In training, at the curriculum's level (docking_curriculum.h; 1 = the full region).
+  // In training, at the curriculum's level (docking_curriculum.h; at 1, the full region: the
+  // bounds scaled by exactly 1 and the position left alone).
   const double scale = spec_.mode == TaskMode::kTrain
                            ? CurriculumScale(spec_.curriculum_start_scale, spec_.curriculum_fraction, training_progress_)
                            : 1.0;
-  dynamics::TankerState start;
-  if (scale < 1.0) {
-    start = dynamics::SampleDockingInitialState(CurriculumScenario(scenario_, scale), model_->orbit.mean_motion, &rng_);
-    ApplyCurriculumScale(scenario_, scale, &start);
-  } else {
-    start = dynamics::SampleDockingInitialState(scenario_, model_->orbit.mean_motion, &rng_);
-  }
+  dynamics::TankerState start =
+      dynamics::SampleDockingInitialState(CurriculumScenario(scenario_, scale), model_->orbit.mean_motion, &rng_);
+  ApplyCurriculumScale(scenario_, scale, &start);
   const double fill = spec_.fill != 0.0 ? spec_.fill : rng_.Uniform(spec_.fill_min, spec_.fill_max);
   // Then the slosh scales, when randomised (log-uniform in each range).
   Eigen::Vector3d scales = Eigen::Vector3d::Ones();
@@ -374,20 +371,19 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   Eigen::Matrix<double, 6, 1> a = Eigen::Matrix<double, 6, 1>::Zero();
   a.head(action.size()) = action.cwiseMax(-1.0).cwiseMin(1.0);
   const dynamics::TankerWrench& limits = model.thrusters.wrench_limit;
+  // Velocity action: the inner loop's wrench, likewise penalised as applied.
   dynamics::TankerWrench command;
-  Eigen::Matrix<double, 6, 1> normalised_command;
+  const bool action_is_wrench = !velocity_loop_ && spec_.kind != DockingTaskKind::kResidual;
   if (velocity_loop_) {
-    // The inner loop's wrench; the control penalty is on it, normalised.
     command = velocity_loop_->Wrench(state_, CommandedVelocity(spec_.velocity, a.head<3>()));
-    normalised_command = command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0);
   } else if (spec_.kind == DockingTaskKind::kResidual) {
     command = mpc_wrench_ + ResidualBound(spec_, monitor_.last_errors().position) *
                                 dynamics::TankerWrenchFromAction(model, a);
-    normalised_command = command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0);
   } else {
     command = dynamics::TankerWrenchFromAction(model, a);
-    normalised_command = a;
   }
+  const Eigen::Matrix<double, 6, 1> normalised_command =
+      action_is_wrench ? a : Eigen::Matrix<double, 6, 1>(command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0));
 
   // Reference over the step (the plan valid now, at the step's two ends).
   const KinematicSample agent_before = AgentKinematics(state_, q_dock, n);
