@@ -1,16 +1,28 @@
-# PPO on the standalone docking task (the paper's PPO): the paper's settings (ppo_paper.yaml:
-# Table I networks, Table IV hyper-parameters) plus what the paper does not give, chosen for a
-# 2-core machine:
-#   total_steps 5 000 000: about 1 000 training episodes of up to 5000 s; a docking step costs
-#     about 13 us (task_step_bench) and PPO's update about as much per sample, so well inside
-#     issue 9's 90-minute budget;
-#   normalize_rewards true: the docking returns span -1e5 (tumbling) to +5e4, and +-1e4 at the
-#     end; scaled by the running std of the discounted return the critic can follow them;
-#   validation every 100 000 steps on 10 fixed episodes, for the training curves and the steps
-#     to 90 % success; final evaluation on 20 episodes.
+# PPO on the standalone docking task (the paper's PPO, RL alone: no MPC in its observation,
+# guidance or reward): the paper's settings (ppo_paper.yaml: Table I networks, Table IV
+# hyper-parameters) plus what the paper does not give, chosen for a 2-core machine (issue 20):
+#   total_steps 10 000 000: PPO's update and the velocity-action task together run at about
+#     12 000-15 000 steps per second on one core, so 11-14 minutes of the 90-minute budget (the
+#     first validation, at 1 000 000 steps, already read 0.9);
+#   gamma 0.999: the task's shaping discount (reward.shaping_discount of `docking`); a flight
+#     from 100 m takes 700-1000 steps of 1 s, which 0.99 (a 100-step horizon) cannot see;
+#   normalize_rewards true: the returns span -1e4 (a failure) to +2.5e4 (a docking from 100 m
+#     with the approach shaping); scaled by the running std of the discounted return;
+#   learning_rate 3e-4, rollout_steps 512 (x 8 environments), gae_lambda 0.95;
+#   log_std_init -1: exploration noise 0.37 on the [-1, 1] action (the velocity is 0.2 |a|^2);
+#   target_kl 0 (off; the clipping alone bounds the update): measured at 0.02, the early stop
+#     cut most iterations after their first minibatch ("epochs 0") and learning stalled;
+#   validation every 1 000 000 steps on 10 fixed episodes, for the training curves and the
+#     steps to 90 % success; final evaluation on 20 episodes.
 # Use: sloshdock train --task docking --algo ppo --config configs/rl/ppo_docking.yaml
-total_steps: 5000000
+total_steps: 10000000
+gamma: 0.999
+gae_lambda: 0.95
 normalize_rewards: true
-validation_every: 100000
+target_kl: 0
+learning_rate: 3e-4
+rollout_steps: 512
+log_std_init: -1
+validation_every: 1000000
 validation_episodes: 10
 final_eval_episodes: 20

@@ -1,17 +1,18 @@
-# SAC (SAC-MPC, residual SAC-MPC) on the docking tasks: the paper's settings (sac_paper.yaml:
-# Table I networks, Table IV hyper-parameters) plus what the paper does not give:
-#   total_steps 200 000: 40 full training episodes; at the paper's network size one update per
-#     step costs about 7 ms (README, rl_bench) and a docking_mpc step about 2 ms
-#     (task_step_bench), so about 30 minutes, inside issue 9's 90-minute budget (an estimate);
-#   reward_scale 0.01: the docking rewards run from about +55 per step (attitude held, near
-#     the port) to -2 000 per step (a tumbling start) with +-10 000 at the end; scaled by 0.01
-#     the Bellman targets stay within the range a freshly initialised critic reaches quickly
-#     (at 1, a 20 000-step probe of docking_mpc had a critic loss of 1e11);
-#   validation every 10 000 steps on 10 fixed episodes; final evaluation on 20 episodes.
-# Use: sloshdock train --task docking_mpc --algo sac --config configs/rl/sac_docking.yaml
-total_steps: 200000
+# SAC on the standalone docking task (the paper's SAC, RL alone: no MPC in its observation,
+# guidance or reward): the paper's settings (sac_paper.yaml: Table I networks, Table IV
+# hyper-parameters) plus what the paper does not give (issue 20):
+#   total_steps 300 000: one update per step at the paper's network size runs at about 140 steps
+#     per second on one core (measured on this task), so about 40-50 minutes of the 90-minute
+#     budget;
+#   gamma 0.999: the task's shaping discount (reward.shaping_discount of `docking`);
+#   reward_scale 0.01: returns of -1e4 to +2.5e4 become Bellman targets of a few hundred;
+#   validation every 20 000 steps on 10 fixed episodes; checkpoints every 20 000 steps; final
+#     evaluation on 20 episodes.
+# Use: sloshdock train --task docking --algo sac --config configs/rl/sac_docking.yaml
+total_steps: 300000
+gamma: 0.999
 reward_scale: 0.01
-validation_every: 10000
+validation_every: 20000
 validation_episodes: 10
-checkpoint_every: 10000
+checkpoint_every: 20000
 final_eval_episodes: 20

@@ -1,4 +1,4 @@
-# SAC-MPC on docking_mpc: sac_docking.yaml's settings plus MPC guidance [beyond the paper]. With
+# SAC-MPC on docking_mpc: sac_docking_residual.yaml's settings plus MPC guidance [beyond the paper]. With
 # eq. 16's reward alone SAC never docked (README "Training"): its uniformly random warm-up thrashed
 # out of the approach zone within ~110 s, and the tracking signal never pulled it back. Guidance
 # uses the MPC-only wrench that the observation already carries (Task::guide_action_offset):

@@ -16,10 +16,18 @@ task:
   residual_fraction: 0.25   # docking_residual only: correction bound, share of each axis limit
   residual_taper_distance: 10 # docking_residual only: the bound shrinks linearly inside this [m] (0 = no taper)
   residual_off_distance: 3  # docking_residual only: ... to 0 at this port distance, and stays 0 inside it [m]
+  residual_deadband: 0.5    # docking_residual only: |a| below this corrects nothing (on/off thrusters; docking_task.h)
   action_mode: velocity  # docking only: velocity = the agent commands a velocity that a fixed inner loop tracks (velocity_command_loop.h); wrench = the paper's normalised body wrench
   velocity_speed_limit: 0.2 # action_mode velocity: commanded speed per axis at |a| = 1 [m/s]
   velocity_exponent: 2      # action_mode velocity: v = limit sign(a) |a|^exponent (finer near zero)
   velocity_gain: 0.2        # action_mode velocity: velocity loop gain [1/s]
+  velocity_governor_margin: 0.7 # action_mode velocity: |v_cmd| <= margin x the scenario's speed limit (0 = off; velocity_command_loop.h)
+  velocity_governor_ramp: 0.02  # action_mode velocity: the cap's rise per metre outside the keep-out radius [1/s]
+  velocity_gate_cone: 0.6   # action_mode velocity: approach gate: closing only inside a cone of this share of the corridor's tan(half-angle) (0 = off)
+  velocity_gate_margin: 3   # action_mode velocity: the gate acts within the keep-out radius + this [m]
+  velocity_gate_floor: 0.05 # action_mode velocity: the gate cone's radius at the docked position [m]
+  velocity_zone_ramp: 0.02  # action_mode velocity: zone keeper, outward speed per metre from a zone wall [1/s] (0 = off)
+  velocity_zone_margin: 1   # action_mode velocity: the zone keeper stops the chaser this far inside a wall [m]
   curriculum_fraction: 0.5  # train mode: starts move out from the port to the full region over this fraction of training (0 = off; docking_curriculum.h)
   curriculum_start_scale: 0.05 # the first starts' scale of their offset from the docked position
 reward:                     # paper eqs. 15-16, Table IV weights, plus the scales and end terms below
@@ -51,5 +59,5 @@ reward:                     # paper eqs. 15-16, Table IV weights, plus the scale
   shaping_discount: 0.999    # gamma of the shaping: the learner's discount
   docking_time_bonus: 5000  # B (1 - t / T_episode) added on a successful contact
   time_penalty: 1           # cost per control step
-  approach_potential: 10    # docking: shaping w per metre of approach (port distance + 2 x lateral offset; 0 = off)
+  approach_potential: 100   # docking: shaping w per metre of approach (port distance + 2 x lateral offset; 0 = off)
   precision_bonus: 5000     # added on a contact inside the precision envelope as well ("docked precisely")

@@ -82,7 +82,7 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
     // And it learns without guidance, so its starts move out from the port over the first half
     // of training (docking_curriculum.h).
     spec.curriculum_fraction = 0.5;
-    spec.reward.approach_potential = 10.0;
+    spec.reward.approach_potential = 100.0;
   }
   // The residual task corrects the MPC-only controller itself (the fuel guidance of issue 19,
   // issue 20), within 5 % of each axis limit: its transfer, whose first stage lasts 20 s, does
@@ -96,6 +96,7 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
 void PinPreShapingTaskDefaults(DockingTaskSpec* spec) {
   PinPreShapingRewardDefaults(&spec->reward);
   spec->action_mode = DockingActionMode::kWrench;
+  spec->residual_deadband = 0.0;
 }
 
 double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
@@ -103,6 +104,17 @@ double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
   const double span = spec.residual_taper_distance - spec.residual_off_distance;
   return spec.residual_fraction *
          std::clamp((port_distance - spec.residual_off_distance) / span, 0.0, 1.0);
+}
+
+Eigen::Matrix<double, 6, 1> ResidualDeadband(const DockingTaskSpec& spec, const Eigen::Matrix<double, 6, 1>& action) {
+  const double d = spec.residual_deadband;
+  Eigen::Matrix<double, 6, 1> out;
+  for (int i = 0; i < 6; ++i) {
+    const double a = std::clamp(action[i], -1.0, 1.0);
+    const double excess = std::max(0.0, std::abs(a) - d) / (1.0 - d);
+    out[i] = a < 0.0 ? -excess : excess;
+  }
+  return out;
 }
 
 namespace {
@@ -132,6 +144,7 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
     RequireInRange(std::string("task.") + name + "[0]", (*range)(0), 0.05, 20.0);
     RequireInRange(std::string("task.") + name + "[1]", (*range)(1), (*range)(0), 20.0);
   }
+  RequireInRange("task.residual_deadband", s.residual_deadband, 0.0, 0.95);
   if (s.fill != 0.0) RequireInOpenRange("task.fill", s.fill, 0.0, 1.0);
   RequireInOpenRange("task.fill_min", s.fill_min, 0.0, 1.0);
   RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
@@ -181,12 +194,20 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
     n.Read("residual_fraction", &s->residual_fraction);
     n.Read("residual_taper_distance", &s->residual_taper_distance);
     n.Read("residual_off_distance", &s->residual_off_distance);
+    n.Read("residual_deadband", &s->residual_deadband);
     std::string action_mode = ToString(s->action_mode);
     n.ReadChoice("action_mode", {"wrench", "velocity"}, &action_mode);
     s->action_mode = action_mode == "wrench" ? DockingActionMode::kWrench : DockingActionMode::kVelocity;
     n.Read("velocity_speed_limit", &s->velocity.speed_limit);
     n.Read("velocity_exponent", &s->velocity.exponent);
     n.Read("velocity_gain", &s->velocity.gain);
+    n.Read("velocity_governor_margin", &s->velocity.governor_margin);
+    n.Read("velocity_governor_ramp", &s->velocity.governor_ramp);
+    n.Read("velocity_gate_cone", &s->velocity.gate_cone);
+    n.Read("velocity_gate_margin", &s->velocity.gate_margin);
+    n.Read("velocity_gate_floor", &s->velocity.gate_floor);
+    n.Read("velocity_zone_ramp", &s->velocity.zone_ramp);
+    n.Read("velocity_zone_margin", &s->velocity.zone_margin);
     n.Read("curriculum_fraction", &s->curriculum_fraction);
     n.Read("curriculum_start_scale", &s->curriculum_start_scale);
     for (const auto& [name, range] : SloshScaleRanges(*s)) {
@@ -219,10 +240,18 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
       << "  residual_fraction: " << s.residual_fraction << "\n"
       << "  residual_taper_distance: " << s.residual_taper_distance << "\n"
       << "  residual_off_distance: " << s.residual_off_distance << "\n"
+      << "  residual_deadband: " << s.residual_deadband << "\n"
       << "  action_mode: " << ToString(s.action_mode) << "\n"
       << "  velocity_speed_limit: " << s.velocity.speed_limit << "\n"
       << "  velocity_exponent: " << s.velocity.exponent << "\n"
       << "  velocity_gain: " << s.velocity.gain << "\n"
+      << "  velocity_governor_margin: " << s.velocity.governor_margin << "\n"
+      << "  velocity_governor_ramp: " << s.velocity.governor_ramp << "\n"
+      << "  velocity_gate_cone: " << s.velocity.gate_cone << "\n"
+      << "  velocity_gate_margin: " << s.velocity.gate_margin << "\n"
+      << "  velocity_gate_floor: " << s.velocity.gate_floor << "\n"
+      << "  velocity_zone_ramp: " << s.velocity.zone_ramp << "\n"
+      << "  velocity_zone_margin: " << s.velocity.zone_margin << "\n"
       << "  curriculum_fraction: " << s.curriculum_fraction << "\n"
       << "  curriculum_start_scale: " << s.curriculum_start_scale << "\n";
   for (const auto& [name, range] : SloshScaleRanges(s)) {
@@ -375,10 +404,11 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   dynamics::TankerWrench command;
   const bool action_is_wrench = !velocity_loop_ && spec_.kind != DockingTaskKind::kResidual;
   if (velocity_loop_) {
-    command = velocity_loop_->Wrench(state_, CommandedVelocity(spec_.velocity, a.head<3>()));
+    command = velocity_loop_->Wrench(
+        state_, ShieldedVelocity(spec_.velocity, scenario_, state_.r_rsw, CommandedVelocity(spec_.velocity, a.head<3>())));
   } else if (spec_.kind == DockingTaskKind::kResidual) {
     command = mpc_wrench_ + ResidualBound(spec_, monitor_.last_errors().position) *
-                                dynamics::TankerWrenchFromAction(model, a);
+                                dynamics::TankerWrenchFromAction(model, ResidualDeadband(spec_, a));
   } else {
     command = dynamics::TankerWrenchFromAction(model, a);
   }

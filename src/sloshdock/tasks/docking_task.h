@@ -94,6 +94,7 @@ struct DockingTaskSpec {
   double residual_fraction = 0.25;        // docking_residual: correction bound per axis [-]
   double residual_taper_distance = 10.0;  // docking_residual: the bound tapers inside this [m]
   double residual_off_distance = 3.0;     // docking_residual: and is zero inside this [m]
+  double residual_deadband = 0.5;         // docking_residual: |a| below this corrects nothing [-]
   // docking only: the hierarchical action (velocity) or the paper's wrench.
   DockingActionMode action_mode = DockingActionMode::kWrench;
   VelocityCommandSpec velocity;           // task.velocity_speed_limit, _exponent, _gain
@@ -125,12 +126,21 @@ bool RandomizesSlosh(const DockingTaskSpec& spec);
 // what the agent left.
 double ResidualBound(const DockingTaskSpec& spec, double port_distance);
 
+// The residual action through its deadband d, per entry: sign(a) max(0, |a| - d) / (1 - d), so
+// that "no correction" is a whole region of the action space and not the single point a = 0.
+// Why: the thrusters are on/off; a correction of 1 % of an axis limit where the MPC commands
+// nothing fires that axis at a 1 % duty for the whole flight. The first residual of issue 20,
+// without a deadband, flew the MPC-only controller plus SAC's never exactly zero mean and spent
+// 3.9 times the fuel floor against the MPC's 2.0 (measured).
+Eigen::Matrix<double, 6, 1> ResidualDeadband(const DockingTaskSpec& spec, const Eigen::Matrix<double, 6, 1>& action);
+
 // The defaults of a docking task of `kind`: the struct's, with the penalty saturation of
 // docking_reward.h at 50 for docking and docking_mpc (off for docking_residual).
 DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind);
 
 // A policy trained before issue 20 flew the wrench action on the literal reward by the missing
-// keys of its task config: PinPreShapingRewardDefaults and action_mode wrench.
+// keys of its task config: PinPreShapingRewardDefaults and action_mode wrench; and one written
+// before the residual deadband (issue 20's second session) meant no deadband.
 void PinPreShapingTaskDefaults(DockingTaskSpec* spec);
 
 // Reads the sections of a docking task file (task, orbit, tanker, tank, thrusters, simulation,

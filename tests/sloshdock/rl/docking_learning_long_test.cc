@@ -1,5 +1,5 @@
 // Re-training docking methods for a short budget (label "long", `scripts/test --long`; issues
-// 9 and 20). First, residual SAC-MPC with the current settings (configs/rl/sac_docking.yaml,
+// 9 and 20): residual SAC-MPC, PPO-MPC and standalone PPO. First, residual SAC-MPC with the current settings (configs/rl/sac_docking_residual.yaml,
 // configs/tasks/docking_residual.yaml, seed 1) for 30 000 environment steps, about 5 minutes.
 // Its validations (10 fixed episodes of the deterministic policy every 10 000 steps) must stay
 // at or above a success floor of 0.9 while the agent learns, and its final deterministic
@@ -48,7 +48,7 @@ TEST_F(DockingLearningLong, ResidualSacMpcKeepsDockingWhileItLearns) {
   const std::string source = SLOSHDOCK_SOURCE_DIR;
   const ConfigNode task_config = ConfigNode::LoadFile(source + "/configs/tasks/docking_residual.yaml");
   const std::unique_ptr<tasks::Task> task = tasks::MakeTask("docking_residual", &task_config);
-  SacArgs args = LoadArgsFile<SacArgs>(source + "/configs/rl/sac_docking.yaml");
+  SacArgs args = LoadArgsFile<SacArgs>(source + "/configs/rl/sac_docking_residual.yaml");
   args.total_steps = 30000;
   args.final_eval_episodes = 0;
   const TrainSummary summary = TrainSac(args, *task, train_test::QuietOptions(Folder("residual")));
@@ -89,6 +89,27 @@ TEST_F(DockingLearningLong, PpoMpcDocksAfterAShortBudget) {
   args.final_eval_episodes = 0;
   const TrainSummary summary = TrainPpo(args, *task, train_test::QuietOptions(Folder("ppo_mpc")));
   ExpectValidationsAtLeast("ppo_mpc", 0.8, 2);
+  RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
+}
+
+// Issue 20: the standalone method PPO (RL alone: no MPC anywhere) re-trained with the shipped
+// settings (configs/rl/ppo_docking.yaml, configs/tasks/docking.yaml, seed 1) for its first
+// 1 003 520 steps, about 1.5 minutes, with the curriculum's fraction scaled by 1 003 520 /
+// 10 000 000 so that its starts move out on the shipped run's schedule: the first million steps
+// of the shipped models/docking/ppo run, whose validation there read 0.9 at 1 003 520 steps
+// (validation always flies the full start region). Floor: that validation at least 0.7.
+TEST_F(DockingLearningLong, StandalonePpoDocksAfterAShortBudget) {
+  const std::string source = SLOSHDOCK_SOURCE_DIR;
+  PpoArgs args = LoadArgsFile<PpoArgs>(source + "/configs/rl/ppo_docking.yaml");
+  tasks::DockingTaskSpec spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kStandalone);
+  tasks::ReadDockingTaskSpec(ConfigNode::LoadFile(source + "/configs/tasks/docking.yaml"), &spec);
+  const std::int64_t shipped_steps = args.total_steps;
+  args.total_steps = 1003520;
+  spec.curriculum_fraction *= static_cast<double>(args.total_steps) / static_cast<double>(shipped_steps);
+  args.final_eval_episodes = 0;
+  const tasks::DockingTask task(spec);
+  const TrainSummary summary = TrainPpo(args, task, train_test::QuietOptions(Folder("ppo")));
+  ExpectValidationsAtLeast("ppo", 0.7, 1);
   RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
 }
 

@@ -1,0 +1,17 @@
+# SAC for the residual SAC-MPC (docking_residual; SAC-MPC reads sac_docking_mpc.yaml, which builds on these): the paper's settings (sac_paper.yaml:
+# Table I networks, Table IV hyper-parameters) plus what the paper does not give:
+#   total_steps 200 000: 40 full training episodes; at the paper's network size one update per
+#     step costs about 7 ms (README, rl_bench) and a docking_mpc step about 2 ms
+#     (task_step_bench), so about 30 minutes, inside issue 9's 90-minute budget (an estimate);
+#   reward_scale 0.01: the docking rewards run from about +55 per step (attitude held, near
+#     the port) to -2 000 per step (a tumbling start) with +-10 000 at the end; scaled by 0.01
+#     the Bellman targets stay within the range a freshly initialised critic reaches quickly
+#     (at 1, a 20 000-step probe of docking_mpc had a critic loss of 1e11);
+#   validation every 10 000 steps on 10 fixed episodes; final evaluation on 20 episodes.
+# Use: sloshdock train --task docking_residual --algo sac --config configs/rl/sac_docking_residual.yaml
+total_steps: 200000
+reward_scale: 0.01
+validation_every: 10000
+validation_episodes: 10
+checkpoint_every: 10000
+final_eval_episodes: 20
