@@ -1,9 +1,10 @@
 # PPO on the standalone docking task (the paper's PPO, RL alone: no MPC in its observation,
 # guidance or reward): the paper's settings (ppo_paper.yaml: Table I networks, Table IV
 # hyper-parameters) plus what the paper does not give, chosen for a 2-core machine (issue 20):
-#   total_steps 10 000 000: PPO's update and the velocity-action task together run at about
-#     12 000-15 000 steps per second on one core, so 11-14 minutes of the 90-minute budget (the
-#     first validation, at 1 000 000 steps, already read 0.9);
+#   total_steps 10 000 000: PPO's update and the velocity-action task together run at 8 000-
+#     15 000 steps per second on one core, so 11-21 minutes of the 90-minute budget (measured:
+#     11.8 min beside one SAC run, 21.2 min beside two); validation read 0.8-0.9 from 1 000 000
+#     steps on;
 #   gamma 0.999: the task's shaping discount (reward.shaping_discount of `docking`); a flight
 #     from 100 m takes 700-1000 steps of 1 s, which 0.99 (a 100-step horizon) cannot see;
 #   normalize_rewards true: the returns span -1e4 (a failure) to +2.5e4 (a docking from 100 m

@@ -163,7 +163,7 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
                      TaskName(s.kind) + "' flies the MPC's wrench); allowed here: wrench");
   }
   ValidateVelocityCommandSpec(s.velocity);
-  RequireInRange("task.curriculum_fraction", s.curriculum_fraction, 0.0, 1.0);
+  RequireInRange("task.curriculum_fraction", s.curriculum_fraction, 0.0, 100.0);
   if (!(s.curriculum_start_scale > 0.0 && s.curriculum_start_scale <= 1.0)) {
     ThrowOutOfRange("task.curriculum_start_scale", s.curriculum_start_scale, "(0, 1]");
   }

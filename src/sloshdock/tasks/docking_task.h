@@ -99,7 +99,8 @@ struct DockingTaskSpec {
   DockingActionMode action_mode = DockingActionMode::kWrench;
   VelocityCommandSpec velocity;           // task.velocity_speed_limit, _exponent, _gain
   // Start-distance curriculum, train mode only (docking_curriculum.h): the starts reach the full
-  // region after this fraction of the training steps; 0 = off.
+  // region after this fraction of the training steps; 0 = off; above 1 (up to 100) the
+  // curriculum is still under way when training ends (a short run on a longer run's schedule).
   double curriculum_fraction = 0.0;
   double curriculum_start_scale = 0.05;   // the scale of the first starts, in (0, 1]
   // Domain randomisation of the slosh model, train mode only (issue 23): each episode multiplies
@@ -129,9 +130,9 @@ double ResidualBound(const DockingTaskSpec& spec, double port_distance);
 // The residual action through its deadband d, per entry: sign(a) max(0, |a| - d) / (1 - d), so
 // that "no correction" is a whole region of the action space and not the single point a = 0.
 // Why: the thrusters are on/off; a correction of 1 % of an axis limit where the MPC commands
-// nothing fires that axis at a 1 % duty for the whole flight. The first residual of issue 20,
-// without a deadband, flew the MPC-only controller plus SAC's never exactly zero mean and spent
-// 3.9 times the fuel floor against the MPC's 2.0 (measured).
+// nothing fires that axis at a 1 % duty for the whole flight. Measured (issue 20, 500 test
+// episodes each): the l1 residual without a deadband docked 86.2 % on 3.9 times MPC-only's
+// fuel, with 0.5 97.6 % on 3.3 times; neither is shipped.
 Eigen::Matrix<double, 6, 1> ResidualDeadband(const DockingTaskSpec& spec, const Eigen::Matrix<double, 6, 1>& action);
 
 // The defaults of a docking task of `kind`: the struct's, with the penalty saturation of

@@ -94,9 +94,9 @@ TEST_F(DockingLearningLong, PpoMpcDocksAfterAShortBudget) {
 
 // Issue 20: the standalone method PPO (RL alone: no MPC anywhere) re-trained with the shipped
 // settings (configs/rl/ppo_docking.yaml, configs/tasks/docking.yaml, seed 1) for its first
-// 1 003 520 steps, about 1.5 minutes, with the curriculum's fraction scaled by 1 003 520 /
-// 10 000 000 so that its starts move out on the shipped run's schedule: the first million steps
-// of the shipped models/docking/ppo run, whose validation there read 0.9 at 1 003 520 steps
+// 1 003 520 steps, about 1.5 minutes, with the curriculum's fraction scaled by 10 000 000 /
+// 1 003 520 so that its starts move out on the shipped run's schedule: the first million steps
+// of the shipped models/docking/ppo run, whose validation there read 0.8 at 1 003 520 steps
 // (validation always flies the full start region). Floor: that validation at least 0.7.
 TEST_F(DockingLearningLong, StandalonePpoDocksAfterAShortBudget) {
   const std::string source = SLOSHDOCK_SOURCE_DIR;
@@ -105,7 +105,7 @@ TEST_F(DockingLearningLong, StandalonePpoDocksAfterAShortBudget) {
   tasks::ReadDockingTaskSpec(ConfigNode::LoadFile(source + "/configs/tasks/docking.yaml"), &spec);
   const std::int64_t shipped_steps = args.total_steps;
   args.total_steps = 1003520;
-  spec.curriculum_fraction *= static_cast<double>(args.total_steps) / static_cast<double>(shipped_steps);
+  spec.curriculum_fraction *= static_cast<double>(shipped_steps) / static_cast<double>(args.total_steps);
   args.final_eval_episodes = 0;
   const tasks::DockingTask task(spec);
   const TrainSummary summary = TrainPpo(args, task, train_test::QuietOptions(Folder("ppo")));
