@@ -19,6 +19,7 @@
 #include "sloshdock/mpc/planar_mpc.h"
 #include "sloshdock/tasks/docking_task.h"
 #include "sloshdock/tasks/task_registry.h"
+#include "sloshdock/tasks/vector_env.h"
 
 static std::atomic<long> g_allocations{0};
 
@@ -80,6 +81,36 @@ BENCHMARK(BM_DockingMpcStep);
 BENCHMARK(BM_DockingResidualStep);
 BENCHMARK(BM_PlanarLabStep);
 BENCHMARK(BM_PlanarLabMpcStep);
+
+// Eight copies of a task in the vector env (tasks/vector_env.h) on range(0) worker threads, with
+// autoreset inside the timed step (as a vector env runs): the C++ side of the Python VectorEnv
+// benchmark (bench/python_env_bench.py). env_steps_per_s counts the copies' steps.
+void VectorSteps(benchmark::State& bench, const char* name) {
+  constexpr int kCopies = 8;
+  const std::unique_ptr<tasks::Task> task = tasks::MakeTask(name);
+  tasks::VectorEnv env(*task, kCopies, static_cast<int>(bench.range(0)), 1);
+  const int act_dim = task->action_space().dim();
+  const Eigen::VectorXd low = task->action_space().low, high = task->action_space().high;
+  tasks::RowMatrix actions(kCopies, act_dim);
+  Rng rng(1);
+  env.Reset();
+  long steps = 0;
+  for (auto _ : bench) {
+    for (int e = 0; e < kCopies; ++e) {
+      for (int i = 0; i < act_dim; ++i) {
+        actions(e, i) = 0.5 * (low[i] + high[i]) + 0.25 * (high[i] - low[i]) * rng.Uniform(-1.0, 1.0);
+      }
+    }
+    env.Step(actions);
+    steps += kCopies;
+  }
+  bench.counters["env_steps_per_s"] = benchmark::Counter(static_cast<double>(steps),
+                                                         benchmark::Counter::kIsRate);
+}
+void BM_VectorDocking8(benchmark::State& bench) { VectorSteps(bench, "docking"); }
+void BM_VectorPlanarLab8(benchmark::State& bench) { VectorSteps(bench, "planar_lab"); }
+BENCHMARK(BM_VectorDocking8)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_VectorPlanarLab8)->Arg(1)->Arg(2)->UseRealTime();
 
 // One warm-started docking re-plan (the MPC part of a docking_mpc step every replan_period),
 // along a closed-loop approach so that each plan is a realistic receding-horizon solve.

@@ -64,3 +64,15 @@ if(TARGET sloshdock_apps_tests AND SLOSHDOCK_WITH_TORCH)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "${setting}" LABELS apps)
   endforeach()
 endif()
+
+# The Python module's tests (tests/python, pytest with Debian's /usr/bin/python3), with their C++
+# reference: task_rollout_reference flies a task through the C++ interface for the bit-for-bit
+# comparison. scripts/test runs them after the C++ tests (ctest -L python here).
+if(SLOSHDOCK_WITH_PYTHON)
+  add_executable(task_rollout_reference python/task_rollout_reference.cc)
+  target_link_libraries(task_rollout_reference PRIVATE sloshdock::tasks)
+  add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 1500
+    ENVIRONMENT "SLOSHDOCK_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endif()

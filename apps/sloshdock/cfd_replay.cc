@@ -10,8 +10,8 @@
 #include <optional>
 #include <sstream>
 
-#include "csv_row.h"
-#include "data_paths.h"
+#include "sloshdock/eval/csv_row.h"
+#include "sloshdock/eval/data_paths.h"
 #include "sloshdock/cfd/openfoam_output.h"
 #include "sloshdock/cfd/openfoam_process.h"
 #include "sloshdock/cfd/slosh_calibration.h"
@@ -20,6 +20,9 @@
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 
 namespace sloshdock::cli {
+
+using eval::CsvRow;
+using eval::ShippedDataDirectory;
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;

@@ -6,7 +6,13 @@ namespace CLI {
 class App;
 }
 
+namespace sloshdock::eval {}
+
 namespace sloshdock::cli {
+
+// The commands are front-ends of the evaluation library (src/sloshdock/eval/: docking and planar
+// methods, the Monte Carlo engine, the shipped data paths) and name its parts unqualified.
+using namespace sloshdock::eval;
 
 // `sloshdock simulate --config FILE [--out DIR]`: open-loop run of the tanker or the planar
 // platform, writing history.csv, summary.json and resolved_config.yaml.

@@ -12,10 +12,10 @@
 #include <thread>
 
 #include "commands.h"
-#include "data_paths.h"
-#include "docking_runs.h"
-#include "docking_setup.h"
-#include "table_statistics.h"
+#include "sloshdock/eval/data_paths.h"
+#include "sloshdock/eval/docking_runs.h"
+#include "sloshdock/eval/docking_setup.h"
+#include "sloshdock/eval/table_statistics.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "process_group.h"
+#include "sloshdock/eval/process_group.h"
 #include "sloshdock/common/error.h"
 
 int main(int argc, char** argv) {
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const sloshdock::InputError& e) {
     // Under mpirun every rank meets the same bad input: rank 0 alone reports it.
-    if (sloshdock::cli::ProcessGroup::Get().is_writer()) std::fprintf(stderr, "sloshdock: error: %s\n", e.what());
+    if (sloshdock::eval::ProcessGroup::Get().is_writer()) std::fprintf(stderr, "sloshdock: error: %s\n", e.what());
     return 2;
   }
   return 0;

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "data_paths.h"
-#include "docking_setup.h"
+#include "sloshdock/eval/data_paths.h"
+#include "sloshdock/eval/docking_setup.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"

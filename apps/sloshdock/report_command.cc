@@ -9,8 +9,9 @@
 #include <filesystem>
 
 #include "commands.h"
-#include "data_paths.h"
-#include "evaluation.h"
+#include "sloshdock/eval/data_paths.h"
+#include "evaluation_report.h"
+#include "sloshdock/eval/evaluation.h"
 #include "sloshdock/common/error.h"
 
 namespace sloshdock::cli {

@@ -6,7 +6,8 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "evaluation.h"
+#include "evaluation_report.h"
+#include "sloshdock/eval/evaluation.h"
 
 namespace sloshdock::cli {
 

@@ -21,8 +21,8 @@
 #include <thread>
 
 #include "commands.h"
-#include "planar_runs.h"
-#include "table_statistics.h"
+#include "sloshdock/eval/planar_runs.h"
+#include "sloshdock/eval/table_statistics.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 

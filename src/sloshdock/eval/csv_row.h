@@ -10,7 +10,7 @@
 #include <iterator>
 #include <string>
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 class CsvRow {
  public:
@@ -72,4 +72,4 @@ class CsvRow {
   bool first_ = true;
 };
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

@@ -1,4 +1,4 @@
-#include "data_paths.h"
+#include "sloshdock/eval/data_paths.h"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@ namespace sloshdock::embedded {
 extern const char* const kDefaultMpcDockingYaml;
 }  // namespace sloshdock::embedded
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 namespace fs = std::filesystem;
 
@@ -50,4 +50,4 @@ std::string ShippedDataDirectory() {
                    "); set SLOSHDOCK_DATA_DIR to the sloshdock source folder");
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

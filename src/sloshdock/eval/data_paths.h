@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 // The text of configs/mpc_docking.yaml as built into the program.
 const char* BuiltInMpcDockingYaml();
@@ -18,4 +18,4 @@ inline constexpr const char* kBuiltInMpcDockingName = "built-in configs/mpc_dock
 // looked at when none does.
 std::string ShippedDataDirectory();
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

@@ -1,4 +1,4 @@
-#include "docking_runs.h"
+#include "sloshdock/eval/docking_runs.h"
 
 #include <fmt/format.h>
 
@@ -11,9 +11,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "csv_row.h"
-#include "policy_pool.h"
-#include "policy_task_config.h"
+#include "sloshdock/eval/csv_row.h"
+#include "sloshdock/eval/policy_pool.h"
+#include "sloshdock/eval/policy_task_config.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/rng.h"
@@ -25,7 +25,7 @@
 #include "sloshdock/tasks/docking_task.h"
 #endif
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 namespace {
 
@@ -525,4 +525,4 @@ DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>
   return a;
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

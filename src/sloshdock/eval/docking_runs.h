@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "docking_setup.h"
-#include "table_statistics.h"
+#include "sloshdock/eval/docking_setup.h"
+#include "sloshdock/eval/table_statistics.h"
 #include "sloshdock/dynamics/docking/docking_episode.h"
 #include "sloshdock/mpc/mpc_planner.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 struct DockingEpisodeRecord {
   double fill = 0.0;
@@ -129,4 +129,4 @@ struct DockingAggregate {
 };
 DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records);
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

@@ -1,11 +1,11 @@
-#include "docking_setup.h"
+#include "sloshdock/eval/docking_setup.h"
 
 #include <filesystem>
 
-#include "data_paths.h"
+#include "sloshdock/eval/data_paths.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fill) {
   const ConfigNode root = path.empty() ? ConfigNode::Parse(BuiltInMpcDockingYaml(), kBuiltInMpcDockingName)
@@ -35,4 +35,4 @@ std::string DockingSetupToYaml(const DockingSetup& setup) {
          mpc::MpcSpecToYaml(setup.mpc, setup.attitude);
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

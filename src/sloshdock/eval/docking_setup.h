@@ -10,7 +10,7 @@
 #include "sloshdock/dynamics/tanker/tanker_config.h"
 #include "sloshdock/mpc/mpc_spec.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 struct DockingSetup {
   dynamics::TankerSpec tanker;
@@ -29,4 +29,4 @@ DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fil
 // The resolved config (every field) as YAML.
 std::string DockingSetupToYaml(const DockingSetup& setup);
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

@@ -1,4 +1,4 @@
-// `sloshdock eval`: the Monte Carlo of the paper's Table V (--task docking) and of the lab
+// The job of `sloshdock eval` (RunEvaluation, evaluation.h): the Monte Carlo of the paper's Table V (--task docking) and of the lab
 // test (--task planar_lab). Every method flies the same random episodes: for docking seed
 // S + i at every fill (PHYSICS.md 5), for the planar lab seed S + i (PHYSICS.md 6); the
 // MPC-only controller and the shipped policies of models/<task>/<method>/. Outputs
@@ -6,7 +6,6 @@
 // histories/ (one episode per method, its full time history, for the report's figures).
 // Docking only: --slosh-table FILE gives every method's vehicle that equivalent-pendulum table.
 // The episodes run on worker threads and, under mpirun, over the ranks (monte_carlo.h).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -21,21 +20,20 @@
 #include <sstream>
 #include <thread>
 
-#include "commands.h"
-#include "data_paths.h"
-#include "docking_runs.h"
-#include "docking_setup.h"
-#include "evaluation.h"
-#include "monte_carlo.h"
-#include "planar_runs.h"
-#include "process_group.h"
-#include "table_statistics.h"
+#include "sloshdock/eval/data_paths.h"
+#include "sloshdock/eval/docking_runs.h"
+#include "sloshdock/eval/docking_setup.h"
+#include "sloshdock/eval/evaluation.h"
+#include "sloshdock/eval/monte_carlo.h"
+#include "sloshdock/eval/planar_runs.h"
+#include "sloshdock/eval/process_group.h"
+#include "sloshdock/eval/table_statistics.h"
 #include "sloshdock/common/content_hash.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 namespace {
 
@@ -186,13 +184,6 @@ void WriteHistories(const std::string& out_dir, const std::vector<HistoryEpisode
 }  // namespace
 
 namespace {
-
-// The options of the `eval` command: those of RunEvaluation plus the docking-only vehicle
-// override --slosh-table ("" = every method's own table, the built-in one by default).
-struct EvalCommandOptions {
-  EvalOptions eval;
-  std::string slosh_table;
-};
 
 std::string RunDockingEvaluation(const EvalOptions& options, const std::string& slosh_table) {
   const std::vector<const MethodInfo*> methods =
@@ -594,61 +585,14 @@ std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& s
 }
 #endif  // SLOSHDOCK_HAVE_RL
 
-// RunEvaluation with the command's --slosh-table (docking only).
-std::string RunEvaluationCommand(const EvalCommandOptions& command) {
-  const EvalOptions& options = command.eval;
-  if (options.task == "docking") return RunDockingEvaluation(options, command.slosh_table);
+}  // namespace
+
+std::string RunEvaluation(const EvalOptions& options) {
+  if (options.task == "docking") return RunDockingEvaluation(options, options.slosh_table);
 #if defined(SLOSHDOCK_HAVE_RL)
-  if (options.task == "planar_lab") return RunPlanarEvaluation(options, command.slosh_table);
+  if (options.task == "planar_lab") return RunPlanarEvaluation(options, options.slosh_table);
 #endif
   throw InputError("option '--task' = '" + options.task + "' is not allowed: allowed docking, planar_lab");
 }
 
-}  // namespace
-
-std::string RunEvaluation(const EvalOptions& options) { return RunEvaluationCommand({options, ""}); }
-
-void RegisterEvalCommand(CLI::App* app) {
-  auto command_options = std::make_shared<EvalCommandOptions>();
-  EvalOptions* options = &command_options->eval;
-  CLI::App* command = app->add_subcommand(
-      "eval", "Monte Carlo of the paper's Table V (docking) or of the lab push test (planar_lab): "
-              "every method on the same random episodes; writes episodes.csv, summary.json, "
-              "table.md, timing.json and histories/ (runs over the ranks under mpirun)");
-  command->add_option("--task", options->task, "task: docking | planar_lab")->capture_default_str();
-  command->add_option("--methods", options->methods,
-                      "comma-separated: mpc (MPC-only) and shipped policies (models/<task>/<method>/"
-                      "policy.pt); docking: ppo, sac, ppo_mpc, sac_mpc, residual_sac_mpc (default: "
-                      "all); planar_lab: ppo, sac, ppo_mpc, sac_mpc (default: mpc,ppo,ppo_mpc,sac_mpc)");
-  command->add_option("--runs", options->runs,
-                      "episodes per method (docking: split evenly over the fills)")
-      ->capture_default_str();
-  command->add_option("--fill", options->fills,
-                      "docking: fill fractions in (0, 1), comma-separated (default: 0.1,0.3,0.5,0.7,0.9)");
-  command->add_option("--seed", options->seed,
-                      "seed of the first episode (docking: at each fill); episode i uses seed + i")
-      ->capture_default_str();
-  command->add_option("--threads", options->threads, "worker threads (results do not depend on it)")
-      ->capture_default_str();
-  command->add_option("--models", options->models_dir,
-                      "folder holding <task>/<method>/policy.pt (default: the shipped models/, "
-                      "found relative to the program)");
-  command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
-  command->add_option("--slosh-table", command_options->slosh_table,
-                      "docking: equivalent-pendulum table CSV (fill_height,volume_fraction,"
-                      "freq_param,slosh_mass_fraction,pendulum_length_over_R[,damping_ratio]) "
-                      "for every method's vehicle instead of the built-in one");
-  command->add_flag("--quiet", options->quiet, "no progress on stderr");
-  command->add_flag("--resume", options->resume,
-                    "continue an interrupted evaluation of the same job in --out: fly only the "
-                    "episodes missing from its eval_state.txt");
-  command->callback([command_options, options]() {
-    const std::string table = RunEvaluationCommand(*command_options);
-    if (!ProcessGroup::Get().is_writer()) return;
-    std::printf("%s", table.c_str());
-    std::printf("wrote %s/{episodes.csv,summary.json,table.md,timing.json,histories/}\n",
-                options->out_dir.c_str());
-  });
-}
-
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

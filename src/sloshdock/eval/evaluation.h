@@ -1,10 +1,11 @@
-// The evaluation and report steps of `eval`, `report` and the main job `run`, as functions.
+// The evaluation job of `sloshdock eval` and of the main job `run`, as a function of the library
+// (also called by the Python module's sloshdock.evaluate).
 #pragma once
 
 #include <cstdint>
 #include <string>
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 struct EvalOptions {
   std::string task = "docking";
@@ -17,6 +18,9 @@ struct EvalOptions {
   std::string out_dir = "out/eval";
   bool quiet = false;
   bool resume = false;
+  // Docking only: the equivalent-pendulum table file for every method's vehicle ("" = each
+  // method's own table, the built-in one by default); `eval --slosh-table`.
+  std::string slosh_table;
 };
 
 // `sloshdock eval`: flies the Monte Carlo and writes its files into out_dir; returns table.md's
@@ -24,8 +28,4 @@ struct EvalOptions {
 // bad input, before anything is written.
 std::string RunEvaluation(const EvalOptions& options);
 
-// `sloshdock report`: figures and the HTML page of the eval folder `in_dir` into `out_path`
-// ("" = in_dir/report.html); returns the page's path. Throws InputError.
-std::string WriteEvaluationReport(const std::string& in_dir, const std::string& out_path);
-
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

@@ -1,4 +1,4 @@
-#include "monte_carlo.h"
+#include "sloshdock/eval/monte_carlo.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -13,11 +13,11 @@
 #include <sstream>
 #include <thread>
 
-#include "process_group.h"
+#include "sloshdock/eval/process_group.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 namespace {
 
@@ -222,4 +222,4 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
   return result;
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

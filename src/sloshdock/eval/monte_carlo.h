@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 struct MonteCarloJob {
   std::string label = "eval";  // the progress lines' prefix
@@ -44,4 +44,4 @@ struct MonteCarloResult {
 // state file of another job or a corrupt one, or when out_dir cannot be written.
 MonteCarloResult RunMonteCarlo(const MonteCarloJob& job);
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

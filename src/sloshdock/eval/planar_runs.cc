@@ -1,6 +1,6 @@
 #if defined(SLOSHDOCK_HAVE_RL)
 
-#include "planar_runs.h"
+#include "sloshdock/eval/planar_runs.h"
 
 #include <fmt/format.h>
 
@@ -10,15 +10,15 @@
 #include <limits>
 #include <sstream>
 
-#include "csv_row.h"
-#include "policy_pool.h"
-#include "policy_task_config.h"
+#include "sloshdock/eval/csv_row.h"
+#include "sloshdock/eval/policy_pool.h"
+#include "sloshdock/eval/policy_task_config.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/rl/policy.h"
 #include "sloshdock/tasks/planar_lab_task.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 namespace {
 
@@ -305,6 +305,6 @@ PlanarAggregate AggregatePlanar(const std::vector<const PlanarEpisodeRecord*>& r
   return a;
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval
 
 #endif  // SLOSHDOCK_HAVE_RL

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "table_statistics.h"
+#include "sloshdock/eval/table_statistics.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 // One test episode, reduced to its metrics.
 struct PlanarEpisodeRecord {
@@ -96,6 +96,6 @@ struct PlanarAggregate {
 };
 PlanarAggregate AggregatePlanar(const std::vector<const PlanarEpisodeRecord*>& records, int pushes);
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval
 
 #endif  // SLOSHDOCK_HAVE_RL

@@ -14,7 +14,7 @@
 
 #include "sloshdock/rl/policy.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 class PolicyPool {
  public:
@@ -46,6 +46,6 @@ class PolicyPool {
   std::vector<std::unique_ptr<rl::Policy>> free_;
 };
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval
 
 #endif  // SLOSHDOCK_HAVE_RL

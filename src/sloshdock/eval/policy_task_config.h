@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 // `explicit_path` (--task-config) when given, else the training run's task_config.yaml beside
 // the policy when it exists, else "" (the task's defaults).
@@ -14,4 +14,4 @@ inline std::string PolicyTaskConfigPath(const std::string& explicit_path, const 
   return std::filesystem::exists(beside) ? beside.string() : std::string();
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

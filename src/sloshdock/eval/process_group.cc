@@ -1,4 +1,4 @@
-#include "process_group.h"
+#include "sloshdock/eval/process_group.h"
 
 #include <cstdlib>
 
@@ -8,7 +8,7 @@
 #include <mpi.h>
 #endif
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 namespace {
 
@@ -113,4 +113,4 @@ void ProcessGroup::AbortAll(int status) {
   std::exit(status);
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

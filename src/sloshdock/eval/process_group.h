@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 class ProcessGroup {
  public:
@@ -37,4 +37,4 @@ class ProcessGroup {
   bool mpi_ = false;
 };
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

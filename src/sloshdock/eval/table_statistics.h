@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 // NaN mean and std for no values (JSON writes them as null, tables as "-"): a metric over no
 // successful episode is missing, not zero.
@@ -55,4 +55,4 @@ inline std::pair<double, double> WilsonInterval(int successes, int trials) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval

@@ -1,6 +1,4 @@
-#include "simulate_planar.h"
-#include "csv_row.h"
-
+// The planar-platform branch of `sloshdock simulate` (vehicle: planar).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -14,8 +12,10 @@
 #include "sloshdock/dynamics/command_schedule.h"
 #include "sloshdock/dynamics/planar/planar_platform_config.h"
 #include "sloshdock/dynamics/planar/planar_platform_yaml.h"
+#include "sloshdock/eval/csv_row.h"
+#include "sloshdock/eval/simulation.h"
 
-namespace sloshdock::cli {
+namespace sloshdock::eval {
 
 namespace {
 
@@ -36,8 +36,7 @@ std::string PlanarCsvHeader() {
 
 }  // namespace
 
-void RunPlanarSimulation(const std::string& config_path, const std::string& out_dir,
-                         const ConfigNode& root) {
+SimulationOutput RunPlanarSimulation(const std::string& config_path, const ConfigNode& root) {
   // Inputs: platform spec, simulation settings, initial state, schedule; no unknown keys.
   dynamics::PlanarPlatformSpec spec;
   dynamics::ReadPlanarPlatformSpec(root, &spec);
@@ -58,7 +57,6 @@ void RunPlanarSimulation(const std::string& config_path, const std::string& out_
   const dynamics::CommandSchedule schedule = dynamics::CommandSchedule::Read(root, "commands", 3);
   root.RequireAllKeysUsed();
   const PlanarPlatformModel model(spec);
-  CreateDirectories(out_dir);
 
   // The run, with the lab's measurement drawn every control step as a controller would see it.
   Rng rng(static_cast<std::uint64_t>(seed));
@@ -120,24 +118,24 @@ void RunPlanarSimulation(const std::string& config_path, const std::string& out_
   summary["stable_steps"] = stable_steps;
   summary["left_floor"] = left_floor;
   summary["seed"] = seed;
-  WriteFileAtomically(out_dir + "/history.csv", csv);
-  WriteFileAtomically(out_dir + "/summary.json", summary.dump(2) + "\n");
-  WriteFileAtomically(out_dir + "/resolved_config.yaml",
-                      "vehicle: planar\n" + dynamics::PlanarPlatformSpecToYaml(spec) +
-                          fmt::format("simulation:\n  duration: {}\n  seed: {}\n  actuation: {}\n",
-                                      duration, seed, dynamics::ToString(spec.actuation)));
+  SimulationOutput output;
+  output.history_csv = std::move(csv);
+  output.summary = std::move(summary);
+  output.resolved_config_yaml = "vehicle: planar\n" + dynamics::PlanarPlatformSpecToYaml(spec) +
+                                fmt::format("simulation:\n  duration: {}\n  seed: {}\n  actuation: {}\n",
+                                            duration, seed, dynamics::ToString(spec.actuation));
 
-  std::printf("simulate: planar platform, %d steps of %g s (%g s simulated), seed %d\n",
-              completed, spec.control_step, state.time, seed);
-  std::printf("  final pose [%.4f m, %.4f m, %.2f deg], speed %.4f m/s, stable %s\n",
-              state.x(0), state.x(1), state.x(2) / kDegree, state.x.segment<2>(3).norm(),
-              summary["stable_at_end"].get<bool>() ? "yes" : "no");
-  std::printf("  thruster impulse %.3f N s, %d saturated steps\n", impulse_total, saturated_steps);
-  std::printf("  wrote %s/{history.csv,summary.json,resolved_config.yaml}\n", out_dir.c_str());
+  output.report += fmt::format("simulate: planar platform, {} steps of {:g} s ({:g} s simulated), seed {}\n",
+                               completed, spec.control_step, state.time, seed);
+  output.report += fmt::format("  final pose [{:.4f} m, {:.4f} m, {:.2f} deg], speed {:.4f} m/s, stable {}\n",
+                               state.x(0), state.x(1), state.x(2) / kDegree, state.x.segment<2>(3).norm(),
+                               output.summary["stable_at_end"].get<bool>() ? "yes" : "no");
+  output.report += fmt::format("  thruster impulse {:.3f} N s, {} saturated steps\n", impulse_total, saturated_steps);
   if (out.non_finite) {
-    throw InputError("the planar state became non-finite at t = " + FormatNumber(state.time) +
-                     " s; check the config's magnitudes");
+    output.failure = "the planar state became non-finite at t = " + FormatNumber(state.time) +
+                     " s; check the config's magnitudes";
   }
+  return output;
 }
 
-}  // namespace sloshdock::cli
+}  // namespace sloshdock::eval
