@@ -10,9 +10,10 @@ so candidates are compared on the same starts); the search distribution's mean s
 zero (no thrust), and each iteration refits a diagonal Gaussian to the best candidates. The
 final mean policy is then scored on held-out seeds against the zero policy.
 
-With the defaults (20-s episodes of 200 steps, 12 iterations of 24 candidates) it runs in well
-under a minute on one core and raises the mean held-out return from about 8 to about 35
-(tests/python/test_examples.py checks a gain of at least 10 on fixed seeds).
+With the defaults (20-s episodes of 200 steps, 20 iterations of 32 candidates on 5 training
+seeds, about 650 000 environment steps) it runs in about 10 s on one core and raises the mean
+return on 8 held-out seeds from 2623 (zero policy) to 9592 (tests/python/test_examples.py checks
+that it at least doubles, on these fixed seeds).
 """
 import argparse
 import time
@@ -46,8 +47,8 @@ def mean_return(env, params, seeds):
     return float(np.mean([episode_return(env, params, s) for s in seeds]))
 
 
-def run_cem(iterations=12, population=24, elite=6, train_seeds=(0, 1, 2), test_seeds=(100, 101, 102, 103),
-            duration=20.0, initial_std=0.5, rng_seed=0, log=print):
+def run_cem(iterations=20, population=32, elite=8, train_seeds=(0, 1, 2, 3, 4), test_seeds=tuple(range(100, 108)),
+            duration=20.0, initial_std=0.2, rng_seed=0, log=print):
     """Cross-entropy search. Returns a dict with the zero policy's and the found policy's mean
     held-out returns, the per-iteration best and mean-candidate training returns, and the
     parameters."""
@@ -72,9 +73,9 @@ def run_cem(iterations=12, population=24, elite=6, train_seeds=(0, 1, 2), test_s
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--iterations", type=int, default=12)
-    parser.add_argument("--population", type=int, default=24)
-    parser.add_argument("--elite", type=int, default=6)
+    parser.add_argument("--iterations", type=int, default=20)
+    parser.add_argument("--population", type=int, default=32)
+    parser.add_argument("--elite", type=int, default=8)
     parser.add_argument("--duration", type=float, default=20.0, help="episode length [s]")
     parser.add_argument("--seed", type=int, default=0, help="seed of the search's own generator")
     args = parser.parse_args()

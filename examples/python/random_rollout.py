@@ -21,7 +21,8 @@ import sloshdock  # noqa: E402
 
 def rollout(steps, seed, fill, use_mpc):
     """Runs one episode; returns the observations, the info dicts and the rewards."""
-    env = sloshdock.make("docking", mode="test", fill=fill)
+    # The wrench action (the paper's; the task's default is a velocity tracked by an inner loop).
+    env = sloshdock.make("docking", mode="test", fill=fill, action_mode="wrench")
     env.action_space.seed(seed)  # reproducible random actions (gymnasium's Box and sloshdock.Box)
     controller = sloshdock.MpcController(env) if use_mpc else None
     obs, _ = env.reset(seed=seed)
@@ -61,7 +62,8 @@ def main():
     terms = [name for name in infos[0] if name.startswith("reward_")]
     for name in terms:
         axes[1, 1].plot(t[1:], [i[name] for i in infos], label=name[len("reward_"):])
-    axes[1, 1].set_ylabel("reward terms per step")
+    axes[1, 1].set_ylabel("reward terms per step (symlog)")
+    axes[1, 1].set_yscale("symlog", linthresh=1.0)  # the end bonus dwarfs the per-step terms
     for ax in axes.flat:
         ax.grid(alpha=0.3)
     for ax in (axes[0, 0], axes[0, 1], axes[1, 1]):

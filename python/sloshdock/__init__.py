@@ -270,7 +270,7 @@ class MpcController:
     for the planner). It re-plans on the schedule of the config's mpc section and follows new
     episodes and set_state() by itself.
 
-        env = sloshdock.make("docking", mode="test", fill=0.5)
+        env = sloshdock.make("docking", mode="test", fill=0.5, action_mode="wrench")
         mpc = sloshdock.MpcController(env)
         obs, info = env.reset(seed=1)
         while True:

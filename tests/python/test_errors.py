@@ -44,16 +44,16 @@ def test_missing_config_file():
 def test_wrong_action_shape():
     env = sloshdock.make("docking")
     env.reset(seed=1)
-    with pytest.raises(ValueError, match=r"^action of task 'docking' has shape \(5,\): expected \(6,\)$"):
+    with pytest.raises(ValueError, match=r"^action of task 'docking' has shape \(5,\): expected \(3,\)$"):
         env.step(np.zeros(5))
-    with pytest.raises(ValueError, match=r"has shape \(1, 6\): expected \(6,\)"):
-        env.step(np.zeros((1, 6)))
+    with pytest.raises(ValueError, match=r"has shape \(1, 3\): expected \(3,\)"):
+        env.step(np.zeros((1, 3)))
     with pytest.raises(ValueError, match=r"has shape \(\): expected \(1,\)"):
         pendulum = sloshdock.make("pendulum")
         pendulum.reset(seed=0)
         pendulum.step(0.5)
     # The env is still usable after the errors.
-    obs, reward, terminated, truncated, info = env.step(np.zeros(6))
+    obs, reward, terminated, truncated, info = env.step(np.zeros(3))
     assert obs.shape == env.observation_space.shape
 
 
@@ -127,3 +127,5 @@ def test_bad_job_input():
         sloshdock.evaluate(task="orbit", runs=1)
     with pytest.raises(ValueError, match=r"MpcController: the environment must be task 'docking'"):
         sloshdock.MpcController(sloshdock.make("planar_lab"))
+    with pytest.raises(ValueError, match=r"task.action_mode wrench"):
+        sloshdock.MpcController(sloshdock.make("docking"))  # the default action is a velocity

@@ -101,7 +101,7 @@ def test_policy_batch_equals_single_calls():
 
 
 def test_mpc_controller_docks_a_docking_env():
-    env = sloshdock.make("docking", mode="test", fill=0.5)
+    env = sloshdock.make("docking", mode="test", fill=0.5, action_mode="wrench")
     mpc = sloshdock.MpcController(env)
     for seed in (1, 2):
         obs, _ = env.reset(seed=seed)
