@@ -16,6 +16,12 @@ foreach(file ${sloshdock_python_files})
   get_filename_component(name ${file} NAME)
   configure_file(${file} ${sloshdock_python_package}/${name} COPYONLY)
 endforeach()
-# `cmake --install build` puts the package into the interpreter's site-packages (platlib).
-install(TARGETS _sloshdock LIBRARY DESTINATION ${Python_SITEARCH}/sloshdock)
-install(FILES ${sloshdock_python_files} DESTINATION ${Python_SITEARCH}/sloshdock)
+# `cmake --install build` puts the package into the interpreter's site-packages for local
+# installs (Debian: /usr/local/lib/python3.11/dist-packages, not dpkg's /usr/lib/python3).
+if(NOT SLOSHDOCK_PYTHON_INSTALL_DIR)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                  OUTPUT_VARIABLE platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(SLOSHDOCK_PYTHON_INSTALL_DIR ${platlib} CACHE PATH "Where `cmake --install` puts the Python package")
+endif()
+install(TARGETS _sloshdock LIBRARY DESTINATION ${SLOSHDOCK_PYTHON_INSTALL_DIR}/sloshdock)
+install(FILES ${sloshdock_python_files} DESTINATION ${SLOSHDOCK_PYTHON_INSTALL_DIR}/sloshdock)

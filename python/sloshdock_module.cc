@@ -15,7 +15,6 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,6 +29,7 @@
 #include "sloshdock/eval/docking_runs.h"
 #include "sloshdock/eval/docking_setup.h"
 #include "sloshdock/eval/evaluation.h"
+#include "sloshdock/eval/shipped_models.h"
 #include "sloshdock/eval/simulation.h"
 #include "sloshdock/mpc/mpc_docking_controller.h"
 #include "sloshdock/rl/policy.h"
@@ -338,20 +338,15 @@ std::string DockEpisodesCsv(const std::string& method_name, const std::string& c
                             const std::string& task_config, const std::vector<double>& fills_given,
                             std::uint64_t seed, int episodes, const std::string& models_dir) {
   RequireInRange("episodes", episodes, 1, 1000000);
+  // A given policy file, else the method's shipped model (none for mpc), as `dock --method`.
+  const std::string policy_path =
+      !policy.empty() ? policy : eval::DockingMethodPolicyPath("method", method_name, models_dir);
   std::optional<eval::DockingMethod> method;
-  if (!policy.empty()) {
-    method.emplace(eval::DockingMethod::Policy(policy, task_config));
-  } else if (method_name == "mpc") {
+  if (!policy_path.empty()) {
+    method.emplace(eval::DockingMethod::Policy(policy_path, task_config));
+  } else {
     method.emplace(eval::DockingMethod::Mpc(eval::LoadDockingSetup(config, std::nullopt),
                                             config.empty() ? eval::kBuiltInMpcDockingName : config, false));
-  } else {
-    const std::string models = models_dir.empty() ? eval::ShippedDataDirectory() + "/models" : models_dir;
-    const std::string path = models + "/docking/" + method_name + "/policy.pt";
-    if (!std::filesystem::exists(path)) {
-      throw InputError("method = '" + method_name + "': no model file '" + path + "' (allowed: mpc and the folders of " +
-                       models + "/docking/ holding a policy.pt)");
-    }
-    method.emplace(eval::DockingMethod::Policy(path, task_config));
   }
   std::vector<double> fills = fills_given;
   if (fills.empty()) fills.push_back(method->default_fill());

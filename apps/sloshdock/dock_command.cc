@@ -15,6 +15,7 @@
 #include "sloshdock/eval/data_paths.h"
 #include "sloshdock/eval/docking_runs.h"
 #include "sloshdock/eval/docking_setup.h"
+#include "sloshdock/eval/shipped_models.h"
 #include "sloshdock/eval/table_statistics.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -47,18 +48,8 @@ void ApplyMethod(bool controller_given, DockOptions* options) {
   if (controller_given || !options->policy_path.empty()) {
     throw InputError("option '--method' replaces --controller and --policy: give one or the other");
   }
-  if (options->method == "mpc") {
-    options->controller = "mpc";
-    return;
-  }
-  const std::string models =
-      options->models_dir.empty() ? ShippedDataDirectory() + "/models" : options->models_dir;
-  const std::string policy = models + "/docking/" + options->method + "/policy.pt";
-  if (!std::filesystem::exists(policy)) {
-    throw InputError("option '--method' = '" + options->method + "': no model file '" + policy +
-                     "' (allowed: mpc and the folders of " + models + "/docking/ holding a policy.pt)");
-  }
-  options->controller = "policy";
+  const std::string policy = DockingMethodPolicyPath("option '--method'", options->method, options->models_dir);
+  options->controller = policy.empty() ? "mpc" : "policy";
   options->policy_path = policy;
 }
 
