@@ -1,0 +1,37 @@
+"""The library's layering (DESIGN.md): a folder of src/sloshdock includes only the folders above
+it, `common -> math -> dynamics -> mpc -> tasks -> rl -> eval` (cfd is a side layer on dynamics),
+so nothing below eval includes the evaluation library the CLI and the Python module share."""
+import os
+import re
+
+from conftest import SOURCE_DIR
+
+BELOW_MPC = {"common", "math", "dynamics"}
+ALLOWED = {
+    "common": {"common"},
+    "math": {"common", "math"},
+    "dynamics": BELOW_MPC,
+    "cfd": BELOW_MPC | {"cfd"},
+    "mpc": BELOW_MPC | {"mpc"},
+    "tasks": BELOW_MPC | {"mpc", "tasks"},
+    "rl": BELOW_MPC | {"mpc", "tasks", "rl"},
+    "eval": BELOW_MPC | {"mpc", "tasks", "rl", "eval"},
+}
+INCLUDE = re.compile(r'^\s*#\s*include\s+"sloshdock/([a-z_]+)/', re.MULTILINE)
+
+
+def test_each_folder_includes_only_the_layers_above_it():
+    root = os.path.join(SOURCE_DIR, "src", "sloshdock")
+    assert sorted(os.listdir(root)) == sorted(ALLOWED)  # a new folder needs its rule here
+    violations, checked = [], 0
+    for folder, allowed in ALLOWED.items():
+        for directory, _, files in os.walk(os.path.join(root, folder)):
+            for name in files:
+                if not name.endswith((".h", ".cc")):
+                    continue
+                with open(os.path.join(directory, name)) as f:
+                    included = set(INCLUDE.findall(f.read()))
+                checked += 1
+                violations += [f"{folder}/{name} includes sloshdock/{x}/" for x in sorted(included - allowed)]
+    assert checked > 100
+    assert violations == []
