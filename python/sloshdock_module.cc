@@ -32,7 +32,9 @@
 #include "sloshdock/eval/shipped_models.h"
 #include "sloshdock/eval/simulation.h"
 #include "sloshdock/mpc/mpc_docking_controller.h"
+#if defined(SLOSHDOCK_HAVE_RL)
 #include "sloshdock/rl/policy.h"
+#endif
 #include "sloshdock/tasks/docking_task.h"
 #include "sloshdock/tasks/task.h"
 #include "sloshdock/tasks/task_registry.h"
@@ -246,6 +248,7 @@ class VectorEnvCore {
   tasks::RowMatrix actions_;
 };
 
+#if defined(SLOSHDOCK_HAVE_RL)
 // An exported policy (policy.pt): deterministic actions for one observation or a batch.
 class PolicyCore {
  public:
@@ -284,6 +287,7 @@ class PolicyCore {
  private:
   rl::Policy policy_;
 };
+#endif  // SLOSHDOCK_HAVE_RL
 
 // The MPC-only docking controller (mpc/mpc_docking_controller.h) flying a `docking` environment
 // (wrench action): it reads the environment's true vehicle state, as `sloshdock dock
@@ -415,6 +419,8 @@ PYBIND11_MODULE(_sloshdock, m) {
       .def("reset", &VectorEnvCore::Reset, py::arg("seed") = py::none())
       .def("step", &VectorEnvCore::Step, py::arg("actions"));
 
+  // Exported policies need the RL layer (builds with SLOSHDOCK_WITH_TORCH=ON).
+#if defined(SLOSHDOCK_HAVE_RL)
   py::class_<PolicyCore>(m, "Policy")
       .def(py::init<const std::string&>(), py::arg("path"))
       .def_property_readonly("algorithm", [](const PolicyCore& p) { return p.policy().algorithm(); })
@@ -422,6 +428,7 @@ PYBIND11_MODULE(_sloshdock, m) {
       .def_property_readonly("observation_dim", [](const PolicyCore& p) { return p.policy().observation_dim(); })
       .def_property_readonly("action_dim", [](const PolicyCore& p) { return p.policy().action_dim(); })
       .def("act", &PolicyCore::Act, py::arg("observations"));
+#endif
 
   py::class_<MpcControllerCore>(m, "MpcController")
       .def(py::init<Env*>(), py::arg("env"), py::keep_alive<1, 2>())

@@ -244,6 +244,9 @@ class Policy:
     deterministic, portable across x86-64 processors)."""
 
     def __init__(self, path):
+        if not hasattr(_core, "Policy"):
+            raise InputError(f"policy '{os.fspath(path)}' cannot be loaded: this build has no RL "
+                             "(build with SLOSHDOCK_WITH_TORCH=ON)")
         self._core = _core.Policy(os.fspath(path))
         self.path = os.fspath(path)
         self.algorithm = self._core.algorithm
