@@ -109,8 +109,11 @@ void VectorSteps(benchmark::State& bench, const char* name) {
 }
 void BM_VectorDocking8(benchmark::State& bench) { VectorSteps(bench, "docking"); }
 void BM_VectorPlanarLab8(benchmark::State& bench) { VectorSteps(bench, "planar_lab"); }
-BENCHMARK(BM_VectorDocking8)->Arg(1)->Arg(2)->UseRealTime();
-BENCHMARK(BM_VectorPlanarLab8)->Arg(1)->Arg(2)->UseRealTime();
+// One thread: the main thread's CPU time, as the single-task benchmarks above; two: wall time.
+BENCHMARK(BM_VectorDocking8)->Arg(1);
+BENCHMARK(BM_VectorDocking8)->Arg(2)->UseRealTime();
+BENCHMARK(BM_VectorPlanarLab8)->Arg(1);
+BENCHMARK(BM_VectorPlanarLab8)->Arg(2)->UseRealTime();
 
 // One warm-started docking re-plan (the MPC part of a docking_mpc step every replan_period),
 // along a closed-loop approach so that each plan is a realistic receding-horizon solve.
