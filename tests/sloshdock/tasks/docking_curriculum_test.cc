@@ -83,7 +83,9 @@ TEST(DockingCurriculum, BadValuesNameTheField) {
   spec.curriculum_start_scale = 0.0;
   EXPECT_THROW(ValidateDockingTaskSpec(spec), InputError);
   spec = DefaultDockingTaskSpec(DockingTaskKind::kStandalone);
-  spec.curriculum_fraction = 1.5;
+  spec.curriculum_fraction = 2.0;  // a short run on a longer run's schedule: allowed
+  EXPECT_NO_THROW(ValidateDockingTaskSpec(spec));
+  spec.curriculum_fraction = 150.0;
   try {
     ValidateDockingTaskSpec(spec);
     FAIL();
