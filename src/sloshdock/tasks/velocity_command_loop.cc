@@ -52,15 +52,16 @@ Eigen::Vector3d GatedVelocity(const VelocityCommandSpec& s, const dynamics::Dock
   const double to_go = -from_docked.y();
   const double gate_radius =
       s.gate_floor + s.gate_cone * std::max(0.0, to_go) * portable::Tan(scenario.corridor_half_angle_deg * M_PI / 180.0);
-  if (lateral.norm() <= gate_radius) return v_cmd;
+  const double offset = lateral.norm();
+  if (offset <= gate_radius) return v_cmd;  // so from here on offset > 0
   // The nearest velocity to v_cmd that neither closes (v . inward <= 0) nor, inside the sphere,
   // widens (v . outward <= 0): the projection onto the cone of the two half-spaces.
   const Eigen::Vector3d inward = -r_rsw / distance;
   const double closing = v_cmd.dot(inward);
-  if (distance >= scenario.keep_out_radius || lateral.norm() == 0.0) {
+  if (distance >= scenario.keep_out_radius) {
     return closing > 0.0 ? Eigen::Vector3d(v_cmd - closing * inward) : v_cmd;
   }
-  const Eigen::Vector3d outward = lateral.normalized();
+  const Eigen::Vector3d outward = lateral / offset;
   const double widening = v_cmd.dot(outward);
   if (closing <= 0.0 && widening <= 0.0) return v_cmd;
   const Eigen::Vector3d on_first = v_cmd - std::max(0.0, closing) * inward;

@@ -23,8 +23,8 @@
 // tan(half-angle) (g + 1 m)), and at the port it is gate_floor wide, inside the capture
 // envelope's 0.10 m. Without it an exploring command near the target leaves the narrow corridor
 // or touches the port off-centre (a collision), the failure penalty follows, and the learner's
-// best is to back out of the sphere and wait (measured: 30 million PPO steps with the governor
-// alone hovered 7-15 m from the port).
+// best is to back out of the sphere and wait (measured: after 7.7 million PPO steps with the
+// governor alone, 4 of 6 test episodes held off 12-18 m from the port).
 // Zone keeper (after the gate): per RSW axis, the command's speed toward a wall of the admissible
 // zone is at most zone_ramp x (distance to that wall - zone_margin), so the chaser slows to a
 // stop zone_margin inside the zone. Without it SAC's exploration (uniform actions at first, then
@@ -59,9 +59,9 @@ struct VelocityCommandSpec {
   double governor_ramp = 0.02;   // rise of the cap per metre outside the keep-out radius [1/s]
   double gate_cone = 0.6;        // gate cone's share of the corridor's tan(half-angle) (0 = no gate)
   double gate_floor = 0.05;      // the gate cone's radius at the docked position [m]
+  double gate_margin = 3.0;      // the gate acts within keep_out_radius + this [m]
   double zone_ramp = 0.02;       // zone keeper: outward speed per metre from a wall [1/s] (0 = off)
   double zone_margin = 1.0;      // zone keeper: it stops the chaser this far inside a wall [m]
-  double gate_margin = 3.0;      // the gate acts within keep_out_radius + this [m]
 };
 
 // Throws InputError naming "task.velocity_<field>" and its range.
