@@ -38,6 +38,7 @@
 #include "sloshdock/rl/running_normalizer.h"
 #include "sloshdock/rl/torch_runtime.h"
 #include "sloshdock/rl/train.h"
+#include "sloshdock/rl/update_schedule.h"
 #include "sloshdock/rl/validation.h"
 #include "sloshdock/tasks/vector_env.h"
 
@@ -511,7 +512,8 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
       // guide_pretrain_updates extra steps the first time (a resumed run has made them).
       const std::int64_t extra =
           steps - args.num_envs < args.learning_starts ? args.guide_pretrain_updates : 0;
-      for (std::int64_t k = 0; k < args.updates_per_step * args.num_envs + extra; ++k) {
+      for (std::int64_t k = 0; k < UpdatesDue(args.updates_per_step, steps - args.num_envs, steps) + extra;
+           ++k) {
         if (const char* bad = agent.Update(buffer, rng, updates % args.policy_frequency == 0,
                                            guide_weight(steps))) {
           ThrowDiverged("sac", bad, std::nan(""), steps, "actor_lr / critic_lr",

@@ -27,7 +27,7 @@ struct SacArgs {
   double critic_lr = 1e-4;
   double alpha_lr = 1e-4;
   std::int64_t learning_starts = 1000;
-  int updates_per_step = 1;
+  double updates_per_step = 1.0;
   int policy_frequency = 1;
   bool autotune_entropy = true;
   double initial_alpha = 1.0;
@@ -67,7 +67,9 @@ struct SacArgs {
     v.Real("alpha_lr", &alpha_lr, 1e-10, 1, "Adam step size of log(alpha)");
     v.Int("learning_starts", &learning_starts, 0, 1e12,
           "steps of uniformly random actions before learning starts");
-    v.Int("updates_per_step", &updates_per_step, 1, 1000, "gradient steps per environment step");
+    v.Real("updates_per_step", &updates_per_step, 1e-3, 1000,
+           "gradient steps per environment step (below 1: one step every 1/value environment "
+           "steps, for example 0.25 with num_envs 4 is one gradient step per vector step)");
     v.Int("policy_frequency", &policy_frequency, 1, 1000,
           "critic updates per actor (and alpha) update");
     v.Bool("autotune_entropy", &autotune_entropy,

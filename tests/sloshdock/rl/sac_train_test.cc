@@ -149,6 +149,34 @@ TEST_F(SacTrainTest, ResumeWithTheReplayBufferReproducesTheUninterruptedRun) {
   ExpectSameRun(Folder("full"), Folder("resumed"));
 }
 
+TEST_F(SacTrainTest, AFractionalUpdateRateMakesItsShareOfStepsAndResumesExactly) {
+  // updates_per_step 0.5 with 2 copies: one gradient step per vector step from the one that
+  // reaches learning_starts (step 200) to step 600, so 201 steps where the rate 1 makes 402; the
+  // resumed run makes the same.
+  SacArgs full = SmallArgs();
+  full.num_envs = 2;
+  full.updates_per_step = 0.5;
+  TrainSac(full, tasks::PendulumTask(), QuietOptions(Folder("full")));
+  const auto updates = [](const std::string& folder) {
+    const CheckpointReader reader(folder + "/checkpoint.pt", "sloshdock-checkpoint-v1",
+                                  "checkpoint");
+    return std::stoll(reader.GetText("updates"));
+  };
+  EXPECT_EQ(updates(Folder("full")), 201);
+  SacArgs half = full;
+  half.total_steps = 300;
+  TrainSac(half, tasks::PendulumTask(), QuietOptions(Folder("resumed")));
+  EXPECT_EQ(updates(Folder("resumed")), 51);
+  TrainSac(full, tasks::PendulumTask(), QuietOptions(Folder("resumed"), /*resume=*/true));
+  EXPECT_EQ(updates(Folder("resumed")), 201);
+  ExpectSameRun(Folder("full"), Folder("resumed"));
+  // Against the rate 1: other training.
+  SacArgs every = full;
+  every.updates_per_step = 1.0;
+  TrainSac(every, tasks::PendulumTask(), QuietOptions(Folder("every")));
+  EXPECT_EQ(updates(Folder("every")), 402);
+}
+
 TEST_F(SacTrainTest, ResumeWithoutTheReplayBufferContinuesButDoesNotReproduce) {
   // The documented limit of train.h, and a check that the comparison above can fail: a
   // resume that refills the buffer from scratch trains on other data.
