@@ -59,8 +59,8 @@ endif()
 include(cmake/sloshdock_helpers.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
-# Flown episodes give the same bits on every x86-64 processor (README, "Reproducible across
-# machines"): no multiply-add fusion even when a user adds -march=native (the default x86-64
+# Flown episodes give the same bits on every x86-64 processor (docs/reproducibility.md): no
+# multiply-add fusion even when a user adds -march=native (the default x86-64
 # target has no FMA instructions, so this changes no result of the default build).
 add_compile_options(-ffp-contract=off)
 

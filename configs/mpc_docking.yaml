@@ -70,7 +70,7 @@ mpc:
   force_weight: 0.1         # [1/N^2], the quadratic input cost's R
   # Input cost: quadratic (||u||^2_R all the way, paper eq. 5) or l1, the fuel-optimal guidance:
   # a 1-norm transfer (bang-coast-bang burns) to the approach gate, then the final approach
-  # to contact with approach_input_cost (README, "MPC"; results/mpc_fuel.md).
+  # to contact with approach_input_cost (docs/mpc.md; results/mpc_fuel.md).
   input_cost: l1
   approach_input_cost: quadratic  # quadratic | l1, the final approach's input cost
   l1_force_weight: 1.0      # price of the planned impulse [1/(N s)]

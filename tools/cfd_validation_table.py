@@ -228,7 +228,7 @@ def main():
     best = min(relative, key=lambda n: sum(relative[n]))
     p(f"The smallest mean force error is **{best}**'s. The docking default `tank.slosh_table: builtin:cfd` "
       "(configs/reference/cfd_calibrated_slosh_table.csv) is a copy of the quadratic fit's table; the target above "
-      "is missed by every model at every fill, so training randomises the default over the spread below (README, "
+      "is missed by every model at every fill, so training randomises the default over the spread below (docs/cfd.md, "
       "\"The slosh model of the docking tasks\").")
     p("")
 

@@ -87,7 +87,7 @@ def main():
              "since issue 23), 100 episodes per fill, seeds 5000-5099 at every fill, the "
              "same start states for every planner. quadratic = `mpc.input_cost: quadratic` (the "
              "paper's eq. 5 planner, the default before issue 19); l1 = the default, a 1-norm "
-             "transfer to the approach gate and the quadratic final approach (README, \"MPC\"); "
+             "transfer to the approach gate and the quadratic final approach (docs/mpc.md); "
              "l1, two-body = the same with `orbit.model: two_body` as the truth model. Means +- "
              "sample std over the docked episodes; success = contact inside the capture envelope, "
              "docked precisely = inside the precision envelope as well (PHYSICS.md 5); fuel floor "

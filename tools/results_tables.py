@@ -290,7 +290,7 @@ def training(models, command):
           "policy on fixed episodes (docking 10, planar 20); the issue's criterion is the first "
           "column of steps for docking and the second for planar. Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
-    print("MPC guidance (README, \"MPC guidance\"): SAC's guided warm-up steps are part of its steps; "
+    print("MPC guidance (docs/tasks.md, \"MPC guidance\"): SAC's guided warm-up steps are part of its steps; "
           "PPO's guided pre-training steps come before its first rollout and are not, so the column "
           "lists them.\n")
     print("| model | task | algorithm | steps | MPC-guided steps | wall time (min) | steps/s | final validation success "

@@ -1,5 +1,5 @@
 # SAC-MPC on docking_mpc: sac_docking_residual.yaml's settings plus MPC guidance [beyond the paper]. With
-# eq. 16's reward alone SAC never docked (README "Training"): its uniformly random warm-up thrashed
+# eq. 16's reward alone SAC never docked (docs/tasks.md): its uniformly random warm-up thrashed
 # out of the approach zone within ~110 s, and the tracking signal never pulled it back. Guidance
 # uses the MPC-only wrench that the observation already carries (Task::guide_action_offset):
 #   guide_warmup, learning_starts 20 000: the first 20 000 steps fly the MPC-only wrench plus

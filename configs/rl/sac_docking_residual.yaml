@@ -1,7 +1,7 @@
 # SAC for the residual SAC-MPC (docking_residual; SAC-MPC reads sac_docking_mpc.yaml, which builds on these): the paper's settings (sac_paper.yaml:
 # Table I networks, Table IV hyper-parameters) plus what the paper does not give:
 #   total_steps 200 000: 40 full training episodes; at the paper's network size one update per
-#     step costs about 7 ms (README, rl_bench) and a docking_mpc step about 2 ms
+#     step costs about 7 ms (docs/rl.md, rl_bench) and a docking_mpc step about 2 ms
 #     (task_step_bench), so about 30 minutes, inside issue 9's 90-minute budget (an estimate);
 #   reward_scale 0.01: the docking rewards run from about +55 per step (attitude held, near
 #     the port) to -2 000 per step (a tumbling start) with +-10 000 at the end; scaled by 0.01

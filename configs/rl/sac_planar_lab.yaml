@@ -1,7 +1,7 @@
 # SAC (SAC-MPC) on the planar lab tasks: the paper's SAC settings (sac_paper.yaml: Table I
 # networks, Table IV hyper-parameters) plus what the paper does not give:
 #   total_steps 150 000: 250 training episodes of 60 s; at the paper's network size one update
-#     per step costs about 7 ms (README, rl_bench), so about 20-25 minutes, inside issue 9's
+#     per step costs about 7 ms (docs/rl.md, rl_bench), so about 20-25 minutes, inside issue 9's
 #     30-minute budget for a planar policy;
 #   reward_scale 0.1: the planar rewards run up to +55 per step; scaled, the Bellman targets
 #     stay within what a fresh critic reaches quickly;

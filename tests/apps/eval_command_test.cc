@@ -78,7 +78,7 @@ TEST_F(EvalCommand, EveryMethodFliesTheSameEpisodesAndThreadsDoNotChangeTheFiles
 
 // The result files do not depend on the processor's kernels: OpenBLAS forced to its oldest
 // x86-64 kernels and glibc's libm denied its AVX2 and FMA variants give the same bytes as the
-// default choice (README, "Reproducible across machines"). PPO is in the set because its
+// default choice (docs/reproducibility.md). PPO is in the set because its
 // libtorch forward was the one that moved.
 TEST_F(EvalCommand, ResultFilesDoNotDependOnTheKernelsTheProcessorSelects) {
   const std::string job = "eval --methods mpc,ppo,sac_mpc --runs 4 --fill 0.3,0.8 --seed 5000 --quiet --threads 2 "

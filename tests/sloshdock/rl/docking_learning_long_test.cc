@@ -6,7 +6,7 @@
 // policy must dock at least 9 of 10 test-mode episodes at 50 % fill. The run is the first
 // 30 000 steps of issue 20's retraining of the residual on the l1 guidance (the same seed and
 // settings; validation leaves training bit-identical), whose validations there read 1.0 at
-// 10 000, 20 000 and 30 000 steps; that run is not shipped (README, results: it docked 86.2 % of
+// 10 000, 20 000 and 30 000 steps; that run is not shipped (docs/results.md: it docked 86.2 % of
 // the 500 test episodes), models/docking/residual_sac_mpc is still issue 9's.
 #include <gtest/gtest.h>
 
