@@ -51,8 +51,8 @@ if(TARGET sloshdock_apps_tests)
   add_dependencies(sloshdock_apps_tests sloshdock)
 endif()
 
-# The shipped episodes again under the kernel choices of other x86-64 processors (README,
-# "Reproducible across machines"): OpenBLAS forced to three kernel families any AVX2 machine
+# The shipped episodes again under the kernel choices of other x86-64 processors
+# (docs/reproducibility.md): OpenBLAS forced to three kernel families any AVX2 machine
 # runs, and glibc's libm denied its AVX2 and FMA variants. Each must reproduce the recorded
 # episodes to the same 1e-6 bound as the run with the processor's own choice.
 if(TARGET sloshdock_apps_tests AND SLOSHDOCK_WITH_TORCH)
@@ -76,3 +76,14 @@ if(SLOSHDOCK_WITH_PYTHON)
   set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 1500
     ENVIRONMENT "SLOSHDOCK_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endif()
+
+# The documentation's example commands (README.md and docs/*.md; tests/docs/run_doc_commands.py:
+# every one that runs in under a minute, the others marked skip with their reason) and the
+# README's headline table against results/table_v_1000.md (tools/readme_headline --check).
+# Label docs: not excluded by scripts/test's ctest -LE 'long|python', so CI runs them.
+add_test(NAME docs.commands COMMAND /usr/bin/python3
+         ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py --build-dir ${CMAKE_BINARY_DIR})
+set_tests_properties(docs.commands PROPERTIES LABELS docs TIMEOUT 900)
+add_test(NAME docs.headline
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/readme_headline --check)
+set_tests_properties(docs.headline PROPERTIES LABELS docs TIMEOUT 60)
