@@ -190,7 +190,8 @@ def broken_links(path):
             if re.match(r"^[a-z]+:", target):
                 continue  # http:, https:, mailto:
             file_part, _, anchor = target.partition("#")
-            linked = os.path.normpath(os.path.join(os.path.dirname(path), file_part)) if file_part else path
+            linked = (os.path.normpath(os.path.join(os.path.dirname(path), file_part))
+                      if file_part else path)
             if not os.path.exists(linked):
                 broken.append(f"{os.path.relpath(path, ROOT)}:{number}: {target}: no such file")
             elif anchor and linked.endswith(".md") and anchor not in heading_anchors(linked):
@@ -207,7 +208,8 @@ def runnable(command, have_python):
         text = "build/apps/" + text
     if not text.startswith(RUN_PREFIXES):
         return None, ("not a command this test runs (it runs build/apps/sloshdock, sloshdock, "
-                      "tools/ and PYTHONPATH=...): mark the block <!-- docs-test: skip (reason) -->")
+                      "tools/ and PYTHONPATH=...): mark the block "
+                      "<!-- docs-test: skip (reason) -->")
     if text.startswith("PYTHONPATH=") and not have_python:
         return None, "the Python module is not built"
     return text, None
@@ -227,8 +229,9 @@ def git(repo, *args):
     """Output of a git command in repo (identity and hooks of the user left out), or None."""
     try:
         return subprocess.run(["git", "-C", repo, "-c", "user.name=docs-test",
-                               "-c", "user.email=docs-test@localhost", "-c", "core.hooksPath=/dev/null",
-                               "-c", "commit.gpgsign=false", *args],
+                               "-c", "user.email=docs-test@localhost",
+                               "-c", "core.hooksPath=/dev/null", "-c", "commit.gpgsign=false",
+                               *args],
                               check=True, capture_output=True, text=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return None
@@ -304,11 +307,13 @@ def main():
 
     build_dir = os.path.abspath(args.build_dir)
     if not os.access(os.path.join(build_dir, "apps", "sloshdock"), os.X_OK):
-        print(f"run_doc_commands: {build_dir}/apps/sloshdock not found; build first", file=sys.stderr)
+        print(f"run_doc_commands: {build_dir}/apps/sloshdock not found; build first",
+              file=sys.stderr)
         return 2
     have_python = os.path.exists(os.path.join(build_dir, "python", "sloshdock", "__init__.py"))
 
-    paths = [os.path.join(ROOT, "README.md")] + sorted(glob.glob(os.path.join(ROOT, "docs", "*.md")))
+    paths = [os.path.join(ROOT, "README.md")]
+    paths += sorted(glob.glob(os.path.join(ROOT, "docs", "*.md")))
     if args.file:
         paths = [p for p in paths if os.path.relpath(p, ROOT) in args.file]
         if not paths:
@@ -373,11 +378,12 @@ def main():
             changed = changed_files(repo) if os.path.isdir(os.path.join(repo, ".git")) else None
             if changed:
                 failures.append((None, f"{path}: the commands changed tracked files"))
-                print(f"FAIL {os.path.relpath(path, ROOT)}: its commands changed tracked files or wrote "
-                      "into models/ or results/ (git status --porcelain of the copy):\n     "
+                print(f"FAIL {os.path.relpath(path, ROOT)}: its commands changed tracked files or "
+                      "wrote into models/ or results/ (git status --porcelain of the copy):\n     "
                       + "\n     ".join(changed), flush=True)
             elif changed is None:
-                print(f"     {os.path.relpath(path, ROOT)}: no git, tracked files not checked", flush=True)
+                print(f"     {os.path.relpath(path, ROOT)}: no git, tracked files not checked",
+                      flush=True)
         finally:
             if args.keep:
                 print(f"     (kept {work})")
