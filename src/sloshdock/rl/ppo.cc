@@ -557,7 +557,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   // ---- Final deterministic evaluation of the exported policy.
   ExportPolicy(policy_path, describe_policy(), agent.ActorParameters());
   return run.Finish(prototype, iteration * batch, episodes, args.final_eval_episodes,
-                    tasks::DeriveSeed(args.seed, 3));
+                    tasks::DeriveSeed(args.seed, 3), iteration * batch);
 }
 
 }  // namespace sloshdock::rl

@@ -121,6 +121,7 @@ void WriteTrainSummary(const std::string& path, const std::string& algorithm,
   j["eval_return_std"] = number(s.eval_return_std);
   j["eval_returns"] = s.eval_returns;
   j["policy"] = s.policy_path;
+  j["policy_step"] = s.policy_step;
   WriteFileAtomically(path, j.dump(2) + "\n");
 }
 
@@ -144,9 +145,10 @@ double TrainingRun::WallSeconds() const {
 
 TrainSummary TrainingRun::Finish(const tasks::Task& task, std::int64_t steps,
                                  const EpisodeWindow& episodes, int eval_episodes,
-                                 std::uint64_t eval_seed) const {
+                                 std::uint64_t eval_seed, std::int64_t policy_step) const {
   TrainSummary summary;
   summary.steps = steps;
+  summary.policy_step = policy_step;
   summary.episodes = episodes.total_episodes();
   summary.recent_return_mean = episodes.RecentMean();
   summary.policy_path = policy_path_;

@@ -83,7 +83,8 @@ class TrainingRun {
   // Evaluates policy.pt (already exported) for `eval_episodes` episodes from seed `eval_seed`
   // (none when 0), writes summary.json and returns the summary.
   TrainSummary Finish(const tasks::Task& task, std::int64_t steps, const EpisodeWindow& episodes,
-                      int eval_episodes, std::uint64_t eval_seed) const;
+                      int eval_episodes, std::uint64_t eval_seed,
+                      std::int64_t policy_step) const;
 
  private:
   std::string out_dir_;

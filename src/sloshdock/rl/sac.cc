@@ -375,6 +375,10 @@ PolicyDescription DescribePolicy(const SacAgent& agent, const SacArgs& args,
 TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const RunOptions& options) {
   // ---- Setup: validated args, folder, env, agent, buffer, log.
   ValidateArgs(args);
+  if (args.keep_best_validation && args.validation_every == 0) {
+    throw InputError("sac: keep_best_validation needs validations: validation_every must be in "
+                     "[1, inf), not 0");
+  }
   ConfigureTorchRuntime();
   torch::manual_seed(args.seed);
   TrainingRun run(options, "sac", prototype, ArgsToYaml(args));
@@ -415,6 +419,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
            std::max(0.0, 1.0 - static_cast<double>(step) / args.guide_bc_decay_steps);
   };
   std::int64_t updates = 0;
+  BestValidation best;  // keep_best_validation: the validation policy.pt holds
   // A curriculum task starts at its first level (Task::SetTrainingProgress).
   env.SetTrainingProgress(0.0);
   env.Reset();
@@ -433,6 +438,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     log.Restore(reader.GetText("progress_csv"));
     steps = std::stoll(reader.GetText("steps"));
     updates = std::stoll(reader.GetText("updates"));
+    if (args.keep_best_validation) best.LoadState(reader.GetText("best_validation"));
     if (reader.GetText("has_replay") == "1") {
       buffer.Load(reader);
     } else {
@@ -454,9 +460,11 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     writer.PutText("updates", std::to_string(updates));
     writer.PutText("has_replay", args.checkpoint_replay_buffer ? "1" : "0");
     if (args.checkpoint_replay_buffer) buffer.Save(writer);
+    if (args.keep_best_validation) writer.PutText("best_validation", best.SaveState());
     writer.Save(checkpoint_path);
-    ExportPolicy(policy_path, DescribePolicy(agent, args, prototype),
-                 agent.actor_parameters());
+    if (!args.keep_best_validation) {
+      ExportPolicy(policy_path, DescribePolicy(agent, args, prototype), agent.actor_parameters());
+    }
   };
 
   // The deterministic policy as exported, played by the validation episodes.
@@ -537,6 +545,14 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
         validation = Validate(act_deterministic, prototype, args.validation_episodes,
                               args.validation_seed, steps);
         if (options.progress) PrintValidation("sac", *validation);
+        if (args.keep_best_validation && best.Offer(*validation)) {
+          ExportPolicy(policy_path, DescribePolicy(agent, args, prototype),
+                       agent.actor_parameters());
+          if (options.progress) {
+            std::fprintf(stderr, "sac  policy.pt is now the policy of step %lld\n",
+                         static_cast<long long>(steps));
+          }
+        }
       }
       last_log_time = std::chrono::steady_clock::now();  // the rate leaves validations out
       double mean, min, max;
@@ -566,11 +582,13 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     }
   }
 
-  // ---- Final deterministic evaluation of the exported policy.
-  ExportPolicy(policy_path, DescribePolicy(agent, args, prototype),
-               agent.actor_parameters());
+  // ---- Final deterministic evaluation of the exported policy: the last one, or the best
+  // validation's (keep_best_validation; the last one when no validation ran).
+  if (!args.keep_best_validation || best.empty()) {
+    ExportPolicy(policy_path, DescribePolicy(agent, args, prototype), agent.actor_parameters());
+  }
   return run.Finish(prototype, steps, episodes, args.final_eval_episodes,
-                    tasks::DeriveSeed(args.seed, 3));
+                    tasks::DeriveSeed(args.seed, 3), best.empty() ? steps : best.step());
 }
 
 // ---- The update-timing probe for bench/rl_bench.cc.

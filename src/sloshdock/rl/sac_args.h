@@ -52,6 +52,9 @@ struct SacArgs {
   std::int64_t validation_every = 0;
   int validation_episodes = 10;
   std::uint64_t validation_seed = 777;
+  // policy.pt holds the deterministic policy of the best validation so far instead of the
+  // latest (BestValidation in validation.h); the checkpoint keeps the latest for a resume.
+  bool keep_best_validation = false;
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
@@ -106,6 +109,10 @@ struct SacArgs {
     v.Int("final_eval_episodes", &final_eval_episodes, 0, 1e7,
           "deterministic evaluation episodes after training (0 = none)");
     VisitValidationFields(v, &validation_every, &validation_episodes, &validation_seed);
+    v.Bool("keep_best_validation", &keep_best_validation,
+           "policy.pt is the deterministic policy of the best validation (highest success ratio, "
+           "then highest mean return, the earliest on a tie) instead of the last one; needs "
+           "validation_every > 0");
   }
 };
 

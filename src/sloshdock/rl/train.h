@@ -41,6 +41,8 @@ struct TrainSummary {
   double eval_return_std = 0.0;
   std::vector<double> eval_returns;
   std::string policy_path;
+  std::int64_t policy_step = 0;       // the environment steps of the exported policy (steps,
+                                      // or the best validation's with keep_best_validation)
 };
 
 // Trains PPO on copies of `prototype`. Throws InputError on bad args, a checkpoint that does

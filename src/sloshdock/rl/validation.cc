@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 
@@ -39,6 +40,43 @@ EpisodeBatch RunDeterministicEpisodes(const ActFunction& act, const tasks::Task&
     if (success_index >= 0) batch.successes.push_back(info[success_index] == 1.0 ? 1 : 0);
   }
   return batch;
+}
+
+bool BestValidation::Offer(const ValidationResult& result) {
+  bool better = empty();
+  if (!better) {
+    const bool ratios = std::isfinite(result.success_ratio) && std::isfinite(success_ratio_);
+    if (ratios && result.success_ratio != success_ratio_) {
+      better = result.success_ratio > success_ratio_;
+    } else {
+      better = result.return_mean > return_mean_;
+    }
+  }
+  if (better) {
+    step_ = result.step;
+    success_ratio_ = result.success_ratio;
+    return_mean_ = result.return_mean;
+  }
+  return better;
+}
+
+std::string BestValidation::SaveState() const {
+  // Hexadecimal floats: the numbers come back bit for bit.
+  char text[128];
+  std::snprintf(text, sizeof text, "%lld %a %a", static_cast<long long>(step_), success_ratio_,
+                return_mean_);
+  return text;
+}
+
+void BestValidation::LoadState(const std::string& state) {
+  long long step = 0;
+  char ratio[64], mean[64];
+  if (std::sscanf(state.c_str(), "%lld %63s %63s", &step, ratio, mean) != 3 || step < -1) {
+    throw InputError("best validation state '" + state + "' is not 'step ratio mean'");
+  }
+  step_ = step;
+  success_ratio_ = std::strtod(ratio, nullptr);
+  return_mean_ = std::strtod(mean, nullptr);
 }
 
 ValidationResult Validate(const ActFunction& act, const tasks::Task& prototype, int episodes,

@@ -46,6 +46,26 @@ struct ValidationResult {
   double length_mean = 0.0;     // [steps]
 };
 
+// The best validation of a run so far (SacArgs::keep_best_validation): a result improves on it
+// when its success ratio is higher, or equal with a higher mean return (a NaN success ratio,
+// a task without "success" info, compares by return alone); the earliest wins a tie. Saved in
+// checkpoints as text, so that a resumed run keeps the same policy.
+class BestValidation {
+ public:
+  bool empty() const { return step_ < 0; }
+  std::int64_t step() const { return step_; }  // -1 while empty
+  // Takes `result` and returns true when it improves on the best so far (or is the first).
+  bool Offer(const ValidationResult& result);
+  std::string SaveState() const;
+  // Throws InputError on text that SaveState did not write.
+  void LoadState(const std::string& state);
+
+ private:
+  std::int64_t step_ = -1;
+  double success_ratio_ = 0.0;
+  double return_mean_ = 0.0;
+};
+
 // RunDeterministicEpisodes summarised.
 ValidationResult Validate(const ActFunction& act, const tasks::Task& prototype, int episodes,
                           std::uint64_t seed, std::int64_t step);

@@ -113,5 +113,27 @@ TEST_F(DockingLearningLong, StandalonePpoDocksAfterAShortBudget) {
   RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
 }
 
+// Standalone SAC on the shipped settings (configs/rl/sac_docking.yaml: 4 copies, one gradient
+// step per vector step; configs/tasks/docking.yaml, seed 1) for its first 300 000 steps, about
+// 10 minutes, with the curriculum's fraction scaled by total_steps / 300 000 as above: the first
+// 300 000 steps of the shipped models/docking/sac run, whose validation there read 0.9 at
+// 300 000 steps. One validation, at the end (validation leaves training alone). Floor 0.7.
+TEST_F(DockingLearningLong, StandaloneSacDocksAfterAShortBudget) {
+  const std::string source = SLOSHDOCK_SOURCE_DIR;
+  SacArgs args = LoadArgsFile<SacArgs>(source + "/configs/rl/sac_docking.yaml");
+  tasks::DockingTaskSpec spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kStandalone);
+  tasks::ReadDockingTaskSpec(ConfigNode::LoadFile(source + "/configs/tasks/docking.yaml"), &spec);
+  const std::int64_t shipped_steps = args.total_steps;
+  args.total_steps = 300000;
+  args.validation_every = args.total_steps;
+  args.checkpoint_every = args.total_steps;
+  spec.curriculum_fraction *= static_cast<double>(shipped_steps) / static_cast<double>(args.total_steps);
+  args.final_eval_episodes = 0;
+  const tasks::DockingTask task(spec);
+  const TrainSummary summary = TrainSac(args, task, train_test::QuietOptions(Folder("sac")));
+  ExpectValidationsAtLeast("sac", 0.7, 1);
+  RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
+}
+
 }  // namespace
 }  // namespace sloshdock::rl

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "sloshdock/common/error.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/rl/policy.h"
 #include "sloshdock/rl/ppo_args.h"
@@ -163,6 +165,40 @@ TEST(ValidationSchedule, DueWhenAMultipleOfEveryIsReached) {
   EXPECT_FALSE(ValidationDue(512, 768, 512));
   EXPECT_TRUE(ValidationDue(1000, 1030, 512));  // 1024 lies inside the step
   EXPECT_FALSE(ValidationDue(0, 1000000, 0));   // off
+}
+
+TEST(BestValidation, HigherSuccessWinsThenHigherReturnAndTheEarliestOnATie) {
+  BestValidation best;
+  EXPECT_TRUE(best.empty());
+  EXPECT_EQ(best.step(), -1);
+  EXPECT_TRUE(best.Offer({100, 10, 0.2, 50.0, 10.0}));   // the first always
+  EXPECT_FALSE(best.Offer({200, 10, 0.1, 900.0, 10.0}));  // lower success, higher return
+  EXPECT_TRUE(best.Offer({300, 10, 0.2, 60.0, 10.0}));    // same success, higher return
+  EXPECT_FALSE(best.Offer({400, 10, 0.2, 60.0, 10.0}));   // a tie keeps the earlier
+  EXPECT_TRUE(best.Offer({500, 10, 0.9, -100.0, 10.0}));  // higher success, lower return
+  EXPECT_EQ(best.step(), 500);
+  // Without success info (NaN ratios): by return alone.
+  BestValidation returns;
+  const double nan = std::nan("");
+  EXPECT_TRUE(returns.Offer({100, 1, nan, -900.0, 200.0}));
+  EXPECT_TRUE(returns.Offer({200, 1, nan, -300.0, 200.0}));
+  EXPECT_FALSE(returns.Offer({300, 1, nan, -400.0, 200.0}));
+  EXPECT_EQ(returns.step(), 200);
+}
+
+TEST(BestValidation, StateRoundTripsBitForBitAndBadTextIsRefused) {
+  BestValidation best;
+  best.Offer({4096, 10, 0.7, 1.0 / 3.0, 10.0});
+  BestValidation copy;
+  copy.LoadState(best.SaveState());
+  EXPECT_EQ(copy.step(), 4096);
+  EXPECT_EQ(copy.SaveState(), best.SaveState());
+  EXPECT_FALSE(copy.Offer({8192, 10, 0.7, 1.0 / 3.0, 10.0}));  // exactly equal: a tie
+  BestValidation empty;
+  copy.LoadState(empty.SaveState());
+  EXPECT_TRUE(copy.empty());
+  EXPECT_THROW(copy.LoadState("garbage"), InputError);
+  EXPECT_THROW(copy.LoadState("-5 0x0p+0 0x0p+0"), InputError);
 }
 
 // ---- progress.csv of training runs.
@@ -364,6 +400,62 @@ TEST_F(ValidationTrainTest, SacResumeContinuesTheValidationSchedule) {
   ASSERT_EQ(csv.rows.size(), 6u);
   EXPECT_EQ(ExpectPendulumValidationRows(csv, 200), 3);
   train_test::ExpectSameRun(Folder("full"), Folder("resumed"), {"actor", "critic"});
+}
+
+TEST_F(ValidationTrainTest, SacKeepBestValidationExportsThePolicyOfTheBestValidation) {
+  SacArgs args = SmallSac();
+  args.validation_every = 100;
+  args.validation_episodes = 1;
+  args.keep_best_validation = true;
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("best")));
+  // Pendulum has no success info: the best validation is the highest return, the earliest
+  // on a tie.
+  const TextCsv csv = ReadTextCsv(Folder("best") + "/progress.csv");
+  double best_return = -std::numeric_limits<double>::infinity();
+  std::int64_t best_step = -1;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    if (csv.rows[r][csv.Column("validation_step")].empty()) continue;
+    const double value = csv.Number(r, "validation_return_mean");
+    if (value > best_return) {
+      best_return = value;
+      best_step = static_cast<std::int64_t>(csv.Number(r, "validation_step"));
+    }
+  }
+  ASSERT_GT(best_step, 0);
+  std::ifstream summary_file(Folder("best") + "/summary.json");
+  const std::string summary((std::istreambuf_iterator<char>(summary_file)),
+                            std::istreambuf_iterator<char>());
+  EXPECT_NE(summary.find("\"policy_step\": " + std::to_string(best_step)), std::string::npos)
+      << summary;
+  // The same training stopped at that step exports the same actor (validation leaves the
+  // training alone); the run to the end exports another one unless the best was the last.
+  SacArgs stopped = args;
+  stopped.keep_best_validation = false;
+  stopped.total_steps = best_step;
+  TrainSac(stopped, tasks::PendulumTask(), QuietOptions(Folder("stopped")));
+  EXPECT_TRUE(torch::equal(PolicyActor(Folder("best") + "/policy.pt"),
+                           PolicyActor(Folder("stopped") + "/policy.pt")));
+  SacArgs last = args;
+  last.keep_best_validation = false;
+  TrainSac(last, tasks::PendulumTask(), QuietOptions(Folder("last")));
+  EXPECT_EQ(torch::equal(PolicyActor(Folder("best") + "/policy.pt"),
+                         PolicyActor(Folder("last") + "/policy.pt")),
+            best_step == args.total_steps);
+  // A resumed run keeps the same best.
+  SacArgs half = args;
+  half.total_steps = 300;
+  TrainSac(half, tasks::PendulumTask(), QuietOptions(Folder("resumed")));
+  TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("resumed"), /*resume=*/true));
+  EXPECT_TRUE(torch::equal(PolicyActor(Folder("best") + "/policy.pt"),
+                           PolicyActor(Folder("resumed") + "/policy.pt")));
+  // Without validations the option is refused with the field's name.
+  args.validation_every = 0;
+  try {
+    TrainSac(args, tasks::PendulumTask(), QuietOptions(Folder("none")));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("validation_every"));
+  }
 }
 
 TEST_F(ValidationTrainTest, TaskWithSuccessInfoLogsARatioAndAProgressLine) {
