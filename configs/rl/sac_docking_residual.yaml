@@ -7,7 +7,11 @@
 #     the port) to -2 000 per step (a tumbling start) with +-10 000 at the end; scaled by 0.01
 #     the Bellman targets stay within the range a freshly initialised critic reaches quickly
 #     (at 1, a 20 000-step probe of docking_mpc had a critic loss of 1e11);
-#   validation every 10 000 steps on 10 fixed episodes; final evaluation on 20 episodes.
+#   validation every 10 000 steps on 10 fixed episodes; final evaluation on 20 episodes;
+#   keep_best_validation (issue 20): policy.pt is the policy of the best validation. With the
+#     fuel term at 10 per N s, the validation return was highest in the first 30 000 steps
+#     (14 194-14 292, every episode docked) and fell to 6 000-8 600 by 200 000 steps, still
+#     docking: the critic learns corrections that cost more fuel than they earn.
 # Use: sloshdock train --task docking_residual --algo sac --config configs/rl/sac_docking_residual.yaml
 total_steps: 200000
 reward_scale: 0.01
@@ -15,3 +19,4 @@ validation_every: 10000
 validation_episodes: 10
 checkpoint_every: 10000
 final_eval_episodes: 20
+keep_best_validation: true

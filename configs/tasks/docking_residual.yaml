@@ -53,7 +53,7 @@ reward:                     # paper eqs. 15-16, Table IV weights, plus the scale
   docking_bonus: 10000      # added on a successful contact
   failure_penalty: 10000    # subtracted on a failed end (not on the time limit)
   penalty_saturation: 0    # the step's penalties enter as -S tanh(-P / S) (0 = off; paper silent; see docking_reward.h)
-  impulse: 1                # fuel: penalty per N s of thruster impulse in the step (0 = off; beyond the paper; see docking_reward.h)
+  impulse: 10               # fuel: penalty per N s of thruster impulse in the step (0 = off; beyond the paper; see docking_reward.h). 10 here: at 1, the residual learned corrections that tripled the MPC-only fuel (issue 20)
   # No income for loitering (issue 20; see docking_reward.h). per_step, 0, 0 = the paper's literal eq. 15.
   bonus_form: potential     # potential = the bonuses as shaping gamma Phi(s') - Phi(s); per_step = paid every step
   shaping_discount: 0.99    # gamma of the shaping: the learner's discount

@@ -89,7 +89,12 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
   // not reject a constant lateral force along W well: a constant correction of 25 % left the zone
   // in 11 of 48 episodes (seeds 2-5, every axis and sign), 10 % in 8, 5 % in 2, 3 % in none, all
   // along W (DockingTask.ResidualWithAConstantFullCorrectionMostlyDocks, measured).
-  if (kind == DockingTaskKind::kResidual) spec.residual_fraction = 0.05;
+  // Its fuel term is 10 per N s: at 1, the agent learned corrections that tripled MPC-only's fuel
+  // (3.3 times on 500 test episodes, issue 20), which the fuel term is there to prevent.
+  if (kind == DockingTaskKind::kResidual) {
+    spec.residual_fraction = 0.05;
+    spec.reward.impulse = 10.0;
+  }
   return spec;
 }
 
