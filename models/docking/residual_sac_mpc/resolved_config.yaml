@@ -12,11 +12,16 @@ actor_lr: 1e-04  # Adam step size of the actor
 critic_lr: 1e-04  # Adam step size of the critics
 alpha_lr: 1e-04  # Adam step size of log(alpha)
 learning_starts: 1000  # steps of uniformly random actions before learning starts
-updates_per_step: 1  # gradient steps per environment step
+updates_per_step: 1  # gradient steps per environment step (below 1: one step every 1/value environment steps, for example 0.25 with num_envs 4 is one gradient step per vector step)
 policy_frequency: 1  # critic updates per actor (and alpha) update
 autotune_entropy: true  # tune alpha to reach the target entropy (otherwise alpha = initial_alpha)
 initial_alpha: 1  # entropy coefficient alpha at the start
 target_entropy_per_action: -1  # target entropy divided by dim(A) (-1 gives the usual -dim(A))
+guide_warmup: false  # the learning_starts warm-up flies the task's guide action plus noise instead of uniform random actions (docking_mpc, planar_lab_mpc)
+guide_noise: 0.1  # std of the Gaussian noise on the guide action in the warm-up [-]
+guide_bc_weight: 0  # weight of the behaviour-cloning term toward the guide action in the actor loss, relative to mean |Q| (0 = off)
+guide_bc_decay_steps: 0  # the cloning weight falls linearly to 0 at this step (0 = constant)
+guide_pretrain_updates: 0  # extra gradient steps on the warm-up's transitions when learning starts, before the actor first flies (with the cloning term: the actor starts near the guide)
 actor_hidden: [256, 128, 64]  # hidden layer widths of the actor
 critic_hidden: [256, 128, 64]  # hidden layer widths of each of the two critics
 activation: tanh  # hidden-layer activation
@@ -30,3 +35,4 @@ final_eval_episodes: 20  # deterministic evaluation episodes after training (0 =
 validation_every: 10000  # environment steps between validations of the deterministic policy, logged in progress.csv (0 = none)
 validation_episodes: 10  # episodes per validation
 validation_seed: 777  # episode k of every validation starts from seed DeriveSeed(validation_seed, k)
+keep_best_validation: true  # policy.pt is the deterministic policy of the best validation (highest success ratio, then highest mean return, the earliest on a tie) instead of the last one; needs validation_every > 0

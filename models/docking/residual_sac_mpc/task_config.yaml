@@ -8,9 +8,26 @@ task:
   test_time_limit: 10000
   observe_slosh_loads: true
   observe_pendulum: false
-  residual_fraction: 0.25
+  residual_fraction: 0.050000000000000003
   residual_taper_distance: 10
   residual_off_distance: 3
+  residual_deadband: 0.5
+  action_mode: wrench
+  velocity_speed_limit: 0.20000000000000001
+  velocity_exponent: 2
+  velocity_gain: 0.20000000000000001
+  velocity_governor_margin: 0.69999999999999996
+  velocity_governor_ramp: 0.02
+  velocity_gate_cone: 0.59999999999999998
+  velocity_gate_margin: 3
+  velocity_gate_floor: 0.050000000000000003
+  velocity_zone_ramp: 0.02
+  velocity_zone_margin: 1
+  curriculum_fraction: 0
+  curriculum_start_scale: 0.050000000000000003
+  slosh_mass_scale: [0.80000000000000004, 1.5]
+  slosh_length_scale: [0.80000000000000004, 1.25]
+  slosh_damping_scale: [0.40000000000000002, 2.5]
 orbit:
   altitude: 600000
   mu: 398600441800000
@@ -28,6 +45,7 @@ tank:
   liquid_viscosity: 0.10000000000000001
   surface_tension: 0.029999999999999999
   slosh_model: coupled
+  slosh_table: "builtin:cfd"
   damping_ratio: auto
   damping_reference_acceleration: auto
   frozen_direction: [-1, 0, 0]
@@ -77,6 +95,21 @@ mpc:
   position_weight: 1
   velocity_weight: 0.10000000000000001
   force_weight: 0.10000000000000001
+  input_cost: l1
+  approach_input_cost: quadratic
+  l1_force_weight: 1
+  l1_force_quadratic_weight: 0.0001
+  transfer_distance: 15
+  transfer_speed: 0.10000000000000001
+  transfer_stage_dt: 20
+  transfer_horizon: 60
+  transfer_replan_period: 20
+  transfer_max_speed: 0.20000000000000001
+  transfer_tube_position: 1
+  transfer_tube_speed: 0.01
+  gate_speed: 0.080000000000000002
+  gate_position_weight: 1000
+  gate_velocity_weight: 1000000
   terminal_weight_factor: 10
   max_speed: 0.10000000000000001
   slack_l1: 100000
@@ -84,6 +117,7 @@ mpc:
   activation_margin: 5
   constraint_margin: 0.5
   speed_margin: 0.10000000000000001
+  speed_box_axial_share: 0.80000000000000004
   contact_speed: 0.01
   contact_overshoot: 0.050000000000000003
   initial_rounds: 3
@@ -113,3 +147,10 @@ reward:
   docking_bonus: 10000
   failure_penalty: 10000
   penalty_saturation: 0
+  impulse: 10
+  bonus_form: potential
+  shaping_discount: 0.99
+  docking_time_bonus: 5000
+  time_penalty: 1
+  approach_potential: 0
+  precision_bonus: 5000
