@@ -1,7 +1,7 @@
 # sloshdock train --algo sac --task docking
 seed: 1  # random seed of the run (networks, sampling, envs)
-total_steps: 300000  # environment steps to train for (all copies)
-num_envs: 1  # environment copies stepped together
+total_steps: 1600000  # environment steps to train for (all copies)
+num_envs: 4  # environment copies stepped together
 num_threads: 1  # worker threads of the vector env (results do not depend on it)
 buffer_size: 1000000  # replay buffer capacity [transitions]
 batch_size: 256  # transitions per gradient step
@@ -12,7 +12,7 @@ actor_lr: 1e-04  # Adam step size of the actor
 critic_lr: 1e-04  # Adam step size of the critics
 alpha_lr: 1e-04  # Adam step size of log(alpha)
 learning_starts: 1000  # steps of uniformly random actions before learning starts
-updates_per_step: 1  # gradient steps per environment step
+updates_per_step: 0.25  # gradient steps per environment step (below 1: one step every 1/value environment steps, for example 0.25 with num_envs 4 is one gradient step per vector step)
 policy_frequency: 1  # critic updates per actor (and alpha) update
 autotune_entropy: true  # tune alpha to reach the target entropy (otherwise alpha = initial_alpha)
 initial_alpha: 1  # entropy coefficient alpha at the start
@@ -29,9 +29,10 @@ min_std: 1e-04  # floor added to the softplus standard deviation
 normalize_observations: true  # running mean/std observation normalisation
 observation_clip: 10  # clip normalised observations to +-this
 checkpoint_replay_buffer: true  # store the replay buffer in checkpoints (needed for an exact resume)
-checkpoint_every: 20000  # environment steps between checkpoints (and at the end)
+checkpoint_every: 50000  # environment steps between checkpoints (and at the end)
 log_every: 1000  # environment steps between log rows
 final_eval_episodes: 20  # deterministic evaluation episodes after training (0 = none)
-validation_every: 20000  # environment steps between validations of the deterministic policy, logged in progress.csv (0 = none)
+validation_every: 50000  # environment steps between validations of the deterministic policy, logged in progress.csv (0 = none)
 validation_episodes: 10  # episodes per validation
 validation_seed: 777  # episode k of every validation starts from seed DeriveSeed(validation_seed, k)
+keep_best_validation: true  # policy.pt is the deterministic policy of the best validation (highest success ratio, then highest mean return, the earliest on a tie) instead of the last one; needs validation_every > 0
