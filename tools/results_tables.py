@@ -293,9 +293,12 @@ def training(models, command):
     print("MPC guidance (docs/tasks.md, \"MPC guidance\"): SAC's guided warm-up steps are part of its steps; "
           "PPO's guided pre-training steps come before its first rollout and are not, so the column "
           "lists them.\n")
+    print("The shipped policy is the last one, or with `keep_best_validation` (SAC) the one of the best "
+          "validation: the column gives its step and that validation's success.\n")
     print("| model | task | algorithm | steps | MPC-guided steps | wall time (min) | steps/s | final validation success "
+          "| shipped policy: step (validation success) "
           "| steps to 90 % validation success | steps to 90 % of the final validation return |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for group, methods in (("docking", DOCKING_METHODS), ("planar_lab", PLANAR_METHODS)):
         for m, label in methods:
             folder = models / group / m
@@ -303,17 +306,22 @@ def training(models, command):
                 continue
             s = read_json(folder / "summary.json")
             final_success = "-"
+            policy_step = int(s.get("policy_step", s["steps"]))
+            shipped = f"{policy_step} (-)"
             try:
                 with open(folder / "progress.csv", newline="") as f:
-                    vals = [r["validation_success_ratio"] for r in csv.DictReader(f)
+                    rows = [r for r in csv.DictReader(f)
                             if r.get("validation_success_ratio") not in ("", None)]
-                if vals:
-                    final_success = percent(float(vals[-1]))
+                if rows:
+                    final_success = percent(float(rows[-1]["validation_success_ratio"]))
+                for r in rows:
+                    if int(float(r["validation_step"])) == policy_step:
+                        shipped = f"{policy_step} ({percent(float(r['validation_success_ratio']))})"
             except OSError:
                 pass
             print(f"| {group}/{m} | {s['task']} | {s['algorithm']} | {s['steps']} | "
                   f"{guided_steps(folder / 'resolved_config.yaml')} | "
-                  f"{s['wall_seconds'] / 60:.1f} | {s['steps'] / s['wall_seconds']:.0f} | {final_success} | "
+                  f"{s['wall_seconds'] / 60:.1f} | {s['steps'] / s['wall_seconds']:.0f} | {final_success} | {shipped} | "
                   f"{with_pretraining(steps_to_criterion(folder / 'progress.csv', True), folder)} | "
                   f"{steps_to_criterion(folder / 'progress.csv', False)} |")
     print("\nSample efficiency (the paper's Figs. 4-5; `tools/training_curves.py models results`, run by "
