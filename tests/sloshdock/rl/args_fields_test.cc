@@ -133,7 +133,7 @@ SacArgs NonDefaultSac() {
   a.critic_lr = 1e-3;
   a.alpha_lr = 2.5e-4;
   a.learning_starts = 0;
-  a.updates_per_step = 2;
+  a.updates_per_step = 0.25;  // a fraction round-trips too
   a.policy_frequency = 2;
   a.autotune_entropy = false;
   a.initial_alpha = 0.2;
@@ -156,6 +156,7 @@ SacArgs NonDefaultSac() {
   a.validation_every = 500;
   a.validation_episodes = 1;
   a.validation_seed = 0;
+  a.keep_best_validation = true;
   return a;
 }
 
