@@ -447,6 +447,12 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     }
   }
 
+  // policy.pt from the current actor (the latest one, or the best validation's with
+  // keep_best_validation).
+  auto export_policy = [&]() {
+    ExportPolicy(policy_path, DescribePolicy(agent, args, prototype), agent.actor_parameters());
+  };
+
   auto save_checkpoint = [&]() {
     CheckpointWriter writer(kCheckpointFormat);
     writer.PutText("algorithm", "sac");
@@ -462,9 +468,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     if (args.checkpoint_replay_buffer) buffer.Save(writer);
     if (args.keep_best_validation) writer.PutText("best_validation", best.SaveState());
     writer.Save(checkpoint_path);
-    if (!args.keep_best_validation) {
-      ExportPolicy(policy_path, DescribePolicy(agent, args, prototype), agent.actor_parameters());
-    }
+    if (!args.keep_best_validation) export_policy();
   };
 
   // The deterministic policy as exported, played by the validation episodes.
@@ -546,8 +550,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
                               args.validation_seed, steps);
         if (options.progress) PrintValidation("sac", *validation);
         if (args.keep_best_validation && best.Offer(*validation)) {
-          ExportPolicy(policy_path, DescribePolicy(agent, args, prototype),
-                       agent.actor_parameters());
+          export_policy();
           if (options.progress) {
             std::fprintf(stderr, "sac  policy.pt is now the policy of step %lld\n",
                          static_cast<long long>(steps));
@@ -584,9 +587,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
 
   // ---- Final deterministic evaluation of the exported policy: the last one, or the best
   // validation's (keep_best_validation; the last one when no validation ran).
-  if (!args.keep_best_validation || best.empty()) {
-    ExportPolicy(policy_path, DescribePolicy(agent, args, prototype), agent.actor_parameters());
-  }
+  if (!args.keep_best_validation || best.empty()) export_policy();
   return run.Finish(prototype, steps, episodes, args.final_eval_episodes,
                     tasks::DeriveSeed(args.seed, 3), best.empty() ? steps : best.step());
 }

@@ -44,6 +44,17 @@ class DockingLearningLong : public train_test::RunFolderTest {
   }
 };
 
+// The shipped standalone docking task (configs/tasks/docking.yaml) for a run of `steps` that
+// replays the first `steps` of a shipped run of `shipped_steps`: the curriculum's fraction is
+// scaled by shipped_steps / steps, so that its starts move out on the shipped run's schedule.
+tasks::DockingTask ShippedStandaloneTaskForShortRun(std::int64_t shipped_steps, std::int64_t steps) {
+  tasks::DockingTaskSpec spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kStandalone);
+  tasks::ReadDockingTaskSpec(
+      ConfigNode::LoadFile(std::string(SLOSHDOCK_SOURCE_DIR) + "/configs/tasks/docking.yaml"), &spec);
+  spec.curriculum_fraction *= static_cast<double>(shipped_steps) / static_cast<double>(steps);
+  return tasks::DockingTask(spec);
+}
+
 TEST_F(DockingLearningLong, ResidualSacMpcKeepsDockingWhileItLearns) {
   const std::string source = SLOSHDOCK_SOURCE_DIR;
   const ConfigNode task_config = ConfigNode::LoadFile(source + "/configs/tasks/docking_residual.yaml");
@@ -101,13 +112,9 @@ TEST_F(DockingLearningLong, PpoMpcDocksAfterAShortBudget) {
 TEST_F(DockingLearningLong, StandalonePpoDocksAfterAShortBudget) {
   const std::string source = SLOSHDOCK_SOURCE_DIR;
   PpoArgs args = LoadArgsFile<PpoArgs>(source + "/configs/rl/ppo_docking.yaml");
-  tasks::DockingTaskSpec spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kStandalone);
-  tasks::ReadDockingTaskSpec(ConfigNode::LoadFile(source + "/configs/tasks/docking.yaml"), &spec);
-  const std::int64_t shipped_steps = args.total_steps;
+  const tasks::DockingTask task = ShippedStandaloneTaskForShortRun(args.total_steps, 1003520);
   args.total_steps = 1003520;
-  spec.curriculum_fraction *= static_cast<double>(shipped_steps) / static_cast<double>(args.total_steps);
   args.final_eval_episodes = 0;
-  const tasks::DockingTask task(spec);
   const TrainSummary summary = TrainPpo(args, task, train_test::QuietOptions(Folder("ppo")));
   ExpectValidationsAtLeast("ppo", 0.7, 1);
   RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
@@ -121,15 +128,11 @@ TEST_F(DockingLearningLong, StandalonePpoDocksAfterAShortBudget) {
 TEST_F(DockingLearningLong, StandaloneSacDocksAfterAShortBudget) {
   const std::string source = SLOSHDOCK_SOURCE_DIR;
   SacArgs args = LoadArgsFile<SacArgs>(source + "/configs/rl/sac_docking.yaml");
-  tasks::DockingTaskSpec spec = tasks::DefaultDockingTaskSpec(tasks::DockingTaskKind::kStandalone);
-  tasks::ReadDockingTaskSpec(ConfigNode::LoadFile(source + "/configs/tasks/docking.yaml"), &spec);
-  const std::int64_t shipped_steps = args.total_steps;
+  const tasks::DockingTask task = ShippedStandaloneTaskForShortRun(args.total_steps, 300000);
   args.total_steps = 300000;
   args.validation_every = args.total_steps;
   args.checkpoint_every = args.total_steps;
-  spec.curriculum_fraction *= static_cast<double>(shipped_steps) / static_cast<double>(args.total_steps);
   args.final_eval_episodes = 0;
-  const tasks::DockingTask task(spec);
   const TrainSummary summary = TrainSac(args, task, train_test::QuietOptions(Folder("sac")));
   ExpectValidationsAtLeast("sac", 0.7, 1);
   RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
