@@ -124,6 +124,28 @@ Eigen::Matrix<double, 6, 1> ResidualDeadband(const DockingTaskSpec& spec, const 
 
 namespace {
 
+Eigen::Matrix<double, 6, 1> SignedPower(const Eigen::Matrix<double, 6, 1>& x, double exponent) {
+  Eigen::Matrix<double, 6, 1> out;
+  for (int i = 0; i < 6; ++i) {
+    const double v = std::clamp(x[i], -1.0, 1.0);
+    const double magnitude = std::pow(std::abs(v), exponent);
+    out[i] = v < 0.0 ? -magnitude : magnitude;
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 1> WrenchFromShapedAction(double exponent, const Eigen::Matrix<double, 6, 1>& action) {
+  return SignedPower(action, exponent);
+}
+
+Eigen::Matrix<double, 6, 1> ShapedActionForWrench(double exponent, const Eigen::Matrix<double, 6, 1>& wrench) {
+  return SignedPower(wrench, 1.0 / exponent);
+}
+
+namespace {
+
 // The slosh randomisation's ranges by key, in draw order (m1, L1, damping), of a spec or a const
 // spec.
 template <typename Spec>
@@ -168,6 +190,14 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
                      TaskName(s.kind) + "' flies the MPC's wrench); allowed here: wrench");
   }
   ValidateVelocityCommandSpec(s.velocity);
+  RequireInRange("task.wrench_exponent", s.wrench_exponent, 1.0, 4.0);
+  if (s.wrench_exponent != 1.0 &&
+      (s.kind == DockingTaskKind::kResidual || s.action_mode == DockingActionMode::kVelocity)) {
+    throw InputError("task.wrench_exponent: " + std::to_string(s.wrench_exponent) +
+                     " shapes the wrench action of 'docking' and 'docking_mpc' only (this task's action is " +
+                     (s.kind == DockingTaskKind::kResidual ? "a correction" : "a velocity") +
+                     "); allowed here: 1");
+  }
   RequireInRange("task.curriculum_fraction", s.curriculum_fraction, 0.0, 100.0);
   if (!(s.curriculum_start_scale > 0.0 && s.curriculum_start_scale <= 1.0)) {
     ThrowOutOfRange("task.curriculum_start_scale", s.curriculum_start_scale, "(0, 1]");
@@ -203,6 +233,7 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
     std::string action_mode = ToString(s->action_mode);
     n.ReadChoice("action_mode", {"wrench", "velocity"}, &action_mode);
     s->action_mode = action_mode == "wrench" ? DockingActionMode::kWrench : DockingActionMode::kVelocity;
+    n.Read("wrench_exponent", &s->wrench_exponent);
     n.Read("velocity_speed_limit", &s->velocity.speed_limit);
     n.Read("velocity_exponent", &s->velocity.exponent);
     n.Read("velocity_gain", &s->velocity.gain);
@@ -247,6 +278,7 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
       << "  residual_off_distance: " << s.residual_off_distance << "\n"
       << "  residual_deadband: " << s.residual_deadband << "\n"
       << "  action_mode: " << ToString(s.action_mode) << "\n"
+      << "  wrench_exponent: " << s.wrench_exponent << "\n"
       << "  velocity_speed_limit: " << s.velocity.speed_limit << "\n"
       << "  velocity_exponent: " << s.velocity.exponent << "\n"
       << "  velocity_gain: " << s.velocity.gain << "\n"
@@ -415,10 +447,13 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
     command = mpc_wrench_ + ResidualBound(spec_, monitor_.last_errors().position) *
                                 dynamics::TankerWrenchFromAction(model, ResidualDeadband(spec_, a));
   } else {
-    command = dynamics::TankerWrenchFromAction(model, a);
+    command = dynamics::TankerWrenchFromAction(
+        model, spec_.wrench_exponent == 1.0 ? a : WrenchFromShapedAction(spec_.wrench_exponent, a));
   }
   const Eigen::Matrix<double, 6, 1> normalised_command =
-      action_is_wrench ? a : Eigen::Matrix<double, 6, 1>(command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0));
+      action_is_wrench && spec_.wrench_exponent == 1.0
+          ? a
+          : Eigen::Matrix<double, 6, 1>(command.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0));
 
   // Reference over the step (the plan valid now, at the step's two ends).
   const KinematicSample agent_before = AgentKinematics(state_, q_dock, n);
@@ -556,7 +591,10 @@ void DockingTask::WriteObservation(Eigen::Ref<Eigen::VectorXd> o) const {
     o.segment<3>(i + 6) = theta - attitude.theta;
     o.segment<3>(i + 9) = c_rsw_body.transpose() * s_hat_dot.tail<3>();
     o.segment<3>(i + 12) = attitude.theta;
-    o.segment<6>(i + 15) = mpc_wrench_.cwiseQuotient(model.thrusters.wrench_limit);
+    const Eigen::Matrix<double, 6, 1> mpc_normalised = mpc_wrench_.cwiseQuotient(model.thrusters.wrench_limit);
+    o.segment<6>(i + 15) = spec_.wrench_exponent == 1.0
+                               ? mpc_normalised
+                               : ShapedActionForWrench(spec_.wrench_exponent, mpc_normalised);
     i += kMpcObservation;
   }
   SLOSHDOCK_ASSERT(i == observation_dim_, "docking observation layout");

@@ -34,7 +34,8 @@
 //            tracking error to the reference: r - r_hat, v - v_hat [m, m/s, RSW] (6), and
 //            theta - theta_hat [rad, body] (3); feed-forward: the reference's acceleration
 //            [m/s^2, body] (3), its attitude theta_hat [rad, body] (3), and the MPC-only
-//            controller's wrench for this step, normalised [-] (6).
+//            controller's wrench for this step, normalised [-] (6); for docking_mpc as the
+//            action that commands it (ShapedActionForWrench, the same for wrench_exponent 1).
 //
 // Info: "success", "outcome" (the DockingOutcome as a number, ToString for its name), the
 // nine reward terms of docking_reward.h, the contact metrics, the step impulse, the running
@@ -97,6 +98,9 @@ struct DockingTaskSpec {
   double residual_deadband = 0.5;         // docking_residual: |a| below this corrects nothing [-]
   // docking only: the hierarchical action (velocity) or the paper's wrench.
   DockingActionMode action_mode = DockingActionMode::kWrench;
+  // The wrench action's map, docking and docking_mpc (see WrenchFromShapedAction): the applied
+  // normalised wrench is sign(a) |a|^wrench_exponent; 1 = the paper's linear map.
+  double wrench_exponent = 1.0;
   VelocityCommandSpec velocity;           // task.velocity_speed_limit, _exponent, _gain
   // Start-distance curriculum, train mode only (docking_curriculum.h): the starts reach the full
   // region after this fraction of the training steps; 0 = off; above 1 (up to 100) the
@@ -134,6 +138,18 @@ double ResidualBound(const DockingTaskSpec& spec, double port_distance);
 // episodes each): the l1 residual without a deadband docked 86.2 % on 3.9 times MPC-only's
 // fuel, with 0.5 97.6 % on 3.3 times; neither is shipped.
 Eigen::Matrix<double, 6, 1> ResidualDeadband(const DockingTaskSpec& spec, const Eigen::Matrix<double, 6, 1>& action);
+
+// The wrench action "finer near zero" (task.wrench_exponent p, issue 20): the normalised wrench
+// sign(a) |a|^p of an action a (clipped to [-1, 1]) per entry, and its inverse, the action
+// sign(w) |w|^(1/p) that commands a normalised wrench w (clipped). p = 1 is the identity (the
+// paper's map). Why: near the port the MPC-only wrench is a few thousandths of each axis limit,
+// the size of the minimum impulse bit (0.01 s of a 20 N thruster is 0.005 of a 40 N axis per 1 s
+// step), and SAC-MPC's clone of it erred by that much: mean errors of 0.002-0.0035 on the force
+// axes within 5 m of the port (models/docking/sac_mpc, seeds 5000-5001), a steady offset the MPC
+// has no integral action against, so contacts 0.07 m off at 10 % fill against MPC-only's 0.02 m.
+// With p = 2 an action error e near a wrench w costs 2 sqrt(|w|) e of wrench.
+Eigen::Matrix<double, 6, 1> WrenchFromShapedAction(double exponent, const Eigen::Matrix<double, 6, 1>& action);
+Eigen::Matrix<double, 6, 1> ShapedActionForWrench(double exponent, const Eigen::Matrix<double, 6, 1>& wrench);
 
 // The defaults of a docking task of `kind`: the struct's, with the penalty saturation of
 // docking_reward.h at 50 for docking and docking_mpc (off for docking_residual).

@@ -441,6 +441,63 @@ TEST(DockingTask, DefaultsSaturateThePenaltiesExceptForTheResidual) {
   EXPECT_LT(raw_worst, -50.0) << "the random actions never thrashed enough to test the bound";
 }
 
+TEST(DockingTask, TheWrenchExponentShapesTheActionAndItsInverseTheMpcAction) {
+  Eigen::Matrix<double, 6, 1> a;
+  a << 0.5, -0.5, 0.1, -1.0, 0.0, 2.0;  // the last is clipped to 1
+  Eigen::Matrix<double, 6, 1> w2;
+  w2 << 0.25, -0.25, 0.01, -1.0, 0.0, 1.0;
+  EXPECT_TRUE(WrenchFromShapedAction(2.0, a).isApprox(w2, 1e-15));
+  Eigen::Matrix<double, 6, 1> clipped = a;
+  clipped[5] = 1.0;
+  EXPECT_EQ(WrenchFromShapedAction(1.0, a), clipped);
+  EXPECT_TRUE(ShapedActionForWrench(2.0, w2).isApprox(clipped, 1e-15));
+  Eigen::Matrix<double, 6, 1> w3;
+  w3 << 0.125, -0.125, 0.001, -1.0, 0.0, 1.0;
+  EXPECT_TRUE(WrenchFromShapedAction(3.0, a).isApprox(w3, 1e-15));
+  EXPECT_TRUE(ShapedActionForWrench(3.0, w3).isApprox(clipped, 1e-14));
+
+  // In the task: an action of 0.5 on one axis at p = 2 fires a quarter of the axis limit, which
+  // the reward's action penalty sees; and flying the observed MPC-only action docks as the
+  // MPC-only controller does (the observation carries the action that commands its wrench).
+  for (double exponent : {1.0, 2.0}) {
+    DockingTaskSpec spec = SpecOf(DockingTaskKind::kMpcGuided);
+    spec.wrench_exponent = exponent;
+    spec.fill = 0.5;
+    spec.mode = TaskMode::kTest;
+    DockingTask task(spec);
+    Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+    task.Reset(1003, obs);
+    const int guide = task.guide_action_offset();
+    ASSERT_GE(guide, 0);
+    StepOutcome o;
+    do {
+      o = task.Step(obs.segment(guide, 6), obs, info);
+    } while (!o.terminated && !o.truncated);
+    EXPECT_EQ(task.metrics().outcome, dynamics::DockingOutcome::kDocked) << "p = " << exponent;
+    EXPECT_TRUE(task.metrics().docked_precisely) << "p = " << exponent;
+
+    DockingTask probe(spec);
+    probe.Reset(1003, obs);
+    Eigen::VectorXd one_axis = Eigen::VectorXd::Zero(6);
+    one_axis[0] = 0.5;
+    probe.Step(one_axis, obs, info);
+    const double applied = std::pow(0.5, exponent);
+    EXPECT_NEAR(info[probe.InfoIndex("reward_control")],
+                -spec.reward.action[0] * applied * applied, 1e-12)
+        << "p = " << exponent;
+  }
+  // The exponent shapes a wrench action only.
+  const ConfigNode residual = ConfigNode::Parse("task:\n  wrench_exponent: 2\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking_residual", &residual); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.wrench_exponent")));
+  const ConfigNode velocity = ConfigNode::Parse("task:\n  action_mode: velocity\n  wrench_exponent: 2\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking", &velocity); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.wrench_exponent")));
+  const ConfigNode range = ConfigNode::Parse("task:\n  wrench_exponent: 0.5\n", "t.yaml");
+  EXPECT_THAT([&] { MakeTask("docking_mpc", &range); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("task.wrench_exponent")));
+}
+
 TEST(DockingTask, BadConfigValuesNameTheField) {
   const ConfigNode fill = ConfigNode::Parse("task:\n  fill: 1.2\n", "t.yaml");
   EXPECT_THAT([&] { MakeTask("docking", &fill); },
