@@ -39,6 +39,7 @@ struct DockOptions {
   std::string method;            // "" or an eval method name: mpc or a shipped docking model
   std::string models_dir;        // --method: "" = ShippedDataDirectory()/models
   std::string slosh_table;       // "" = the vehicle's own equivalent-pendulum table
+  std::string faults_path;       // "" = no faults (tanker_faults.h)
 };
 
 // --method NAME, as in an evaluation's episodes.csv: mpc is the MPC-only controller, any other
@@ -91,6 +92,7 @@ void RunDock(const DockOptions& options) {
                                      ? std::string()
                                      : ResolveSloshTableOption("--slosh-table", options.slosh_table);
   if (!table_path.empty()) method.SetSloshTable(table_path);
+  if (!options.faults_path.empty()) method.SetFaults(LoadFaultsOption("--faults", options.faults_path));
   const std::vector<double> fills = ParseFillList("--fill", options.fills, method.default_fill());
   CreateDirectories(options.out_dir);
 
@@ -138,6 +140,7 @@ void RunDock(const DockOptions& options) {
   summary["config"] = options.config_path.empty() ? kBuiltInMpcDockingName : options.config_path;
   if (!options.policy_path.empty()) summary["policy"] = options.policy_path;
   if (!table_path.empty()) summary["slosh_table"] = table_path;
+  if (!options.faults_path.empty()) summary["faults"] = options.faults_path;
   summary["episodes_per_fill"] = options.episodes;
   summary["first_seed"] = options.seed;
   std::string table =
@@ -223,6 +226,10 @@ void RegisterDockCommand(CLI::App* app) {
                       "equivalent-pendulum table CSV (fill_height,volume_fraction,freq_param,"
                       "slosh_mass_fraction,pendulum_length_over_R[,damping_ratio]) for the vehicle "
                       "instead of the config's (default: the built-in one)");
+  command->add_option("--faults", options->faults_path,
+                      "a YAML file whose faults section (navigation errors, thruster faults, mass "
+                      "and slosh truth; docs/robustness.md) the truth flies; the controller keeps "
+                      "its nominal model");
   command->add_option("--fill", options->fills,
                       "fill fraction(s) in (0, 1), comma-separated (default: the config's tank.fill)");
   command->add_option("--seed", options->seed,

@@ -42,6 +42,9 @@ void RegisterEvalCommand(CLI::App* app) {
                       "docking: equivalent-pendulum table CSV (fill_height,volume_fraction,"
                       "freq_param,slosh_mass_fraction,pendulum_length_over_R[,damping_ratio]) "
                       "for every method's vehicle instead of the built-in one");
+  command->add_option("--faults", options->faults,
+                      "docking: a YAML file whose faults section (navigation errors, thruster "
+                      "faults, mass and slosh truth; docs/robustness.md) every method's truth flies");
   command->add_flag("--quiet", options->quiet, "no progress on stderr");
   command->add_flag("--resume", options->resume,
                     "continue an interrupted evaluation of the same job in --out: fly only the "

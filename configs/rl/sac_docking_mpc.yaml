@@ -19,6 +19,9 @@
 #   initial_alpha 0.001: at the default 1 the entropy bonus outweighs the scaled rewards (about
 #     +0.5 per step) for tens of thousands of updates and drives thrashing;
 #   total_steps 120 000 (about 25 minutes).
+# On configs/tasks/docking_mpc.yaml's task.wrench_exponent 3 (the wrench finer near zero, issue 20)
+# the same settings dock precisely at every fill (validation success 1.0 from 20 000 steps on;
+# at 1 the clone's bias of a few thousandths of each axis limit left contacts 0.07 m off at 10 %).
 # Use: sloshdock train --task docking_mpc --algo sac --config configs/rl/sac_docking_mpc.yaml
 total_steps: 120000
 reward_scale: 0.01

@@ -18,7 +18,7 @@ task:
   residual_off_distance: 3  # docking_residual only: ... to 0 at this port distance, and stays 0 inside it [m]
   residual_deadband: 0.5    # docking_residual only: |a| below this corrects nothing (on/off thrusters; docking_task.h)
   action_mode: wrench  # docking only: velocity = the agent commands a velocity that a fixed inner loop tracks (velocity_command_loop.h); wrench = the paper's normalised body wrench
-  wrench_exponent: 1        # docking, docking_mpc (wrench action): the applied normalised wrench is sign(a) |a|^p, finer near zero (1 = the paper's linear map; docking_task.h)
+  wrench_exponent: 3        # docking, docking_mpc (wrench action): the applied normalised wrench is sign(a) |a|^p, finer near zero (1 = the paper's linear map; 3 for docking_mpc, issue 20; docking_task.h)
   velocity_speed_limit: 0.2 # action_mode velocity: commanded speed per axis at |a| = 1 [m/s]
   velocity_exponent: 2      # action_mode velocity: v = limit sign(a) |a|^exponent (finer near zero)
   velocity_gain: 0.2        # action_mode velocity: velocity loop gain [1/s]

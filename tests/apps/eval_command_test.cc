@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -281,6 +282,51 @@ TEST_F(EvalCommand, SloshTableReplacesTheVehiclesPendulumAndNamesItself) {
                 (dir_ / "bad").string()), 2);
   EXPECT_THAT(Stderr(), HasSubstr("option '--slosh-table'"));
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+TEST_F(EvalCommand, FaultsFlyTheTruthAreTheJobsIdentityAndAreRefusedFieldByField) {
+  // Every thruster at 80 % and a failed one: the MPC-only controller and a policy still fly the
+  // episodes, on other efforts than the nominal truth's; `dock --faults` replays an eval row.
+  const fs::path faults = dir_ / "weak.yaml";
+  std::ofstream(faults) << "faults:\n  thrusters:\n    thrust_scale: 0.8\n"
+                           "  navigation: {position_noise: 0.002, attitude_bias: 0.02}\n";
+  const std::string job = "eval --methods mpc,residual_sac_mpc --runs 2 --fill 0.5 --seed 5000 --quiet --models " + Models();
+  ASSERT_EQ(Run(job + " --out " + (dir_ / "nominal").string()), 0) << Stderr();
+  ASSERT_EQ(Run(job + " --faults " + faults.string() + " --out " + (dir_ / "faulty").string()), 0) << Stderr();
+  const auto nominal = Rows(ReadFile(dir_ / "nominal" / "episodes.csv"));
+  const auto faulty = Rows(ReadFile(dir_ / "faulty" / "episodes.csv"));
+  ASSERT_EQ(nominal.size(), faulty.size());
+  ASSERT_EQ(nominal[0], faulty[0]);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(nominal[0].begin(), nominal[0].end(), name) - nominal[0].begin());
+  };
+  for (std::size_t r = 1; r < nominal.size(); ++r) {
+    EXPECT_NE(nominal[r][column("control_effort_N_s")], faulty[r][column("control_effort_N_s")]) << "row " << r;
+  }
+  EXPECT_THAT(ReadFile(dir_ / "faulty" / "summary.json"), HasSubstr("\"faults\": \"" + faults.string() + "\""));
+  // The faults are part of the job: a resume with other faults is refused.
+  EXPECT_EQ(Run(job + " --out " + (dir_ / "faulty").string() + " --resume"), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("was written by another job"));
+  // dock re-flies the faulty MPC-only row of seed 5000.
+  ASSERT_EQ(Run("dock --controller mpc --fill 0.5 --seed 5000 --faults " + faults.string() + " --out " +
+                (dir_ / "dock").string()), 0) << Stderr();
+  const auto dock = Rows(ReadFile(dir_ / "dock" / "episodes.csv"));
+  ASSERT_GE(dock.size(), 2u);
+  const std::size_t dock_effort = static_cast<std::size_t>(
+      std::find(dock[0].begin(), dock[0].end(), "control_effort_N_s") - dock[0].begin());
+  EXPECT_EQ(dock[1][dock_effort], faulty[1][column("control_effort_N_s")]);
+  // A bad value names its field and the option; nothing is written.
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "faults:\n  thrusters:\n    failed_off: [{thruster: 12, from: 0}]\n";
+  EXPECT_EQ(Run(job + " --faults " + bad.string() + " --out " + (dir_ / "bad").string()), 2);
+  const std::string error = Stderr();
+  EXPECT_THAT(error, HasSubstr("option '--faults'"));
+  EXPECT_THAT(error, HasSubstr("faults.thrusters.failed_off[0].thruster"));
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+  EXPECT_EQ(Run("eval --task planar_lab --methods mpc --faults " + faults.string() + " --out " +
+                (dir_ / "planar").string()), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("'--faults' applies to --task docking only"));
 }
 
 TEST_F(EvalCommand, AnInterruptedEvaluationResumesWithOnlyTheMissingEpisodes) {

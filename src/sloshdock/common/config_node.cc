@@ -193,6 +193,16 @@ void ConfigNode::ReadVector(const std::string& key, int expected_size,
   *value = Eigen::Map<const Eigen::VectorXd>(numbers.data(), expected_size);
 }
 
+void ConfigNode::ReadNumberOrVector(const std::string& key, int expected_size,
+                                    Eigen::VectorXd* value) const {
+  if (!Has(key)) return;
+  if (Get(key).IsScalar()) {
+    *value = Eigen::VectorXd::Constant(expected_size, ParseNumber(Get(key), PathOf(key)));
+    return;
+  }
+  ReadVector(key, expected_size, value);
+}
+
 void ConfigNode::ReadChoice(const std::string& key, const std::vector<std::string>& choices,
                             std::string* value) const {
   if (!Has(key)) return;

@@ -49,6 +49,8 @@ class ConfigNode {
   void Read(const std::string& key, std::vector<double>* value) const;
   // Reads a fixed-length numeric list into a dynamic vector of `expected_size` entries.
   void ReadVector(const std::string& key, int expected_size, Eigen::VectorXd* value) const;
+  // Reads one number (every entry takes it) or a list of exactly `expected_size` numbers.
+  void ReadNumberOrVector(const std::string& key, int expected_size, Eigen::VectorXd* value) const;
   // Reads a string that must be one of `choices`; the message lists them.
   void ReadChoice(const std::string& key, const std::vector<std::string>& choices,
                   std::string* value) const;

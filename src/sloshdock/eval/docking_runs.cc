@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sloshdock/dynamics/docking/navigated_controller.h"
 #include "sloshdock/eval/csv_row.h"
 #include "sloshdock/eval/policy_pool.h"
 #include "sloshdock/eval/policy_task_config.h"
@@ -229,6 +230,32 @@ void DockingMethod::SetSloshTable(const std::string& path) {
   impl_->setup.tanker.slosh.table_path = path;
 }
 
+void DockingMethod::SetFaults(const dynamics::FaultsSpec& faults) {
+  dynamics::ValidateFaultsSpec(faults);
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (impl_->policy) {
+    impl_->task.faults = faults;
+    return;
+  }
+#endif
+  impl_->setup.faults = faults;
+}
+
+const dynamics::FaultsSpec& DockingMethod::faults() const {
+#if defined(SLOSHDOCK_HAVE_RL)
+  if (impl_->policy) return impl_->task.faults;
+#endif
+  return impl_->setup.faults;
+}
+
+dynamics::FaultsSpec LoadFaultsOption(const std::string& option, const std::string& path) {
+  try {
+    return dynamics::LoadFaultsFile(path);
+  } catch (const InputError& e) {
+    throw InputError("option '" + option + "' = '" + path + "': " + e.what());
+  }
+}
+
 std::string ResolveSloshTableOption(const std::string& option, const std::string& path) {
   if (dynamics::SpherePendulumTable::Named(path, option) != nullptr) return path;  // builtin:sp106, builtin:cfd
   // Absolute, so that the resolved configs and the job fingerprint name one file.
@@ -271,7 +298,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
     record.result.metrics = task.metrics();
     record.result.success = task.metrics().outcome == dynamics::DockingOutcome::kDocked;
     if (task.controller() != nullptr) record.planner = task.controller()->planner().stats();
-    record.fuel_floor = EpisodeFuelFloor(record.result, spec.scenario, task.model(), initial,
+    record.fuel_floor = EpisodeFuelFloor(record.result, spec.scenario, task.truth_model(), initial,
                                          spec.mpc.contact_speed);
     if (history != nullptr) *history = writer.csv();
     record.result.wall_time_s =
@@ -290,11 +317,21 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
           : dynamics::SampleDockingInitialState(impl_->setup.scenario, model.orbit.mean_motion, &rng);
   mpc::MpcDockingController controller(impl_->setup.mpc, impl_->setup.attitude,
                                        impl_->setup.scenario, model);
+  // The faults: the truth flies (and the floor is of) the faulty vehicle; the controller keeps
+  // the nominal model and sees the navigated state.
+  const dynamics::FaultsSpec& faults = impl_->setup.faults;
+  std::optional<dynamics::TankerModel> truth;
+  if (dynamics::AnyTruthFault(faults)) truth = dynamics::BuildTruthTankerModel(spec, faults);
+  const dynamics::TankerModel& flown = truth ? *truth : model;
+  dynamics::NavigatedController navigated(&controller, dynamics::NavigationErrors(faults.navigation, seed));
+  dynamics::DockingController* acting =
+      dynamics::AnyNavigationError(faults.navigation) ? static_cast<dynamics::DockingController*>(&navigated)
+                                                      : &controller;
   HistoryWriter writer(&controller, model.spec.integrator.control_step);
-  record.result = dynamics::RunDockingEpisode(model, impl_->setup.scenario, &controller, initial,
+  record.result = dynamics::RunDockingEpisode(flown, impl_->setup.scenario, acting, initial,
                                               seed, history != nullptr ? &writer : nullptr);
   record.planner = controller.planner().stats();
-  record.fuel_floor = EpisodeFuelFloor(record.result, impl_->setup.scenario, model, initial,
+  record.fuel_floor = EpisodeFuelFloor(record.result, impl_->setup.scenario, flown, initial,
                                        impl_->setup.mpc.contact_speed);
   if (history != nullptr) *history = writer.csv();
   return record;

@@ -60,6 +60,11 @@ class DockingMethod {
   // ResolveSloshTableOption) for every episode flown afterwards; "" restores the built-in one.
   void SetSloshTable(const std::string& path);
 
+  // The truth's faults (tanker_faults.h) for every episode flown afterwards; the controller
+  // keeps its nominal model. A FaultsSpec() restores the fault-free truth.
+  void SetFaults(const dynamics::FaultsSpec& faults);
+  const dynamics::FaultsSpec& faults() const;
+
   // Flies the episode of `seed` at `fill`; with `history`, writes its per-step CSV. Safe to call
   // from several threads at once (each call builds its own vehicle, controller and policy).
   DockingEpisodeRecord Fly(double fill, std::uint64_t seed, std::string* history) const;
@@ -74,6 +79,10 @@ class DockingMethod {
 // taken from the current directory), after checking that it reads as an equivalent-pendulum
 // table (SpherePendulumTable::Parse). Throws InputError naming the option and the file.
 std::string ResolveSloshTableOption(const std::string& option, const std::string& path);
+
+// The `faults` section of the file given to option `option` ("--faults"), read and validated
+// (tanker_faults.h). Throws InputError naming the option and the file.
+dynamics::FaultsSpec LoadFaultsOption(const std::string& option, const std::string& path);
 
 // A comma-separated list of fill fractions in (0, 1) given to option `option` ("--fill");
 // `default_fill` alone when `text` is empty. Throws InputError naming the option and the item.

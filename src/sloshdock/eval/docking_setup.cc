@@ -25,6 +25,7 @@ DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fil
   mpc::ReadAttitudeTrackerSpec(root, &setup.attitude);
   setup.has_initial_state = root.Has("initial_state");
   dynamics::ReadTankerInitialState(root, &setup.initial_state);
+  dynamics::ReadFaultsSpec(root, &setup.faults, folder);
   root.RequireAllKeysUsed();
   return setup;
 }
@@ -32,7 +33,8 @@ DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fil
 std::string DockingSetupToYaml(const DockingSetup& setup) {
   return "vehicle: tanker\n" + dynamics::TankerSpecToYaml(setup.tanker) +
          dynamics::DockingScenarioSpecToYaml(setup.scenario) +
-         mpc::MpcSpecToYaml(setup.mpc, setup.attitude);
+         mpc::MpcSpecToYaml(setup.mpc, setup.attitude) +
+         (dynamics::AnyFault(setup.faults) ? dynamics::FaultsSpecToYaml(setup.faults) : std::string());
 }
 
 }  // namespace sloshdock::eval

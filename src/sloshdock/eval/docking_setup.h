@@ -7,6 +7,7 @@
 
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/dynamics/docking/docking_scenario.h"
+#include "sloshdock/dynamics/tanker/tanker_faults.h"
 #include "sloshdock/dynamics/tanker/tanker_config.h"
 #include "sloshdock/mpc/mpc_spec.h"
 
@@ -19,6 +20,7 @@ struct DockingSetup {
   mpc::AttitudeTrackerSpec attitude;
   bool has_initial_state = false;
   dynamics::TankerState initial_state;  // from `initial_state` when present
+  dynamics::FaultsSpec faults;          // of the truth (section `faults`, tanker_faults.h; off by default)
 };
 
 // Reads `path` ("" = the built-in copy of configs/mpc_docking.yaml, data_paths.h); `fill`

@@ -207,6 +207,8 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   const DockingSetup mpc_setup = LoadDockingSetup("", std::nullopt);
   const std::string table_path =
       slosh_table.empty() ? std::string() : ResolveSloshTableOption("--slosh-table", slosh_table);
+  const dynamics::FaultsSpec faults =
+      options.faults.empty() ? dynamics::FaultsSpec() : LoadFaultsOption("--faults", options.faults);
   std::vector<DockingMethod> flown;
   for (const MethodInfo* m : methods) {
     if (std::string(m->name) == "mpc") {
@@ -215,6 +217,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
       flown.push_back(DockingMethod::Policy(ModelPath(models_dir, "docking", m->name), ""));
     }
     if (!table_path.empty()) flown.back().SetSloshTable(table_path);
+    if (!options.faults.empty()) flown.back().SetFaults(faults);
   }
   std::string episodes = fmt::format("task {} runs {} seed {} fills", options.task, options.runs, options.seed);
   for (double fill : fills) episodes += fmt::format(" {:a}", fill);
@@ -225,6 +228,11 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
     if (table.empty()) continue;
     episodes += fmt::format(" | {} slosh_table {} {}", methods[m]->name, table,
                             ContentHash(dynamics::SpherePendulumTable::SourceText(table)));
+  }
+  // The faults are in each method's resolved config; a truth table file by its content too.
+  if (!faults.slosh.table.empty()) {
+    episodes += fmt::format(" | faults slosh table {} {}", faults.slosh.table,
+                            ContentHash(dynamics::SpherePendulumTable::SourceText(faults.slosh.table)));
   }
 
   // Work items in table order (method-major, then fill, then seed); results by index, so the
@@ -327,6 +335,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   // The vehicle's slosh table, only when --slosh-table replaced the built-in one (so that the
   // summaries of runs without it stay as they were).
   if (!table_path.empty()) summary["scenario"]["slosh_table"] = table_path;
+  if (!options.faults.empty()) summary["scenario"]["faults"] = options.faults;
   nlohmann::json timing;
   timing["wall_seconds"] = wall_seconds;
   timing["threads"] = threads;
@@ -443,6 +452,10 @@ std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& s
   if (!slosh_table.empty()) {
     throw InputError("option '--slosh-table' does not apply to --task planar_lab (the lab platform "
                      "has no tank)");
+  }
+  if (!options.faults.empty()) {
+    throw InputError("option '--faults' applies to --task docking only (the lab platform's "
+                     "effects are its task config's lab section)");
   }
   RequireInRange("--runs", options.runs, 1, 100000000);
   RequireInRange("--threads", options.threads, 1, 64);

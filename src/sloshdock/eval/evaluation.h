@@ -21,6 +21,9 @@ struct EvalOptions {
   // Docking only: the equivalent-pendulum table file for every method's vehicle ("" = each
   // method's own table, the built-in one by default); `eval --slosh-table`.
   std::string slosh_table;
+  // Docking only: a file whose `faults` section (tanker_faults.h) every method's truth flies
+  // ("" = none); `eval --faults`. Part of the job's identity.
+  std::string faults;
 };
 
 // `sloshdock eval`: flies the Monte Carlo and writes its files into out_dir; returns table.md's

@@ -95,6 +95,11 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
     spec.residual_fraction = 0.05;
     spec.reward.impulse = 10.0;
   }
+  // The MPC-guided agent's wrench finer near zero (WrenchFromShapedAction): measured on 500 test
+  // episodes (seeds 5000-5099 at 10-90 % fill, issue 20), SAC-MPC trained at 1 docked precisely
+  // in 0 % at 10 % fill (0.07 m off), at 2 and 3 in 100 % at every fill; PPO-MPC at 3 docked
+  // precisely in 100 % (0.2 % at 1).
+  if (kind == DockingTaskKind::kMpcGuided) spec.wrench_exponent = 3.0;
   return spec;
 }
 
@@ -102,6 +107,7 @@ void PinPreShapingTaskDefaults(DockingTaskSpec* spec) {
   PinPreShapingRewardDefaults(&spec->reward);
   spec->action_mode = DockingActionMode::kWrench;
   spec->residual_deadband = 0.0;
+  spec->wrench_exponent = 1.0;
 }
 
 double ResidualBound(const DockingTaskSpec& spec, double port_distance) {
@@ -128,7 +134,7 @@ Eigen::Matrix<double, 6, 1> SignedPower(const Eigen::Matrix<double, 6, 1>& x, do
   Eigen::Matrix<double, 6, 1> out;
   for (int i = 0; i < 6; ++i) {
     const double v = std::clamp(x[i], -1.0, 1.0);
-    const double magnitude = std::pow(std::abs(v), exponent);
+    const double magnitude = exponent == 1.0 ? std::abs(v) : portable::Pow(std::abs(v), exponent);
     out[i] = v < 0.0 ? -magnitude : magnitude;
   }
   return out;
@@ -206,6 +212,7 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   mpc::ValidateMpcSpec(s.mpc);
   mpc::ValidateAttitudeTrackerSpec(s.attitude);
   ValidateDockingRewardWeights(s.reward);
+  dynamics::ValidateFaultsSpec(s.faults);
   // The vehicle is validated by BuildTankerModel (with the episode's fill).
   dynamics::TankerSpec probe = s.tanker;
   probe.slosh.fill = s.fill != 0.0 ? s.fill : s.fill_min;
@@ -257,6 +264,7 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
   mpc::ReadMpcSpec(root, &s->mpc);
   mpc::ReadAttitudeTrackerSpec(root, &s->attitude);
   ReadDockingRewardWeights(root, &s->reward);
+  dynamics::ReadFaultsSpec(root, &s->faults, config_folder);
   ValidateDockingTaskSpec(*s);
 }
 
@@ -296,7 +304,8 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
   }
   return out.str() + dynamics::TankerSpecToYaml(s.tanker) +
          dynamics::DockingScenarioSpecToYaml(s.scenario) + mpc::MpcSpecToYaml(s.mpc, s.attitude) +
-         DockingRewardWeightsToYaml(s.reward);
+         DockingRewardWeightsToYaml(s.reward) +
+         (dynamics::AnyFault(s.faults) ? dynamics::FaultsSpecToYaml(s.faults) : std::string());
 }
 
 DockingTask::DockingTask(const DockingTaskSpec& spec)
@@ -343,6 +352,10 @@ void DockingTask::BuildForFill(double fill, const Eigen::Vector3d& slosh_scales)
   controller_.reset();
   velocity_loop_.reset();
   model_ = std::make_unique<dynamics::TankerModel>(dynamics::BuildTankerModel(vehicle));
+  truth_model_.reset();
+  if (dynamics::AnyTruthFault(spec_.faults)) {
+    truth_model_ = std::make_unique<dynamics::TankerModel>(dynamics::BuildTruthTankerModel(vehicle, spec_.faults));
+  }
   if (spec_.action_mode == DockingActionMode::kVelocity) {
     velocity_loop_ = std::make_unique<VelocityCommandLoop>(spec_.velocity, spec_.attitude, *model_);
   }
@@ -386,7 +399,13 @@ void DockingTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::Vec
     }
   }
   BuildForFill(fill, scales);
+  // The navigation errors' own generator, from the episode seed (as `dock` draws them for the
+  // MPC-only controller), else from the task's stream.
+  if (dynamics::AnyNavigationError(spec_.faults.navigation)) {
+    navigation_ = dynamics::NavigationErrors(spec_.faults.navigation, seed.has_value() ? *seed : rng_.NextU64());
+  }
   state_ = start;
+  measured_ = navigation_.Measure(state_);
   step_output_ = dynamics::TankerStepOutput();
   previous_action_.setZero();
   elapsed_steps_ = 0;
@@ -401,17 +420,17 @@ void DockingTask::PrepareReference() {
   planner_iterations_ = 0;
   if (!controller_) return;
   mpc::Vector6 measured;
-  measured << state_.r_rsw, state_.v_rsw;
-  const bool replan = controller_->planner().ReplanDue(state_.time, measured);
+  measured << measured_.r_rsw, measured_.v_rsw;
+  const bool replan = controller_->planner().ReplanDue(measured_.time, measured);
   const long iterations_before = controller_->planner().stats().total_iterations;
-  mpc_wrench_ = controller_->Act(state_);
+  mpc_wrench_ = controller_->Act(measured_);
   planner_iterations_ = static_cast<int>(controller_->planner().stats().total_iterations - iterations_before);
   if (replan) {
     const Eigen::Quaterniond q_dock = dynamics::DockingAttitude();
-    const Eigen::Vector3d theta = mpc::AttitudeErrorVector(q_dock, state_.q_rsw_body);
+    const Eigen::Vector3d theta = mpc::AttitudeErrorVector(q_dock, measured_.q_rsw_body);
     const Eigen::Vector3d w_rel = dynamics::BodyRateRelativeToRsw(
-        state_.q_rsw_body.toRotationMatrix(), state_.w_body, model_->orbit.mean_motion);
-    attitude_reference_.Plan(state_.time, theta, w_rel);
+        measured_.q_rsw_body.toRotationMatrix(), measured_.w_body, model_->orbit.mean_motion);
+    attitude_reference_.Plan(measured_.time, theta, w_rel);
   }
 }
 
@@ -442,9 +461,13 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   const bool action_is_wrench = !velocity_loop_ && spec_.kind != DockingTaskKind::kResidual;
   if (velocity_loop_) {
     command = velocity_loop_->Wrench(
-        state_, ShieldedVelocity(spec_.velocity, scenario_, state_.r_rsw, CommandedVelocity(spec_.velocity, a.head<3>())));
+        measured_, ShieldedVelocity(spec_.velocity, scenario_, measured_.r_rsw, CommandedVelocity(spec_.velocity, a.head<3>())));
   } else if (spec_.kind == DockingTaskKind::kResidual) {
-    command = mpc_wrench_ + ResidualBound(spec_, monitor_.last_errors().position) *
+    // The taper by the port distance as navigated (the truth's without navigation errors).
+    const double port_distance = navigation_.active()
+                                     ? dynamics::ComputeDockingErrors(scenario_, measured_, n).position
+                                     : monitor_.last_errors().position;
+    command = mpc_wrench_ + ResidualBound(spec_, port_distance) *
                                 dynamics::TankerWrenchFromAction(model, ResidualDeadband(spec_, a));
   } else {
     command = dynamics::TankerWrenchFromAction(
@@ -469,7 +492,8 @@ StepOutcome DockingTask::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   // Physics and the judgement (the errors and time before the step for the shaping).
   const dynamics::DockingErrors errors_before = monitor_.last_errors();
   const double time_before = monitor_.metrics().elapsed_time;
-  dynamics::StepTanker(model, command, &state_, &step_output_);
+  dynamics::StepTanker(truth_model(), command, &state_, &step_output_);
+  measured_ = navigation_.Measure(state_);
   ++elapsed_steps_;
   const bool violated_before = monitor_.metrics().violated;
   const dynamics::DockingOutcome outcome = monitor_.Update(state_, step_output_);
@@ -555,16 +579,16 @@ int DockingTask::guide_action_offset() const {
 void DockingTask::WriteObservation(Eigen::Ref<Eigen::VectorXd> o) const {
   const dynamics::TankerModel& model = *model_;
   const Eigen::Quaterniond q_dock = dynamics::DockingAttitude();
-  const Eigen::Matrix3d c_rsw_body = state_.q_rsw_body.toRotationMatrix();
-  const Eigen::Vector3d theta = mpc::AttitudeErrorVector(q_dock, state_.q_rsw_body);
+  const Eigen::Matrix3d c_rsw_body = measured_.q_rsw_body.toRotationMatrix();
+  const Eigen::Vector3d theta = mpc::AttitudeErrorVector(q_dock, measured_.q_rsw_body);
   int i = 0;
-  o.segment<3>(i) = state_.r_rsw - dynamics::DockedPosition(scenario_);
+  o.segment<3>(i) = measured_.r_rsw - dynamics::DockedPosition(scenario_);
   i += 3;
-  o.segment<3>(i) = state_.v_rsw;
+  o.segment<3>(i) = measured_.v_rsw;
   i += 3;
   o.segment<3>(i) = theta;
   i += 3;
-  o.segment<3>(i) = dynamics::BodyRateRelativeToRsw(c_rsw_body, state_.w_body, model.orbit.mean_motion);
+  o.segment<3>(i) = dynamics::BodyRateRelativeToRsw(c_rsw_body, measured_.w_body, model.orbit.mean_motion);
   i += 3;
   o[i++] = fill_;
   o.segment<6>(i) = previous_action_;
@@ -583,11 +607,11 @@ void DockingTask::WriteObservation(Eigen::Ref<Eigen::VectorXd> o) const {
   }
   if (controller_) {
     mpc::Vector6 s_hat, s_hat_dot;
-    controller_->planner().Reference(state_.time, &s_hat, &s_hat_dot);
+    controller_->planner().Reference(measured_.time, &s_hat, &s_hat_dot);
     mpc::AttitudeReferenceSample attitude;
-    attitude_reference_.Evaluate(state_.time, &attitude);
-    o.segment<3>(i) = state_.r_rsw - s_hat.head<3>();
-    o.segment<3>(i + 3) = state_.v_rsw - s_hat.tail<3>();
+    attitude_reference_.Evaluate(measured_.time, &attitude);
+    o.segment<3>(i) = measured_.r_rsw - s_hat.head<3>();
+    o.segment<3>(i + 3) = measured_.v_rsw - s_hat.tail<3>();
     o.segment<3>(i + 6) = theta - attitude.theta;
     o.segment<3>(i + 9) = c_rsw_body.transpose() * s_hat_dot.tail<3>();
     o.segment<3>(i + 12) = attitude.theta;
@@ -628,6 +652,14 @@ std::string DockingTask::SaveState() const {
   attitude_reference_.Save(&out);
   out.Value(controller_ != nullptr);
   if (controller_) controller_->Save(&out);
+  // The navigation errors only when configured (the format of every other task is unchanged).
+  if (dynamics::AnyNavigationError(spec_.faults.navigation)) {
+    out.String(navigation_.SaveState());
+    out.Matrix(measured_.r_rsw);
+    out.Matrix(measured_.v_rsw);
+    out.Quaternion(measured_.q_rsw_body);
+    out.Matrix(measured_.w_body);
+  }
   return out.bytes();
 }
 
@@ -671,6 +703,18 @@ void DockingTask::LoadState(const std::string& bytes) {
   const bool has_controller = in.Value<bool>("controller flag");
   if (has_controller != (loaded.controller_ != nullptr)) in.Fail("controller presence differs");
   if (loaded.controller_) loaded.controller_->Load(&in);
+  loaded.measured_ = loaded.state_;
+  if (dynamics::AnyNavigationError(spec_.faults.navigation)) {
+    try {
+      loaded.navigation_.LoadState(in.String("navigation errors"));
+    } catch (const InputError&) {
+      in.Fail("bad navigation errors state");
+    }
+    in.Matrix("measured position", &loaded.measured_.r_rsw);
+    in.Matrix("measured velocity", &loaded.measured_.v_rsw);
+    loaded.measured_.q_rsw_body = in.Quaternion("measured attitude");
+    in.Matrix("measured body rate", &loaded.measured_.w_body);
+  }
   in.Finish();
   *this = std::move(loaded);
 }

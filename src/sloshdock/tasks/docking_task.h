@@ -50,6 +50,7 @@
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/docking/docking_monitor.h"
+#include "sloshdock/dynamics/tanker/tanker_faults.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/mpc/attitude_reference.h"
 #include "sloshdock/mpc/mpc_docking_controller.h"
@@ -113,6 +114,10 @@ struct DockingTaskSpec {
   Eigen::Vector2d slosh_mass_scale = Eigen::Vector2d::Ones();
   Eigen::Vector2d slosh_length_scale = Eigen::Vector2d::Ones();
   Eigen::Vector2d slosh_damping_scale = Eigen::Vector2d::Ones();
+  // Faults of the truth (tanker_faults.h; section `faults`, off by default): the agent, the
+  // MPC-only wrench it observes and the residual's base see the navigation errors and keep the
+  // nominal vehicle; the physics, the judge and the reward are the truth's.
+  dynamics::FaultsSpec faults;
 };
 
 // True when spec randomises the slosh model in its episodes (train mode and a range not [1, 1]).
@@ -152,12 +157,14 @@ Eigen::Matrix<double, 6, 1> WrenchFromShapedAction(double exponent, const Eigen:
 Eigen::Matrix<double, 6, 1> ShapedActionForWrench(double exponent, const Eigen::Matrix<double, 6, 1>& wrench);
 
 // The defaults of a docking task of `kind`: the struct's, with the penalty saturation of
-// docking_reward.h at 50 for docking and docking_mpc (off for docking_residual).
+// docking_reward.h at 50 for docking and docking_mpc (off for docking_residual), and for
+// docking_mpc the wrench exponent 3.
 DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind);
 
 // A policy trained before issue 20 flew the wrench action on the literal reward by the missing
 // keys of its task config: PinPreShapingRewardDefaults and action_mode wrench; and one written
-// before the residual deadband (issue 20's second session) meant no deadband.
+// before the residual deadband (issue 20's second session) meant no deadband, and one written
+// before task.wrench_exponent the linear wrench map (1).
 void PinPreShapingTaskDefaults(DockingTaskSpec* spec);
 
 // Reads the sections of a docking task file (task, orbit, tanker, tank, thrusters, simulation,
@@ -196,7 +203,10 @@ class DockingTask : public Task {
   void SetTrainingProgress(double progress) override;
 
   const DockingTaskSpec& spec() const { return spec_; }
+  // The nominal vehicle (what the agent and the MPC know) and the truth (faults applied; the
+  // nominal one without truth faults).
   const dynamics::TankerModel& model() const { return *model_; }
+  const dynamics::TankerModel& truth_model() const { return truth_model_ ? *truth_model_ : *model_; }
   const dynamics::TankerState& state() const { return state_; }
   double fill() const { return fill_; }
   // The episode's judgement so far (the final metrics once Step reported an end).
@@ -232,6 +242,9 @@ class DockingTask : public Task {
   Eigen::Vector3d slosh_scales_ = Eigen::Vector3d::Ones();  // m1, L1, zeta multipliers of the episode
   double training_progress_ = 1.0;  // the curriculum's p (SetTrainingProgress)
   std::unique_ptr<dynamics::TankerModel> model_;  // stable address: the controller refers to it
+  std::unique_ptr<dynamics::TankerModel> truth_model_;  // null: no truth faults
+  dynamics::NavigationErrors navigation_;  // the episode's (inactive without navigation errors)
+  dynamics::TankerState measured_;         // state_ as observed (= state_ without them)
   std::unique_ptr<mpc::MpcDockingController> controller_;
   std::unique_ptr<VelocityCommandLoop> velocity_loop_;  // action_mode velocity
   mpc::AttitudeReference attitude_reference_;

@@ -10,6 +10,7 @@
 
 #include "allocation_counter.h"
 #include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/docking/navigated_controller.h"
 #include "sloshdock/tasks/task_registry.h"
 
 namespace sloshdock::tasks {
@@ -496,6 +497,58 @@ TEST(DockingTask, TheWrenchExponentShapesTheActionAndItsInverseTheMpcAction) {
   const ConfigNode range = ConfigNode::Parse("task:\n  wrench_exponent: 0.5\n", "t.yaml");
   EXPECT_THAT([&] { MakeTask("docking_mpc", &range); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("task.wrench_exponent")));
+}
+
+TEST(DockingTask, FaultsActOnTheTruthAndTheResidualAtZeroFliesTheFaultyMpcOnlyEpisode) {
+  // With navigation errors, a weak thruster set and a heavier truth, the residual task at zero
+  // correction is the MPC-only controller behind the same navigation errors flying the same
+  // faulty truth (the path of `dock --controller mpc --faults`), to contact.
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kResidual);
+  spec.fill = 0.5;
+  spec.mode = TaskMode::kTest;
+  spec.faults.navigation.position_noise = 0.005;
+  spec.faults.navigation.attitude_bias = 0.05;
+  spec.faults.thrusters.thrust_scale.fill(0.9);
+  spec.faults.mass.dry_mass = 0.1;
+  DockingTask task(spec);
+  EXPECT_NE(task.truth_model().dry_mass, task.model().dry_mass);
+  Eigen::VectorXd obs(task.observation_space().dim()), info(task.info_names().size());
+  task.Reset(1003, obs);
+  // The observation is the measured state: its position is not the truth's.
+  EXPECT_NE(Eigen::Vector3d(obs.head<3>()), task.state().r_rsw - dynamics::DockedPosition(task.spec().scenario));
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  StepOutcome o;
+  do {
+    o = task.Step(zero, obs, info);
+  } while (!o.terminated && !o.truncated);
+
+  dynamics::DockingScenarioSpec scenario = spec.scenario;
+  scenario.time_limit = spec.test_time_limit;
+  mpc::MpcDockingController controller(spec.mpc, spec.attitude, task.spec().scenario, task.model());
+  dynamics::NavigatedController navigated(&controller, dynamics::NavigationErrors(spec.faults.navigation, 1003));
+  Rng rng(1003);
+  const dynamics::TankerState start =
+      dynamics::SampleDockingInitialState(scenario, task.model().orbit.mean_motion, &rng);
+  const dynamics::DockingEpisodeResult mpc_only =
+      dynamics::RunDockingEpisode(task.truth_model(), scenario, &navigated, start, 1003, nullptr);
+  EXPECT_EQ(task.metrics().outcome, mpc_only.metrics.outcome);
+  EXPECT_EQ(task.metrics().steps, mpc_only.metrics.steps);
+  EXPECT_EQ(task.metrics().control_effort, mpc_only.metrics.control_effort);
+  EXPECT_EQ(task.metrics().final_errors.lateral_misalignment, mpc_only.metrics.final_errors.lateral_misalignment);
+
+  // A mid-episode save with navigation errors continues bit-identically (their generator and
+  // bias are part of the state).
+  DockingTask copy(spec);
+  copy.Reset(77, obs);
+  for (int k = 0; k < 40; ++k) copy.Step(ActionAt(k, obs), obs, info);
+  DockingTask resumed(spec);
+  resumed.LoadState(copy.SaveState());
+  Eigen::VectorXd obs_a = obs, obs_b = obs, info_b = info;
+  for (int k = 40; k < 60; ++k) {
+    copy.Step(ActionAt(k, obs_a), obs_a, info);
+    resumed.Step(ActionAt(k, obs_b), obs_b, info_b);
+    ASSERT_EQ(obs_a, obs_b) << "step " << k;
+  }
 }
 
 TEST(DockingTask, BadConfigValuesNameTheField) {

@@ -32,6 +32,8 @@ void ReadNumberOrAuto(const ConfigNode& node, const std::string& key, double aut
   }
 }
 
+}  // namespace
+
 // `path` made absolute: a relative one is taken from `folder` ("" = the current directory).
 std::string ResolvePath(const std::string& folder, const std::string& path) {
   std::filesystem::path resolved(path);
@@ -55,7 +57,6 @@ std::string YamlPath(const std::string& path) {
   return quoted + "\"";
 }
 
-}  // namespace
 
 void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string& config_folder) {
   if (root.Has("orbit")) {

@@ -6,7 +6,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "sloshdock/dynamics/orbit/orbit.h"
 #include "sloshdock/dynamics/slosh/slosh_params.h"
@@ -45,6 +48,25 @@ struct TankerSpec {
 ActuationKind ParseActuationKind(const std::string& field, const std::string& text);
 const char* ToString(ActuationKind kind);
 
+// A thruster stuck on over [start, end) [s] (tanker_faults.h).
+struct ThrusterStuckOn {
+  int thruster = 0;    // index in the layout (thruster_layout.h), 0-11
+  double start = 0.0;  // [s]
+  double end = 0.0;    // [s], > start
+};
+
+// The thruster faults of a truth model (tanker_faults.h, BuildTruthTankerModel). Inactive (the
+// default): the thrusters are the nominal ones. Active: StepTanker allocates the on-times with
+// the nominal layout (what the controller knows), zeroes those of failed thrusters, lengthens
+// those of stuck ones, and fires them through `truth`.
+struct ThrusterFaultModel {
+  bool active = false;
+  TankerThrusterLayout truth;         // scaled and tilted influence columns
+  std::array<double, 12> thrust{};    // each thruster's true thrust [N]
+  std::array<double, 12> failed_from{};  // fails off from this time [s] (+inf = never)
+  std::vector<ThrusterStuckOn> stuck_on;
+};
+
 // Validated, immutable tanker model with the mass properties the equations of motion need.
 struct TankerModel {
   TankerSpec spec;
@@ -63,6 +85,7 @@ struct TankerModel {
   // Inverse of the hub's 6x6 mass matrix [[m I, -[h]x], [[h]x, I_hub]] (constant).
   Eigen::Matrix<double, 6, 6> hub_mass_matrix_inverse = Eigen::Matrix<double, 6, 6>::Zero();
   bool pendulum_free = false;  // kCoupled: the pendulum has its own two degrees of freedom
+  ThrusterFaultModel thruster_faults;  // truth models only (tanker_faults.h)
 };
 
 // Validates the spec and derives the model. Throws InputError naming the field on bad input.

@@ -13,9 +13,27 @@ namespace {
 
 using Windows = ThrustWindows<6, 12>;
 
+// The truth's thrusters (tanker_faults.h) on the nominal allocation of the step starting at
+// `time`: a stuck thruster fires at least for its window's overlap with the step, a failed one
+// stops at its failure time; the realised wrench and the impulse are the truth's. Every
+// thruster still switches on at the step's start (a stuck window inside a step is represented by
+// its length, not its phase).
+void ApplyThrusterFaults(const ThrusterFaultModel& faults, double time, double dt, PwmCommand<6, 12>* pwm) {
+  for (const ThrusterStuckOn& stuck : faults.stuck_on) {
+    const double overlap = std::min(time + dt, stuck.end) - std::max(time, stuck.start);
+    if (overlap > 0.0) pwm->on_time(stuck.thruster) = std::max(pwm->on_time(stuck.thruster), overlap);
+  }
+  pwm->impulse = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    pwm->on_time(i) = std::clamp(std::min(pwm->on_time(i), faults.failed_from[i] - time), 0.0, dt);
+    pwm->impulse += faults.thrust[i] * pwm->on_time(i);
+  }
+  pwm->realised = faults.truth.influence * pwm->on_time / dt;
+}
+
 // Phase 1: thrusters. Turns the command into on-times and piecewise-constant thrust windows.
-void ActuateThrusters(const TankerModel& model, const TankerWrench& commanded, Windows* windows,
-                      PwmCommand<6, 12>* pwm) {
+void ActuateThrusters(const TankerModel& model, const TankerWrench& commanded, double time,
+                      Windows* windows, PwmCommand<6, 12>* pwm) {
   const double dt = model.spec.integrator.control_step;
   if (model.spec.actuation == ActuationKind::kIdeal) {
     *pwm = PwmCommand<6, 12>();
@@ -29,6 +47,11 @@ void ActuateThrusters(const TankerModel& model, const TankerWrench& commanded, W
   }
   AllocatePwm(model.thrusters, commanded, dt, pwm);
   const TankerThrusterLayout::OnTimes no_previous = TankerThrusterLayout::OnTimes::Zero();
+  if (model.thruster_faults.active) {
+    ApplyThrusterFaults(model.thruster_faults, time, dt, pwm);
+    BuildThrustWindows(model.thruster_faults.truth, pwm->on_time, no_previous, dt, 0.0, windows);
+    return;
+  }
   BuildThrustWindows(model.thrusters, pwm->on_time, no_previous, dt, 0.0, windows);
 }
 
@@ -88,7 +111,7 @@ void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, Ta
                 TankerStepOutput* out) {
   SLOSHDOCK_ASSERT(commanded_body.allFinite(), "StepTanker: commanded wrench is not finite");
   Windows windows;
-  ActuateThrusters(model, commanded_body, &windows, &out->pwm);
+  ActuateThrusters(model, commanded_body, state->time, &windows, &out->pwm);
 
   TankerVector x = PackTankerState(*state);
   const TankerVector start = x;

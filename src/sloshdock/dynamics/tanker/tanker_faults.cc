@@ -1,0 +1,289 @@
+#include "sloshdock/dynamics/tanker/tanker_faults.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/common/state_archive.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
+#include "sloshdock/dynamics/tanker/tanker_config.h"
+
+namespace sloshdock::dynamics {
+
+namespace {
+
+constexpr double kDegree = M_PI / 180.0;
+constexpr char kNavigationStateTag[] = "navigation-errors";
+
+const std::array<std::pair<const char*, double NavigationErrorSpec::*>, 8>& NavigationFields() {
+  static const std::array<std::pair<const char*, double NavigationErrorSpec::*>, 8> fields = {{
+      {"position_noise", &NavigationErrorSpec::position_noise},
+      {"velocity_noise", &NavigationErrorSpec::velocity_noise},
+      {"attitude_noise", &NavigationErrorSpec::attitude_noise},
+      {"rate_noise", &NavigationErrorSpec::rate_noise},
+      {"position_bias", &NavigationErrorSpec::position_bias},
+      {"velocity_bias", &NavigationErrorSpec::velocity_bias},
+      {"attitude_bias", &NavigationErrorSpec::attitude_bias},
+      {"rate_bias", &NavigationErrorSpec::rate_bias},
+  }};
+  return fields;
+}
+
+// Upper bounds of the navigation sigmas: far beyond any sensor, still finite physics.
+double NavigationLimit(const std::string& name) {
+  if (name.rfind("position", 0) == 0) return 10.0;  // [m]
+  if (name.rfind("velocity", 0) == 0) return 1.0;   // [m/s]
+  if (name.rfind("attitude", 0) == 0) return 30.0;  // [deg]
+  return 10.0;                                      // rate [deg/s]
+}
+
+std::string Indexed(const std::string& field, int i) { return field + "[" + std::to_string(i) + "]"; }
+
+Eigen::Vector3d NormalVector(Rng* rng, double sigma) {
+  if (!(sigma > 0.0)) return Eigen::Vector3d::Zero();
+  // Every component drawn, in order, so that one seed gives one vector.
+  const double x = rng->Normal(), y = rng->Normal(), z = rng->Normal();
+  return sigma * Eigen::Vector3d(x, y, z);
+}
+
+// A small rotation by the rotation vector `theta` [rad].
+Eigen::Quaterniond RotationOf(const Eigen::Vector3d& theta) {
+  const double angle = theta.norm();
+  if (!(angle > 0.0)) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, theta / angle));
+}
+
+// The tilt axis of a thruster firing along `direction`: perpendicular to it and to the body
+// axis after its main axis (x -> y, y -> z, z -> x), so that every tilt is reproducible.
+Eigen::Vector3d TiltAxis(const Eigen::Vector3d& direction) {
+  int main_axis = 0;
+  direction.cwiseAbs().maxCoeff(&main_axis);
+  const Eigen::Vector3d next = Eigen::Vector3d::Unit((main_axis + 1) % 3);
+  return direction.cross(next).normalized();
+}
+
+}  // namespace
+
+bool AnyNavigationError(const NavigationErrorSpec& navigation) {
+  for (const auto& [name, field] : NavigationFields()) {
+    if (navigation.*field != 0.0) return true;
+  }
+  return false;
+}
+
+bool AnyTruthFault(const FaultsSpec& f) {
+  for (int i = 0; i < 12; ++i) {
+    if (f.thrusters.thrust_scale[i] != 1.0 || f.thrusters.misalignment_deg[i] != 0.0) return true;
+  }
+  return !f.thrusters.failed_off.empty() || !f.thrusters.stuck_on.empty() || f.mass.dry_mass != 0.0 ||
+         f.mass.inertia != 0.0 || f.mass.tank_offset != 0.0 || f.slosh.damping_scale != 1.0 ||
+         !f.slosh.table.empty();
+}
+
+bool AnyFault(const FaultsSpec& faults) { return AnyNavigationError(faults.navigation) || AnyTruthFault(faults); }
+
+void ValidateFaultsSpec(const FaultsSpec& f) {
+  for (const auto& [name, field] : NavigationFields()) {
+    RequireInRange(std::string("faults.navigation.") + name, f.navigation.*field, 0.0, NavigationLimit(name));
+  }
+  for (int i = 0; i < 12; ++i) {
+    RequireInRange(Indexed("faults.thrusters.thrust_scale", i), f.thrusters.thrust_scale[i], 0.0, 2.0);
+    RequireInRange(Indexed("faults.thrusters.misalignment_deg", i), f.thrusters.misalignment_deg[i], 0.0, 30.0);
+  }
+  for (std::size_t k = 0; k < f.thrusters.failed_off.size(); ++k) {
+    const std::string item = "faults.thrusters.failed_off[" + std::to_string(k) + "]";
+    RequireInRange(item + ".thruster", f.thrusters.failed_off[k].thruster, 0, 11);
+    RequireNonNegative(item + ".from", f.thrusters.failed_off[k].from);
+  }
+  for (std::size_t k = 0; k < f.thrusters.stuck_on.size(); ++k) {
+    const std::string item = "faults.thrusters.stuck_on[" + std::to_string(k) + "]";
+    const ThrusterStuckOn& stuck = f.thrusters.stuck_on[k];
+    RequireInRange(item + ".thruster", stuck.thruster, 0, 11);
+    RequireNonNegative(item + ".start", stuck.start);
+    if (!(stuck.end > stuck.start)) {
+      ThrowOutOfRange(item + ".end", stuck.end, "> start (" + FormatNumber(stuck.start) + ")");
+    }
+  }
+  if (!(f.mass.dry_mass > -0.5 && f.mass.dry_mass <= 1.0)) ThrowOutOfRange("faults.mass.dry_mass", f.mass.dry_mass, "(-0.5, 1]");
+  if (!(f.mass.inertia > -0.5 && f.mass.inertia <= 1.0)) ThrowOutOfRange("faults.mass.inertia", f.mass.inertia, "(-0.5, 1]");
+  RequireInRange("faults.mass.tank_offset", f.mass.tank_offset, -1.0, 1.0);
+  RequireInRange("faults.slosh.damping_scale", f.slosh.damping_scale, 0.05, 20.0);
+}
+
+void ReadFaultsSpec(const ConfigNode& root, FaultsSpec* f, const std::string& config_folder) {
+  if (root.Has("faults")) {
+    const ConfigNode faults = root.Child("faults");
+    if (faults.Has("navigation")) {
+      const ConfigNode n = faults.Child("navigation");
+      for (const auto& [name, field] : NavigationFields()) n.Read(name, &(f->navigation.*field));
+    }
+    if (faults.Has("thrusters")) {
+      const ConfigNode t = faults.Child("thrusters");
+      Eigen::VectorXd scale = Eigen::Map<const Eigen::VectorXd>(f->thrusters.thrust_scale.data(), 12);
+      t.ReadNumberOrVector("thrust_scale", 12, &scale);
+      Eigen::VectorXd tilt = Eigen::Map<const Eigen::VectorXd>(f->thrusters.misalignment_deg.data(), 12);
+      t.ReadNumberOrVector("misalignment_deg", 12, &tilt);
+      for (int i = 0; i < 12; ++i) {
+        f->thrusters.thrust_scale[i] = scale[i];
+        f->thrusters.misalignment_deg[i] = tilt[i];
+      }
+      if (t.Has("failed_off")) {
+        f->thrusters.failed_off.clear();
+        for (const ConfigNode& item : t.Sequence("failed_off")) {
+          ThrusterFailure failure;
+          failure.thruster = -1;
+          item.Read("thruster", &failure.thruster);
+          item.Read("from", &failure.from);
+          f->thrusters.failed_off.push_back(failure);
+        }
+      }
+      if (t.Has("stuck_on")) {
+        f->thrusters.stuck_on.clear();
+        for (const ConfigNode& item : t.Sequence("stuck_on")) {
+          ThrusterStuckOn stuck;
+          stuck.thruster = -1;
+          item.Read("thruster", &stuck.thruster);
+          item.Read("start", &stuck.start);
+          item.Read("end", &stuck.end);
+          f->thrusters.stuck_on.push_back(stuck);
+        }
+      }
+    }
+    if (faults.Has("mass")) {
+      const ConfigNode m = faults.Child("mass");
+      m.Read("dry_mass", &f->mass.dry_mass);
+      m.Read("inertia", &f->mass.inertia);
+      m.Read("tank_offset", &f->mass.tank_offset);
+    }
+    if (faults.Has("slosh")) {
+      const ConfigNode s = faults.Child("slosh");
+      s.Read("damping_scale", &f->slosh.damping_scale);
+      std::string table = f->slosh.table;
+      s.Read("table", &table);
+      f->slosh.table = table.empty() || IsBuiltInTableName(table) ? table : ResolvePath(config_folder, table);
+    }
+  }
+  ValidateFaultsSpec(*f);
+}
+
+std::string FaultsSpecToYaml(const FaultsSpec& f) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "faults:\n  navigation:\n";
+  for (const auto& [name, field] : NavigationFields()) out << "    " << name << ": " << f.navigation.*field << "\n";
+  out << "  thrusters:\n"
+      << "    thrust_scale: " << YamlList(Eigen::Map<const Eigen::VectorXd>(f.thrusters.thrust_scale.data(), 12)) << "\n"
+      << "    misalignment_deg: "
+      << YamlList(Eigen::Map<const Eigen::VectorXd>(f.thrusters.misalignment_deg.data(), 12)) << "\n";
+  out << "    failed_off: [";
+  for (std::size_t k = 0; k < f.thrusters.failed_off.size(); ++k) {
+    out << (k ? ", " : "") << "{thruster: " << f.thrusters.failed_off[k].thruster
+        << ", from: " << f.thrusters.failed_off[k].from << "}";
+  }
+  out << "]\n    stuck_on: [";
+  for (std::size_t k = 0; k < f.thrusters.stuck_on.size(); ++k) {
+    const ThrusterStuckOn& s = f.thrusters.stuck_on[k];
+    out << (k ? ", " : "") << "{thruster: " << s.thruster << ", start: " << s.start << ", end: " << s.end << "}";
+  }
+  out << "]\n  mass:\n"
+      << "    dry_mass: " << f.mass.dry_mass << "\n"
+      << "    inertia: " << f.mass.inertia << "\n"
+      << "    tank_offset: " << f.mass.tank_offset << "\n"
+      << "  slosh:\n"
+      << "    damping_scale: " << f.slosh.damping_scale << "\n"
+      << "    table: " << (f.slosh.table.empty() ? std::string("\"\"") : YamlPath(f.slosh.table)) << "\n";
+  return out.str();
+}
+
+FaultsSpec LoadFaultsFile(const std::string& path) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  FaultsSpec faults;
+  ReadFaultsSpec(root, &faults, std::filesystem::path(path).parent_path().string());
+  root.RequireAllKeysUsed();
+  return faults;
+}
+
+TankerSpec TruthTankerSpec(const TankerSpec& nominal, const FaultsSpec& faults) {
+  TankerSpec truth = nominal;
+  truth.body.dry_mass *= 1.0 + faults.mass.dry_mass;
+  truth.body.dry_inertia *= 1.0 + faults.mass.inertia;
+  truth.body.tank_offset *= 1.0 + faults.mass.tank_offset;
+  truth.slosh.damping_scale *= faults.slosh.damping_scale;
+  if (!faults.slosh.table.empty()) truth.slosh.table_path = faults.slosh.table;
+  return truth;
+}
+
+TankerModel BuildTruthTankerModel(const TankerSpec& nominal, const FaultsSpec& faults) {
+  TankerModel truth = BuildTankerModel(TruthTankerSpec(nominal, faults));
+  const ThrusterFaultSpec& t = faults.thrusters;
+  bool thruster_fault = !t.failed_off.empty() || !t.stuck_on.empty();
+  for (int i = 0; i < 12; ++i) thruster_fault |= t.thrust_scale[i] != 1.0 || t.misalignment_deg[i] != 0.0;
+  if (!thruster_fault) return truth;
+  ThrusterFaultModel& f = truth.thruster_faults;
+  f.active = true;
+  f.truth = truth.thrusters;
+  f.failed_from.fill(std::numeric_limits<double>::infinity());
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Vector3d d = truth.thrusters.direction.col(i);
+    const Eigen::Vector3d tilted =
+        Eigen::AngleAxisd(t.misalignment_deg[i] * kDegree, TiltAxis(d)).toRotationMatrix() * d;
+    f.thrust[i] = t.thrust_scale[i] * truth.thrusters.spec.max_thrust;
+    f.truth.direction.col(i) = tilted;
+    f.truth.influence.col(i).head<3>() = f.thrust[i] * tilted;
+    f.truth.influence.col(i).tail<3>() = f.thrust[i] * truth.thrusters.position.col(i).cross(tilted);
+  }
+  for (const ThrusterFailure& failure : t.failed_off) {
+    f.failed_from[failure.thruster] = std::min(f.failed_from[failure.thruster], failure.from);
+  }
+  f.stuck_on = t.stuck_on;
+  return truth;
+}
+
+NavigationErrors::NavigationErrors(const NavigationErrorSpec& spec, std::uint64_t episode_seed)
+    : spec_(spec), active_(AnyNavigationError(spec)), rng_(episode_seed ^ 0x6e61766967617465ULL) {
+  position_bias_ = NormalVector(&rng_, spec.position_bias);
+  velocity_bias_ = NormalVector(&rng_, spec.velocity_bias);
+  attitude_bias_ = NormalVector(&rng_, spec.attitude_bias * kDegree);
+  rate_bias_ = NormalVector(&rng_, spec.rate_bias * kDegree);
+}
+
+TankerState NavigationErrors::Measure(const TankerState& truth) {
+  if (!active_) return truth;
+  TankerState measured = truth;
+  measured.r_rsw += position_bias_ + NormalVector(&rng_, spec_.position_noise);
+  measured.v_rsw += velocity_bias_ + NormalVector(&rng_, spec_.velocity_noise);
+  const Eigen::Vector3d theta = attitude_bias_ + NormalVector(&rng_, spec_.attitude_noise * kDegree);
+  measured.q_rsw_body = (truth.q_rsw_body * RotationOf(theta)).normalized();
+  measured.w_body += rate_bias_ + NormalVector(&rng_, spec_.rate_noise * kDegree);
+  return measured;
+}
+
+std::string NavigationErrors::SaveState() const {
+  StateWriter out(kNavigationStateTag);
+  out.Value(active_);
+  for (const auto& [name, field] : NavigationFields()) out.Value(spec_.*field);
+  out.String(rng_.SaveState());
+  out.Matrix(position_bias_);
+  out.Matrix(velocity_bias_);
+  out.Matrix(attitude_bias_);
+  out.Matrix(rate_bias_);
+  return out.bytes();
+}
+
+void NavigationErrors::LoadState(const std::string& text) {
+  StateReader in(text, kNavigationStateTag);
+  NavigationErrors loaded = *this;
+  loaded.active_ = in.Value<bool>("active");
+  for (const auto& [name, field] : NavigationFields()) loaded.spec_.*field = in.Value<double>(name);
+  loaded.rng_.LoadState(in.String("generator"));
+  in.Matrix("position bias", &loaded.position_bias_);
+  in.Matrix("velocity bias", &loaded.velocity_bias_);
+  in.Matrix("attitude bias", &loaded.attitude_bias_);
+  in.Matrix("rate bias", &loaded.rate_bias_);
+  in.Finish();
+  *this = loaded;
+}
+
+}  // namespace sloshdock::dynamics
