@@ -11,10 +11,19 @@ task:
   residual_fraction: 0.25
   residual_taper_distance: 10
   residual_off_distance: 3
+  residual_deadband: 0.5
   action_mode: wrench
+  wrench_exponent: 3
   velocity_speed_limit: 0.20000000000000001
   velocity_exponent: 2
   velocity_gain: 0.20000000000000001
+  velocity_governor_margin: 0.69999999999999996
+  velocity_governor_ramp: 0.02
+  velocity_gate_cone: 0.59999999999999998
+  velocity_gate_margin: 3
+  velocity_gate_floor: 0.050000000000000003
+  velocity_zone_ramp: 0.02
+  velocity_zone_margin: 1
   curriculum_fraction: 0
   curriculum_start_scale: 0.050000000000000003
   slosh_mass_scale: [0.80000000000000004, 1.5]

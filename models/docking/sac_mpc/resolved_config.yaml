@@ -12,7 +12,7 @@ actor_lr: 1e-04  # Adam step size of the actor
 critic_lr: 1e-04  # Adam step size of the critics
 alpha_lr: 1e-04  # Adam step size of log(alpha)
 learning_starts: 20000  # steps of uniformly random actions before learning starts
-updates_per_step: 1  # gradient steps per environment step
+updates_per_step: 1  # gradient steps per environment step (below 1: one step every 1/value environment steps, for example 0.25 with num_envs 4 is one gradient step per vector step)
 policy_frequency: 1  # critic updates per actor (and alpha) update
 autotune_entropy: true  # tune alpha to reach the target entropy (otherwise alpha = initial_alpha)
 initial_alpha: 0.001  # entropy coefficient alpha at the start
@@ -35,3 +35,4 @@ final_eval_episodes: 20  # deterministic evaluation episodes after training (0 =
 validation_every: 10000  # environment steps between validations of the deterministic policy, logged in progress.csv (0 = none)
 validation_episodes: 10  # episodes per validation
 validation_seed: 777  # episode k of every validation starts from seed DeriveSeed(validation_seed, k)
+keep_best_validation: false  # policy.pt is the deterministic policy of the best validation (highest success ratio, then highest mean return, the earliest on a tie) instead of the last one; needs validation_every > 0
