@@ -3,6 +3,7 @@
 # truth; the controller keeps its nominal model. Every key is optional; the values below are
 # the neutral defaults except where a comment says otherwise.
 faults:
+  orbit_model: ""         # the truth's relative orbit: "" = the model's, cw, two_body (nonlinear) or inertial; the MPC keeps CW
   navigation:               # 1-sigma; noise afresh every control step, bias once per episode (from its seed)
     position_noise: 0.005   # [m, RSW, per axis]
     velocity_noise: 0.0005  # [m/s]

@@ -79,7 +79,7 @@ bool AnyTruthFault(const FaultsSpec& f) {
   }
   return !f.thrusters.failed_off.empty() || !f.thrusters.stuck_on.empty() || f.mass.dry_mass != 0.0 ||
          f.mass.inertia != 0.0 || f.mass.tank_offset != 0.0 || f.slosh.damping_scale != 1.0 ||
-         !f.slosh.table.empty();
+         !f.slosh.table.empty() || !f.orbit_model.empty();
 }
 
 bool AnyFault(const FaultsSpec& faults) { return AnyNavigationError(faults.navigation) || AnyTruthFault(faults); }
@@ -110,6 +110,7 @@ void ValidateFaultsSpec(const FaultsSpec& f) {
   if (!(f.mass.inertia > -0.5 && f.mass.inertia <= 1.0)) ThrowOutOfRange("faults.mass.inertia", f.mass.inertia, "(-0.5, 1]");
   RequireInRange("faults.mass.tank_offset", f.mass.tank_offset, -1.0, 1.0);
   RequireInRange("faults.slosh.damping_scale", f.slosh.damping_scale, 0.05, 20.0);
+  if (!f.orbit_model.empty()) ParseOrbitModelKind("faults.orbit_model", f.orbit_model);
 }
 
 void ReadFaultsSpec(const ConfigNode& root, FaultsSpec* f, const std::string& config_folder) {
@@ -151,6 +152,9 @@ void ReadFaultsSpec(const ConfigNode& root, FaultsSpec* f, const std::string& co
         }
       }
     }
+    if (faults.Has("orbit_model")) {
+      faults.ReadChoice("orbit_model", {"", "cw", "two_body", "inertial"}, &f->orbit_model);
+    }
     if (faults.Has("mass")) {
       const ConfigNode m = faults.Child("mass");
       m.Read("dry_mass", &f->mass.dry_mass);
@@ -171,7 +175,8 @@ void ReadFaultsSpec(const ConfigNode& root, FaultsSpec* f, const std::string& co
 std::string FaultsSpecToYaml(const FaultsSpec& f) {
   std::ostringstream out;
   out.precision(17);
-  out << "faults:\n  navigation:\n";
+  out << "faults:\n  orbit_model: " << (f.orbit_model.empty() ? std::string("\"\"") : f.orbit_model) << "\n";
+  out << "  navigation:\n";
   for (const auto& [name, field] : NavigationFields()) out << "    " << name << ": " << f.navigation.*field << "\n";
   out << "  thrusters:\n"
       << "    thrust_scale: " << YamlList(Eigen::Map<const Eigen::VectorXd>(f.thrusters.thrust_scale.data(), 12)) << "\n"
@@ -212,6 +217,7 @@ TankerSpec TruthTankerSpec(const TankerSpec& nominal, const FaultsSpec& faults) 
   truth.body.tank_offset *= 1.0 + faults.mass.tank_offset;
   truth.slosh.damping_scale *= faults.slosh.damping_scale;
   if (!faults.slosh.table.empty()) truth.slosh.table_path = faults.slosh.table;
+  if (!faults.orbit_model.empty()) truth.orbit.model = ParseOrbitModelKind("faults.orbit_model", faults.orbit_model);
   return truth;
 }
 

@@ -13,6 +13,7 @@
 //   mass        the truth's dry mass, inertia and tank offset differ from the model's by
 //               fractions.
 //   slosh       a damping-ratio scale and another equivalent-pendulum table for the truth.
+//   orbit_model the truth's relative orbit (two_body: nonlinear relative motion).
 //
 // YAML (every key optional):
 //   faults:
@@ -26,6 +27,7 @@
 //       stuck_on: [[3, 100, 110]]    # [thruster, start s, end s], any number
 //     mass: {dry_mass: 0.1, inertia: 0.1, tank_offset: 0}   # truth = model x (1 + fraction)
 //     slosh: {damping_scale: 1, table: builtin:sp106}       # table "" = the model's
+//     orbit_model: two_body                                 # "" = the model's
 #pragma once
 
 #include <Eigen/Core>
@@ -84,6 +86,9 @@ struct SloshTruthSpec {
 };
 
 struct FaultsSpec {
+  // The truth's relative-orbit model: "" = the model's, else cw, two_body or inertial (the
+  // MPC keeps planning on its linearised CW model).
+  std::string orbit_model;
   NavigationErrorSpec navigation;
   ThrusterFaultSpec thrusters;
   MassPropertyErrorSpec mass;

@@ -214,7 +214,8 @@ TEST(TankerFaults, TheSectionReadsWritesAndReadsBack) {
       "    failed_off: [{thruster: 0, from: 0}]\n"
       "    stuck_on: [{thruster: 3, start: 100, end: 110}]\n"
       "  mass: {dry_mass: 0.1, inertia: 0.1}\n"
-      "  slosh: {damping_scale: 0.5, table: builtin:sp106}\n",
+      "  slosh: {damping_scale: 0.5, table: builtin:sp106}\n"
+      "  orbit_model: two_body\n",
       "faults.yaml");
   FaultsSpec f;
   ReadFaultsSpec(root, &f);
@@ -226,6 +227,8 @@ TEST(TankerFaults, TheSectionReadsWritesAndReadsBack) {
   ASSERT_EQ(f.thrusters.stuck_on.size(), 1u);
   EXPECT_DOUBLE_EQ(f.thrusters.stuck_on[0].end, 110.0);
   EXPECT_EQ(f.slosh.table, "builtin:sp106");
+  EXPECT_EQ(BuildTruthTankerModel(ThrusterTanker(), f).spec.orbit.model, OrbitModelKind::kTwoBody);
+  EXPECT_EQ(BuildTruthTankerModel(ThrusterTanker(), f).spec.slosh.table_path, "builtin:sp106");
   const ConfigNode written = ConfigNode::Parse(FaultsSpecToYaml(f), "written");
   FaultsSpec back;
   ReadFaultsSpec(written, &back);
@@ -247,6 +250,7 @@ TEST(TankerFaults, BadValuesNameTheField) {
       {"faults:\n  mass: {dry_mass: -0.7}\n", "faults.mass.dry_mass"},
       {"faults:\n  slosh: {damping_scale: 0}\n", "faults.slosh.damping_scale"},
       {"faults:\n  navigation: {position_noise: .nan}\n", "faults.navigation.position_noise"},
+      {"faults:\n  orbit_model: kepler\n", "faults.orbit_model"},
   };
   for (const auto& [text, field] : cases) {
     const ConfigNode root = ConfigNode::Parse(text, "faults.yaml");
