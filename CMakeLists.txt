@@ -15,6 +15,7 @@ option(SLOSHDOCK_BUILD_TESTS "Build the unit tests" ON)
 option(SLOSHDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SLOSHDOCK_WITH_MPI "Spread `sloshdock eval` over the ranks of mpirun (Open MPI; off when absent)" ON)
 option(SLOSHDOCK_WITH_PYTHON "Build the pybind11 module `sloshdock` (python/; off when pybind11 is absent)" ON)
+option(SLOSHDOCK_SANITIZE "Build with GCC's AddressSanitizer and UndefinedBehaviorSanitizer (scripts/test --sanitize)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -59,6 +60,11 @@ endif()
 include(cmake/sloshdock_helpers.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(SLOSHDOCK_SANITIZE)
+  # Every finding stops the test that made it (no recovery), with a stack trace.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # Flown episodes give the same bits on every x86-64 processor (docs/reproducibility.md): no
 # multiply-add fusion even when a user adds -march=native (the default x86-64
 # target has no FMA instructions, so this changes no result of the default build).
