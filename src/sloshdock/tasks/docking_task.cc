@@ -199,7 +199,7 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   RequireInRange("task.wrench_exponent", s.wrench_exponent, 1.0, 4.0);
   if (s.wrench_exponent != 1.0 &&
       (s.kind == DockingTaskKind::kResidual || s.action_mode == DockingActionMode::kVelocity)) {
-    throw InputError("task.wrench_exponent: " + std::to_string(s.wrench_exponent) +
+    throw InputError("task.wrench_exponent: " + FormatNumber(s.wrench_exponent) +
                      " shapes the wrench action of 'docking' and 'docking_mpc' only (this task's action is " +
                      (s.kind == DockingTaskKind::kResidual ? "a correction" : "a velocity") +
                      "); allowed here: 1");

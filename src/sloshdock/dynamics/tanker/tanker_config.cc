@@ -57,7 +57,6 @@ std::string YamlPath(const std::string& path) {
   return quoted + "\"";
 }
 
-
 void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string& config_folder) {
   if (root.Has("orbit")) {
     const ConfigNode orbit = root.Child("orbit");

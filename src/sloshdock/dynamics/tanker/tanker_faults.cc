@@ -73,13 +73,17 @@ bool AnyNavigationError(const NavigationErrorSpec& navigation) {
   return false;
 }
 
-bool AnyTruthFault(const FaultsSpec& f) {
+bool AnyThrusterFault(const ThrusterFaultSpec& t) {
   for (int i = 0; i < 12; ++i) {
-    if (f.thrusters.thrust_scale[i] != 1.0 || f.thrusters.misalignment_deg[i] != 0.0) return true;
+    if (t.thrust_scale[i] != 1.0 || t.misalignment_deg[i] != 0.0) return true;
   }
-  return !f.thrusters.failed_off.empty() || !f.thrusters.stuck_on.empty() || f.mass.dry_mass != 0.0 ||
-         f.mass.inertia != 0.0 || f.mass.tank_offset != 0.0 || f.slosh.damping_scale != 1.0 ||
-         !f.slosh.table.empty() || !f.orbit_model.empty();
+  return !t.failed_off.empty() || !t.stuck_on.empty();
+}
+
+bool AnyTruthFault(const FaultsSpec& f) {
+  return AnyThrusterFault(f.thrusters) || f.mass.dry_mass != 0.0 || f.mass.inertia != 0.0 ||
+         f.mass.tank_offset != 0.0 || f.slosh.damping_scale != 1.0 || !f.slosh.table.empty() ||
+         !f.orbit_model.empty();
 }
 
 bool AnyFault(const FaultsSpec& faults) { return AnyNavigationError(faults.navigation) || AnyTruthFault(faults); }
@@ -224,9 +228,7 @@ TankerSpec TruthTankerSpec(const TankerSpec& nominal, const FaultsSpec& faults) 
 TankerModel BuildTruthTankerModel(const TankerSpec& nominal, const FaultsSpec& faults) {
   TankerModel truth = BuildTankerModel(TruthTankerSpec(nominal, faults));
   const ThrusterFaultSpec& t = faults.thrusters;
-  bool thruster_fault = !t.failed_off.empty() || !t.stuck_on.empty();
-  for (int i = 0; i < 12; ++i) thruster_fault |= t.thrust_scale[i] != 1.0 || t.misalignment_deg[i] != 0.0;
-  if (!thruster_fault) return truth;
+  if (!AnyThrusterFault(t)) return truth;
   ThrusterFaultModel& f = truth.thruster_faults;
   f.active = true;
   f.truth = truth.thrusters;

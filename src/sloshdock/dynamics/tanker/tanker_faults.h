@@ -23,8 +23,8 @@
 //     thrusters:
 //       thrust_scale: 0.8            # one number for every thruster, or a list of 12
 //       misalignment_deg: 0          # one number or 12 [deg]
-//       failed_off: [[0, 0]]         # [thruster, from time s], any number
-//       stuck_on: [[3, 100, 110]]    # [thruster, start s, end s], any number
+//       failed_off: [{thruster: 0, from: 0}]                # from [s], any number of them
+//       stuck_on: [{thruster: 3, start: 100, end: 110}]     # [s], any number of them
 //     mass: {dry_mass: 0.1, inertia: 0.1, tank_offset: 0}   # truth = model x (1 + fraction)
 //     slosh: {damping_scale: 1, table: builtin:sp106}       # table "" = the model's
 //     orbit_model: two_body                                 # "" = the model's
@@ -99,6 +99,7 @@ struct FaultsSpec {
 bool AnyFault(const FaultsSpec& faults);
 bool AnyNavigationError(const NavigationErrorSpec& navigation);
 bool AnyTruthFault(const FaultsSpec& faults);  // anything but navigation
+bool AnyThrusterFault(const ThrusterFaultSpec& thrusters);
 
 // Throws InputError naming the field ("faults.thrusters.thrust_scale[3]") and its range.
 void ValidateFaultsSpec(const FaultsSpec& faults);
