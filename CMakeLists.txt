@@ -15,7 +15,8 @@ option(SLOSHDOCK_BUILD_TESTS "Build the unit tests" ON)
 option(SLOSHDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SLOSHDOCK_WITH_MPI "Spread `sloshdock eval` over the ranks of mpirun (Open MPI; off when absent)" ON)
 option(SLOSHDOCK_WITH_PYTHON "Build the pybind11 module `sloshdock` (python/; off when pybind11 is absent)" ON)
-option(SLOSHDOCK_SANITIZE "Build with GCC's AddressSanitizer and UndefinedBehaviorSanitizer (scripts/test --sanitize)" OFF)
+option(SLOSHDOCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer, GCC or clang (scripts/test --sanitize)" OFF)
+option(SLOSHDOCK_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; docs/fuzzing.md, scripts/fuzz)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -61,9 +62,20 @@ include(cmake/sloshdock_helpers.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SLOSHDOCK_SANITIZE)
-  # Every finding stops the test that made it (no recovery), with a stack trace.
+  # Every finding stops the test that made it (no recovery), with a stack trace. The same flags
+  # work under GCC and clang (with SLOSHDOCK_FUZZ, the fuzz targets run under both sanitizers).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SLOSHDOCK_FUZZ)
+  # libFuzzer is clang's: every library gets its coverage instrumentation (fuzzer-no-link, which
+  # links into the tests and the CLI without the fuzzer runtime); fuzz/ links its targets with
+  # -fsanitize=fuzzer (the runtime and its main).
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SLOSHDOCK_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (Debian: clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 # Flown episodes give the same bits on every x86-64 processor (docs/reproducibility.md): no
 # multiply-add fusion even when a user adds -march=native (the default x86-64
@@ -83,6 +95,9 @@ add_subdirectory(src/sloshdock/eval)
 add_subdirectory(apps)
 if(SLOSHDOCK_WITH_PYTHON)
   add_subdirectory(python)
+endif()
+if(SLOSHDOCK_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(SLOSHDOCK_BUILD_TESTS)

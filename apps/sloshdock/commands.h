@@ -10,6 +10,11 @@ namespace sloshdock::eval {}
 
 namespace sloshdock::cli {
 
+// The whole command tree of main(): the tool's description, one subcommand required, and every
+// command of this build registered (commands.cc). Builds without parsing or running anything,
+// so that fuzz/fuzz_cli.cc parses argv vectors through the real tree.
+void RegisterCommands(CLI::App* app);
+
 // The commands are front-ends of the evaluation library (src/sloshdock/eval/: docking and planar
 // methods, the Monte Carlo engine, the shipped data paths) and name its parts unqualified.
 using namespace sloshdock::eval;

@@ -9,22 +9,8 @@
 #include "sloshdock/common/error.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "sloshdock: spacecraft docking with a sloshing fuel tank (coupled 6-DOF simulator, "
-      "planar lab platform, MPC and RL controllers)"};
-  app.require_subcommand(1);
-  sloshdock::cli::RegisterSimulateCommand(&app);
-  sloshdock::cli::RegisterPlanCommand(&app);
-  sloshdock::cli::RegisterDockCommand(&app);
-  sloshdock::cli::RegisterEvalCommand(&app);
-  sloshdock::cli::RegisterReportCommand(&app);
-  sloshdock::cli::RegisterRunCommand(&app);
-  sloshdock::cli::RegisterCfdCommand(&app);
-#if defined(SLOSHDOCK_HAVE_RL)
-  sloshdock::cli::RegisterTrainCommand(&app);
-  sloshdock::cli::RegisterEvalPolicyCommand(&app);
-  sloshdock::cli::RegisterStabilizeCommand(&app);
-#endif
+  CLI::App app;
+  sloshdock::cli::RegisterCommands(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

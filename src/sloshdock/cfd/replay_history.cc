@@ -30,8 +30,6 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 }  // namespace
 
 ReplayHistory ReadReplayHistory(const std::string& run_dir) {
-  ReplayHistory history;
-  history.run_dir = run_dir;
   if (!fs::is_directory(run_dir)) {
     throw InputError("option '--run' = '" + run_dir + "' is not a folder: give the --out folder "
                      "of `sloshdock simulate` or `sloshdock dock` (one episode)");
@@ -47,8 +45,16 @@ ReplayHistory ReadReplayHistory(const std::string& run_dir) {
     throw InputError("run folder '" + run_dir + "' holds no resolved_config.yaml (the vehicle "
                      "and tank of the run)");
   }
-  const std::string text = ReadTextFile(history_path, "history");
-  const std::string config_text = ReadTextFile(config_path, "run config");
+  return ParseReplayHistory(run_dir, ReadTextFile(history_path, "history"),
+                            ReadTextFile(config_path, "run config"));
+}
+
+ReplayHistory ParseReplayHistory(const std::string& run_dir, const std::string& text,
+                                 const std::string& config_text) {
+  ReplayHistory history;
+  history.run_dir = run_dir;
+  const std::string history_path = run_dir + "/history.csv";
+  const std::string config_path = run_dir + "/resolved_config.yaml";
   history.history_sha = ContentHash(text);
   history.config_sha = ContentHash(config_text);
 

@@ -40,4 +40,9 @@ struct ReplayHistory {
 // spaced, or when the tank holds no liquid.
 ReplayHistory ReadReplayHistory(const std::string& run_dir);
 
+// The same from the two files' texts (`run_dir` names them in messages): every check above but
+// the folder's and the files' existence.
+ReplayHistory ParseReplayHistory(const std::string& run_dir, const std::string& history_text,
+                                 const std::string& config_text);
+
 }  // namespace sloshdock::cfd

@@ -10,14 +10,18 @@ namespace sloshdock::eval {
 DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fill) {
   const ConfigNode root = path.empty() ? ConfigNode::Parse(BuiltInMpcDockingYaml(), kBuiltInMpcDockingName)
                                        : ConfigNode::LoadFile(path);
+  // A relative tank.slosh_table is taken from the config file's folder.
+  const std::string folder =
+      path.empty() ? std::string() : std::filesystem::path(path).parent_path().string();
+  return ReadDockingSetup(root, folder, fill);
+}
+
+DockingSetup ReadDockingSetup(const ConfigNode& root, const std::string& folder, std::optional<double> fill) {
   DockingSetup setup;
   // Docking flies the CFD-calibrated pendulum unless the config names another table (issue 23).
   setup.tanker.slosh.table_path = dynamics::kCfdTableName;
   std::string vehicle = "tanker";
   root.ReadChoice("vehicle", {"tanker"}, &vehicle);
-  // A relative tank.slosh_table is taken from the config file's folder.
-  const std::string folder =
-      path.empty() ? std::string() : std::filesystem::path(path).parent_path().string();
   dynamics::ReadTankerSpec(root, &setup.tanker, folder);
   if (fill) setup.tanker.slosh.fill = *fill;
   dynamics::ReadDockingScenarioSpec(root, &setup.scenario);

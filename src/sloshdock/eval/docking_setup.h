@@ -28,6 +28,9 @@ struct DockingSetup {
 // Unknown keys are rejected.
 DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fill);
 
+// The same from a parsed config; a relative tank.slosh_table is taken from `folder`.
+DockingSetup ReadDockingSetup(const ConfigNode& root, const std::string& folder, std::optional<double> fill);
+
 // The resolved config (every field) as YAML.
 std::string DockingSetupToYaml(const DockingSetup& setup);
 

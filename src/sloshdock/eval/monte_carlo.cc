@@ -73,7 +73,16 @@ int ReadState(const MonteCarloJob& job, const std::string& path, std::vector<std
   if (!fs::exists(path)) {
     throw InputError("option '--resume': nothing to resume, '" + path + "' does not exist");
   }
-  std::istringstream in(ReadTextFile(path, "eval state file"));
+  return ParseEvalState(job, ReadTextFile(path, "eval state file"), path, records, have);
+}
+
+}  // namespace
+
+int ParseEvalState(const MonteCarloJob& job, const std::string& text, const std::string& path,
+                   std::vector<std::string>* records, std::vector<char>* have) {
+  SLOSHDOCK_ASSERT(static_cast<int>(records->size()) == job.total && static_cast<int>(have->size()) == job.total,
+                   "ParseEvalState: records and have hold job.total items");
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || line != kStateFormat) {
     throw InputError("option '--resume': '" + path + "' is not an eval state file");
@@ -98,8 +107,6 @@ int ReadState(const MonteCarloJob& job, const std::string& path, std::vector<std
   }
   return resumed;
 }
-
-}  // namespace
 
 MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
   ProcessGroup& group = ProcessGroup::Get();

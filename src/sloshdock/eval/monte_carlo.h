@@ -44,4 +44,12 @@ struct MonteCarloResult {
 // state file of another job or a corrupt one, or when out_dir cannot be written.
 MonteCarloResult RunMonteCarlo(const MonteCarloJob& job);
 
+// The --resume reader: parses the text of a state file (`path` names it in messages) into
+// records and have (each of job.total items, filled where the file holds the item) and returns
+// the number of items read. Throws InputError when the text is not a state file, is another
+// job's (fingerprint) or has a corrupt line (an index out of range or repeated, or a record
+// job.is_record refuses).
+int ParseEvalState(const MonteCarloJob& job, const std::string& text, const std::string& path,
+                   std::vector<std::string>* records, std::vector<char>* have);
+
 }  // namespace sloshdock::eval

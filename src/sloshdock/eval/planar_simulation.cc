@@ -34,28 +34,50 @@ std::string PlanarCsvHeader() {
   return header;
 }
 
-}  // namespace
-
-SimulationOutput RunPlanarSimulation(const std::string& config_path, const ConfigNode& root) {
-  // Inputs: platform spec, simulation settings, initial state, schedule; no unknown keys.
+// The inputs of a planar run, read and checked: platform spec, simulation settings, initial
+// state, schedule.
+struct PlanarInputs {
   dynamics::PlanarPlatformSpec spec;
-  dynamics::ReadPlanarPlatformSpec(root, &spec);
   double duration = 60.0;
   int seed = 1;
+  dynamics::PlanarVector x0 = dynamics::PlanarVector::Zero();
+  dynamics::CommandSchedule schedule;
+};
+
+// Reads the inputs, then rejects unknown keys.
+PlanarInputs ReadPlanarInputs(const ConfigNode& root) {
+  PlanarInputs in;
+  dynamics::ReadPlanarPlatformSpec(root, &in.spec);
   if (root.Has("simulation")) {
     const ConfigNode simulation = root.Child("simulation");
-    simulation.Read("duration", &duration);
-    simulation.Read("seed", &seed);
-    std::string actuation = dynamics::ToString(spec.actuation);
+    simulation.Read("duration", &in.duration);
+    simulation.Read("seed", &in.seed);
+    std::string actuation = dynamics::ToString(in.spec.actuation);
     simulation.ReadChoice("actuation", {"thrusters", "ideal"}, &actuation);
-    spec.actuation = dynamics::ParsePlanarActuation(simulation.PathOf("actuation"), actuation);
+    in.spec.actuation = dynamics::ParsePlanarActuation(simulation.PathOf("actuation"), actuation);
   }
-  RequireInRange("simulation.duration", duration, spec.control_step, 1e6);
-  RequireInRange("simulation.seed", seed, 0, 2147483647);
-  dynamics::PlanarVector x0 = dynamics::PlanarVector::Zero();
-  dynamics::ReadPlanarInitialState(root, spec, &x0);
-  const dynamics::CommandSchedule schedule = dynamics::CommandSchedule::Read(root, "commands", 3);
+  RequireInRange("simulation.duration", in.duration, in.spec.control_step, 1e6);
+  RequireInRange("simulation.seed", in.seed, 0, 2147483647);
+  dynamics::ReadPlanarInitialState(root, in.spec, &in.x0);
+  in.schedule = dynamics::CommandSchedule::Read(root, "commands", 3);
   root.RequireAllKeysUsed();
+  return in;
+}
+
+}  // namespace
+
+void CheckPlanarSimulationConfig(const std::string&, const ConfigNode& root) {
+  const PlanarInputs inputs = ReadPlanarInputs(root);
+  const PlanarPlatformModel model(inputs.spec);
+}
+
+SimulationOutput RunPlanarSimulation(const std::string& config_path, const ConfigNode& root) {
+  const PlanarInputs inputs = ReadPlanarInputs(root);
+  const dynamics::PlanarPlatformSpec& spec = inputs.spec;
+  const double duration = inputs.duration;
+  const int seed = inputs.seed;
+  const dynamics::PlanarVector& x0 = inputs.x0;
+  const dynamics::CommandSchedule& schedule = inputs.schedule;
   const PlanarPlatformModel model(spec);
 
   // The run, with the lab's measurement drawn every control step as a controller would see it.

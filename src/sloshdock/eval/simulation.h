@@ -28,4 +28,11 @@ SimulationOutput RunSimulation(const std::string& config_path, const ConfigNode&
 SimulationOutput RunTankerSimulation(const std::string& config_path, const ConfigNode& root);
 SimulationOutput RunPlanarSimulation(const std::string& config_path, const ConfigNode& root);
 
+// Everything RunSimulation reads and checks before its first step (the inputs, unknown keys and
+// the model built from them), without running: throws the same InputErrors. For checks of a
+// config alone (fuzz/fuzz_command_config.cc).
+void CheckSimulationConfig(const std::string& config_path, const ConfigNode& root);
+void CheckTankerSimulationConfig(const std::string& config_path, const ConfigNode& root);
+void CheckPlanarSimulationConfig(const std::string& config_path, const ConfigNode& root);
+
 }  // namespace sloshdock::eval

@@ -71,19 +71,35 @@ void AppendCsvRow(const TankerModel& model, const TankerState& s, const TankerSt
 
 nlohmann::json Vector3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// The inputs of a tanker run, read and checked: spec, initial state, schedule, duration.
+struct TankerInputs {
+  dynamics::TankerSpec spec;
+  TankerState state;
+  dynamics::CommandSchedule schedule;
+  double duration = 0.0;
+  int steps = 0;
+};
+
+// Reads the inputs, then rejects unknown keys.
+TankerInputs ReadTankerInputs(const std::string& config_path, const ConfigNode& root) {
+  TankerInputs in;
+  // (A relative tank.slosh_table is read from the config's folder.)
+  dynamics::ReadTankerSpec(root, &in.spec, std::filesystem::path(config_path).parent_path().string());
+  dynamics::ReadTankerInitialState(root, &in.state);
+  in.schedule = dynamics::CommandSchedule::Read(root, "commands", 6);
+  in.steps = ReadStepCount(root, in.spec.integrator.control_step, &in.duration);
+  root.RequireAllKeysUsed();
+  return in;
+}
+
 }  // namespace
 
 SimulationOutput RunTankerSimulation(const std::string& config_path, const ConfigNode& root) {
-  // Inputs: spec, initial state, schedule, duration; then reject unknown keys.
-  dynamics::TankerSpec spec;
-  // (A relative tank.slosh_table is read from the config's folder.)
-  dynamics::ReadTankerSpec(root, &spec, std::filesystem::path(config_path).parent_path().string());
-  TankerState state;
-  dynamics::ReadTankerInitialState(root, &state);
-  const dynamics::CommandSchedule schedule = dynamics::CommandSchedule::Read(root, "commands", 6);
-  double duration = 0.0;
-  const int steps = ReadStepCount(root, spec.integrator.control_step, &duration);
-  root.RequireAllKeysUsed();
+  TankerInputs inputs = ReadTankerInputs(config_path, root);
+  const dynamics::TankerSpec& spec = inputs.spec;
+  TankerState& state = inputs.state;
+  const dynamics::CommandSchedule& schedule = inputs.schedule;
+  const int steps = inputs.steps;
   const TankerModel model = dynamics::BuildTankerModel(spec);
 
   // The run: one control step per scheduled command, history kept in memory.
@@ -187,6 +203,21 @@ SimulationOutput RunSimulation(const std::string& config_path, const ConfigNode&
   std::string vehicle = "tanker";
   root.ReadChoice("vehicle", {"tanker", "planar"}, &vehicle);
   return vehicle == "planar" ? RunPlanarSimulation(config_path, root) : RunTankerSimulation(config_path, root);
+}
+
+void CheckTankerSimulationConfig(const std::string& config_path, const ConfigNode& root) {
+  const TankerInputs inputs = ReadTankerInputs(config_path, root);
+  dynamics::BuildTankerModel(inputs.spec);
+}
+
+void CheckSimulationConfig(const std::string& config_path, const ConfigNode& root) {
+  std::string vehicle = "tanker";
+  root.ReadChoice("vehicle", {"tanker", "planar"}, &vehicle);
+  if (vehicle == "planar") {
+    CheckPlanarSimulationConfig(config_path, root);
+  } else {
+    CheckTankerSimulationConfig(config_path, root);
+  }
 }
 
 }  // namespace sloshdock::eval

@@ -113,16 +113,21 @@ void VisitValidationFields(Visitor& v, std::int64_t* every, int* episodes, std::
   *seed = static_cast<std::uint64_t>(seed_value);
 }
 
-// Loads an Args struct from a YAML file: defaults, then the file's keys (a top-level map of
-// field names); unknown keys and out-of-range values throw InputError.
+// An Args struct from a parsed YAML document: defaults, then the document's keys (a top-level
+// map of field names); unknown keys and out-of-range values throw InputError.
 template <class Args>
-Args LoadArgsFile(const std::string& path) {
+Args ArgsFromConfig(const ConfigNode& root) {
   Args args;
-  const ConfigNode root = ConfigNode::LoadFile(path);
   ArgsYamlReader reader(root);
   args.VisitFields(reader);
   root.RequireAllKeysUsed();
   return args;
+}
+
+// The same from a YAML file.
+template <class Args>
+Args LoadArgsFile(const std::string& path) {
+  return ArgsFromConfig<Args>(ConfigNode::LoadFile(path));
 }
 
 // Throws InputError naming the first out-of-range field.

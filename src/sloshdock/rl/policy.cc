@@ -7,6 +7,7 @@
 #include "sloshdock/rl/checkpoint.h"
 #include "sloshdock/rl/mlp_evaluator.h"
 #include "sloshdock/rl/policy_export.h"
+#include "sloshdock/rl/policy_metadata.h"
 #include "sloshdock/rl/validation.h"
 #include "sloshdock/tasks/vector_env.h"
 
@@ -17,9 +18,6 @@ namespace {
 constexpr const char* kPolicyFormat = "sloshdock-policy-v1";
 
 std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-Eigen::VectorXd ToEigen(const std::vector<double>& v) {
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
 
 }  // namespace
 
@@ -68,30 +66,21 @@ Policy Policy::Load(const std::string& path) {
   CheckpointReader reader(path, kPolicyFormat, "policy file");
   auto impl = std::make_unique<Impl>();
   PolicyDescription& d = impl->description;
-  try {
-    const nlohmann::json meta = nlohmann::json::parse(reader.GetText("meta"));
-    d.algorithm = meta.at("algorithm").get<std::string>();
-    d.task = meta.at("task").get<std::string>();
-    d.actor.ensemble = meta.at("ensemble").get<int>();
-    d.actor.input_dim = meta.at("input_dim").get<int>();
-    d.actor.hidden = meta.at("hidden").get<std::vector<int>>();
-    d.actor.output_dim = meta.at("output_dim").get<int>();
-    d.actor.activation = ParseActivation(meta.at("activation").get<std::string>());
-    d.squash = meta.at("squash").get<std::string>();
-    d.action_low = ToEigen(meta.at("action_low").get<std::vector<double>>());
-    d.action_high = ToEigen(meta.at("action_high").get<std::vector<double>>());
-    d.normalize_observations = meta.at("normalize_observations").get<bool>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("policy file '" + path + "' has a corrupt description (" + e.what() + ")");
-  }
+  // The description and the normaliser: policy_metadata.h (torch-free, fuzzed).
+  PolicyMetadata meta = ReadPolicyMetadata(reader.GetText("meta"), reader.GetText("normalizer"), path);
+  d.algorithm = std::move(meta.algorithm);
+  d.task = std::move(meta.task);
+  d.actor.ensemble = meta.ensemble;
+  d.actor.input_dim = meta.input_dim;
+  d.actor.hidden = std::move(meta.hidden);
+  d.actor.output_dim = meta.output_dim;
+  d.actor.activation = meta.activation;
+  d.squash = std::move(meta.squash);
+  d.action_low = std::move(meta.action_low);
+  d.action_high = std::move(meta.action_high);
+  d.normalize_observations = meta.normalize_observations;
+  d.normalizer = std::move(meta.normalizer);
   const int action_dim = static_cast<int>(d.action_low.size());
-  bool valid = d.actor.ensemble == 1 && d.actor.input_dim >= 1 && action_dim >= 1 &&
-               d.action_high.size() == action_dim && d.actor.output_dim >= action_dim &&
-               (d.squash == "clip" || d.squash == "tanh");
-  for (int width : d.actor.hidden) valid = valid && width >= 1;
-  if (!valid) throw InputError("policy file '" + path + "' describes an invalid actor");
-  d.normalizer = RunningNormalizer(d.actor.input_dim, 10.0);
-  d.normalizer.LoadState(reader.GetText("normalizer"));
   impl->parameters =
       reader.GetTensor("actor", {d.actor.ParameterCount()}, "actor parameters").clone();
   impl->actor = LinearStack(d.actor, impl->parameters, torch::Tensor());

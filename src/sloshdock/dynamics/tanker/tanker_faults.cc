@@ -207,9 +207,12 @@ std::string FaultsSpecToYaml(const FaultsSpec& f) {
 }
 
 FaultsSpec LoadFaultsFile(const std::string& path) {
-  const ConfigNode root = ConfigNode::LoadFile(path);
+  return FaultsFromConfig(ConfigNode::LoadFile(path), std::filesystem::path(path).parent_path().string());
+}
+
+FaultsSpec FaultsFromConfig(const ConfigNode& root, const std::string& config_folder) {
   FaultsSpec faults;
-  ReadFaultsSpec(root, &faults, std::filesystem::path(path).parent_path().string());
+  ReadFaultsSpec(root, &faults, config_folder);
   root.RequireAllKeysUsed();
   return faults;
 }

@@ -110,6 +110,8 @@ void ReadFaultsSpec(const ConfigNode& root, FaultsSpec* faults, const std::strin
 std::string FaultsSpecToYaml(const FaultsSpec& faults);
 // Loads the `faults` section of the file `path` (and nothing else: another key is refused).
 FaultsSpec LoadFaultsFile(const std::string& path);
+// The same from a parsed faults file (a relative slosh.table from `config_folder`).
+FaultsSpec FaultsFromConfig(const ConfigNode& root, const std::string& config_folder);
 
 // The truth's vehicle: `nominal` with the mass and slosh faults applied (the thruster faults
 // live in the model, see BuildTruthTankerModel).
