@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "malloc_counter.h"
+#include "../counting_malloc.h"
 #include "mpc_test_support.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/dynamics/docking/docking_monitor.h"
@@ -102,12 +102,12 @@ TEST(FuelGuidance, HandsOverAtTheGateAndDocksPrecisely) {
 
 TEST(FuelGuidance, ReplansAndTheHandOverAllocateNothing) {
   // Probe: the interposed malloc must see allocations (another definition may have won).
-  testing::g_mallocs = 0;
-  testing::g_count_mallocs = true;
+  sloshdock::testing::g_mallocs = 0;
+  sloshdock::testing::g_count_mallocs = true;
   void* volatile probe = std::malloc(64);
-  testing::g_count_mallocs = false;
+  sloshdock::testing::g_count_mallocs = false;
   std::free(probe);
-  if (testing::g_mallocs.load() == 0) GTEST_SKIP() << "malloc is not interposed in this program";
+  if (sloshdock::testing::g_mallocs.load() == 0) GTEST_SKIP() << "malloc is not interposed in this program";
 
   const dynamics::TankerModel model = dynamics::BuildTankerModel(dynamics::TankerSpec());
   const dynamics::DockingScenarioSpec scenario;
@@ -123,11 +123,11 @@ TEST(FuelGuidance, ReplansAndTheHandOverAllocateNothing) {
   int steps = 0;
   bool handed_over = false;
   while ((state.r_rsw - docked).norm() > 5.0 && steps < 5000) {
-    testing::g_mallocs = 0;
-    testing::g_count_mallocs = true;
+    sloshdock::testing::g_mallocs = 0;
+    sloshdock::testing::g_count_mallocs = true;
     const dynamics::TankerWrench wrench = controller.Act(state);
-    testing::g_count_mallocs = false;
-    mallocs += testing::g_mallocs.load();
+    sloshdock::testing::g_count_mallocs = false;
+    mallocs += sloshdock::testing::g_mallocs.load();
     dynamics::StepTanker(model, wrench, &state, &out);
     handed_over = handed_over || !controller.planner().in_transfer();
     ++steps;

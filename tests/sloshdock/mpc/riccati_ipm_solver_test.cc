@@ -19,33 +19,15 @@
 #include <random>
 #include <vector>
 
-#include "malloc_counter.h"
-
-// Heap-allocation counter of this test program's no-allocation tests (malloc_counter.h).
-// malloc is interposed (every C++ and Eigen allocation goes through it) and forwards to glibc's
-// own; the definition is weak so that another test file of the same program may define its
-// own, and absent under sanitizers, which interpose malloc themselves (the tests skip
-// themselves when their probe allocation is not seen).
-namespace sloshdock::mpc::testing {
-std::atomic<bool> g_count_mallocs{false};
-std::atomic<long> g_mallocs{0};
-}  // namespace sloshdock::mpc::testing
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-extern "C" void* __libc_malloc(std::size_t size) noexcept;
-extern "C" __attribute__((weak)) void* malloc(std::size_t size) noexcept {
-  using sloshdock::mpc::testing::g_count_mallocs;
-  if (g_count_mallocs.load(std::memory_order_relaxed)) {
-    sloshdock::mpc::testing::g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  }
-  return __libc_malloc(size);
-}
-#endif
+// This program's heap-allocation counting (see counting_malloc.h) is installed here.
+#define SLOSHDOCK_DEFINE_COUNTING_MALLOC
+#include "../counting_malloc.h"
 
 namespace sloshdock::mpc {
 namespace {
 
-using testing::g_count_mallocs;
-using testing::g_mallocs;
+using sloshdock::testing::g_count_mallocs;
+using sloshdock::testing::g_mallocs;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 

@@ -18,22 +18,12 @@
 
 // Counts calls of malloc while g_count_mallocs is set (for the no-allocation test). This test
 // program's vector_env_test.cc already replaces operator new, so the count is taken one level
-// lower: every operator new of that replacement, and any direct malloc (Eigen's dynamic
-// matrices), ends here. glibc exports its own allocator as __libc_malloc and friends.
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
-namespace {
-std::atomic<bool> g_count_mallocs{false};
-std::atomic<long> g_mallocs{0};
-}  // namespace
-extern "C" __attribute__((noinline)) void* malloc(std::size_t size) noexcept {
-  if (g_count_mallocs.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" __attribute__((noinline)) void* calloc(std::size_t count, std::size_t size) noexcept {
-  if (g_count_mallocs.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
+// lower (counting_malloc.h, installed here): every operator new of that replacement, and any
+// direct malloc (Eigen's dynamic matrices), is counted.
+#define SLOSHDOCK_DEFINE_COUNTING_MALLOC
+#include "../counting_malloc.h"
+using sloshdock::testing::g_count_mallocs;
+using sloshdock::testing::g_mallocs;
 
 namespace sloshdock::tasks {
 namespace {
