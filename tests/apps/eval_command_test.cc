@@ -358,4 +358,40 @@ TEST_F(EvalCommand, AnInterruptedEvaluationResumesWithOnlyTheMissingEpisodes) {
   EXPECT_FALSE(fs::exists(dir_ / "none"));
 }
 
+// Found by fuzz/fuzz_eval_state (fuzz/regressions/fuzz_eval_state/): a state file's record whose
+// counter (here the episode's step count) does not fit its integer was resumed with the counter
+// wrapped or saturated; it is a corrupt line. And a seed above 2^63 (a valid --seed) is read back
+// as written, not saturated.
+TEST_F(EvalCommand, AResumedRecordMustHoldItsCountersAndSeedExactly) {
+  const std::string job = "eval --methods mpc --runs 1 --fill 0.5 --quiet --models " + Models();
+  const std::string big_seed = " --seed 18446744073709551000";
+  ASSERT_EQ(Run(job + big_seed + " --out " + (dir_ / "full").string()), 0) << Stderr();
+  const std::string state = ReadFile(dir_ / "full" / "eval_state.txt");
+  // The complete state resumes to the same files.
+  fs::create_directories(dir_ / "again");
+  std::ofstream(dir_ / "again" / "eval_state.txt") << state;
+  ASSERT_EQ(Run(job + big_seed + " --out " + (dir_ / "again").string() + " --resume"), 0) << Stderr();
+  EXPECT_EQ(ReadFile(dir_ / "again" / "episodes.csv"), ReadFile(dir_ / "full" / "episodes.csv"));
+  // Line 3 is "0 fill seed success outcome contact violated elapsed steps ...": steps is the 9th
+  // item.
+  for (const std::string steps : {"4294967296", "99999999999999999999"}) {
+    std::istringstream in(state);
+    std::string header, fingerprint, record;
+    std::getline(in, header);
+    std::getline(in, fingerprint);
+    std::getline(in, record);
+    std::istringstream items_in(record);
+    std::vector<std::string> items;
+    for (std::string item; items_in >> item;) items.push_back(item);
+    ASSERT_GT(items.size(), 8u);
+    items[8] = steps;
+    std::string corrupt = header + "\n" + fingerprint + "\n";
+    for (std::size_t i = 0; i < items.size(); ++i) corrupt += (i ? " " : "") + items[i];
+    fs::create_directories(dir_ / "corrupt");
+    std::ofstream(dir_ / "corrupt" / "eval_state.txt") << corrupt << "\n";
+    EXPECT_EQ(Run(job + big_seed + " --out " + (dir_ / "corrupt").string() + " --resume"), 2) << steps;
+    EXPECT_THAT(Stderr(), HasSubstr("line 3 is corrupt")) << steps;
+  }
+}
+
 }  // namespace

@@ -125,9 +125,20 @@ ReplayHistory ParseReplayHistory(const std::string& run_dir, const std::string& 
     for (int v = 0; v < 6; ++v) {
       for (int k = 0; k < 3; ++k) (*targets[v])(k) = value(vector_columns[v][k]);
     }
-    row.q_rsw_body = Eigen::Quaterniond(value(q_columns[3]), value(q_columns[0]),
-                                        value(q_columns[1]), value(q_columns[2]))
-                         .normalized();
+    // The attitude and the pendulum direction are unit vectors written with 10 digits: a norm
+    // off by more than 1e-6 (a zero vector, or one too small to normalise) is not a recorded one.
+    const Eigen::Quaterniond q(value(q_columns[3]), value(q_columns[0]), value(q_columns[1]),
+                               value(q_columns[2]));
+    auto require_unit = [&](double norm, const std::string& what) {
+      if (!(std::fabs(norm - 1.0) <= 1e-6)) {
+        throw InputError(history_path + " line " + std::to_string(line_number) + ": " + what + " has norm " +
+                         FormatNumber(norm) + ": a unit vector is required");
+      }
+    };
+    require_unit(q.norm(), "the attitude quaternion (qx, qy, qz, q4)");
+    require_unit(row.pendulum_direction_body.norm(),
+                 "the pendulum direction (pendulum_ux, pendulum_uy, pendulum_uz)");
+    row.q_rsw_body = q.normalized();
     row.pendulum_direction_body.normalize();
     history.rows.push_back(row);
   }

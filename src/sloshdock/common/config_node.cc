@@ -22,21 +22,26 @@ std::string JoinPath(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
-// Recursively finds the first map key whose path was never read.
-bool FindUnused(const YAML::Node& node, const std::string& path,
+// Recursively finds the first map key whose path was never read. A key that is a list or a map
+// (YAML allows them; no config has one) is refused with InputError.
+bool FindUnused(const YAML::Node& node, const std::string& path, const std::string& origin,
                 const std::set<std::string>& used, std::string* unused) {
   if (node.IsMap()) {
     for (const auto& entry : node) {
+      if (entry.first.IsMap() || entry.first.IsSequence()) {
+        throw InputError(origin + ": a key of " + (path.empty() ? std::string("the top level") : "'" + path + "'") +
+                         " is a " + (entry.first.IsMap() ? "map" : "list") + ": keys must be names");
+      }
       const std::string key_path = JoinPath(path, entry.first.as<std::string>());
       if (!used.count(key_path)) {
         *unused = key_path;
         return true;
       }
-      if (FindUnused(entry.second, key_path, used, unused)) return true;
+      if (FindUnused(entry.second, key_path, origin, used, unused)) return true;
     }
   } else if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) {
-      if (FindUnused(node[i], path + "[" + std::to_string(i) + "]", used, unused)) return true;
+      if (FindUnused(node[i], path + "[" + std::to_string(i) + "]", origin, used, unused)) return true;
     }
   }
   return false;
@@ -222,7 +227,7 @@ void ConfigNode::ReadChoice(const std::string& key, const std::vector<std::strin
 
 void ConfigNode::RequireAllKeysUsed() const {
   std::string unused;
-  if (FindUnused(shared_->root, "", shared_->used_paths, &unused)) {
+  if (FindUnused(shared_->root, "", shared_->origin, shared_->used_paths, &unused)) {
     throw InputError(shared_->origin + ": unknown key '" + unused + "'");
   }
 }

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -425,11 +427,23 @@ bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r)
     ok = ok && std::isfinite(value);
     return value;
   };
-  auto integer = [&]() {
+  // A whole number in [0, max]; strtoll saturates on overflow, which ERANGE refuses.
+  auto integer = [&](long long max = std::numeric_limits<int>::max()) {
     const std::string& text = items[k++];
     char* end = nullptr;
+    errno = 0;
     const long long value = std::strtoll(text.c_str(), &end, 10);
-    ok = ok && end == text.c_str() + text.size() && value >= 0;
+    ok = ok && end == text.c_str() + text.size() && errno != ERANGE && value >= 0 && value <= max;
+    return value;
+  };
+  // The seed: any 64-bit unsigned number, digits only.
+  auto seed = [&]() {
+    const std::string& text = items[k++];
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
+    ok = ok && !text.empty() && text[0] >= '0' && text[0] <= '9' && end == text.c_str() + text.size() &&
+         errno != ERANGE;
     return value;
   };
   DockingEpisodeRecord out;
@@ -437,7 +451,7 @@ bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r)
   dynamics::DockingErrors& e = m.final_errors;
   mpc::MpcPlannerStats& p = out.planner;
   out.fill = real();
-  out.result.seed = static_cast<std::uint64_t>(integer());
+  out.result.seed = static_cast<std::uint64_t>(seed());
   out.result.success = integer() != 0;
   const long long outcome = integer();
   ok = ok && outcome <= static_cast<long long>(dynamics::DockingOutcome::kNonFinite);
@@ -465,7 +479,7 @@ bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r)
   p.qp_solves = static_cast<int>(integer());
   p.failures = static_cast<int>(integer());
   p.cold_retries = static_cast<int>(integer());
-  p.total_iterations = static_cast<long>(integer());
+  p.total_iterations = static_cast<long>(integer(std::numeric_limits<long>::max()));
   p.total_solve_time_s = real();
   p.max_slack = real();
   m.docked_precisely = integer() != 0;

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -226,6 +227,7 @@ bool ParsePlanarEpisodeRecord(const std::string& line, PlanarEpisodeRecord* reco
     ok = ok && end == text.c_str() + text.size() && (std::isfinite(value) || (missing_allowed && std::isnan(value)));
     return value;
   };
+  // A whole number in [0, INT_MAX]; strtoll saturates on overflow, which ERANGE refuses.
   auto integer = [&]() -> long long {
     if (k >= items.size()) {
       ok = false;
@@ -233,12 +235,28 @@ bool ParsePlanarEpisodeRecord(const std::string& line, PlanarEpisodeRecord* reco
     }
     const std::string& text = items[k++];
     char* end = nullptr;
+    errno = 0;
     const long long value = std::strtoll(text.c_str(), &end, 10);
-    ok = ok && end == text.c_str() + text.size() && value >= 0;
+    ok = ok && end == text.c_str() + text.size() && errno != ERANGE && value >= 0 &&
+         value <= std::numeric_limits<int>::max();
+    return value;
+  };
+  // The seed: any 64-bit unsigned number, digits only.
+  auto seed = [&]() -> unsigned long long {
+    if (k >= items.size()) {
+      ok = false;
+      return 0;
+    }
+    const std::string& text = items[k++];
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
+    ok = ok && !text.empty() && text[0] >= '0' && text[0] <= '9' && end == text.c_str() + text.size() &&
+         errno != ERANGE;
     return value;
   };
   PlanarEpisodeRecord r;
-  r.seed = static_cast<std::uint64_t>(integer());
+  r.seed = static_cast<std::uint64_t>(seed());
   r.success = integer() != 0;
   r.terminated = integer() != 0;
   const long long pushes = integer();

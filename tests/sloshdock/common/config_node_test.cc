@@ -45,6 +45,20 @@ TEST(ConfigNode, UnknownKeysAreReportedWithTheirPath) {
               ThrowsMessage<InputError>(HasSubstr("unknown key 'list[0].bogus'")));
 }
 
+// Found by fuzz/fuzz_task_config (fuzz/regressions/fuzz_task_config/): a map or a list used as
+// a key made the unknown-key check throw yaml-cpp's bad conversion instead of an InputError.
+TEST(ConfigNode, KeysThatAreMapsOrListsAreRefused) {
+  const ConfigNode root = ConfigNode::Parse("task: {mode: test, {mode: test, pus2}}\n", "task.yaml");
+  std::string mode;
+  root.Child("task").Read("mode", &mode);
+  EXPECT_EQ(mode, "test");
+  EXPECT_THAT([&] { root.RequireAllKeysUsed(); },
+              ThrowsMessage<InputError>(HasSubstr("task.yaml: a key of 'task' is a map: keys must be names")));
+  const ConfigNode top = ConfigNode::Parse("[1, 2]: 3\n", "top.yaml");
+  EXPECT_THAT([&] { top.RequireAllKeysUsed(); },
+              ThrowsMessage<InputError>(HasSubstr("top.yaml: a key of the top level is a list: keys must be names")));
+}
+
 TEST(ConfigNode, BadValuesNameTheFieldAndValue) {
   const ConfigNode root = ConfigNode::Parse(
       "a:\n  n: .nan\n  s: hello\n  v: [1, 2]\n  i: 2.5\n  b: maybe\n  c: blue\n", "t");
