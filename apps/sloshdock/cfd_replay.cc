@@ -100,6 +100,41 @@ std::vector<Eigen::Vector3d> ReadSavedCentres(const std::string& case_dir) {
   return centres;
 }
 
+// A time folder holding this (empty) file was written completely: by a solver segment that
+// ended there (the file is written once the solver has exited).
+constexpr const char* kCompleteMarker = "sloshdock_complete";
+
+// The time folders of a case (named by a number, fields or not), by time.
+std::vector<std::pair<double, fs::path>> TimeFolders(const std::string& case_dir) {
+  std::vector<std::pair<double, fs::path>> folders;
+  for (const auto& entry : fs::directory_iterator(case_dir)) {
+    const std::string name = entry.path().filename().string();
+    char* end = nullptr;
+    const double t = std::strtod(name.c_str(), &end);
+    if (entry.is_directory() && end != name.c_str() && *end == '\0') folders.push_back({t, entry.path()});
+  }
+  std::sort(folders.begin(), folders.end());
+  return folders;
+}
+
+// Drops what a killed solver run left after the restart point: its time folders (maybe half
+// written) and its function-object files (postProcessing/<object>/<start>/ for starts at or
+// after the restart point: the solver writes beside rather than over them), so that the next
+// run writes them again from the restart point.
+void DropOutputsAfter(const std::string& case_dir, double restart) {
+  for (const auto& [t, folder] : TimeFolders(case_dir)) {
+    if (t > restart + 1e-9) fs::remove_all(folder);
+  }
+  const fs::path post = fs::path(case_dir) / "postProcessing";
+  if (!fs::is_directory(post)) return;
+  for (const auto& object : fs::directory_iterator(post)) {
+    if (!object.is_directory()) continue;
+    for (const auto& [t, folder] : TimeFolders(object.path().string())) {
+      if (t >= restart - 1e-9) fs::remove_all(folder);
+    }
+  }
+}
+
 std::vector<double> ParseTimes(const std::string& text, double duration) {
   std::vector<double> times;
   if (text.empty()) {
@@ -204,25 +239,50 @@ CfdReplayResult RunCfdReplay(const CfdReplayOptions& o) {
   const std::vector<Eigen::Vector3d> centres = ReadSavedCentres(case_dir);
   const std::vector<int> slice = cfd::SliceCells(spec, centres);
 
-  // The solver, from the latest restart point. A restart drops meshPhi: v1912 would read the
-  // moving mesh's face fluxes as fluid fluxes and lose ~6 % of the liquid in the first step.
-  const std::vector<double> written = cfd::WrittenTimes(case_dir);
-  const double restart = written.empty() ? 0.0 : written.back();
+  // The solver, from the latest restart point, in segments of one checkpoint interval: each
+  // segment is one interFoam run from a restart point to the next, whose time folder is then
+  // marked complete. An uninterrupted replay thus restarts at the same points as a killed and
+  // resumed one, and both compute the same bits (a solver run carried on in memory past a
+  // restart point differs from one restarted there in the last bits).
+  double restart = 0.0;
+  for (const auto& [t, folder] : TimeFolders(case_dir)) {
+    if (t > 0.0 && fs::exists(folder / kCompleteMarker) && fs::exists(folder / "U")) restart = t;
+  }
+  DropOutputsAfter(case_dir, restart);
   const auto began = Clock::now();
   if (restart < spec.duration - 1e-6) {
-    if (restart > 0.0) {
-      fs::remove(fs::path(cfd::WrittenTimeFolder(case_dir, restart)) / "meshPhi");
-      if (!o.quiet) std::fprintf(stderr, "cfd replay: resuming at t = %.4g s\n", restart);
-    }
-    // The slice probes where their cells are at the restart time (they then follow the cells).
-    const cfd::TankKinematics k = motion.At(result.start + restart);
-    std::vector<Eigen::Vector3d> probes;
-    for (int c : slice) probes.push_back(k.position_cfd + k.body_to_cfd * centres[c]);
-    cfd::WriteControlDict(case_dir, spec, probes);
+    if (restart > 0.0 && !o.quiet) std::fprintf(stderr, "cfd replay: resuming at t = %.4g s\n", restart);
     SolverProgressLine progress(0.0, spec.duration, o.quiet);
     try {
-      cfd::RunOpenFoam("interFoam", {}, case_dir, fmt::format("{}/log.interFoam.{:g}", case_dir, restart),
-                       "the CFD solver", [&](double t) { progress(t); });
+      for (double from = restart; from < spec.duration - 1e-6;) {
+        const double to = std::min(spec.duration, (std::floor(from / spec.checkpoint_interval + 1e-6) + 1.0) *
+                                                      spec.checkpoint_interval);
+        // A restart drops meshPhi: v1912 would read the moving mesh's face fluxes as fluid
+        // fluxes and lose ~6 % of the liquid in the first step.
+        if (from > 0.0) fs::remove(fs::path(cfd::WrittenTimeFolder(case_dir, from)) / "meshPhi");
+        // The slice probes where their cells are at the restart time (they then follow the cells).
+        const cfd::TankKinematics k = motion.At(result.start + from);
+        std::vector<Eigen::Vector3d> probes;
+        for (int c : slice) probes.push_back(k.position_cfd + k.body_to_cfd * centres[c]);
+        // The segment writes its fields at its end (the write interval is measured from its start).
+        cfd::CfdCaseSpec segment = spec;
+        segment.duration = to;
+        segment.checkpoint_interval = to - from;
+        cfd::WriteControlDict(case_dir, segment, probes);
+        cfd::RunOpenFoam("interFoam", {}, case_dir, fmt::format("{}/log.interFoam.{:g}", case_dir, from),
+                         "the CFD solver", [&](double t) { progress(t); });
+        const std::string folder = cfd::WrittenTimeFolder(case_dir, to);
+        if (folder.empty() || !fs::exists(fs::path(folder) / "U")) {
+          throw InputError(fmt::format("the CFD solver wrote no fields at t = {:g} s in '{}'; see its log "
+                                       "log.interFoam.{:g}", to, case_dir, from));
+        }
+        WriteFileAtomically(folder + "/" + kCompleteMarker, "");
+        // The restart point before this segment's is no longer needed (as purgeWrite 2).
+        for (const auto& [t, old] : TimeFolders(case_dir)) {
+          if (t > 0.0 && t < from - 1e-9) fs::remove_all(old);
+        }
+        from = to;
+      }
     } catch (...) {
       progress.Finish();
       throw;

@@ -2,6 +2,7 @@
 // calls the library and writes files. Bad input (InputError) is reported once, here, as one line.
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 
 #include "commands.h"
@@ -9,6 +10,9 @@
 #include "sloshdock/common/error.h"
 
 int main(int argc, char** argv) {
+  // A write past a file size limit (ulimit -f) fails with EFBIG instead of killing the program
+  // with SIGXFSZ, so that it is reported as one line like a full disk (WriteFileAtomically).
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app;
   sloshdock::cli::RegisterCommands(&app);
   try {

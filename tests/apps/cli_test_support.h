@@ -1,14 +1,21 @@
 // Running the sloshdock program from tests, as a user would.
 #pragma once
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/ptrace.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace sloshdock::testing {
 
@@ -29,6 +36,167 @@ inline int RunCli(const std::filesystem::path& dir, const std::string& arguments
                               (dir / "stdout").string() + " 2> " + (dir / "stderr").string();
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Starts `sloshdock <arguments>` (split at spaces; no quoting) in the background, in the
+// working folder `dir`, with stdout and stderr sent to files in `dir`, and returns its process
+// id (WaitCli waits for it).
+inline pid_t StartCli(const std::filesystem::path& dir, const std::string& arguments) {
+  std::vector<std::string> words;
+  std::istringstream in(arguments);
+  for (std::string word; in >> word;) words.push_back(word);
+  const std::filesystem::path absolute = std::filesystem::absolute(dir);
+  const std::string work = absolute.string();
+  const std::string out = (absolute / "stdout").string(), err = (absolute / "stderr").string();
+  static char program[] = SLOSHDOCK_CLI_PATH;
+  std::vector<char*> argv = {program};
+  for (std::string& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  // Child: only async-signal-safe calls from here to exec.
+  if (::chdir(work.c_str()) != 0) ::_exit(127);
+  const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0) ::_exit(127);
+  ::execv(program, argv.data());
+  ::_exit(127);
+}
+
+// How a started program ended.
+struct CliEnd {
+  bool exited = false;  // exited normally with `status`
+  int status = -1;
+  int signal = 0;       // else killed by this signal
+};
+
+// Waits for a started program.
+inline CliEnd WaitCli(pid_t pid) {
+  int raw = 0;
+  while (::waitpid(pid, &raw, 0) < 0) {
+    if (errno != EINTR) return {};
+  }
+  CliEnd end;
+  end.exited = WIFEXITED(raw);
+  end.status = end.exited ? WEXITSTATUS(raw) : -1;
+  end.signal = WIFSIGNALED(raw) ? WTERMSIG(raw) : 0;
+  return end;
+}
+
+// Runs `sloshdock <arguments>` as StartCli does, traced (ptrace, its threads too, not its child
+// programs), and kills it with SIGKILL as its `kill_at`-th rename(2) begins: its files are then
+// as a kill in the middle of a write leaves them (the temporary complete, the file not yet
+// replaced). kill_at 0: runs to its end. `renames` (may be null) counts the renames begun.
+// Returns how it ended; `traced` (may be null) tells whether tracing worked (ptrace may be
+// forbidden: then nothing ran).
+inline CliEnd RunCliKilledAtRename(const std::filesystem::path& dir, const std::string& arguments, int kill_at,
+                                   int* renames, bool* traced) {
+  if (renames != nullptr) *renames = 0;
+  if (traced != nullptr) *traced = false;
+  std::vector<std::string> words;
+  std::istringstream in(arguments);
+  for (std::string word; in >> word;) words.push_back(word);
+  const std::filesystem::path absolute = std::filesystem::absolute(dir);
+  const std::string work = absolute.string();
+  const std::string out = (absolute / "stdout").string(), err = (absolute / "stderr").string();
+  static char program[] = SLOSHDOCK_CLI_PATH;
+  std::vector<char*> argv = {program};
+  for (std::string& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // Child: only async-signal-safe calls from here to exec, which stops it for the tracer.
+    const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (::chdir(work.c_str()) != 0 || out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0 ||
+        ::ptrace(PTRACE_TRACEME, 0, nullptr, nullptr) != 0) {
+      ::_exit(126);
+    }
+    ::execv(program, argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid || !WIFSTOPPED(status) ||
+      ::ptrace(PTRACE_SETOPTIONS, pid, nullptr,
+               PTRACE_O_TRACESYSGOOD | PTRACE_O_TRACECLONE | PTRACE_O_EXITKILL) != 0) {
+    ::kill(pid, SIGKILL);
+    return WaitCli(pid);
+  }
+  if (traced != nullptr) *traced = true;
+  ::ptrace(PTRACE_SYSCALL, pid, nullptr, nullptr);
+  // Every stop of every thread: a system call's entry or exit, a new thread, a signal.
+  int count = 0;
+  CliEnd end;
+  for (;;) {
+    const pid_t tid = ::waitpid(-1, &status, __WALL);
+    if (tid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    if (WIFEXITED(status) || WIFSIGNALED(status)) {
+      if (tid != pid) continue;
+      end.exited = WIFEXITED(status);
+      end.status = end.exited ? WEXITSTATUS(status) : -1;
+      end.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+      break;
+    }
+    if (!WIFSTOPPED(status)) continue;
+    int deliver = 0;
+    const int signal = WSTOPSIG(status);
+    if (signal == (SIGTRAP | 0x80)) {
+      __ptrace_syscall_info info{};
+      if (::ptrace(PTRACE_GET_SYSCALL_INFO, tid, sizeof info, &info) > 0 && info.op == PTRACE_SYSCALL_INFO_ENTRY &&
+          (info.entry.nr == SYS_rename || info.entry.nr == SYS_renameat || info.entry.nr == SYS_renameat2)) {
+        // A fatal signal pending at a system call's entry stop cancels the call.
+        if (++count == kill_at) ::kill(pid, SIGKILL);
+      }
+    } else if (signal != SIGTRAP && signal != SIGSTOP) {
+      deliver = signal;  // the program's own signals go on (SIGSTOP: a new thread's first stop)
+    }
+    ::ptrace(PTRACE_SYSCALL, tid, nullptr, reinterpret_cast<void*>(static_cast<long>(deliver)));
+  }
+  if (renames != nullptr) *renames = count;
+  return end;
+}
+
+// Runs `sloshdock <arguments>` to its end in the working folder `dir` under a file size limit
+// [bytes] (setrlimit RLIMIT_FSIZE, as `ulimit -f`): a write past it fails as on a full disk.
+// Its stderr goes through a pipe (which the limit does not apply to) into `dir`/stderr, its
+// stdout to /dev/null.
+inline CliEnd RunCliWithFileSizeLimit(const std::filesystem::path& dir, const std::string& arguments,
+                                      long long file_size_limit) {
+  std::vector<std::string> words;
+  std::istringstream in(arguments);
+  for (std::string word; in >> word;) words.push_back(word);
+  const std::string work = std::filesystem::absolute(dir).string();
+  static char program[] = SLOSHDOCK_CLI_PATH;
+  std::vector<char*> argv = {program};
+  for (std::string& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+  int pipe_fds[2];
+  if (::pipe(pipe_fds) != 0) return {};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // Child: only async-signal-safe calls from here to exec.
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    const rlimit limit{static_cast<rlim_t>(file_size_limit), static_cast<rlim_t>(file_size_limit)};
+    if (::chdir(work.c_str()) != 0 || null_fd < 0 || ::dup2(null_fd, 1) < 0 || ::dup2(pipe_fds[1], 2) < 0 ||
+        ::close(pipe_fds[0]) != 0 || ::setrlimit(RLIMIT_FSIZE, &limit) != 0) {
+      ::_exit(127);
+    }
+    ::execv(program, argv.data());
+    ::_exit(127);
+  }
+  ::close(pipe_fds[1]);
+  std::string error;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(pipe_fds[0], buffer, sizeof buffer)) != 0;) {
+    if (n > 0) error.append(buffer, static_cast<std::size_t>(n));
+    if (n < 0 && errno != EINTR) break;
+  }
+  ::close(pipe_fds[0]);
+  std::ofstream(std::filesystem::path(work) / "stderr", std::ios::binary) << error;
+  return WaitCli(pid);
 }
 
 // A fresh temporary folder named after the running test and this process (ctest runs the same

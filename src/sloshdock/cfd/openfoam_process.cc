@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -88,9 +89,13 @@ void RunOpenFoam(const std::string& program, const std::vector<std::string>& arg
   // Child: its own working directory, the log as stdout and stderr, OpenFOAM's data folder.
   const std::string log_file = fs::absolute(log_path).string();
   const std::string work_dir = fs::absolute(case_dir).string();
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw InputError(what + ": cannot start " + program + ": " + std::strerror(errno));
   if (pid == 0) {
+    // The solver dies with sloshdock (killed, even by SIGKILL): a solver left running would go
+    // on writing into the case that a resumed replay restarts from.
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(126);
     if (chdir(work_dir.c_str()) != 0) _exit(126);
     const int fd = open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) _exit(126);

@@ -7,7 +7,10 @@
 
 namespace sloshdock {
 
-// Writes `contents` to `path` atomically. Throws InputError naming the path on failure.
+// Writes `contents` to `path` atomically: into `path`.tmp, every write and the close checked,
+// then renamed over `path`. Throws InputError naming the path and the reason on failure (a full
+// disk, a file size limit); `path` then keeps what it held before and no temporary is left. No
+// fsync: a killed process loses nothing that reached the kernel, a power cut may.
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 
 // Reads a whole text file. Throws InputError "<what> '<path>' cannot be opened (missing or

@@ -124,14 +124,26 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
     }
   }
 
-  // The writer reads what an interrupted run flew and checks that it can write; an error there
-  // stops every rank before the first episode.
+  // The state file, rewritten atomically: every item the writer holds, exactly. Kept up to date
+  // while cheap (below), so that a killed run loses little.
+  double last_save_seconds = 0.0;  // how long the last save took
+  auto save_state = [&]() {
+    const auto start = std::chrono::steady_clock::now();
+    std::string text = std::string(kStateFormat) + "\njob " + job.fingerprint + "\n";
+    for (int index = 0; index < job.total; ++index) {
+      if (have[index]) text += std::to_string(index) + " " + records[index] + "\n";
+    }
+    WriteFileAtomically(state_path, text);
+    last_save_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+
+  // The writer reads what an interrupted run flew and writes the state file at once (a run
+  // killed from here on can be resumed; it also checks that out_dir can be written); an error
+  // there stops every rank before the first episode.
   group.OnWriter([&]() {
     if (job.resume) result.resumed = ReadState(job, state_path, &records, &have);
     CreateDirectories(job.out_dir);
-    const std::string probe = job.out_dir + "/.write_test";
-    WriteFileAtomically(probe, "");
-    fs::remove(probe);
+    save_state();
   });
   std::string missing_text;
   if (group.is_writer()) {
@@ -154,15 +166,6 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
     std::fprintf(stderr, "%s: resuming: %d of %d episodes already flown\n", job.label.c_str(),
                  result.resumed, job.total);
   }
-  // The state file, rewritten atomically (at most every 5 s and at the end): every item the
-  // writer holds, exactly.
-  auto save_state = [&]() {
-    std::string text = std::string(kStateFormat) + "\njob " + job.fingerprint + "\n";
-    for (int index = 0; index < job.total; ++index) {
-      if (have[index]) text += std::to_string(index) + " " + records[index] + "\n";
-    }
-    WriteFileAtomically(state_path, text);
-  };
   const std::string label =
       group.size() > 1 ? fmt::format("{} (rank 0 of {})", job.label, group.size()) : job.label;
   ProgressBar progress(label, static_cast<int>(mine.size()), job.quiet || !group.is_writer());
@@ -189,8 +192,18 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
       have[index] = 1;
       progress.Done(++done);
       const auto now = std::chrono::steady_clock::now();
-      if (group.is_writer() && std::chrono::duration<double>(now - last_save).count() >= 5.0) {
-        save_state();
+      // Saved after an item when saving has cost at most 1 % of the time since the last save,
+      // and at least every 5 s: after every item of a small job, seldom enough in a big one.
+      const double since = std::chrono::duration<double>(now - last_save).count();
+      if (group.is_writer() && (since >= 5.0 || since >= 100.0 * last_save_seconds)) {
+        // A failed save (a full disk) stops the run like a failed episode, not the program.
+        try {
+          save_state();
+        } catch (const std::exception& e) {
+          if (error.empty()) error = e.what();
+          next = static_cast<int>(mine.size());
+          return;
+        }
         last_save = now;
       }
     }
@@ -199,7 +212,13 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
   for (int i = 0; i < result.threads; ++i) pool.emplace_back(worker);
   for (std::thread& thread : pool) thread.join();
   if (!error.empty()) {
-    if (group.is_writer()) save_state();  // what was flown is kept for --resume
+    // What was flown is kept for --resume, if it can be written (the error is reported anyway).
+    if (group.is_writer()) {
+      try {
+        save_state();
+      } catch (const std::exception&) {
+      }
+    }
     if (group.size() > 1) {
       std::fprintf(stderr, "sloshdock: error: rank %d: %s\n", group.rank(), error.c_str());
       group.AbortAll(2);

@@ -37,8 +37,14 @@ void CheckpointWriter::PutText(const std::string& name, const std::string& text)
 }
 
 void CheckpointWriter::Save(const std::string& path) {
+  // Serialised in memory, then written atomically: a failed write (a full disk) leaves the
+  // previous file in place and is an InputError naming the file, as is a failed serialisation.
   std::ostringstream bytes;
-  archive_.save_to(bytes);
+  try {
+    archive_.save_to(bytes);
+  } catch (const c10::Error& e) {
+    throw InputError("cannot serialise output file '" + path + "' (" + FirstLine(e.what_without_backtrace()) + ")");
+  }
   WriteFileAtomically(path, bytes.str());
 }
 

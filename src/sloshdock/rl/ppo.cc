@@ -160,7 +160,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
   if (args.guide_bc_weight > 0.0) columns.push_back("guide_loss");
   columns.insert(columns.end(), ValidationColumns().begin(), ValidationColumns().end());
   columns.insert(columns.end(), {"steps_per_second", "wall_seconds"});
-  ProgressLog log(run.FilePath("progress.csv"), columns);
+  ProgressLog log(run.FilePath("progress.csv"), columns, /*timing_columns=*/2);
   std::int64_t iteration = 0;
   // A curriculum task starts at its first level (Task::SetTrainingProgress).
   env.SetTrainingProgress(0.0);
@@ -239,7 +239,7 @@ TrainSummary TrainPpo(const PpoArgs& args, const tasks::Task& prototype, const R
     writer.PutText("env", env.SaveState());
     writer.PutText("rng", rng.SaveState());
     writer.PutText("episodes", episodes.SaveState());
-    writer.PutText("progress_csv", log.text());
+    writer.PutText("progress_csv", log.checkpoint_text());
     writer.PutText("iteration", std::to_string(iteration));
     writer.Save(checkpoint_path);
     ExportPolicy(policy_path, describe_policy(), agent.ActorParameters());

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <ctime>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -14,10 +15,36 @@
 
 namespace sloshdock::rl {
 
-ProgressLog::ProgressLog(std::string path, const std::vector<std::string>& columns)
-    : path_(std::move(path)), columns_(columns.size()) {
+namespace {
+
+// A CSV row without its last `timing` cells, and the same with those cells empty.
+std::string WithoutTiming(const std::string& line, std::size_t timing) {
+  std::size_t end = line.size();
+  for (std::size_t k = 0; k < timing && end != std::string::npos; ++k) {
+    end = end == 0 ? std::string::npos : line.rfind(',', end - 1);
+  }
+  return end == std::string::npos ? line : line.substr(0, end);
+}
+std::string TimingEmptied(const std::string& line, std::size_t timing) {
+  return WithoutTiming(line, timing) + std::string(timing, ',');
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+ProgressLog::ProgressLog(std::string path, const std::vector<std::string>& columns,
+                         std::size_t timing_columns)
+    : path_(std::move(path)), columns_(columns.size()), timing_columns_(timing_columns) {
+  SLOSHDOCK_ASSERT(timing_columns <= columns.size(), "timing columns are columns");
   for (std::size_t i = 0; i < columns.size(); ++i) text_ += (i ? "," : "") + columns[i];
   text_ += '\n';
+  checkpoint_text_ = text_;
 }
 
 void ProgressLog::Append(const std::vector<std::optional<double>>& row) {
@@ -27,13 +54,31 @@ void ProgressLog::Append(const std::vector<std::optional<double>>& row) {
     if (i) line.push_back(',');
     if (row[i]) fmt::format_to(std::back_inserter(line), "{:.9g}", *row[i]);
   }
-  text_.append(line.data(), line.size());
-  text_ += '\n';
+  const std::string text(line.data(), line.size());
+  text_ += text + '\n';
+  checkpoint_text_ += TimingEmptied(text, timing_columns_) + '\n';
   WriteFileAtomically(path_, text_);
 }
 
 void ProgressLog::Restore(const std::string& text) {
-  text_ = text;
+  // The rows of the file being continued (absent or unreadable: none).
+  std::vector<std::string> on_disk;
+  {
+    std::ifstream in(path_, std::ios::binary);
+    std::stringstream file;
+    if (in) file << in.rdbuf();
+    on_disk = Lines(file.str());
+  }
+  const std::vector<std::string> restored = Lines(text);
+  text_.clear();
+  checkpoint_text_.clear();
+  for (std::size_t i = 0; i < restored.size(); ++i) {
+    const std::string values = WithoutTiming(restored[i], i == 0 ? 0 : timing_columns_);
+    const bool same = i < on_disk.size() &&
+                      WithoutTiming(on_disk[i], i == 0 ? 0 : timing_columns_) == values;
+    text_ += (same ? on_disk[i] : i == 0 ? restored[i] : TimingEmptied(restored[i], timing_columns_)) + '\n';
+    checkpoint_text_ += (i == 0 ? restored[i] : TimingEmptied(restored[i], timing_columns_)) + '\n';
+  }
   WriteFileAtomically(path_, text_);
 }
 

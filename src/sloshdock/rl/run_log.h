@@ -19,19 +19,30 @@ namespace sloshdock::rl {
 // logged; its text is also stored in checkpoints, so a resumed run continues the same file
 // without the rows logged after the checkpoint. A cell without a value (std::nullopt, e.g. the
 // validation columns on a row where no validation ran) is written empty; NaN is written "nan".
+//
+// The last `timing_columns` columns hold wall-clock measurements (steps per second, seconds).
+// The checkpoint's copy has them empty, so that a checkpoint holds the same bytes in every run
+// of one seed; a resumed run takes them back from the rows of the file it continues.
 class ProgressLog {
  public:
-  ProgressLog(std::string path, const std::vector<std::string>& columns);
+  ProgressLog(std::string path, const std::vector<std::string>& columns,
+              std::size_t timing_columns = 0);
   // Appends one row (same length as the columns) and rewrites the file.
   void Append(const std::vector<std::optional<double>>& row);
+  // The file's text.
   const std::string& text() const { return text_; }
-  // Restores the text stored in a checkpoint (and rewrites the file).
+  // The text without the timing cells, for checkpoints.
+  const std::string& checkpoint_text() const { return checkpoint_text_; }
+  // Restores the text stored in a checkpoint and rewrites the file: each row the file on disk
+  // already holds with the same values keeps its timing cells, the others have them empty.
   void Restore(const std::string& text);
 
  private:
   std::string path_;
   std::size_t columns_ = 0;
+  std::size_t timing_columns_ = 0;
   std::string text_;
+  std::string checkpoint_text_;
 };
 
 // Episode returns since the last log row, and the last ten overall.

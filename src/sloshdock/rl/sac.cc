@@ -410,7 +410,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
   if (args.guide_bc_weight > 0.0) columns.insert(columns.end(), {"guide_weight", "guide_loss"});
   columns.insert(columns.end(), ValidationColumns().begin(), ValidationColumns().end());
   columns.insert(columns.end(), {"steps_per_second", "wall_seconds"});
-  ProgressLog log(run.FilePath("progress.csv"), columns);
+  ProgressLog log(run.FilePath("progress.csv"), columns, /*timing_columns=*/2);
   std::int64_t steps = 0;
   // The cloning weight at `step` (guide_bc_decay_steps: linear to 0).
   auto guide_weight = [&](std::int64_t step) {
@@ -461,7 +461,7 @@ TrainSummary TrainSac(const SacArgs& args, const tasks::Task& prototype, const R
     writer.PutText("env", env.SaveState());
     writer.PutText("rng", rng.SaveState());
     writer.PutText("episodes", episodes.SaveState());
-    writer.PutText("progress_csv", log.text());
+    writer.PutText("progress_csv", log.checkpoint_text());
     writer.PutText("steps", std::to_string(steps));
     writer.PutText("updates", std::to_string(updates));
     writer.PutText("has_replay", args.checkpoint_replay_buffer ? "1" : "0");
