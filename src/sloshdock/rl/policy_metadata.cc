@@ -1,9 +1,11 @@
 // Torch-free: built into sloshdock::rl and, without torch, into the fuzz targets.
 #include "sloshdock/rl/policy_metadata.h"
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/rl/mlp_evaluator.h"
 
 namespace sloshdock::rl {
 
@@ -11,6 +13,18 @@ namespace {
 
 Eigen::VectorXd ToEigen(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+// A whole number in [lo, hi] (lo >= 0) of the description. A float or an out-of-range number is
+// refused before it is converted (a float such as 1e300 converts to no int).
+int WholeNumber(const nlohmann::json& value, const std::string& field, int lo, int hi, const std::string& path) {
+  if (!value.is_number_unsigned() || value.get<std::uint64_t>() < static_cast<std::uint64_t>(lo) ||
+      value.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)) {
+    throw InputError("policy file '" + path + "' has a corrupt description (field '" + field + "' = " +
+                     value.dump() + ": allowed a whole number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "])");
+  }
+  return value.get<int>();
 }
 
 }  // namespace
@@ -30,10 +44,18 @@ PolicyMetadata ReadPolicyMetadata(const std::string& meta_json, const std::strin
     const nlohmann::json meta = nlohmann::json::parse(meta_json);
     d.algorithm = meta.at("algorithm").get<std::string>();
     d.task = meta.at("task").get<std::string>();
-    d.ensemble = meta.at("ensemble").get<int>();
-    d.input_dim = meta.at("input_dim").get<int>();
-    d.hidden = meta.at("hidden").get<std::vector<int>>();
-    d.output_dim = meta.at("output_dim").get<int>();
+    // One network, each layer as wide as the portable evaluator holds.
+    d.ensemble = WholeNumber(meta.at("ensemble"), "ensemble", 1, 1, path);
+    d.input_dim = WholeNumber(meta.at("input_dim"), "input_dim", 1, MlpEvaluator::kMaxWidth, path);
+    const nlohmann::json& hidden = meta.at("hidden");
+    if (!hidden.is_array()) {
+      throw InputError("policy file '" + path + "' has a corrupt description (field 'hidden' = " +
+                       hidden.dump() + ": allowed a list of layer widths)");
+    }
+    for (std::size_t i = 0; i < hidden.size(); ++i) {
+      d.hidden.push_back(WholeNumber(hidden[i], "hidden[" + std::to_string(i) + "]", 1, MlpEvaluator::kMaxWidth, path));
+    }
+    d.output_dim = WholeNumber(meta.at("output_dim"), "output_dim", 1, MlpEvaluator::kMaxWidth, path);
     d.activation = ParseActivation(meta.at("activation").get<std::string>());
     d.squash = meta.at("squash").get<std::string>();
     d.action_low = ToEigen(meta.at("action_low").get<std::vector<double>>());

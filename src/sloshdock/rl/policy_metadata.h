@@ -33,9 +33,9 @@ struct PolicyMetadata {
 
 // Parses and checks the two texts of the policy file `path` (named in messages). Throws
 // InputError when the JSON is not valid or lacks a field, when a field has the wrong type, when
-// the actor is invalid (not one network, a width below 1, fewer outputs than actions, action
-// bounds of different sizes, an unknown squashing or activation) or when the normaliser's state
-// is corrupt or of another width.
+// the actor is invalid (not one network, a width that is not a whole number in
+// [1, MlpEvaluator::kMaxWidth], fewer outputs than actions, action bounds of different sizes, an
+// unknown squashing or activation) or when the normaliser's state is corrupt or of another width.
 PolicyMetadata ReadPolicyMetadata(const std::string& meta_json, const std::string& normalizer_state,
                                   const std::string& path);
 
