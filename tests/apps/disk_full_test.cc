@@ -315,9 +315,13 @@ TEST_F(DiskFull, CfdReplayKeepsItsRestartPointsWhole) {
   EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
   EXPECT_THAT(error, StartsWith("sloshdock: error: the CFD solver failed (interFoam"));
   EXPECT_FALSE(fs::exists(partial / "run" / "case" / "6" / "sloshdock_complete"));
+  // The restart point, the case's identity and what the solver's function objects appended
+  // before the restart point (postProcessing/<object>/<start>/, starts 0 and 2 s: the failed run
+  // appends into new files of start 4 s, which the next run drops) are as before.
   for (const auto& [path, text] : before) {
-    if (path.rfind("case/4/", 0) == 0 || path == "case/sloshdock_replay.txt") {
-      EXPECT_EQ(ReadFile(partial / "run" / path), text) << path;
+    if (path.rfind("case/4/", 0) == 0 || path == "case/sloshdock_replay.txt" ||
+        path.find("/0/") != std::string::npos || path.find("/2/") != std::string::npos) {
+      EXPECT_TRUE(fs::exists(partial / "run" / path) && ReadFile(partial / "run" / path) == text) << path;
     }
   }
   const CliEnd again = WaitCli(StartCli(partial, job));
