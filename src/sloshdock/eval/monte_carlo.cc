@@ -192,10 +192,11 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
       have[index] = 1;
       progress.Done(++done);
       const auto now = std::chrono::steady_clock::now();
-      // Saved after an item when saving has cost at most 1 % of the time since the last save,
-      // and at least every 5 s: after every item of a small job, seldom enough in a big one.
+      // Saved after an item when the last save took at most 0.1 % of the time since, and at
+      // least every 5 s: after about every item of a small job (a save of a few kB takes well
+      // under a millisecond), every 2 s or so in one of thousands of episodes (a few MB).
       const double since = std::chrono::duration<double>(now - last_save).count();
-      if (group.is_writer() && (since >= 5.0 || since >= 100.0 * last_save_seconds)) {
+      if (group.is_writer() && (since >= 5.0 || since >= 1000.0 * last_save_seconds)) {
         // A failed save (a full disk) stops the run like a failed episode, not the program.
         try {
           save_state();
