@@ -9,8 +9,12 @@
 // instant of chain c of C lies in the c-th of C equal parts of the uninterrupted run's
 // duration T, measured here (early: start-up and the first writes; mid-run: the checkpoint and
 // state writes; late: the final evaluation and the result files); the second in the T - t1
-// left. The fractions come from a fixed seed; the instants scale with T, so that what is
-// checked does not depend on the machine's speed. 10 chains (20 kills) per program.
+// left. In every other chain the first kill is at a write instead: as the program's n-th
+// rename(2) begins (traced with ptrace; its temporary file written, the file not yet put in
+// place), n spread over the renames of an uninterrupted run as the instants are over T. The
+// fractions come from a fixed seed; the instants scale with T, so that what is checked does not
+// depend on the machine's speed. 10 chains (20 kills) per program, about 3.5 min for the four
+// on 2 cores.
 //
 // Left out of the comparison, by name, because they hold wall-clock times or the history of
 // the interruptions (every other file of the output folder must be there with the same bytes,
