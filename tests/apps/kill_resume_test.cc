@@ -237,6 +237,7 @@ class KillResume : public ::testing::Test {
     std::mt19937_64 random(20261224);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
     int kills = 0, kills_at_rename = 0, mid_write = 0, resumes = 0, reruns = 0;
+    std::map<std::string, int> written;  // files being written at a kill, by name
     for (int c = 0; c < chains; ++c) {
       const fs::path folder = dir_ / ("chain" + std::to_string(c));
       fs::create_directories(folder);
@@ -266,10 +267,13 @@ class KillResume : public ::testing::Test {
         if (end.signal == SIGKILL) {
           ++kills;
           kills_at_rename += k == 0 && at_rename;
+          // A temporary left shows the file that was being written.
           bool writing = false;
           if (fs::exists(folder / "run")) {
             for (const auto& entry : fs::recursive_directory_iterator(folder / "run")) {
-              writing = writing || entry.path().extension() == ".tmp";
+              if (entry.path().extension() != ".tmp") continue;
+              writing = true;
+              ++written[fs::relative(entry.path(), folder / "run").replace_extension().string()];
             }
           }
           mid_write += writing;
@@ -300,9 +304,12 @@ class KillResume : public ::testing::Test {
       }
     }
     // What the chains did (ctest's --output-on-failure and the XML report show it).
-    std::printf("%s: %d chains, %d kills landed (%d at a rename, %d left a *.tmp), %d resumes, %d reruns "
+    std::string files;
+    for (const auto& [name, count] : written) files += " " + name + " x" + std::to_string(count);
+    std::printf("%s: %d chains, %d kills landed (%d at a rename, %d left a *.tmp:%s), %d resumes, %d reruns "
                 "(killed before its state existed); uninterrupted run %.2f s, %d renames\n",
-                program.name.c_str(), chains, kills, kills_at_rename, mid_write, resumes, reruns, duration, renames);
+                program.name.c_str(), chains, kills, kills_at_rename, mid_write, files.c_str(), resumes, reruns,
+                duration, renames);
     RecordProperty("kills", kills);
     RecordProperty("kills_at_rename", kills_at_rename);
     RecordProperty("reruns", reruns);
