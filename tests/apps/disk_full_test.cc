@@ -238,10 +238,14 @@ TEST_F(DiskFull, EvalKeepsItsStateAndResultFilesWhole) {
   Check("results", before, now, reference, history - 1, "histories/mpc.csv", true, v);
 }
 
-// Tiny Pendulum runs; `checkpoint_every` iterations (PPO) between checkpoints.
-std::string TrainArguments(const fs::path& dir, const std::string& algorithm, int checkpoint_every) {
-  const fs::path config = dir / (algorithm + std::to_string(checkpoint_every) + ".yaml");
+// Tiny Pendulum runs; `checkpoint_every` iterations (PPO) or 25-step log rows (SAC) between
+// checkpoints; `extra`: more config lines.
+std::string TrainArguments(const fs::path& dir, const std::string& algorithm, int checkpoint_every,
+                           const std::string& extra = "") {
+  const fs::path config =
+      dir / (algorithm + std::to_string(checkpoint_every) + (extra.empty() ? "" : "_extra") + ".yaml");
   std::ofstream yaml(config);
+  yaml << extra;
   if (algorithm == "ppo") {
     yaml << "total_steps: 3840\nnum_envs: 2\nnum_threads: 1\nrollout_steps: 64\nminibatch_size: 64\n"
             "update_epochs: 2\nactor_hidden: [16]\ncritic_hidden: [16]\nnormalize_observations: true\n"
@@ -272,6 +276,14 @@ TEST_F(DiskFull, TrainingKeepsItsCheckpointPolicyAndLogWhole) {
   const long long config = SizeOf(reference / "run" / "resolved_config.yaml");
   ASSERT_LT(config, SizeOf(reference / "run" / "progress.csv"));
   Check("ppo_log", job + "1", job + "2", reference, config, "progress.csv", false, v);
+  // The policy file on its own: SAC exporting its best validation's policy at the first
+  // validation, before any checkpoint.
+  const std::string best =
+      TrainArguments(dir_, "sac", 1000, "keep_best_validation: true\nvalidation_every: 25\nvalidation_episodes: 1\n");
+  const fs::path best_reference = RunToEnd("policy_reference", best + "2");
+  const long long best_config = SizeOf(best_reference / "run" / "resolved_config.yaml");
+  ASSERT_LT(best_config, SizeOf(best_reference / "run" / "policy.pt"));
+  Check("sac_policy", best + "1", best + "2", best_reference, best_config, "policy.pt", true, v);
 }
 
 // The CI-sized interFoam case of cfd_command_test.cc (6 s, coarse mesh, restart points every 2 s).
