@@ -286,6 +286,71 @@ TEST_F(DiskFull, TrainingKeepsItsCheckpointPolicyAndLogWhole) {
   Check("sac_policy", best + "1", best + "2", best_reference, best_config, "policy.pt", true, v);
 }
 
+// A really full disk (ENOSPC rather than the limit's EFBIG): a small tmpfs mounted in a private
+// mount namespace (unshare -m; needs the privilege to mount, else skipped) holding the finished
+// run of another seed, with about as many free pages as a checkpoint takes, so that the disk
+// fills up at one of the first checkpoints. The files left are whole: the checkpoint is the
+// one of before, or one of the new run that --resume carries on to the unlimited run's files.
+TEST_F(DiskFull, TrainingOnAFullFilesystemKeepsItsCheckpoint) {
+  const fs::path probe = dir_ / "probe";
+  fs::create_directories(probe);
+  if (std::system(("unshare -m sh -c 'mount -t tmpfs -o size=64k tmpfs " + probe.string() + "' 2> /dev/null").c_str()) !=
+      0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (unshare -m, mount): skipped";
+  }
+  const Volatile v{{}, {"wall_seconds", "cpu_seconds"}, {"steps_per_second", "wall_seconds"}};
+  const std::string job = TrainArguments(dir_, "ppo", 1);
+  const fs::path before_folder = RunToEnd("before", job + "1");
+  const fs::path reference = RunToEnd("reference", job + "2");
+  const std::map<std::string, std::string> before = Files(before_folder / "run");
+  const std::map<std::string, std::string> expected = Files(reference / "run");
+  // The before run's pages, and the checkpoint's less one free.
+  const long long page = ::sysconf(_SC_PAGESIZE);
+  auto pages = [&](long long bytes) { return (bytes + page - 1) / page; };
+  long long used = 0;
+  for (const auto& [path, text] : before) used += pages(static_cast<long long>(text.size()));
+  const long long free = pages(SizeOf(reference / "run" / "checkpoint.pt")) - 1;
+  const fs::path disk = dir_ / "disk", after = dir_ / "after" / "run";
+  fs::create_directories(disk);
+  fs::create_directories(after.parent_path());
+  const std::string inside =
+      "mount -t tmpfs -o size=" + std::to_string((used + free) * page) + " tmpfs " + disk.string() + " && cp -a " +
+      (before_folder / "run").string() + " " + disk.string() + "/run && cd " + disk.string() + " && " +
+      SLOSHDOCK_CLI_PATH + " " + job + "2 > /dev/null 2> " + (dir_ / "stderr").string() + "; echo $? > " +
+      (dir_ / "status").string() + "; cp -a " + disk.string() + "/run " + after.string();
+  ASSERT_EQ(std::system(("unshare -m sh -c '" + inside + "'").c_str()), 0);
+  const std::string error = ReadFile(dir_ / "stderr");
+  EXPECT_EQ(ReadFile(dir_ / "status"), "2\n") << error;
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
+  EXPECT_THAT(error, StartsWith("sloshdock: error: writing output file 'run/"));
+  EXPECT_THAT(error, HasSubstr("failed: No space left on device"));
+  const std::map<std::string, std::string> left = Files(after);
+  for (const auto& [path, found] : left) {
+    EXPECT_NE(fs::path(path).extension(), ".tmp") << path << " is left over";
+    if (path == "checkpoint.pt" || path == "policy.pt") continue;  // below
+    const auto b = before.find(path);
+    const auto e = expected.find(path);
+    EXPECT_TRUE(Intact(path, found, b == before.end() ? nullptr : &b->second,
+                       e == expected.end() ? nullptr : &e->second, v))
+        << path;
+  }
+  ASSERT_TRUE(left.count("checkpoint.pt") && left.count("policy.pt"));
+  if (left.at("checkpoint.pt") == before.at("checkpoint.pt")) {
+    EXPECT_EQ(left.at("policy.pt"), before.at("policy.pt"));
+  } else {
+    // A checkpoint of the new run: resumed with room, the run ends as the unlimited one.
+    const CliEnd resumed = WaitCli(StartCli(after.parent_path(), job + "2 --resume"));
+    ASSERT_TRUE(resumed.exited && resumed.status == 0) << ReadFile(after.parent_path() / "stderr");
+    const std::map<std::string, std::string> final_files = Files(after);
+    for (const auto& [path, text] : expected) {
+      const auto f = final_files.find(path);
+      EXPECT_TRUE(f != final_files.end() && Intact(path, f->second, nullptr, &text, v) &&
+                  (path != "progress.csv" || Lines(f->second).size() == Lines(text).size()))
+          << path << " differs from an unlimited run's after the resume";
+    }
+  }
+}
+
 // The CI-sized interFoam case of cfd_command_test.cc (6 s, coarse mesh, restart points every 2 s).
 TEST_F(DiskFull, CfdReplayKeepsItsRestartPointsWhole) {
   if (!OpenFoamInstalled()) GTEST_SKIP() << "OpenFOAM is not installed (bash scripts/setup --with-cfd): skipped";
