@@ -394,4 +394,31 @@ TEST_F(EvalCommand, AResumedRecordMustHoldItsCountersAndSeedExactly) {
   }
 }
 
+// Found by review beside fuzz_eval_state's finding (planar evaluation exists only with the RL
+// layer, which the fuzz build has not): a planar record with another push count than the task's
+// passed the resume check, and its CSV row then read push times past the record's end.
+TEST_F(EvalCommand, AResumedPlanarRecordMustHoldTheTasksPushes) {
+  const std::string job = "eval --task planar_lab --methods mpc --runs 1 --seed 6000 --quiet --models " + Models();
+  ASSERT_EQ(Run(job + " --out " + (dir_ / "full").string()), 0) << Stderr();
+  std::istringstream in(ReadFile(dir_ / "full" / "eval_state.txt"));
+  std::string header, fingerprint, record;
+  std::getline(in, header);
+  std::getline(in, fingerprint);
+  std::getline(in, record);
+  // "0 seed success terminated pushes (push_time restabilise_time) x pushes ...": no pushes.
+  std::istringstream items_in(record);
+  std::vector<std::string> items;
+  for (std::string item; items_in >> item;) items.push_back(item);
+  ASSERT_EQ(items.size(), 5u + 8u + 7u);
+  ASSERT_EQ(items[4], "4");
+  items[4] = "0";
+  items.erase(items.begin() + 5, items.begin() + 13);
+  std::string corrupt = header + "\n" + fingerprint + "\n";
+  for (std::size_t i = 0; i < items.size(); ++i) corrupt += (i ? " " : "") + items[i];
+  fs::create_directories(dir_ / "corrupt");
+  std::ofstream(dir_ / "corrupt" / "eval_state.txt") << corrupt << "\n";
+  EXPECT_EQ(Run(job + " --out " + (dir_ / "corrupt").string() + " --resume"), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("line 3 is corrupt"));
+}
+
 }  // namespace

@@ -486,9 +486,11 @@ std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& s
     return SerializePlanarEpisodeRecord(
         flown[index / per_method].Fly(options.seed + static_cast<std::uint64_t>(index % per_method), nullptr));
   };
-  mc.is_record = [](const std::string& line) {
+  // A record of this job holds the task's pushes (the CSV rows below read that many).
+  const int pushes = flown.front().pushes();
+  mc.is_record = [pushes](const std::string& line) {
     PlanarEpisodeRecord record;
-    return ParsePlanarEpisodeRecord(line, &record);
+    return ParsePlanarEpisodeRecord(line, &record) && static_cast<int>(record.push_time.size()) == pushes;
   };
   const MonteCarloResult run = RunMonteCarlo(mc);
   if (!group.is_writer()) return "";
@@ -512,7 +514,6 @@ std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& s
   });
 
   // episodes.csv (no timings), the aggregates, summary.json and timing.json.
-  const int pushes = flown.front().pushes();
   std::string csv = "method," + PlanarEpisodeCsvHeader(pushes, false);
   std::vector<PlanarAggregate> aggregates;
   nlohmann::json summary;
