@@ -47,9 +47,11 @@ if(SLOSHDOCK_WITH_TORCH)
 endif()
 # The CLI, run as a program (tests/apps mirrors apps/).
 sloshdock_folder_tests(apps sloshdock::common)
-if(TARGET sloshdock_apps_tests)
-  add_dependencies(sloshdock_apps_tests sloshdock)
-endif()
+foreach(program sloshdock_apps_tests sloshdock_apps_long_tests)
+  if(TARGET ${program})
+    add_dependencies(${program} sloshdock)
+  endif()
+endforeach()
 
 # The shipped episodes again under the kernel choices of other x86-64 processors
 # (docs/reproducibility.md): OpenBLAS forced to three kernel families any AVX2 machine

@@ -905,8 +905,11 @@ TEST(RiccatiIpmSolver, NonConvexCostIsDualInfeasible) {
 
 template <int NX, int NU>
 bool BitIdentical(const OcpQpSolution<NX, NU>& a, const OcpQpSolution<NX, NU>& b) {
+  // An empty vector's data() may be null, which memcmp must not get (UBSan's nonnull check
+  // found this under scripts/test --sanitize): empty vectors are compared by size alone.
   auto same = [](const auto& u, const auto& v) {
-    return u.size() == v.size() && std::memcmp(u.data(), v.data(), sizeof(double) * u.size()) == 0;
+    return u.size() == v.size() &&
+           (u.size() == 0 || std::memcmp(u.data(), v.data(), sizeof(double) * u.size()) == 0);
   };
   for (size_t k = 0; k < a.x.size(); ++k) {
     if (!same(a.x[k], b.x[k]) || !same(a.lam_lower[k], b.lam_lower[k]) || !same(a.lam_upper[k], b.lam_upper[k]) ||
