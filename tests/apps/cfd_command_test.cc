@@ -17,14 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using sloshdock::testing::ReadFile;
+using sloshdock::testing::OpenFoamInstalled;
 using ::testing::HasSubstr;
 
 constexpr double kAcceleration = 0.5;   // [m/s^2], body +x
 constexpr double kDuration = 6.0;       // [s]
-
-bool OpenFoamInstalled() {
-  return std::system("command -v interFoam > /dev/null 2>&1 && test -f /usr/share/openfoam/etc/controlDict") == 0;
-}
 
 class CfdCommand : public ::testing::Test {
  protected:

@@ -211,4 +211,28 @@ inline std::filesystem::path FreshTestFolder(const std::string& prefix) {
   return dir;
 }
 
+// Whether OpenFOAM's interFoam and its etc/ are installed (the cfd tests skip without them).
+inline bool OpenFoamInstalled() {
+  return std::system("command -v interFoam > /dev/null 2>&1 && test -f /usr/share/openfoam/etc/controlDict") == 0;
+}
+
+// The lines of a text, without their newlines.
+inline std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// A JSON text (one key per line, as the program writes it) without the lines of the named keys.
+inline std::string WithoutKeys(const std::string& json, const std::vector<std::string>& keys) {
+  std::string out;
+  for (const std::string& line : Lines(json)) {
+    bool drop = false;
+    for (const std::string& key : keys) drop = drop || line.find("\"" + key + "\":") != std::string::npos;
+    if (!drop) out += line + "\n";
+  }
+  return out;
+}
+
 }  // namespace sloshdock::testing

@@ -27,19 +27,11 @@ using sloshdock::testing::ReadFile;
 using sloshdock::testing::RunCliWithFileSizeLimit;
 using sloshdock::testing::StartCli;
 using sloshdock::testing::WaitCli;
+using sloshdock::testing::Lines;
+using sloshdock::testing::OpenFoamInstalled;
+using sloshdock::testing::WithoutKeys;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-
-bool OpenFoamInstalled() {
-  return std::system("command -v interFoam > /dev/null 2>&1 && test -f /usr/share/openfoam/etc/controlDict") == 0;
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
 
 // The lines of a CSV text without the named columns.
 std::vector<std::string> RowsWithoutColumns(const std::string& csv, const std::vector<std::string>& names) {
@@ -60,17 +52,6 @@ std::vector<std::string> RowsWithoutColumns(const std::string& csv, const std::v
     rows.push_back(row);
   }
   return rows;
-}
-
-// A JSON text (one key per line, as the program writes it) without the lines of the named keys.
-std::string WithoutKeys(const std::string& json, const std::vector<std::string>& keys) {
-  std::string out;
-  for (const std::string& line : Lines(json)) {
-    bool drop = false;
-    for (const std::string& key : keys) drop = drop || line.find("\"" + key + "\":") != std::string::npos;
-    if (!drop) out += line + "\n";
-  }
-  return out;
 }
 
 // Every file under `root`: relative path -> bytes.

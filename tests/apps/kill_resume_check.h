@@ -51,19 +51,11 @@ using sloshdock::testing::CliEnd;
 using sloshdock::testing::ReadFile;
 using sloshdock::testing::StartCli;
 using sloshdock::testing::WaitCli;
+using sloshdock::testing::Lines;
+using sloshdock::testing::OpenFoamInstalled;
+using sloshdock::testing::WithoutKeys;
 using Clock = std::chrono::steady_clock;
 
-
-bool OpenFoamInstalled() {
-  return std::system("command -v interFoam > /dev/null 2>&1 && test -f /usr/share/openfoam/etc/controlDict") == 0;
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
 
 // A CSV text without the named columns.
 std::string WithoutColumns(const std::string& csv, const std::vector<std::string>& names) {
@@ -81,17 +73,6 @@ std::string WithoutColumns(const std::string& csv, const std::vector<std::string
       if (i >= keep.size() || keep[i]) out += cells[i] + ",";
     }
     out += "\n";
-  }
-  return out;
-}
-
-// A JSON text (one key per line, as the program writes it) without the lines of the named keys.
-std::string WithoutKeys(const std::string& json, const std::vector<std::string>& keys) {
-  std::string out;
-  for (const std::string& line : Lines(json)) {
-    bool drop = false;
-    for (const std::string& key : keys) drop = drop || line.find("\"" + key + "\":") != std::string::npos;
-    if (!drop) out += line + "\n";
   }
   return out;
 }
