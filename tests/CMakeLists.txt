@@ -45,6 +45,7 @@ if(SLOSHDOCK_WITH_TORCH)
   # The rl tests reach into the library's torch-based internals.
   sloshdock_folder_tests(sloshdock/rl sloshdock::rl ${TORCH_LIBRARIES})
 endif()
+sloshdock_folder_tests(sloshdock/eval sloshdock::eval)
 # The CLI, run as a program (tests/apps mirrors apps/).
 sloshdock_folder_tests(apps sloshdock::common)
 foreach(program sloshdock_apps_tests sloshdock_apps_long_tests)

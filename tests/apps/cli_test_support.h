@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
@@ -103,6 +104,22 @@ inline CliEnd RunCliKilledAtRename(const std::filesystem::path& dir, const std::
   std::vector<char*> argv = {program};
   for (std::string& word : words) argv.push_back(word.data());
   argv.push_back(nullptr);
+  // The environment, with LeakSanitizer off in a sanitized build: it stops the program's threads
+  // with ptrace itself at exit, which fails under a tracer ("LeakSanitizer has encountered a
+  // fatal error"). The untraced runs of the same commands keep the leak check.
+  std::vector<std::string> environment;
+  bool asan_options = false;
+  for (char** entry = environ; *entry != nullptr; ++entry) {
+    environment.emplace_back(*entry);
+    if (environment.back().rfind("ASAN_OPTIONS=", 0) == 0) {
+      environment.back() += ":detect_leaks=0";
+      asan_options = true;
+    }
+  }
+  if (!asan_options) environment.emplace_back("ASAN_OPTIONS=detect_leaks=0");
+  std::vector<char*> envp;
+  for (std::string& entry : environment) envp.push_back(entry.data());
+  envp.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
     // Child: only async-signal-safe calls from here to exec, which stops it for the tracer.
@@ -112,7 +129,7 @@ inline CliEnd RunCliKilledAtRename(const std::filesystem::path& dir, const std::
         ::ptrace(PTRACE_TRACEME, 0, nullptr, nullptr) != 0) {
       ::_exit(126);
     }
-    ::execv(program, argv.data());
+    ::execve(program, argv.data(), envp.data());
     ::_exit(127);
   }
   int status = 0;
@@ -233,6 +250,28 @@ inline std::string WithoutKeys(const std::string& json, const std::vector<std::s
     if (!drop) out += line + "\n";
   }
   return out;
+}
+
+// The rows of a CSV text (its header first) without the named columns, each row's remaining
+// cells joined with a comma after each.
+inline std::vector<std::string> RowsWithoutColumns(const std::string& csv, const std::vector<std::string>& names) {
+  std::vector<std::string> rows;
+  std::vector<bool> keep;
+  for (const std::string& line : Lines(csv)) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    if (keep.empty()) {
+      for (const std::string& c : cells) keep.push_back(std::find(names.begin(), names.end(), c) == names.end());
+    }
+    std::string row;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i >= keep.size() || keep[i]) row += cells[i] + ",";
+    }
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 }  // namespace sloshdock::testing

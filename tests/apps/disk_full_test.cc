@@ -29,30 +29,10 @@ using sloshdock::testing::StartCli;
 using sloshdock::testing::WaitCli;
 using sloshdock::testing::Lines;
 using sloshdock::testing::OpenFoamInstalled;
+using sloshdock::testing::RowsWithoutColumns;
 using sloshdock::testing::WithoutKeys;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-
-// The lines of a CSV text without the named columns.
-std::vector<std::string> RowsWithoutColumns(const std::string& csv, const std::vector<std::string>& names) {
-  std::vector<std::string> rows;
-  std::vector<bool> keep;
-  for (const std::string& line : Lines(csv)) {
-    std::vector<std::string> cells;
-    std::stringstream in(line);
-    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.push_back("");
-    if (keep.empty()) {
-      for (const std::string& c : cells) keep.push_back(std::find(names.begin(), names.end(), c) == names.end());
-    }
-    std::string row;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (i >= keep.size() || keep[i]) row += cells[i] + ",";
-    }
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 // Every file under `root`: relative path -> bytes.
 std::map<std::string, std::string> Files(const fs::path& root) {

@@ -53,6 +53,7 @@ using sloshdock::testing::StartCli;
 using sloshdock::testing::WaitCli;
 using sloshdock::testing::Lines;
 using sloshdock::testing::OpenFoamInstalled;
+using sloshdock::testing::RowsWithoutColumns;
 using sloshdock::testing::WithoutKeys;
 using Clock = std::chrono::steady_clock;
 
@@ -60,20 +61,7 @@ using Clock = std::chrono::steady_clock;
 // A CSV text without the named columns.
 std::string WithoutColumns(const std::string& csv, const std::vector<std::string>& names) {
   std::string out;
-  std::vector<bool> keep;
-  for (const std::string& line : Lines(csv)) {
-    std::vector<std::string> cells;
-    std::stringstream in(line);
-    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.push_back("");
-    if (keep.empty()) {
-      for (const std::string& c : cells) keep.push_back(std::find(names.begin(), names.end(), c) == names.end());
-    }
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (i >= keep.size() || keep[i]) out += cells[i] + ",";
-    }
-    out += "\n";
-  }
+  for (const std::string& row : RowsWithoutColumns(csv, names)) out += row + "\n";
   return out;
 }
 

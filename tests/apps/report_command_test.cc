@@ -24,11 +24,12 @@ std::string DecodeBase64(const std::string& text) {
     return -1;
   };
   std::string out;
-  int bits = 0, buffer = 0;
+  int bits = 0;
+  unsigned buffer = 0;  // only its low `bits` bits are pending; the bits shifted out are spent
   for (char c : text) {
     const int v = value(c);
     if (v < 0) break;
-    buffer = (buffer << 6) | v;
+    buffer = (buffer << 6) | static_cast<unsigned>(v);
     bits += 6;
     if (bits >= 8) {
       bits -= 8;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +16,7 @@
 #include "sloshdock/eval/csv_row.h"
 #include "sloshdock/eval/policy_pool.h"
 #include "sloshdock/eval/policy_task_config.h"
+#include "sloshdock/eval/record_fields.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/rng.h"
@@ -409,83 +409,48 @@ std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& r) {
 }
 
 bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r) {
-  std::istringstream in(line);
-  std::vector<std::string> items;
-  for (std::string item; in >> item;) items.push_back(item);
-  if (items.size() != 33) return false;
-  std::size_t k = 0;
-  bool ok = true;
-  auto real_or_nan = [&]() {
-    const std::string& text = items[k++];
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    ok = ok && end == text.c_str() + text.size();
-    return value;
-  };
-  auto real = [&]() {
-    const double value = real_or_nan();
-    ok = ok && std::isfinite(value);
-    return value;
-  };
-  // A whole number in [0, max]; strtoll saturates on overflow, which ERANGE refuses.
-  auto integer = [&](long long max = std::numeric_limits<int>::max()) {
-    const std::string& text = items[k++];
-    char* end = nullptr;
-    errno = 0;
-    const long long value = std::strtoll(text.c_str(), &end, 10);
-    ok = ok && end == text.c_str() + text.size() && errno != ERANGE && value >= 0 && value <= max;
-    return value;
-  };
-  // The seed: any 64-bit unsigned number, digits only.
-  auto seed = [&]() {
-    const std::string& text = items[k++];
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
-    ok = ok && !text.empty() && text[0] >= '0' && text[0] <= '9' && end == text.c_str() + text.size() &&
-         errno != ERANGE;
-    return value;
-  };
+  RecordFields fields(line);
+  if (fields.size() != 33) return false;
   DockingEpisodeRecord out;
   dynamics::DockingEpisodeMetrics& m = out.result.metrics;
   dynamics::DockingErrors& e = m.final_errors;
   mpc::MpcPlannerStats& p = out.planner;
-  out.fill = real();
-  out.result.seed = static_cast<std::uint64_t>(seed());
-  out.result.success = integer() != 0;
-  const long long outcome = integer();
-  ok = ok && outcome <= static_cast<long long>(dynamics::DockingOutcome::kNonFinite);
+  out.fill = fields.Real();
+  out.result.seed = static_cast<std::uint64_t>(fields.Seed());
+  out.result.success = fields.Integer() != 0;
+  const long long outcome = fields.Integer();
+  fields.Require(outcome <= static_cast<long long>(dynamics::DockingOutcome::kNonFinite));
   m.outcome = static_cast<dynamics::DockingOutcome>(outcome);
-  m.contact = integer() != 0;
-  m.violated = integer() != 0;
-  m.elapsed_time = real();
-  m.steps = static_cast<int>(integer());
-  m.contact_lateral_misalignment = real();
-  m.control_effort = real();
-  m.slosh_force_rms = real();
-  m.slosh_torque_rms = real();
-  m.peak_violation.zone = real();
-  m.peak_violation.keep_out = real();
-  m.peak_violation.speed = real();
-  e.position = real();
-  e.speed = real();
-  e.attitude = real();
-  e.rate = real();
-  e.port_s_gap = real();
-  e.lateral_misalignment = real();
-  e.closing_speed = real();
-  e.lateral_speed = real();
-  p.plans = static_cast<int>(integer());
-  p.qp_solves = static_cast<int>(integer());
-  p.failures = static_cast<int>(integer());
-  p.cold_retries = static_cast<int>(integer());
-  p.total_iterations = static_cast<long>(integer(std::numeric_limits<long>::max()));
-  p.total_solve_time_s = real();
-  p.max_slack = real();
-  m.docked_precisely = integer() != 0;
-  out.fuel_floor = real_or_nan();
-  out.result.wall_time_s = real();
-  if (!ok) return false;
+  m.contact = fields.Integer() != 0;
+  m.violated = fields.Integer() != 0;
+  m.elapsed_time = fields.Real();
+  m.steps = static_cast<int>(fields.Integer());
+  m.contact_lateral_misalignment = fields.Real();
+  m.control_effort = fields.Real();
+  m.slosh_force_rms = fields.Real();
+  m.slosh_torque_rms = fields.Real();
+  m.peak_violation.zone = fields.Real();
+  m.peak_violation.keep_out = fields.Real();
+  m.peak_violation.speed = fields.Real();
+  e.position = fields.Real();
+  e.speed = fields.Real();
+  e.attitude = fields.Real();
+  e.rate = fields.Real();
+  e.port_s_gap = fields.Real();
+  e.lateral_misalignment = fields.Real();
+  e.closing_speed = fields.Real();
+  e.lateral_speed = fields.Real();
+  p.plans = static_cast<int>(fields.Integer());
+  p.qp_solves = static_cast<int>(fields.Integer());
+  p.failures = static_cast<int>(fields.Integer());
+  p.cold_retries = static_cast<int>(fields.Integer());
+  p.total_iterations = static_cast<long>(fields.Integer(std::numeric_limits<long>::max()));
+  p.total_solve_time_s = fields.Real();
+  p.max_slack = fields.Real();
+  m.docked_precisely = fields.Integer() != 0;
+  out.fuel_floor = fields.RealOrNonFinite();
+  out.result.wall_time_s = fields.Real();
+  if (!fields.ok()) return false;
   *r = out;
   return true;
 }

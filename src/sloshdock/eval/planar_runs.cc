@@ -4,16 +4,14 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
-#include <sstream>
 
 #include "sloshdock/eval/csv_row.h"
 #include "sloshdock/eval/policy_pool.h"
 #include "sloshdock/eval/policy_task_config.h"
+#include "sloshdock/eval/record_fields.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/rl/policy.h"
@@ -209,71 +207,27 @@ std::string SerializePlanarEpisodeRecord(const PlanarEpisodeRecord& r) {
 }
 
 bool ParsePlanarEpisodeRecord(const std::string& line, PlanarEpisodeRecord* record) {
-  std::istringstream in(line);
-  std::vector<std::string> items;
-  for (std::string item; in >> item;) items.push_back(item);
-  std::size_t k = 0;
-  bool ok = true;
-  // `missing_allowed`: NaN stands for a missing value (a push that never came or never
-  // re-stabilised); every other number must be finite.
-  auto real = [&](bool missing_allowed) {
-    if (k >= items.size()) {
-      ok = false;
-      return 0.0;
-    }
-    const std::string& text = items[k++];
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    ok = ok && end == text.c_str() + text.size() && (std::isfinite(value) || (missing_allowed && std::isnan(value)));
-    return value;
-  };
-  // A whole number in [0, INT_MAX]; strtoll saturates on overflow, which ERANGE refuses.
-  auto integer = [&]() -> long long {
-    if (k >= items.size()) {
-      ok = false;
-      return 0;
-    }
-    const std::string& text = items[k++];
-    char* end = nullptr;
-    errno = 0;
-    const long long value = std::strtoll(text.c_str(), &end, 10);
-    ok = ok && end == text.c_str() + text.size() && errno != ERANGE && value >= 0 &&
-         value <= std::numeric_limits<int>::max();
-    return value;
-  };
-  // The seed: any 64-bit unsigned number, digits only.
-  auto seed = [&]() -> unsigned long long {
-    if (k >= items.size()) {
-      ok = false;
-      return 0;
-    }
-    const std::string& text = items[k++];
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
-    ok = ok && !text.empty() && text[0] >= '0' && text[0] <= '9' && end == text.c_str() + text.size() &&
-         errno != ERANGE;
-    return value;
-  };
+  RecordFields fields(line);
   PlanarEpisodeRecord r;
-  r.seed = static_cast<std::uint64_t>(seed());
-  r.success = integer() != 0;
-  r.terminated = integer() != 0;
-  const long long pushes = integer();
-  ok = ok && pushes <= 1000 && items.size() == static_cast<std::size_t>(11 + 2 * pushes);
-  if (!ok) return false;
+  r.seed = static_cast<std::uint64_t>(fields.Seed());
+  r.success = fields.Integer() != 0;
+  r.terminated = fields.Integer() != 0;
+  const long long pushes = fields.Integer();
+  fields.Require(pushes <= 1000 && fields.size() == static_cast<std::size_t>(11 + 2 * pushes));
+  if (!fields.ok()) return false;
+  // NaN stands for a missing time (a push that never came or never re-stabilised).
   for (long long p = 0; p < pushes; ++p) {
-    r.push_time.push_back(real(true));
-    r.restabilise_time.push_back(real(true));
+    r.push_time.push_back(fields.Real(true));
+    r.restabilise_time.push_back(fields.Real(true));
   }
-  r.first_stable_time = real(true);
-  r.mean_position_error = real(false);
-  r.mean_rotation_error = real(false);
-  r.impulse = real(false);
-  r.episode_return = real(false);
-  r.steps = static_cast<int>(integer());
-  r.wall_time_s = real(false);
-  if (!ok) return false;
+  r.first_stable_time = fields.Real(true);
+  r.mean_position_error = fields.Real();
+  r.mean_rotation_error = fields.Real();
+  r.impulse = fields.Real();
+  r.episode_return = fields.Real();
+  r.steps = static_cast<int>(fields.Integer());
+  r.wall_time_s = fields.Real();
+  if (!fields.ok()) return false;
   *record = r;
   return true;
 }
