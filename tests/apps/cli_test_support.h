@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -39,20 +40,36 @@ inline int RunCli(const std::filesystem::path& dir, const std::string& arguments
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// The argument vector of `sloshdock <arguments>` (split at blanks; no quoting) for execv, made
+// before fork so that the child only execs.
+class CliArgv {
+ public:
+  explicit CliArgv(const std::string& arguments) {
+    std::istringstream in(arguments);
+    for (std::string word; in >> word;) words_.push_back(word);
+    argv_.push_back(program_);
+    for (std::string& word : words_) argv_.push_back(word.data());
+    argv_.push_back(nullptr);
+  }
+  CliArgv(const CliArgv&) = delete;
+  CliArgv& operator=(const CliArgv&) = delete;
+  const char* program() const { return program_; }
+  char* const* data() { return argv_.data(); }
+
+ private:
+  inline static char program_[] = SLOSHDOCK_CLI_PATH;
+  std::vector<std::string> words_;
+  std::vector<char*> argv_;  // points into words_, which is not changed after construction
+};
+
 // Starts `sloshdock <arguments>` (split at spaces; no quoting) in the background, in the
 // working folder `dir`, with stdout and stderr sent to files in `dir`, and returns its process
 // id (WaitCli waits for it).
 inline pid_t StartCli(const std::filesystem::path& dir, const std::string& arguments) {
-  std::vector<std::string> words;
-  std::istringstream in(arguments);
-  for (std::string word; in >> word;) words.push_back(word);
   const std::filesystem::path absolute = std::filesystem::absolute(dir);
   const std::string work = absolute.string();
   const std::string out = (absolute / "stdout").string(), err = (absolute / "stderr").string();
-  static char program[] = SLOSHDOCK_CLI_PATH;
-  std::vector<char*> argv = {program};
-  for (std::string& word : words) argv.push_back(word.data());
-  argv.push_back(nullptr);
+  CliArgv argv(arguments);
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
   // Child: only async-signal-safe calls from here to exec.
@@ -60,7 +77,7 @@ inline pid_t StartCli(const std::filesystem::path& dir, const std::string& argum
   const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0) ::_exit(127);
-  ::execv(program, argv.data());
+  ::execv(argv.program(), argv.data());
   ::_exit(127);
 }
 
@@ -94,16 +111,10 @@ inline CliEnd RunCliKilledAtRename(const std::filesystem::path& dir, const std::
                                    int* renames, bool* traced) {
   if (renames != nullptr) *renames = 0;
   if (traced != nullptr) *traced = false;
-  std::vector<std::string> words;
-  std::istringstream in(arguments);
-  for (std::string word; in >> word;) words.push_back(word);
   const std::filesystem::path absolute = std::filesystem::absolute(dir);
   const std::string work = absolute.string();
   const std::string out = (absolute / "stdout").string(), err = (absolute / "stderr").string();
-  static char program[] = SLOSHDOCK_CLI_PATH;
-  std::vector<char*> argv = {program};
-  for (std::string& word : words) argv.push_back(word.data());
-  argv.push_back(nullptr);
+  CliArgv argv(arguments);
   // The environment, with LeakSanitizer off in a sanitized build: it stops the program's threads
   // with ptrace itself at exit, which fails under a tracer ("LeakSanitizer has encountered a
   // fatal error"). The untraced runs of the same commands keep the leak check.
@@ -129,7 +140,7 @@ inline CliEnd RunCliKilledAtRename(const std::filesystem::path& dir, const std::
         ::ptrace(PTRACE_TRACEME, 0, nullptr, nullptr) != 0) {
       ::_exit(126);
     }
-    ::execve(program, argv.data(), envp.data());
+    ::execve(argv.program(), argv.data(), envp.data());
     ::_exit(127);
   }
   int status = 0;
@@ -182,14 +193,8 @@ inline CliEnd RunCliKilledAtRename(const std::filesystem::path& dir, const std::
 // stdout to /dev/null.
 inline CliEnd RunCliWithFileSizeLimit(const std::filesystem::path& dir, const std::string& arguments,
                                       long long file_size_limit) {
-  std::vector<std::string> words;
-  std::istringstream in(arguments);
-  for (std::string word; in >> word;) words.push_back(word);
   const std::string work = std::filesystem::absolute(dir).string();
-  static char program[] = SLOSHDOCK_CLI_PATH;
-  std::vector<char*> argv = {program};
-  for (std::string& word : words) argv.push_back(word.data());
-  argv.push_back(nullptr);
+  CliArgv argv(arguments);
   int pipe_fds[2];
   if (::pipe(pipe_fds) != 0) return {};
   const pid_t pid = ::fork();
@@ -201,7 +206,7 @@ inline CliEnd RunCliWithFileSizeLimit(const std::filesystem::path& dir, const st
         ::close(pipe_fds[0]) != 0 || ::setrlimit(RLIMIT_FSIZE, &limit) != 0) {
       ::_exit(127);
     }
-    ::execv(program, argv.data());
+    ::execv(argv.program(), argv.data());
     ::_exit(127);
   }
   ::close(pipe_fds[1]);
@@ -214,6 +219,16 @@ inline CliEnd RunCliWithFileSizeLimit(const std::filesystem::path& dir, const st
   ::close(pipe_fds[0]);
   std::ofstream(std::filesystem::path(work) / "stderr", std::ios::binary) << error;
   return WaitCli(pid);
+}
+
+// Every file under `root` (none when it does not exist): relative path -> bytes.
+inline std::map<std::string, std::string> FilesUnder(const std::filesystem::path& root) {
+  std::map<std::string, std::string> files;
+  if (!std::filesystem::exists(root)) return files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), root).string()] = ReadFile(entry.path());
+  }
+  return files;
 }
 
 // A fresh temporary folder named after the running test and this process (ctest runs the same

@@ -23,6 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using sloshdock::testing::CliEnd;
+using sloshdock::testing::FilesUnder;
 using sloshdock::testing::ReadFile;
 using sloshdock::testing::RunCliWithFileSizeLimit;
 using sloshdock::testing::StartCli;
@@ -33,16 +34,6 @@ using sloshdock::testing::RowsWithoutColumns;
 using sloshdock::testing::WithoutKeys;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-
-// Every file under `root`: relative path -> bytes.
-std::map<std::string, std::string> Files(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  if (!fs::exists(root)) return files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file()) files[fs::relative(entry.path(), root).string()] = ReadFile(entry.path());
-  }
-  return files;
-}
 
 // Whether `found` is a whole eval state file of the job whose complete state file is
 // `complete`: its two header lines, then whole records, each with as many fields as the
@@ -117,8 +108,8 @@ class DiskFull : public ::testing::Test {
              const std::function<bool(const std::string&)>& allowed = nullptr) {
     SCOPED_TRACE(name + " (file size limit " + std::to_string(limit) + " bytes)");
     const fs::path folder = RunToEnd(name, before_arguments);
-    const std::map<std::string, std::string> before = Files(folder / "run");
-    const std::map<std::string, std::string> expected = Files(reference / "run");
+    const std::map<std::string, std::string> before = FilesUnder(folder / "run");
+    const std::map<std::string, std::string> expected = FilesUnder(reference / "run");
 
     const CliEnd end = RunCliWithFileSizeLimit(folder, arguments, limit);
     const std::string error = ReadFile(folder / "stderr");
@@ -128,7 +119,7 @@ class DiskFull : public ::testing::Test {
     EXPECT_THAT(error, StartsWith("sloshdock: error: "));
     EXPECT_THAT(error, HasSubstr("run/" + failing_file));
 
-    const std::map<std::string, std::string> after = Files(folder / "run");
+    const std::map<std::string, std::string> after = FilesUnder(folder / "run");
     for (const auto& [path, found] : after) {
       EXPECT_NE(fs::path(path).extension(), ".tmp") << path << " is left over";
       if (allowed && allowed(path)) continue;
@@ -158,7 +149,7 @@ class DiskFull : public ::testing::Test {
     // Room again: the run finishes as an unlimited one.
     const CliEnd again = WaitCli(StartCli(folder, arguments));
     ASSERT_TRUE(again.exited && again.status == 0) << ReadFile(folder / "stderr");
-    const std::map<std::string, std::string> final_files = Files(folder / "run");
+    const std::map<std::string, std::string> final_files = FilesUnder(folder / "run");
     for (const auto& [path, text] : expected) {
       if (allowed && allowed(path)) continue;
       const auto f = final_files.find(path);
@@ -263,8 +254,8 @@ TEST_F(DiskFull, TrainingOnAFullFilesystemKeepsItsCheckpoint) {
   const std::string job = TrainArguments(dir_, "ppo", 1);
   const fs::path before_folder = RunToEnd("before", job + "1");
   const fs::path reference = RunToEnd("reference", job + "2");
-  const std::map<std::string, std::string> before = Files(before_folder / "run");
-  const std::map<std::string, std::string> expected = Files(reference / "run");
+  const std::map<std::string, std::string> before = FilesUnder(before_folder / "run");
+  const std::map<std::string, std::string> expected = FilesUnder(reference / "run");
   // The before run's pages, and the checkpoint's less one free.
   const long long page = ::sysconf(_SC_PAGESIZE);
   auto pages = [&](long long bytes) { return (bytes + page - 1) / page; };
@@ -285,7 +276,7 @@ TEST_F(DiskFull, TrainingOnAFullFilesystemKeepsItsCheckpoint) {
   EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
   EXPECT_THAT(error, StartsWith("sloshdock: error: writing output file 'run/"));
   EXPECT_THAT(error, HasSubstr("failed: No space left on device"));
-  const std::map<std::string, std::string> left = Files(after);
+  const std::map<std::string, std::string> left = FilesUnder(after);
   for (const auto& [path, found] : left) {
     EXPECT_NE(fs::path(path).extension(), ".tmp") << path << " is left over";
     if (path == "checkpoint.pt" || path == "policy.pt") continue;  // below
@@ -302,7 +293,7 @@ TEST_F(DiskFull, TrainingOnAFullFilesystemKeepsItsCheckpoint) {
     // A checkpoint of the new run: resumed with room, the run ends as the unlimited one.
     const CliEnd resumed = WaitCli(StartCli(after.parent_path(), job + "2 --resume"));
     ASSERT_TRUE(resumed.exited && resumed.status == 0) << ReadFile(after.parent_path() / "stderr");
-    const std::map<std::string, std::string> final_files = Files(after);
+    const std::map<std::string, std::string> final_files = FilesUnder(after);
     for (const auto& [path, text] : expected) {
       const auto f = final_files.find(path);
       EXPECT_TRUE(f != final_files.end() && Intact(path, f->second, nullptr, &text, v) &&
@@ -345,7 +336,7 @@ TEST_F(DiskFull, CfdReplayKeepsItsRestartPointsWhole) {
   // sloshdock_complete in it), dropped by the next run.
   const fs::path partial = RunToEnd("solver", job);
   fs::remove_all(partial / "run" / "case" / "6");
-  const std::map<std::string, std::string> before = Files(partial / "run");
+  const std::map<std::string, std::string> before = FilesUnder(partial / "run");
   const long long field = SizeOf(reference / "run" / "case" / "4" / "U");
   const CliEnd end = RunCliWithFileSizeLimit(partial, job, field / 2);
   const std::string error = ReadFile(partial / "stderr");
@@ -364,8 +355,8 @@ TEST_F(DiskFull, CfdReplayKeepsItsRestartPointsWhole) {
   }
   const CliEnd again = WaitCli(StartCli(partial, job));
   ASSERT_TRUE(again.exited && again.status == 0) << ReadFile(partial / "stderr");
-  const std::map<std::string, std::string> expected = Files(reference / "run");
-  const std::map<std::string, std::string> final_files = Files(partial / "run");
+  const std::map<std::string, std::string> expected = FilesUnder(reference / "run");
+  const std::map<std::string, std::string> final_files = FilesUnder(partial / "run");
   for (const auto& [path, text] : expected) {
     if (log_or_timing(path)) continue;
     const auto f = final_files.find(path);

@@ -48,6 +48,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using sloshdock::testing::CliEnd;
+using sloshdock::testing::FilesUnder;
 using sloshdock::testing::ReadFile;
 using sloshdock::testing::StartCli;
 using sloshdock::testing::WaitCli;
@@ -83,12 +84,8 @@ struct Program {
 // Every file under `root` (relative path -> comparable bytes), the excluded ones with empty text
 // (their presence is still compared).
 std::map<std::string, std::string> Files(const fs::path& root, const Program& program) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string path = fs::relative(entry.path(), root).string();
-    files[path] = program.excluded(path) ? "" : program.comparable(path, ReadFile(entry.path()));
-  }
+  std::map<std::string, std::string> files = FilesUnder(root);
+  for (auto& [path, bytes] : files) bytes = program.excluded(path) ? "" : program.comparable(path, bytes);
   return files;
 }
 
