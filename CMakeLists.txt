@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SLOSHDOCK_WITH_TORCH "Build the libtorch-based RL layer" ON)
 option(SLOSHDOCK_BUILD_TESTS "Build the unit tests" ON)
+option(SLOSHDOCK_BUILD_LONG_TESTS "Build the test programs of the label \"long\" (*_long_test.cc; scripts/test --long runs them, CI leaves them out)" ON)
 option(SLOSHDOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SLOSHDOCK_WITH_MPI "Spread `sloshdock eval` over the ranks of mpirun (Open MPI; off when absent)" ON)
 option(SLOSHDOCK_WITH_PYTHON "Build the pybind11 module `sloshdock` (python/; off when pybind11 is absent)" ON)
@@ -66,6 +67,15 @@ if(SLOSHDOCK_SANITIZE)
   # work under GCC and clang (with SLOSHDOCK_FUZZ, the fuzz targets run under both sanitizers).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Debug information of line tables only: the reports' stack traces keep their functions, files
+  # and lines, and the sanitized builds compile a fifth (clang) to a third (GCC) faster than with
+  # the types and variables of full -g (which CMAKE_BUILD_TYPE=RelWithDebInfo asks for; this
+  # comes after it, and the last -g option wins).
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-gline-tables-only)
+  else()
+    add_compile_options(-g1)
+  endif()
 endif()
 if(SLOSHDOCK_FUZZ)
   # libFuzzer is clang's: every library gets its coverage instrumentation (fuzzer-no-link, which

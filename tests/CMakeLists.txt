@@ -1,7 +1,8 @@
 # One test program per folder, mirroring src/sloshdock/<folder> (and apps/); every *_test.cc in
 # the folder is part of it (globbed so that new tests need no edit here).
 # Files named *_long_test.cc (slow checks: long training, 1000-run Monte Carlo) go into a second
-# program whose tests carry the label "long", which scripts/test skips unless asked.
+# program whose tests carry the label "long", which scripts/test skips unless asked; with
+# SLOSHDOCK_BUILD_LONG_TESTS=OFF (scripts/test's CI run) those programs are not built at all.
 function(sloshdock_test_program target label)
   add_executable(${target} ${ARGN})
   target_link_libraries(${target} PRIVATE ${SLOSHDOCK_TEST_LIBRARIES} GTest::gtest GTest::gtest_main
@@ -30,7 +31,7 @@ function(sloshdock_folder_tests folder)
   if(sources)
     sloshdock_test_program(sloshdock_${name}_tests ${name} ${sources})
   endif()
-  if(long_sources)
+  if(long_sources AND SLOSHDOCK_BUILD_LONG_TESTS)
     sloshdock_test_program(sloshdock_${name}_long_tests long ${long_sources})
   endif()
 endfunction()
