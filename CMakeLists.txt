@@ -67,14 +67,17 @@ if(SLOSHDOCK_SANITIZE)
   # work under GCC and clang (with SLOSHDOCK_FUZZ, the fuzz targets run under both sanitizers).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
-  # Debug information of line tables only: the reports' stack traces keep their functions, files
-  # and lines, and the sanitized builds compile a fifth (clang) to a third (GCC) faster than with
-  # the types and variables of full -g (which CMAKE_BUILD_TYPE=RelWithDebInfo asks for; this
-  # comes after it, and the last -g option wins).
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    add_compile_options(-gline-tables-only)
-  else()
-    add_compile_options(-g1)
+  # RelWithDebInfo, the build type of scripts/test and scripts/fuzz: debug information of line
+  # tables only. The reports' stack traces keep their functions, files and lines, and the
+  # sanitized builds compile a fifth (clang) to a third (GCC) faster than with the types and
+  # variables of full -g (this option comes after RelWithDebInfo's -g, and the last one wins).
+  # A Debug build keeps full -g, for a debugger.
+  if(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
+    if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      add_compile_options(-gline-tables-only)
+    else()
+      add_compile_options(-g1)
+    endif()
   endif()
 endif()
 if(SLOSHDOCK_FUZZ)
