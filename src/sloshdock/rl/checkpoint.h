@@ -6,7 +6,8 @@
 // mismatched file gives an InputError naming the file and the problem, never a crash.
 #pragma once
 
-#include <torch/torch.h>
+#include <torch/serialize/input-archive.h>
+#include <torch/serialize/output-archive.h>
 
 #include <memory>
 #include <string>

@@ -1,5 +1,7 @@
 #include "sloshdock/rl/flat_optimizer.h"
 
+#include <torch/utils.h>
+
 #include <cmath>
 
 #include "sloshdock/common/error.h"

@@ -4,7 +4,7 @@
 // Internal to sloshdock::rl (includes torch).
 #pragma once
 
-#include <torch/torch.h>
+#include <torch/types.h>
 
 #include <cstdint>
 

@@ -5,7 +5,7 @@
 // density on (-1, 1)^d is N(u; mean, std) / prod(1 - tanh(u_i)^2).
 #pragma once
 
-#include <torch/torch.h>
+#include <torch/types.h>
 
 namespace sloshdock::rl {
 

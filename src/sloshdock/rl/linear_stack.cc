@@ -1,5 +1,8 @@
 #include "sloshdock/rl/linear_stack.h"
 
+#include <torch/nn/init.h>
+#include <torch/utils.h>
+
 #include <cmath>
 #include <sstream>
 

@@ -1,5 +1,7 @@
 #include "sloshdock/rl/policy.h"
 
+#include <torch/utils.h>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 

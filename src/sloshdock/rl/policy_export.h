@@ -1,7 +1,7 @@
 // Writing the policy file that rl::Policy loads (internal to sloshdock::rl, torch).
 #pragma once
 
-#include <torch/torch.h>
+#include <torch/types.h>
 
 #include <Eigen/Core>
 #include <algorithm>

@@ -13,7 +13,8 @@
 // noise and fits the actor's mean to it, and the loss can add a cloning term toward the guide
 // of the rollout's states.
 #include <fmt/format.h>
-#include <torch/torch.h>
+#include <torch/types.h>
+#include <torch/utils.h>
 
 #include <algorithm>
 #include <chrono>

@@ -1,5 +1,7 @@
 #include "sloshdock/rl/ppo_loss.h"
 
+#include <torch/utils.h>
+
 namespace sloshdock::rl {
 
 torch::Tensor ClippedSurrogateLoss(const torch::Tensor& ratio, const torch::Tensor& advantages,

@@ -1,7 +1,7 @@
 // PPO's clipped surrogate (paper eq. 7) and its diagnostics (internal to sloshdock::rl, torch).
 #pragma once
 
-#include <torch/torch.h>
+#include <torch/types.h>
 
 namespace sloshdock::rl {
 

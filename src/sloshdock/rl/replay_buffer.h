@@ -6,7 +6,7 @@
 // a truncated transition is bootstrapped like any other (gae.h, BootstrapTarget).
 #pragma once
 
-#include <torch/torch.h>
+#include <torch/types.h>
 
 #include <cstdint>
 

@@ -13,7 +13,8 @@
 // extra gradient steps can run when learning starts, and the actor's loss can add a cloning
 // term toward the guide of the replayed states, weighted by max(1, mean |Q|) as in TD3+BC.
 #include <fmt/format.h>
-#include <torch/torch.h>
+#include <torch/types.h>
+#include <torch/utils.h>
 
 #include <algorithm>
 #include <chrono>

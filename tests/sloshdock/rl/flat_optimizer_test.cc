@@ -3,7 +3,8 @@
 #include "sloshdock/rl/flat_optimizer.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
+#include <torch/optim/adam.h>
+#include <torch/types.h>
 
 #include <cmath>
 #include <vector>

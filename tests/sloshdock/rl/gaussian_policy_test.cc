@@ -5,7 +5,7 @@
 #include "sloshdock/rl/gaussian_policy.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
+#include <torch/types.h>
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 #include "sloshdock/rl/ppo_loss.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
+#include <torch/types.h>
 
 #include <cmath>
 #include <vector>

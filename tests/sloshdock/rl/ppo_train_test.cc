@@ -3,7 +3,7 @@
 // an exact checkpoint/resume round trip, and the errors of a mismatched or broken checkpoint.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
+#include <torch/types.h>
 
 #include <cmath>
 #include <filesystem>
