@@ -32,7 +32,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace sloshdock::dynamics {
 namespace {
 
-// The lab scenario of PHYSICS.md section 6 with a fixed slope, so every effect is active.
+// The lab scenario of docs/physics.md section 6 with a fixed slope, so every effect is active.
 PlanarPlatformSpec LabSpec(PlanarActuation actuation) {
   PlanarPlatformSpec spec;
   spec.lab_effects.slope_mode = PlanarSlopeMode::kFixed;

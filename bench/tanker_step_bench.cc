@@ -11,7 +11,7 @@
 #include "sloshdock/dynamics/rk4.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
 
-// Heap allocations in this program, to show that a step allocates nothing (DESIGN rule 1).
+// Heap allocations in this program, to show that a step allocates nothing (docs/design.md rule 1).
 static std::atomic<long> g_allocations{0};
 
 void* operator new(std::size_t size) {

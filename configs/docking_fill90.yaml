@@ -1,4 +1,4 @@
-# Default docking tanker at 90 % fill (PHYSICS.md sections 3-5): an open-loop example for
+# Default docking tanker at 90 % fill (docs/physics.md sections 3-5): an open-loop example for
 # `sloshdock simulate --config configs/docking_fill90.yaml`. Every key is optional; absent keys
 # keep the defaults shown here. Units are SI unless the key says _deg.
 vehicle: tanker

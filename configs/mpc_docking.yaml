@@ -1,5 +1,5 @@
 # MPC-only docking on the coupled slosh simulator: `sloshdock dock --controller mpc` and
-# `sloshdock plan` (PHYSICS.md sections 3-5 and 7). Every key is optional; absent keys keep the
+# `sloshdock plan` (docs/physics.md sections 3-5 and 7). Every key is optional; absent keys keep the
 # defaults shown. `sloshdock dock --fill` overrides tank.fill.
 vehicle: tanker
 orbit:
@@ -37,7 +37,7 @@ scenario:
   speed_limit_base: 0.05          # inside the keep-out radius: v <= base + slope * distance [m/s]
   speed_limit_slope: 0.01         # [1/s]
   # Contact: the chaser port first reaches the target port plane within contact_face_radius
-  # of the port; the two envelopes are tested at that instant (PHYSICS.md 5).
+  # of the port; the two envelopes are tested at that instant (docs/physics.md 5).
   contact_face_radius: 1.5        # [m]
   # Capture envelope = success ("docked"): the IDSS initial-contact bounds.
   capture_lateral_misalignment: 0.10  # port offset within the plane [m]

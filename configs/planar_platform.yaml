@@ -1,4 +1,4 @@
-# Planar Zero-G lab scenario for `sloshdock simulate` (PHYSICS.md section 6).
+# Planar Zero-G lab scenario for `sloshdock simulate` (docs/physics.md section 6).
 # Every value below is the default of the C++ spec (PlanarPlatformSpec in
 # src/sloshdock/dynamics/planar_platform.h); the lab frame has its origin at the target pose in
 # the middle of the floor, x along the floor's long side, angles counter-clockwise.

@@ -1,5 +1,5 @@
 // Shared by the libFuzzer targets of fuzz/ (docs/fuzzing.md): the one rule every target checks
-// is that bad input is refused with sloshdock::InputError (DESIGN.md rule 4). A target catches
+// is that bad input is refused with sloshdock::InputError (docs/design.md rule 4). A target catches
 // InputError only; any other exception escapes to libFuzzer (reported as a crash), and a failed
 // FUZZ_CHECK (a broken invariant of an accepted input) aborts.
 #pragma once

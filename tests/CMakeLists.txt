@@ -91,3 +91,10 @@ set_tests_properties(docs.commands PROPERTIES LABELS docs TIMEOUT 900)
 add_test(NAME docs.headline
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/readme_headline --check)
 set_tests_properties(docs.headline PROPERTIES LABELS docs TIMEOUT 60)
+# Every tracked file cites only what the repository holds: no developers' documents from beside
+# the checkout, every named Markdown file present, every docs/physics.md section and
+# docs/design.md rule cited present, and the links of README.md, docs/, results/, models/ and
+# configs/ pages resolving (tests/docs/check_citations.py).
+add_test(NAME docs.citations
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_citations.py)
+set_tests_properties(docs.citations PROPERTIES LABELS docs TIMEOUT 60)

@@ -48,7 +48,7 @@ def main():
     out.append("# The pendulum slosh model against OpenFOAM (interFoam)\n")
     out.append("Made by `tools/make_cfd_results` (one command, resumable) at revision "
                f"`{revision}` on {platform.node()} ({os.cpu_count()} cores). Coarse mesh: a 25^3 "
-               "background cube castellated to the sphere (6 403 cells, shared/reference/openfoam-notes.md). "
+               "background cube castellated to the sphere (6 403 cells; docs/cfd.md, "What Debian's OpenFOAM v1912 can do here"). "
                "Forces are the whole liquid's on the tank wall, body axes; *slosh force* is that minus the "
                "rigid-liquid part m_L a_c. Model and CFD are compared as means over each 1 s control step "
                "(one thrust pulse).\n")
@@ -161,13 +161,13 @@ def main():
         zeta_fine = fine_row["calibrated"]["damping_ratio"]
         zeta_coarse = coarse_row["calibrated"]["damping_ratio"]
         out.append(f"- The calibrated damping ratios are 2-7 times the SP-106 correlation's, an extrapolation at "
-                   f"these Bond numbers (PHYSICS.md 4). It is not the coarse mesh's numerical dissipation: at 50 % "
+                   f"these Bond numbers (docs/physics.md 4). It is not the coarse mesh's numerical dissipation: at 50 % "
                    f"fill the fine mesh fits zeta = {zeta_fine:.4f} against the coarse mesh's {zeta_coarse:.4f}.")
     else:
         out.append("- The calibrated damping ratios are 2-7 times the SP-106 correlation's. The correlation is an "
-                   "extrapolation at these Bond numbers (PHYSICS.md 4), and the coarse mesh adds numerical "
+                   "extrapolation at these Bond numbers (docs/physics.md 4), and the coarse mesh adds numerical "
                    "dissipation: a fine-mesh check (`--mesh fine`) would tell them apart.")
-    out.append("- The stair-stepped wall gives a spurious pressure torque about the tank centre (openfoam-notes.md); "
+    out.append("- The stair-stepped wall gives a spurious pressure torque about the tank centre (docs/cfd.md, "What Debian's OpenFOAM v1912 can do here"); "
                "the fit uses forces only.")
     print("\n".join(out))
 

@@ -121,7 +121,7 @@ def success_effort_figure(summary, folder):
                   title="Control effort (successful episodes)")
     ax_floor.axhline(1.0, color="0.5", linewidth=0.8)
     ax_floor.set(xlabel="fill (%)", ylabel="mean effort / fuel floor",
-                 title="Effort over the episode's fuel floor\n(PHYSICS.md 5a; 1 = the physics' least)")
+                 title="Effort over the episode's fuel floor\n(docs/physics.md 5a; 1 = the physics' least)")
     for ax in (ax_success, ax_effort, ax_floor):
         ax.grid(alpha=0.3)
     ax_success.legend(fontsize=8)
@@ -209,11 +209,11 @@ HISTORY_COLUMNS = {
     "docking": ("time", "x_rsw", "y_rsw", "z_rsw", "qx", "qy", "qz", "q4", "fs_x", "fs_y", "fs_z",
                 "taus_x", "taus_y", "taus_z", "position_error", "attitude_error_deg"),
     "planar_lab": ("time", "position_error", "rotation_error_deg", "push")}
-# The chaser's docking port: on body +x, 1.0 m from the dry centre of mass (PHYSICS.md 5).
+# The chaser's docking port: on body +x, 1.0 m from the dry centre of mass (docs/physics.md 5).
 PORT_OFFSET_BODY_M = 1.0
 # Half-size of the near-port panels of the trajectory figure [m].
 NEAR_PORT_M = 15.0
-# Planar lab "stable" thresholds drawn on the push-recovery errors (PHYSICS.md 6).
+# Planar lab "stable" thresholds drawn on the push-recovery errors (docs/physics.md 6).
 STABLE_POSITION_M = 0.05
 STABLE_ROTATION_DEG = 5.0
 # RSW axis names by index (x = R radial, y = S along-track, z = W cross-track).

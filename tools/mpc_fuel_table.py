@@ -34,7 +34,7 @@ def mean_std(values, digits):
 
 
 def summarise(rows):
-    """Per-group figures of PHYSICS.md 5 and 5a (means over the docked episodes)."""
+    """Per-group figures of docs/physics.md 5 and 5a (means over the docked episodes)."""
     ok = [r for r in rows if r["success"] == "1"]
     with_floor = [r for r in ok if r["fuel_floor_N_s"] not in ("", "nan")]
 
@@ -90,9 +90,9 @@ def main():
              "transfer to the approach gate and the quadratic final approach (docs/mpc.md); "
              "l1, two-body = the same with `orbit.model: two_body` as the truth model. Means +- "
              "sample std over the docked episodes; success = contact inside the capture envelope, "
-             "docked precisely = inside the precision envelope as well (PHYSICS.md 5); fuel floor "
+             "docked precisely = inside the precision envelope as well (docs/physics.md 5); fuel floor "
              "= the least translational impulse for the episode's start and flight time "
-             "(PHYSICS.md 5a), effort / floor its per-episode ratio. QP times are the episodes' "
+             "(docs/physics.md 5a), effort / floor its per-episode ratio. QP times are the episodes' "
              "mean wall time per solve, median over the episodes, measured with two episodes "
              "running at once.", "", header]
     for label, name in (("quadratic", "quadratic"), ("l1", "l1"), ("l1, two-body", "l1_two_body")):

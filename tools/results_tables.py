@@ -32,7 +32,7 @@ PLANAR_METHODS = [
     ("ppo_mpc", "PPO-MPC"),
     ("sac_mpc", "SAC-MPC"),
 ]
-# PHYSICS.md section 9 (the paper's Table V, 1000 Monte Carlo runs, fills pooled).
+# docs/physics.md section 9 (the paper's Table V, 1000 Monte Carlo runs, fills pooled).
 PAPER_TABLE_V = {
     "ppo": {"success": "78", "position": "0.06 +- 0.03", "attitude": "0.5 +- 0.2", "effort": "115 +- 15"},
     "sac": {"success": "81", "position": "0.05 +- 0.02", "attitude": "0.5 +- 0.15", "effort": "114 +- 10"},
@@ -131,8 +131,8 @@ def docking(work, command):
           f"{summaries[present[0][0]].get('first_seed', 5000)}, every method on the same seeds and "
           "start states; success = contact inside the capture envelope (the IDSS initial-contact "
           "bounds) with no constraint violated, docked precisely = inside the precision envelope "
-          "as well (PHYSICS.md 5); effort / floor = control effort over the episode's fuel floor "
-          "(PHYSICS.md 5a). Means +- sample std over the successful episodes. MPC-only flies the docking "
+          "as well (docs/physics.md 5); effort / floor = control effort over the episode's fuel floor "
+          "(docs/physics.md 5a). Means +- sample std over the successful episodes. MPC-only flies the docking "
           "default slosh model, the CFD-calibrated pendulum (`tank.slosh_table: builtin:cfd`, results/cfd/"
           "validation.md); a shipped policy flies the SP-106 pendulum it was trained on (its task_config.yaml "
           "names no table). Made by:\n")
@@ -184,7 +184,7 @@ def docking(work, command):
                   f"{failures_text(f['failures'])} |")
     print()
     print("The paper's numbers are its Table V (1000 Monte Carlo runs per method, fills pooled; "
-          "PHYSICS.md 9). Its vehicle, thrusters and tolerances are not all given, so the effort "
+          "docs/physics.md 9). Its vehicle, thrusters and tolerances are not all given, so the effort "
           "columns compare orders of magnitude, not values.")
 
 
@@ -195,7 +195,7 @@ def planar(work, command):
     print("# Planar lab: push recovery (the paper's Figs. 5-7)\n")
     print(f"{first['episodes']} test episodes of 100 s from seed {first['first_seed']}, each with four "
           "random pushes (up to 0.3 m/s and 20 deg/s), every method on the same seeds. Stable after "
-          "every push: after each push the true state is inside the PHYSICS.md 6 thresholds at some "
+          "every push: after each push the true state is inside the docs/physics.md 6 thresholds at some "
           "control instant before the next push (or the end). Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
     print("| method | stable after every push | re-stabilise push 1-4 (s) | mean position error (m) "

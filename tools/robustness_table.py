@@ -134,7 +134,7 @@ def main():
         "",
         f"## Planar lab platform: {2 * a.episodes} test episodes with four pushes (seeds 6000-{6000 + 2 * a.episodes - 1})",
         "",
-        "Lab effects (PHYSICS.md 6): motion-capture noise at 240 Hz, 20 ms actuation delay, a residual floor "
+        "Lab effects (docs/physics.md 6): motion-capture noise at 240 Hz, 20 ms actuation delay, a residual floor "
         "slope up to 2e-3 m/s^2 per episode. On: the controller's task config as shipped; off: the same with "
         "`measurement_noise`, `actuation_delay` and `floor_slope` false. Each cell: stable after every push % / "
         "mean position error (m) / impulse (N s).",

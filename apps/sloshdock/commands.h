@@ -27,7 +27,7 @@ void RegisterSimulateCommand(CLI::App* app);
 void RegisterPlanCommand(CLI::App* app);
 
 // `sloshdock dock --controller mpc --config FILE [--fill F[,F...]] [--seed S] [--episodes N]`:
-// closed-loop docking episodes on the coupled slosh simulator with the metrics of PHYSICS.md 5.
+// closed-loop docking episodes on the coupled slosh simulator with the metrics of docs/physics.md 5.
 void RegisterDockCommand(CLI::App* app);
 
 // `sloshdock eval --task docking --methods mpc,ppo,... --runs N --fill F,... --seed S
@@ -60,7 +60,7 @@ void RegisterEvalPolicyCommand(CLI::App* app);
 
 // `sloshdock stabilize --controller mpc|policy [--policy FILE] [--task-config FILE]
 // [--episodes N] [--seed S] [--threads T] [--out DIR]`: test-mode episodes of the planar lab
-// platform (four pushes) with the stabilisation metrics of PHYSICS.md 6.
+// platform (four pushes) with the stabilisation metrics of docs/physics.md 6.
 void RegisterStabilizeCommand(CLI::App* app);
 #endif
 

@@ -1,5 +1,5 @@
 // `sloshdock dock`: closed-loop docking episodes of a controller on the coupled slosh
-// simulator, with the metrics of PHYSICS.md section 5, for one or several fill levels.
+// simulator, with the metrics of docs/physics.md section 5, for one or several fill levels.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -134,7 +134,7 @@ void RunDock(const DockOptions& options) {
   for (const DockingEpisodeRecord& r : records) AppendDockingEpisodeCsvRow(r, &csv);
 
   // Aggregates per fill: the success ratio with its 95 % Wilson interval, failures by reason,
-  // and mean +- sample std of each metric over the successful episodes (PHYSICS.md 5).
+  // and mean +- sample std of each metric over the successful episodes (docs/physics.md 5).
   nlohmann::json summary;
   summary["controller"] = options.controller;
   summary["config"] = options.config_path.empty() ? kBuiltInMpcDockingName : options.config_path;
@@ -234,7 +234,7 @@ void RegisterDockCommand(CLI::App* app) {
                       "fill fraction(s) in (0, 1), comma-separated (default: the config's tank.fill)");
   command->add_option("--seed", options->seed,
                       "seed of the first episode; episode i uses seed + i (random initial state of "
-                      "PHYSICS.md 5)")
+                      "docs/physics.md 5)")
       ->capture_default_str();
   command->add_option("--episodes", options->episodes, "episodes per fill level")->capture_default_str();
   command->add_option("--threads", options->threads, "worker threads")->capture_default_str();

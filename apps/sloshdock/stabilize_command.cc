@@ -1,4 +1,4 @@
-// `sloshdock stabilize`: test-mode episodes of the planar Zero-G lab platform (PHYSICS.md 6: a
+// `sloshdock stabilize`: test-mode episodes of the planar Zero-G lab platform (docs/physics.md 6: a
 // random start, 100 s, four random pushes, all lab effects), flown by the planar MPC on its own
 // or by a trained policy, with the stabilisation metrics of the paper's lab test: the fraction
 // of episodes that are stable again after every push, the time to re-stabilise per push, the

@@ -1,4 +1,4 @@
-# Task `planar_lab` (standalone RL on the Zero-G lab platform, PHYSICS.md sections 6 and 8).
+# Task `planar_lab` (standalone RL on the Zero-G lab platform, docs/physics.md sections 6 and 8).
 # Every value below is the default of the C++ spec (PlanarLabTaskSpec in
 # src/sloshdock/tasks/planar_lab_task.h, PlanarRewardSpec in planar_lab_reward.h,
 # PlanarPlatformSpec in src/sloshdock/dynamics/planar/planar_platform.h). Lab frame: origin at the

@@ -1,4 +1,4 @@
-"""The library's layering (DESIGN.md): a folder of src/sloshdock includes only the folders above
+"""The library's layering (docs/design.md): a folder of src/sloshdock includes only the folders above
 it, `common -> math -> dynamics -> mpc -> tasks -> rl -> eval` (cfd is a side layer on dynamics),
 so nothing below eval includes the evaluation library the CLI and the Python module share."""
 import os

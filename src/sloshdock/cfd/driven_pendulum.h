@@ -1,4 +1,4 @@
-// The equivalent pendulum of PHYSICS.md section 4 driven by a prescribed tank motion (one way,
+// The equivalent pendulum of docs/physics.md section 4 driven by a prescribed tank motion (one way,
 // like the CFD replay): the liquid loads on the tank that the model predicts on a recorded
 // trajectory, for a given slosh mass, pendulum length and damping ratio.
 //

@@ -1,6 +1,6 @@
 // An interFoam case of the spherical tank, written from the run's tank and liquid and the
-// replayed motion (reference: shared/reference/openfoam-notes.md, what Debian's OpenFOAM v1912
-// does on these machines).
+// replayed motion. What Debian's OpenFOAM v1912 can and cannot do, which shapes the mesh and the
+// numerics below: docs/cfd.md, "What Debian's OpenFOAM v1912 can do here".
 //
 // Mesh: a blockMesh cube of `cells_across` cells cut to the sphere by snappyHexMesh's
 // castellation stage only (no snapping: body-fitted sphere meshes crash this build), in body

@@ -1,4 +1,4 @@
-// A YAML config reader that names every bad field (DESIGN.md rules 4 and 8).
+// A YAML config reader that names every bad field (docs/design.md rules 4 and 8).
 //
 // Spec structs keep their in-class defaults; a ConfigNode overwrites only the keys present in
 // the file. Every key read is recorded, so that RequireAllKeysUsed() can reject a misspelt or

@@ -1,4 +1,4 @@
-// Error channels of sloshdock (DESIGN.md rule 4).
+// Error channels of sloshdock (docs/design.md rule 4).
 //
 // Bugs abort through SLOSHDOCK_ASSERT with file and line. Bad input (a config value, a file,
 // a command-line argument) throws InputError, whose message names the field, the value and

@@ -1,4 +1,4 @@
-// Seeded random numbers (DESIGN.md rule 6): every random draw in sloshdock goes through a Rng
+// Seeded random numbers (docs/design.md rule 6): every random draw in sloshdock goes through a Rng
 // passed in explicitly, so one seed reproduces a run exactly. The distributions are written
 // here rather than taken from <random> so that results do not depend on the standard library.
 #pragma once

@@ -74,7 +74,7 @@ class HistoryWriter : public dynamics::DockingEpisodeObserver {
   std::string csv_;
 };
 
-// The fuel floor of a docked episode (PHYSICS.md 5a) from its start and flight time; NaN for
+// The fuel floor of a docked episode (docs/physics.md 5a) from its start and flight time; NaN for
 // an episode that did not dock or whose floor problem has no solution.
 double EpisodeFuelFloor(const dynamics::DockingEpisodeResult& result,
                         const dynamics::DockingScenarioSpec& scenario,

@@ -1,4 +1,4 @@
-// A docking method flown on the random episodes of PHYSICS.md 5, shared by `dock` and `eval`:
+// A docking method flown on the random episodes of docs/physics.md 5, shared by `dock` and `eval`:
 // the MPC-only controller or a trained policy on its own task (in test mode), one episode per
 // (fill, seed), its per-episode CSV row and the per-group aggregates (success ratio with its
 // Wilson interval, failures by reason, mean +- std of each metric over the successful episodes).
@@ -22,7 +22,7 @@ struct DockingEpisodeRecord {
   double fill = 0.0;
   dynamics::DockingEpisodeResult result;
   mpc::MpcPlannerStats planner;
-  // The episode's fuel floor (PHYSICS.md 5a, mpc/fuel_floor.h) [N s]: NaN unless docked.
+  // The episode's fuel floor (docs/physics.md 5a, mpc/fuel_floor.h) [N s]: NaN unless docked.
   double fuel_floor = std::numeric_limits<double>::quiet_NaN();
   // Control effort over the fuel floor [-], NaN without a floor.
   double effort_over_floor() const { return result.metrics.control_effort / fuel_floor; }
@@ -105,9 +105,9 @@ bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* re
 inline constexpr const char* kDockingTableFootnote =
     "Means +- sample std over the successful episodes; success = contact inside the capture "
     "envelope (the IDSS initial-contact bounds) with no constraint violated; docked precisely = "
-    "success with the contact inside the precision envelope as well (PHYSICS.md 5; bounds in "
+    "success with the contact inside the precision envelope as well (docs/physics.md 5; bounds in "
     "resolved_config.yaml). Fuel floor = the least translational impulse from the episode's start "
-    "to the docked state in its flight time (PHYSICS.md 5a); effort / floor = the per-episode "
+    "to the docked state in its flight time (docs/physics.md 5a); effort / floor = the per-episode "
     "ratio.\n";
 
 // Aggregates of a group of episodes (one fill of one method, or all of them).

@@ -1,6 +1,6 @@
 // The job of `sloshdock eval` (RunEvaluation, evaluation.h): the Monte Carlo of the paper's Table V (--task docking) and of the lab
 // test (--task planar_lab). Every method flies the same random episodes: for docking seed
-// S + i at every fill (PHYSICS.md 5), for the planar lab seed S + i (PHYSICS.md 6); the
+// S + i at every fill (docs/physics.md 5), for the planar lab seed S + i (docs/physics.md 6); the
 // MPC-only controller and the shipped policies of models/<task>/<method>/. Outputs
 // episodes.csv (one row per method and episode), summary.json, table.md, timing.json and
 // histories/ (one episode per method, its full time history, for the report's figures).
@@ -41,7 +41,7 @@ namespace fs = std::filesystem;
 
 
 // The docking methods, in the order of the tables, with their labels and the paper's Table V
-// numbers (PHYSICS.md 9; "" where the paper has none).
+// numbers (docs/physics.md 9; "" where the paper has none).
 struct MethodInfo {
   const char* name;
   const char* label;
@@ -59,7 +59,7 @@ constexpr MethodInfo kDockingMethods[] = {
     {"residual_sac_mpc", "residual SAC-MPC (ours)", "", "", "", ""},
 };
 
-// The planar lab methods (PHYSICS.md 6; the paper reports them in figures only).
+// The planar lab methods (docs/physics.md 6; the paper reports them in figures only).
 constexpr MethodInfo kPlanarMethods[] = {
     {"mpc", "MPC-only", "", "", "", ""},           {"ppo", "PPO", "", "", "", ""},
     {"sac", "SAC", "", "", "", ""},                {"ppo_mpc", "PPO-MPC", "", "", "", ""},
@@ -550,7 +550,7 @@ std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& s
   const int mpc_index = mpc == methods.end() ? -1 : static_cast<int>(mpc - methods.begin());
   std::string table = "# Planar lab: push recovery Monte Carlo\n\n" +
                       fmt::format("{} test episodes per method (random start, 100 s, {} random pushes; "
-                                  "PHYSICS.md 6), seeds {}-{}, the same episodes for every method.\n\n",
+                                  "docs/physics.md 6), seeds {}-{}, the same episodes for every method.\n\n",
                                   options.runs, pushes, options.seed, options.seed + per_method - 1);
   table += "| metric |";
   for (const MethodInfo* m : methods) table += fmt::format(" {} |", m->label);
@@ -585,7 +585,7 @@ std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& s
   }
   table += "\n\nMeans +- sample std over every episode (re-stabilisation over the pushes recovered "
            "from); stable = position within 0.05 m, speed within 0.1 m/s, rotation within 5 deg "
-           "and rate below 1 deg/s (PHYSICS.md 6).\n";
+           "and rate below 1 deg/s (docs/physics.md 6).\n";
 
   WriteFileAtomically(options.out_dir + "/episodes.csv", csv);
   WriteFileAtomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");

@@ -1,4 +1,4 @@
-// A planar lab method flown on the test protocol of PHYSICS.md 6 (random start, 100 s, four
+// A planar lab method flown on the test protocol of docs/physics.md 6 (random start, 100 s, four
 // random pushes), shared by `stabilize` and `eval --task planar_lab`: the planar MPC on its own
 // or a trained planar_lab / planar_lab_mpc policy, one episode per seed, its per-episode CSV
 // row, its exact one-line record (the eval state file) and the aggregates of a group.

@@ -1,4 +1,4 @@
-// The one attitude convention of sloshdock (PHYSICS.md section 1). Tests in
+// The one attitude convention of sloshdock (docs/physics.md section 1). Tests in
 // tests/sloshdock/math/rotation_test.cc pin it.
 //
 // - Quaternions are stored scalar last, q = [q_vec, q4], as in the paper. Internally they are

@@ -1,4 +1,4 @@
-// Attitude reference trajectory for the RL-MPC reward (paper eq. 16, PHYSICS.md sections 7, 8).
+// Attitude reference trajectory for the RL-MPC reward (paper eq. 16, docs/physics.md sections 7, 8).
 //
 // The MPC docking planner plans only translation; the MPC-only controller tracks the docking
 // attitude (fixed in RSW) with the LQR of attitude_tracker.h. The reference attitude

@@ -1,5 +1,5 @@
 // Exact zero-order-hold discretisation of the Clohessy-Wiltshire translation model (paper
-// eq. 4, PHYSICS.md section 7): state [r (3), v (3)] in RSW, input the thrust force in RSW [N]
+// eq. 4, docs/physics.md section 7): state [r (3), v (3)] in RSW, input the thrust force in RSW [N]
 // held constant over the step, vehicle mass m (liquid treated as rigid).
 #pragma once
 

@@ -1,4 +1,4 @@
-// The docking QP of paper eq. 5 on the translation model (PHYSICS.md sections 5 and 7):
+// The docking QP of paper eq. 5 on the translation model (docs/physics.md sections 5 and 7):
 //
 //   min  sum_k ||s_k - s_f||^2_Omega + ||u_k||^2_R + terminal ||s_N - s_f||^2_{10 Omega}
 //   s.t. s_{k+1} = A s_k + B u_k (exact ZOH of CW), |u_i| <= max_force (hard),
@@ -51,7 +51,7 @@ class DockingQpBuilder {
   DockingQpBuilder(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario, double mass,
                    double mean_motion, const Vector6& target);
 
-  // The planner flies to contact (PHYSICS.md 5): the docked position moved contact_overshoot
+  // The planner flies to contact (docs/physics.md 5): the docked position moved contact_overshoot
   // beyond the port plane along +S, with velocity contact_speed along +S.
   static Vector6 ContactTarget(const MpcSpec& spec, const dynamics::DockingScenarioSpec& scenario);
 

@@ -16,7 +16,7 @@ namespace sloshdock::mpc {
 
 namespace {
 
-// The docking thrusters' force per RSW axis and the simulator's control step (PHYSICS.md 5a).
+// The docking thrusters' force per RSW axis and the simulator's control step (docs/physics.md 5a).
 constexpr double kDockingMaxForce = 20.0;  // [N]
 constexpr double kDockingStep = 1.0;       // [s]
 // A flight time this fraction of a step above a whole number of steps still counts as that

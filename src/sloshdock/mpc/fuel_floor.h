@@ -1,4 +1,4 @@
-// The fuel floor of a docking episode (PHYSICS.md section 5a): the least translational impulse
+// The fuel floor of a docking episode (docs/physics.md section 5a): the least translational impulse
 // that takes the tanker (liquid treated as rigid, total mass m) from a start state to a target
 // state in a given flight time under Clohessy-Wiltshire dynamics, with each RSW axis's force
 // limited to max_force. It is the linear programme
@@ -29,7 +29,7 @@
 // and costs within kFuelFloorGapTolerance of the bound: plan and bound then bracket the LP
 // optimum. The Riccati IPM and Ipopt give the same bound to ~1e-10 (tests).
 //
-// Errors (DESIGN.md rule 4): bad input (non-finite states, mass, step or max_force <= 0, a
+// Errors (docs/design.md rule 4): bad input (non-finite states, mass, step or max_force <= 0, a
 // mean motion outside [0, 0.1] rad/s, a flight time outside (0, kMaxFuelFloorSteps * step])
 // throws InputError naming the field and the allowed range; an unreachable target (flight time
 // too short for max_force) or a solver that does not converge is a status in the result, never
@@ -108,7 +108,7 @@ FuelFloorResult ComputeFuelFloor(const FuelFloorProblem& problem,
 // The fuel-floor problem of a docking episode: target = the docked state, i.e. the dry CoM at
 // dynamics::DockedPosition(scenario) with velocity [0, contact_speed, 0] (closing along +S at
 // the MPC's contact speed, MpcSpec::contact_speed [m/s]); max_force 20 N and step 1 s
-// (PHYSICS.md 5a). mass [kg], mean_motion [rad/s], flight_time [s]; validated by
+// (docs/physics.md 5a). mass [kg], mean_motion [rad/s], flight_time [s]; validated by
 // ComputeFuelFloor (contact_speed here: InputError when not finite).
 FuelFloorProblem DockingFuelFloorProblem(const dynamics::DockingScenarioSpec& scenario,
                                          const Vector6& start, double mass, double mean_motion,

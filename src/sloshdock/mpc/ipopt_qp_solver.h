@@ -1,4 +1,4 @@
-// Ipopt backend of the MPC QP (DESIGN.md rule 3): the independent oracle in tests and the
+// Ipopt backend of the MPC QP (docs/design.md rule 3): the independent oracle in tests and the
 // baseline in benchmarks for the project's own structured solver.
 //
 // The OcpQp is handed to Ipopt as a general sparse QP. Variables are u_0, x_1, u_1, ..., x_N

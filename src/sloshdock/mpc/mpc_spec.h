@@ -1,5 +1,5 @@
 // Settings of the MPC docking planner and of the MPC-only controller's attitude tracker
-// (PHYSICS.md section 7). Plain structs with in-class defaults mirrored by configs/mpc.yaml.
+// (docs/physics.md section 7). Plain structs with in-class defaults mirrored by configs/mpc.yaml.
 #pragma once
 
 #include <string>
@@ -84,7 +84,7 @@ struct MpcSpec {
   // share 1/sqrt(3); a in (0, 1) gives S (the approach axis) the share a and R, W
   // sqrt((1 - a^2) / 2) each, so that a V-bar approach may use most of the limit [-].
   double speed_box_axial_share = 0.8;
-  // The planner flies to contact (PHYSICS.md 5): its target state s_f is the docked position
+  // The planner flies to contact (docs/physics.md 5): its target state s_f is the docked position
   // moved contact_overshoot beyond the port plane along +S, with velocity contact_speed along
   // +S, so the port crosses the plane still closing slowly instead of stopping short of it.
   double contact_speed = 0.01;         // target closing speed [m/s]

@@ -1,5 +1,5 @@
 // The optimal-control-structured QP that the MPC planner builds and every QP backend solves
-// (DESIGN.md rule 3). Stage-wise, HPIPM style, with the initial state fixed:
+// (docs/design.md rule 3). Stage-wise, HPIPM style, with the initial state fixed:
 //
 //   minimise   sum_{k=0}^{N-1} [ 1/2 x_k' Q_k x_k + u_k' S_k x_k + 1/2 u_k' R_k u_k + q_k' x_k + r_k' u_k ]
 //            + 1/2 x_N' Q_N x_N + q_N' x_N

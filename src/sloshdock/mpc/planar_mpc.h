@@ -1,4 +1,4 @@
-// MPC path planner of the planar Zero-G lab platform (PHYSICS.md sections 6 and 7): the same
+// MPC path planner of the planar Zero-G lab platform (docs/physics.md sections 6 and 7): the same
 // structure as the docking planner (paper eq. 5) on the 3-DOF double integrator.
 //
 // Model. State x = [x, y, theta, vx, vy, omega] [m, m, rad, m/s, m/s, rad/s] in the lab frame,
@@ -21,8 +21,8 @@
 // (Stage costs carry a factor 1/2 in OcpQp; all weights are scaled alike, which does not change
 // the minimiser.)
 //
-// Input box (chosen here; PHYSICS.md 7 asks for "box bounds from the 8 thrusters at the current
-// heading"). The eight tangential corner thrusters of MakePlanarThrusterLayout fire along the
+// Input box (docs/physics.md 7: a box set by the 8 thrusters at the current heading; the shape
+// is chosen here). The eight tangential corner thrusters of MakePlanarThrusterLayout fire along the
 // four body diagonals, two per direction with opposite torques, so the body forces they give
 // without torque fill the diamond |Fx_b| + |Fy_b| <= L_F (L_F = wrench_limit(0) = 2 sqrt(2) F)
 // and the pure torques |tau| <= L_tau (wrench_limit(2)). A share torque_fraction = beta of the

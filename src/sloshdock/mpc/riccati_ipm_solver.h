@@ -1,4 +1,4 @@
-// The project's structured QP solver (DESIGN.md rule 3): a primal-dual interior-point method
+// The project's structured QP solver (docs/design.md rule 3): a primal-dual interior-point method
 // for the stage-wise OcpQp of ocp_qp.h whose Newton step is one backward Riccati recursion over
 // the horizon, in the manner of HPIPM.
 //

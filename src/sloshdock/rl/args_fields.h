@@ -1,4 +1,4 @@
-// One description of every field of an algorithm's Args struct (DESIGN.md rules 7 and 8),
+// One description of every field of an algorithm's Args struct (docs/design.md rules 7 and 8),
 // used four ways: reading a YAML file, writing the resolved config, printing the --help text
 // and validating ranges.
 //

@@ -6,7 +6,7 @@
 //
 //   scale(p) = start_scale + (1 - start_scale) min(1, p / fraction),   p = training progress
 //
-// Each start is drawn as always (PHYSICS.md 5, the same draws) from a scenario whose start
+// Each start is drawn as always (docs/physics.md 5, the same draws) from a scenario whose start
 // speed, attitude error and rate bounds are multiplied by scale (CurriculumScenario), and is then
 // pulled toward the docked position: its offset from there shrinks by scale along S and by
 // scale^2 across (R, W), so that the near starts also line up with the approach axis. A start

@@ -1,4 +1,4 @@
-// Rewards of the 6-DOF docking task (PHYSICS.md section 8).
+// Rewards of the 6-DOF docking task (docs/physics.md section 8).
 //
 // Standalone RL (paper eq. 15):
 //   r = -||u||^2_P + Psi1 / (1 + exp(k_a(t) delta)) + Psi2 / (1 + exp(k_p(t) sigma))
@@ -30,7 +30,7 @@
 // of 50), so the literal eq. 16 leaves tracking without any pull: measured on MPC-only
 // episodes it was below 1e-3 of the return. Each group's error is therefore divided by a
 // scale of the vehicle's authority before M weighs it: 0.05 m/s (the approach speed limit of
-// PHYSICS.md 5), 0.04 m/s^2 (20 N over a 500 kg tanker), 0.005 1/s (half of 0.5 deg/s, a
+// docs/physics.md 5), 0.04 m/s^2 (20 N over a 500 kg tanker), 0.005 1/s (half of 0.5 deg/s, a
 // quaternion-vector rate) and 0.05 rad/s^2 (10 N m over 150 kg m^2, rounded down). A scale of
 // 1 restores the literal SI reading. Beyond one scale unit the penalty grows linearly instead
 // of quadratically (TrackingPenalty, tracking_penalty.h): a tumbling start (rates of tens of deg/s
@@ -77,7 +77,7 @@
 //   time_penalty        a cost per control step, so that never docking costs what the agent
 //                       can see within its discount horizon;
 //   precision_bonus     B_p score added when the contact is inside the precision envelope as
-//                       well ("docked precisely", PHYSICS.md 5), with score = 1 - the mean over
+//                       well ("docked precisely", docs/physics.md 5), with score = 1 - the mean over
 //                       the five contact errors of min(1, error / its precision bound)
 //                       (ContactPrecisionScore): 1 at a perfect contact, falling linearly toward
 //                       the envelope's edge. Success is judged by the wider capture envelope, so

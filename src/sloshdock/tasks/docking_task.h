@@ -12,8 +12,8 @@
 //                     zero at the port, see ResidualBound); reward eq. 16.
 //
 // Each control step (1 s): action -> wrench -> StepTanker (coupled slosh, PWM) -> the
-// DockingMonitor's judgement (contact, zone, keep-out, time limit; PHYSICS.md 5) -> reward ->
-// observation. An episode starts from the random state of PHYSICS.md 5 drawn from the task's
+// DockingMonitor's judgement (contact, zone, keep-out, time limit; docs/physics.md 5) -> reward ->
+// observation. An episode starts from the random state of docs/physics.md 5 drawn from the task's
 // generator (Rng(seed) then SampleDockingInitialState, exactly as `sloshdock dock` draws it, so
 // every controller flies the same episode for a seed), then the fill: task.fill when it is
 // set, else uniform in [fill_min, fill_max].
@@ -74,7 +74,7 @@ enum class DockingActionMode {
 };
 const char* ToString(DockingActionMode mode);
 
-// Episode length: training 5000 s, tests 10000 s (PHYSICS.md 5).
+// Episode length: training 5000 s, tests 10000 s (docs/physics.md 5).
 enum class TaskMode { kTrain, kTest };
 const char* ToString(TaskMode mode);
 

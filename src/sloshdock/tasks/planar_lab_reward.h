@@ -1,4 +1,4 @@
-// Rewards of the planar lab tasks (PHYSICS.md 8; paper eqs. 15 and 16 without the slosh terms,
+// Rewards of the planar lab tasks (docs/physics.md 8; paper eqs. 15 and 16 without the slosh terms,
 // Table II weights):
 //
 //   planar_lab      r = -||u||^2_P + Psi1 / (1 + exp(k_rot(t) delta)) + Psi2 / (1 + exp(k_pos(t) sigma))
@@ -16,7 +16,7 @@
 // stability thresholds (5 deg, 0.05 m) is rewarded more and more precisely as the episode goes on.
 // With k0 = 3 /m, a 0.05 m error already costs 0.37 of the 5 at the start and 0.74 at the end.
 //
-// Tracking term (eq. 16), the mapping of M = diag(1, 10, 5) onto the planar state (the PHYSICS.md 8
+// Tracking term (eq. 16), the mapping of M = diag(1, 10, 5) onto the planar state (the docs/physics.md 8
 // assumption): the derivative of x = [x, y, theta, vx, vy, omega] has three groups,
 //   position rate   (xdot, ydot)          [m/s]      weight M1 = 1
 //   velocity rate   (xddot, yddot)        [m/s^2]    weight M2 = 10

@@ -1,4 +1,4 @@
-// The planar Zero-G lab tasks (PHYSICS.md section 6, paper section V.A), behind the Task
+// The planar Zero-G lab tasks (docs/physics.md section 6, paper section V.A), behind the Task
 // interface:
 //
 //   planar_lab      standalone RL: the agent commands the normalised body wrench of the 3-DOF
@@ -34,7 +34,7 @@
 // becomes non-finite.
 //
 // Success ("success" = 1 at the episode's last step): train mode: the true state is stable
-// (dynamics::IsPlanarStable, PHYSICS.md 6 thresholds) at the end; test mode: after every push
+// (dynamics::IsPlanarStable, docs/physics.md 6 thresholds) at the end; test mode: after every push
 // the true state is stable at some control instant before the next push (or the end), and the
 // episode did not terminate.
 //

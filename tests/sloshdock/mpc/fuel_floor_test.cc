@@ -1,4 +1,4 @@
-// The fuel floor (PHYSICS.md 5a) against closed forms of the double integrator (bang-coast-bang
+// The fuel floor (docs/physics.md 5a) against closed forms of the double integrator (bang-coast-bang
 // burns, the ZOH limit of long flights, separable axes, the shortest feasible flight), against
 // Ipopt on random docking starts, against constructed feasible plans it must undercut, and
 // for monotonicity in the flight time; then unreachable targets and bad input.

@@ -196,7 +196,7 @@ namespace sloshdock::mpc {
 namespace {
 
 TEST(FuelGuidance, ShippedConfigMirrorsTheInClassDefaults) {
-  // configs/mpc_docking.yaml is the defaults written out (DESIGN.md rule 8): its mpc, attitude
+  // configs/mpc_docking.yaml is the defaults written out (docs/design.md rule 8): its mpc, attitude
   // and scenario sections read back to the structs' own defaults.
   const ConfigNode root =
       ConfigNode::LoadFile(std::string(SLOSHDOCK_SOURCE_DIR) + "/configs/mpc_docking.yaml");

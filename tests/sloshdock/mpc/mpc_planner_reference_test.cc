@@ -67,7 +67,7 @@ TEST_F(PlannerReference, DerivativeIsTheFiniteDifferenceInsideEveryStage) {
 }
 
 TEST_F(PlannerReference, DerivativeIsTheCwRightHandSideWithThePlannedForce) {
-  // PHYSICS.md section 2: x'' = 3n^2 x + 2n y' + F_x/M, y'' = -2n x' + F_y/M, z'' = -n^2 z + F_z/M.
+  // docs/physics.md section 2: x'' = 3n^2 x + 2n y' + F_x/M, y'' = -2n x' + F_y/M, z'' = -n^2 z + F_z/M.
   const MpcPlan& plan = planner_.plan();
   const double n = model_.orbit.mean_motion;
   const double mass = model_.total_mass;

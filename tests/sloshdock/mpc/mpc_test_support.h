@@ -12,7 +12,7 @@ struct SeededEpisode {
   MpcPlannerStats planner;
 };
 
-// Random initial state of PHYSICS.md 5 from `seed`, the MPC settings `mpc` (default: the
+// Random initial state of docs/physics.md 5 from `seed`, the MPC settings `mpc` (default: the
 // defaults) and the default attitude settings.
 inline SeededEpisode RunSeededMpcEpisode(const dynamics::TankerModel& model,
                                          const dynamics::DockingScenarioSpec& scenario,

@@ -1,7 +1,7 @@
 // The planar MPC planner: its QP solved by Ipopt gives the same plan, the input box lies in
 // the thrusters' wrench set and holds along the plan, Reference() is consistent with its own
 // derivative and with the plan, and the closed loop on the ideal platform reaches the
-// stability thresholds of PHYSICS.md 6 in the time derived below.
+// stability thresholds of docs/physics.md 6 in the time derived below.
 #include "sloshdock/mpc/planar_mpc.h"
 
 #include <gmock/gmock.h>

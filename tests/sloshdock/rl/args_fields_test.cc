@@ -379,7 +379,7 @@ TEST_F(ArgsFieldsTest, ShippedConfigsLoad) {
   EXPECT_GE(loaded, 2);
 }
 
-// The paper files hold exactly the struct defaults (DESIGN.md rule 8: the files mirror the code).
+// The paper files hold exactly the struct defaults (docs/design.md rule 8: the files mirror the code).
 TEST_F(ArgsFieldsTest, PaperConfigsMirrorTheDefaults) {
   const fs::path folder = fs::path(SLOSHDOCK_SOURCE_DIR) / "configs" / "rl";
   EXPECT_EQ(ArgsToYaml(LoadArgsFile<PpoArgs>((folder / "ppo_paper.yaml").string())),

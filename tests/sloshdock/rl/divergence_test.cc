@@ -1,5 +1,5 @@
 // A run whose losses stop being finite ends with a clear error instead of writing NaN into the
-// networks (DESIGN rule 4: a NaN never propagates silently). The task pays a reward near the
+// networks (docs/design.md rule 4: a NaN never propagates silently). The task pays a reward near the
 // float limit, so the Bellman targets and value errors overflow within the first updates.
 #include <gtest/gtest.h>
 

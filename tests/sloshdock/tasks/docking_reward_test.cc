@@ -1,4 +1,4 @@
-// The docking rewards (paper eqs. 15 and 16, PHYSICS.md section 8): every term against a hand
+// The docking rewards (paper eqs. 15 and 16, docs/physics.md section 8): every term against a hand
 // computation on a fixed state, the growing sigmoid steepness, the tracking terms and the
 // step-mean rates they compare, the weights' validation and their YAML round trip.
 #include "sloshdock/tasks/docking_reward.h"

@@ -1,4 +1,4 @@
-// Attitude kinematics relative to the rotating RSW frame (PHYSICS.md section 1). The
+// Attitude kinematics relative to the rotating RSW frame (docs/physics.md section 1). The
 // quaternion convention itself lives in math/rotation.h.
 //
 // w_body is the inertial angular velocity of the body in body axes. The RSW frame turns at the

@@ -1,5 +1,5 @@
 // One closed-loop docking episode on the coupled tanker, for any controller, with the metrics
-// of PHYSICS.md section 5 (paper Table V and more). Every method is judged by the same test.
+// of docs/physics.md section 5 (paper Table V and more). Every method is judged by the same test.
 #pragma once
 
 #include <cstdint>

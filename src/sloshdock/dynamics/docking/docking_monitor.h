@@ -1,4 +1,4 @@
-// The docking judge of PHYSICS.md section 5, the same for every controller: it watches an
+// The docking judge of docs/physics.md section 5, the same for every controller: it watches an
 // episode step by step, decides when and how it ends (contact with the port plane, leaving the
 // zone, entering the keep-out sphere outside the corridor, the time limit, a non-finite state)
 // and accumulates the episode metrics (paper Table V and more).

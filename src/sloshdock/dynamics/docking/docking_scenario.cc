@@ -41,7 +41,7 @@ void WriteEnvelope(const std::string& prefix, const ContactEnvelope& e, std::ost
       << "  " << prefix << "rate_deg: " << e.rate_deg << "\n";
 }
 
-// The single contact test of earlier versions became two envelopes (PHYSICS.md 5): its keys
+// The single contact test of earlier versions became two envelopes (docs/physics.md 5): its keys
 // are refused with the names of the new ones rather than silently ignored or reinterpreted.
 void RefuseRenamedContactKeys(const ConfigNode& n) {
   for (const char* quantity :

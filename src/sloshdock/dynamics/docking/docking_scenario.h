@@ -1,4 +1,4 @@
-// The 6-DOF docking scenario of PHYSICS.md section 5: target geometry, the constraints every
+// The 6-DOF docking scenario of docs/physics.md section 5: target geometry, the constraints every
 // controller must respect, the success test, and the random initial states.
 //
 // Positions are of the chaser's dry centre of mass in RSW unless a name says "port". The
@@ -16,7 +16,7 @@
 
 namespace sloshdock::dynamics {
 
-// Bounds on the contact state (PHYSICS.md 5), each an upper bound on a DockingErrors field.
+// Bounds on the contact state (docs/physics.md 5), each an upper bound on a DockingErrors field.
 struct ContactEnvelope {
   double lateral_misalignment = 0.0;  // port offset within the plane [m]
   double closing_speed = 0.0;         // port speed along +S [m/s]
@@ -41,18 +41,18 @@ struct DockingScenarioSpec {
   // speed_limit_base + speed_limit_slope * distance to the target port.
   double speed_limit_base = 0.05;           // [m/s]
   double speed_limit_slope = 0.01;          // [1/s]
-  // Contact (PHYSICS.md section 5): the chaser port first reaches the target port's plane (the
+  // Contact (docs/physics.md section 5): the chaser port first reaches the target port's plane (the
   // plane through target_port perpendicular to S) within contact_face_radius of the port, i.e.
-  // on the target's -S face [assumption: PHYSICS.md does not bound the plane; crossing it
-  // beside the target, tens of metres away, is flying past, not contact].
+  // on the target's -S face [assumption: crossing the plane beside the target, tens of metres
+  // away, is flying past, not contact].
   double contact_face_radius = 1.5;            // [m]
-  // The two contact envelopes of PHYSICS.md 5, tested at that instant: contact inside the
+  // The two contact envelopes of docs/physics.md 5, tested at that instant: contact inside the
   // capture envelope (the IDSS initial-contact bounds) is success ("docked"); inside the
   // precision envelope as well, the episode also "docked precisely".
   ContactEnvelope capture = CaptureEnvelope();
   ContactEnvelope precision = PrecisionEnvelope();
   double time_limit = 10000.0;              // episode length for tests [s] (training: 5000)
-  // Random initial states (uniform), PHYSICS.md section 5: behind the target, at least 1 m
+  // Random initial states (uniform), docs/physics.md section 5: behind the target, at least 1 m
   // inside every zone boundary (a start on the boundary moving out leaves the zone in its
   // first second whatever the controller does).
   Eigen::Vector3d start_min = Eigen::Vector3d(-59.0, -99.0, -9.0);  // [m, RSW]
@@ -108,7 +108,7 @@ bool ContactWithinEnvelope(const ContactEnvelope& envelope, const DockingErrors&
 // True when `point` [m, RSW] is inside the approach cone (apex at the target port, axis -S).
 bool InsideCorridor(const DockingScenarioSpec& spec, const Eigen::Vector3d& point);
 
-// A random initial state of PHYSICS.md section 5 (deterministic for a given rng state): the
+// A random initial state of docs/physics.md section 5 (deterministic for a given rng state): the
 // attitude is DockingAttitude turned by up to start_attitude_error_deg about a random axis,
 // the rates are inertial and include the RSW holding rate.
 TankerState SampleDockingInitialState(const DockingScenarioSpec& spec, double mean_motion, Rng* rng);

@@ -1,5 +1,5 @@
 // Relative translational dynamics of the chaser in the target's RSW (Hill) frame,
-// PHYSICS.md sections 1-2.
+// docs/physics.md sections 1-2.
 //
 // RSW: x radial (away from Earth), y along-track, z orbit normal; origin at the target's centre
 // of mass on a circular orbit with mean motion n. The functions return the acceleration of a

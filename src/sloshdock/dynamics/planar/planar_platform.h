@@ -1,4 +1,4 @@
-// The 3-DOF floating platform of the Zero-G lab (PHYSICS.md section 6): a rigid body on an air
+// The 3-DOF floating platform of the Zero-G lab (docs/physics.md section 6): a rigid body on an air
 // bearing floor, moved by the eight on/off thrusters of MakePlanarThrusterLayout, with the
 // lab's three imperfections (pose measurement noise, actuation delay, residual floor slope).
 //
@@ -75,7 +75,7 @@ enum class PlanarSlopeMode {
   kRandom,  // at each reset: magnitude uniform in [0, slope_acceleration], direction uniform
 };
 
-// Thresholds of the stability test of PHYSICS.md section 6 (paper section V.A).
+// Thresholds of the stability test of docs/physics.md section 6 (paper section V.A).
 struct PlanarStabilitySpec {
   double position_tolerance = 0.05;   // largest distance of the centre from the target [m]
   double speed_tolerance = 0.1;       // largest speed of the centre [m/s]
@@ -97,7 +97,7 @@ struct PlanarLabEffectsSpec {
   double slope_direction_deg = 0.0;   // direction of the acceleration from lab x (kFixed) [deg]
 };
 
-// User-editable description of the platform; defaults are the lab of PHYSICS.md section 6.
+// User-editable description of the platform; defaults are the lab of docs/physics.md section 6.
 struct PlanarPlatformSpec {
   double mass = 10.0;             // platform mass [kg]
   double inertia = 0.3;           // moment of inertia about the vertical axis [kg m^2]
@@ -236,7 +236,7 @@ void PlanarPlatformDerivative(const PlanarPlatformModel& model, const Eigen::Vec
 // theta wrapped to (-pi, pi] [rad].
 double WrapAngle(double theta);
 
-// The stability test of PHYSICS.md section 6 on x (true or estimated): |r| <= position, |v| <=
+// The stability test of docs/physics.md section 6 on x (true or estimated): |r| <= position, |v| <=
 // speed, |wrap(theta)| <= angle tolerances, and |omega| strictly below the rate tolerance.
 bool IsPlanarStable(const PlanarPlatformModel& model, const PlanarVector& x);
 

@@ -1,4 +1,4 @@
-// Writing the resolved PlanarPlatformSpec as YAML for a run folder (DESIGN.md rule 8); the keys
+// Writing the resolved PlanarPlatformSpec as YAML for a run folder (docs/design.md rule 8); the keys
 // are those ReadPlanarPlatformSpec reads, so the output can be fed back as a config.
 #pragma once
 

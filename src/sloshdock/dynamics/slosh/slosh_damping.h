@@ -1,5 +1,5 @@
 // Viscous damping of the first slosh mode in a spherical tank: the NASA SP-106 (Mikishev)
-// correlation of PHYSICS.md section 4. An extrapolation to low g; keep it overridable.
+// correlation of docs/physics.md section 4. An extrapolation to low g; keep it overridable.
 #pragma once
 
 #include <Eigen/Core>

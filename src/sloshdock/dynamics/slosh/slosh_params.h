@@ -1,4 +1,4 @@
-// Equivalent mechanical model of the liquid in a spherical tank, PHYSICS.md section 4:
+// Equivalent mechanical model of the liquid in a spherical tank, docs/physics.md section 4:
 // a fixed mass m0 at the tank centre plus a slosh mass m1 on a spherical pendulum of length L1
 // hinged at the tank centre, with a viscous hinge torque of coefficient c opposing the
 // pendulum's motion relative to the tank.
@@ -16,7 +16,7 @@ enum class SloshModelKind {
 };
 
 struct SloshSpec {
-  double radius = 0.5;               // tank radius R [m] (PHYSICS.md: R = 0.5 m assumption)
+  double radius = 0.5;               // tank radius R [m] [assumption, docs/physics.md 3]
   double fill = 0.5;                 // liquid volume / tank volume, in (0, 1) [-]
   double liquid_density = 900.0;     // [kg/m^3]
   double liquid_viscosity = 0.1;     // dynamic viscosity [Pa s]

@@ -1,5 +1,6 @@
 // First lateral slosh mode of a spherical tank as an equivalent pendulum, by fill fraction
-// (configs/reference/sphere_pendulum_first_mode.csv, a copy of shared/reference; PHYSICS.md 4).
+// (configs/reference/sphere_pendulum_first_mode.csv, provenance in configs/reference/README.md;
+// docs/physics.md 4).
 // A calibrated table (tank.slosh_table) has the same columns plus an optional sixth,
 // damping_ratio, and after it an optional seventh, damping_exponent (the damping law's, see
 // slosh_damping.h), and an eighth, quadratic_damping.

@@ -32,7 +32,7 @@ std::string ResolvePath(const std::string& folder, const std::string& path);
 // A YAML scalar for a path: plain when that is unambiguous, else double-quoted.
 std::string YamlPath(const std::string& path);
 
-// Writes the resolved spec as YAML (every field), for the run folder (DESIGN rule 8);
+// Writes the resolved spec as YAML (every field), for the run folder (docs/design.md rule 8);
 // tank.slosh_table only when a table file is set.
 std::string TankerSpecToYaml(const TankerSpec& spec);
 

@@ -1,5 +1,5 @@
 // Equations of motion of the coupled tanker: hub (6 DOF) + spherical slosh pendulum (2 DOF),
-// one multibody system (PHYSICS.md section 4), in the target's RSW frame.
+// one multibody system (docs/physics.md section 4), in the target's RSW frame.
 //
 // Formulation (derivation in docs of tanker_dynamics.cc): the unknown accelerations are the
 // dry CoM's non-gravitational inertial acceleration a (body components), the hub's angular
@@ -20,7 +20,7 @@ namespace sloshdock::dynamics {
 using TankerWrench = Eigen::Matrix<double, 6, 1>;  // [force N; torque N m], body, about dry CoM
 
 // Loads of the liquid's slosh mass on the tank: the force the hinge transmits to the tank and
-// its moment about the dry CoM including the hinge damping torque (PHYSICS.md section 4).
+// its moment about the dry CoM including the hinge damping torque (docs/physics.md section 4).
 struct SloshLoads {
   Eigen::Vector3d force_body = Eigen::Vector3d::Zero();   // f_s [N, body]
   Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();  // tau_s about the dry CoM [N m, body]

@@ -1,8 +1,8 @@
 // The 6-DOF docking tanker: a dry hub with a partially filled spherical tank and 12 on/off
-// thrusters, in the target's RSW frame (PHYSICS.md sections 1-4).
+// thrusters, in the target's RSW frame (docs/physics.md sections 1-4).
 //
 // TankerSpec is user-editable (YAML: configs/docking_fill*.yaml); BuildTankerModel validates it
-// once into an immutable TankerModel; the time-varying TankerState is separate (DESIGN rule 1).
+// once into an immutable TankerModel; the time-varying TankerState is separate (docs/design.md rule 1).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// Time-varying state of the tanker (PHYSICS.md section 1) and its packing into the integrator's
+// Time-varying state of the tanker (docs/physics.md section 1) and its packing into the integrator's
 // state vector.
 #pragma once
 

@@ -1,5 +1,5 @@
 // One control step of the tanker: thrusters -> slosh and hub coupling -> integrate -> derived
-// outputs (DESIGN.md rule 2).
+// outputs (docs/design.md rule 2).
 #pragma once
 
 #include "sloshdock/dynamics/tanker/tanker_dynamics.h"

@@ -1,5 +1,5 @@
 // From a commanded body wrench to thruster on-times (pulse-width modulation inside one control
-// step) and back to the wrench actually realised, PHYSICS.md section 3.
+// step) and back to the wrench actually realised, docs/physics.md section 3.
 //
 // All thrusters switch on at the start of the control step and thruster i stays on for
 // on_time(i) in [0, dt]. The average wrench over the step is influence * on_time / dt. The

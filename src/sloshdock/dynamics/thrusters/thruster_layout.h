@@ -1,5 +1,5 @@
 // On/off thruster layouts of the tanker (12 thrusters, 6-DOF) and of the planar lab platform
-// (8 thrusters, 3-DOF), PHYSICS.md sections 3 and 6.
+// (8 thrusters, 3-DOF), docs/physics.md sections 3 and 6.
 //
 // A layout is the wrench each thruster produces at full thrust about the body reference point
 // (the dry centre of mass), in body axes. Wrenches are [force; torque]: 6-DOF
@@ -59,13 +59,13 @@ using TankerThrusterLayout = ThrusterLayout<6, 12>;
 using PlanarThrusterLayout = ThrusterLayout<3, 8>;
 
 // Two thrusters per body-axis direction (+x, -x, +y, -y, +z, -z), each pair offset +-arm
-// along a second axis (x-firing along y, y-firing along z, z-firing along x), PHYSICS.md 3.
+// along a second axis (x-firing along y, y-firing along z, z-firing along x), docs/physics.md 3.
 // Thruster 4 * axis + 2 * (direction is -) + (offset is -): e.g. 0 fires +x from (0, +arm, 0),
 // 3 fires -x from (0, -arm, 0). wrench_limit = [2 F, 2 F, 2 F, 2 arm F, 2 arm F, 2 arm F].
 TankerThrusterLayout MakeTankerThrusterLayout(const ThrusterSpec& spec);
 
 // Eight thrusters at the corners of a square of side 2 * spec.arm (default arm 0.15 m gives
-// the lab's 0.3 m square), each corner firing tangentially both ways, PHYSICS.md section 6.
+// the lab's 0.3 m square), each corner firing tangentially both ways, docs/physics.md section 6.
 // Corner k sits at arm * (+-1, +-1) at 45 + 90 k deg; thruster 2 k fires counter-clockwise
 // (direction (-y, x) / |p|, torque +sqrt(2) arm F), thruster 2 k + 1 clockwise. Positions and
 // directions have z = 0. wrench_limit = [2 sqrt(2) F, 2 sqrt(2) F, 4 sqrt(2) arm F].

@@ -68,7 +68,7 @@ TEST(DockingScenario, BothContactEnvelopesEnforceEveryBound) {
   const DockingScenarioSpec spec;
   ExpectEveryBoundEnforced(spec.capture);
   ExpectEveryBoundEnforced(spec.precision);
-  // The defaults of PHYSICS.md 5: IDSS capture, and the stricter precision envelope.
+  // The defaults of docs/physics.md 5: IDSS capture, and the stricter precision envelope.
   EXPECT_EQ(spec.capture.lateral_misalignment, 0.10);
   EXPECT_EQ(spec.capture.closing_speed, 0.10);
   EXPECT_EQ(spec.capture.lateral_speed, 0.04);
@@ -175,7 +175,7 @@ TEST(DockingScenario, InitialStatesFollowTheirRangesAndSeeds) {
     EXPECT_NEAR(s.pendulum_rate_body.dot(s.pendulum_direction_body), 0.0, 1e-15);
   }
   EXPECT_GT(largest_attitude, 0.9 * spec.start_attitude_error_deg * kDegree);
-  // The default start region keeps 1 m from every zone boundary (PHYSICS.md 5).
+  // The default start region keeps 1 m from every zone boundary (docs/physics.md 5).
   for (int a = 0; a < 3; ++a) {
     EXPECT_EQ(spec.start_min(a), spec.zone_min(a) + 1.0);
     EXPECT_LE(spec.start_max(a), spec.zone_max(a) - 1.0);

@@ -1,4 +1,4 @@
-// Translational dynamics against closed forms: the CW state transition matrix (PHYSICS.md 2)
+// Translational dynamics against closed forms: the CW state transition matrix (docs/physics.md 2)
 // and, for the nonlinear model, an independent inertial two-body propagation.
 #include "sloshdock/dynamics/orbit/orbit.h"
 
@@ -19,7 +19,7 @@ TEST(Orbit, MeanMotionFromAltitude) {
   const double a = 6378137.0 + 600e3;
   EXPECT_DOUBLE_EQ(orbit.semi_major_axis, a);
   EXPECT_NEAR(orbit.mean_motion, std::sqrt(3.986004418e14 / (a * a * a)), 1e-18);
-  // PHYSICS.md quotes n ~ 1.0831e-3 rad/s and a period of ~96.7 min.
+  // docs/physics.md 1 gives n ~ 1.0831e-3 rad/s and a period of ~96.7 min.
   EXPECT_NEAR(2.0 * M_PI / orbit.mean_motion / 60.0, 96.7, 0.05);
 }
 

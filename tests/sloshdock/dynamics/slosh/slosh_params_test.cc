@@ -31,17 +31,17 @@ TEST(SpherePendulumTable, BuiltInTableIsTheReferenceFile) {
   const SpherePendulumTable& built_in = SpherePendulumTable::BuiltIn();
   ASSERT_EQ(built_in.rows().size(), from_file.rows().size());
   ASSERT_EQ(built_in.rows().size(), 14u);
-  // The shared reference (beside the repository in a checkout) must be the same data.
-  const std::string shared = ReadText(std::string(SLOSHDOCK_SOURCE_DIR) +
-                                      "/../shared/reference/sphere_pendulum_first_mode.csv");
-  if (!shared.empty()) {
-    EXPECT_EQ(shared, repo_copy);
+  // Row by row the same numbers: the compiled-in table is the repository's data file.
+  for (std::size_t i = 0; i < built_in.rows().size(); ++i) {
+    EXPECT_EQ(built_in.rows()[i].volume_fraction, from_file.rows()[i].volume_fraction) << i;
+    EXPECT_EQ(built_in.rows()[i].slosh_mass_fraction, from_file.rows()[i].slosh_mass_fraction) << i;
+    EXPECT_EQ(built_in.rows()[i].length_over_radius, from_file.rows()[i].length_over_radius) << i;
   }
 }
 
 TEST(SpherePendulumTable, InterpolatesLinearlyBetweenRowsAndHitsRowsExactly) {
   const SpherePendulumTable& table = SpherePendulumTable::BuiltIn();
-  // PHYSICS.md: 50 % volume fill gives m1/mL = 0.580 and L1/R = 0.641.
+  // docs/physics.md 4: 50 % volume fill gives m1/mL = 0.580 and L1/R = 0.641.
   EXPECT_DOUBLE_EQ(table.SloshMassFraction(0.5), 0.580);
   EXPECT_DOUBLE_EQ(table.LengthOverRadius(0.5), 0.641);
   for (std::size_t i = 0; i + 1 < table.rows().size(); ++i) {
@@ -119,7 +119,7 @@ TEST(SloshParams, MassSplitAndHingeCoefficientFollowTheModel) {
   EXPECT_NEAR(p.pendulum_length, 0.641 * 0.5, 1e-15);
   EXPECT_NEAR(p.hinge_damping, 2.0 * p.damping_ratio * p.slosh_mass * p.pendulum_length *
                                    p.pendulum_length * std::sqrt(0.03 / p.pendulum_length), 1e-14);
-  // PHYSICS.md: R = 0.5 m gives 47-424 kg of liquid over 10-90 % fill.
+  // docs/physics.md 3: R = 0.5 m gives 47-424 kg of liquid over 10-90 % fill.
   spec.fill = 0.1;
   EXPECT_NEAR(BuildSloshParams(spec, 0.03, "tank").liquid_mass, 47.1, 0.1);
   spec.fill = 0.9;

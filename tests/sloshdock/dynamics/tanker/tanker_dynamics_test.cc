@@ -370,7 +370,7 @@ TEST(TankerDynamics, ConstantRateAttitudeMatchesClosedForm) {
   EXPECT_LT(worst_norm, 1e-12);
 }
 
-// A target holding its attitude in RSW needs w = C_R^B [0, 0, n] (PHYSICS.md section 1).
+// A target holding its attitude in RSW needs w = C_R^B [0, 0, n] (docs/physics.md section 1).
 TEST(TankerDynamics, AttitudeIsRelativeToTheRotatingRswFrame) {
   TankerSpec spec = TestTankerSpec(0.5, OrbitModelKind::kClohessyWiltshire);
   spec.slosh.model = SloshModelKind::kRigid;

@@ -13,8 +13,8 @@
 namespace sloshdock::dynamics {
 namespace {
 
-constexpr double kTankerDt = 1.0;   // [s], PHYSICS.md section 3
-constexpr double kPlanarDt = 0.1;   // [s], PHYSICS.md section 6
+constexpr double kTankerDt = 1.0;   // [s], docs/physics.md section 3
+constexpr double kPlanarDt = 0.1;   // [s], docs/physics.md section 6
 constexpr double kMinOnTime = 0.01; // [s]
 
 ThrusterSpec TankerSpec(double min_on_time, MinImpulsePolicy policy) {
