@@ -1,11 +1,10 @@
-// Docking-QP solve times (issue 3 acceptance 2): our Riccati interior point against Ipopt on
-// the same problems, one core. Cold: the 200 docking QPs of MakeDockingQpSamples (every
-// constraint type active somewhere). Warm: the re-plans of a closed-loop MPC run on the coupled
-// slosh simulator, each warm-started from the previous solution shifted by one stage.
-// Counters: median and 95th-percentile solve time [ms] and median iterations over the problems.
-// Re-plan: whole MpcPlanner::Plan() calls (QP build + solve) of the quadratic planner and of the
-// fuel-optimal guidance (mpc.input_cost l1), replayed on the states at which each re-planned
-// while flying the same episodes, and their ratio.
+// Docking-QP solve times: our Riccati interior point against Ipopt on the same problems, one core.
+// Cold: the 200 docking QPs of MakeDockingQpSamples (every constraint type active somewhere). Warm:
+// the re-plans of a closed-loop MPC run on the coupled slosh simulator, each warm-started from the
+// previous solution shifted by one stage. Counters: median and 95th-percentile solve time [ms] and
+// median iterations over the problems. Re-plan: whole MpcPlanner::Plan() calls (QP build + solve)
+// of the quadratic planner and of the fuel-optimal guidance (mpc.input_cost l1), replayed on the
+// states at which each re-planned while flying the same episodes, and their ratio.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -197,7 +196,7 @@ void BM_PlannerReplan(benchmark::State& state) {
 }
 
 IpoptQpSettings IpoptBaseline(bool warm) {
-  IpoptQpSettings settings;  // the "tuned" settings of reference/qp-bench.md
+  IpoptQpSettings settings;  // the "tuned" settings of docs/mpc.md, "Reference solver figures"
   settings.tolerance = 1e-9;
   settings.warm_start = warm;
   return settings;

@@ -1,9 +1,9 @@
-// The Riccati interior-point QP solver on the docking QP of reference/qp-bench.md: CW
-// translation (n = 1.0831e-3 rad/s, 400 kg) with an exact zero-order hold (matrix exponential),
-// dt = 2 s, N = 50 and 100; cost Q = diag(1,1,1,10,10,10) 1e-2, R = 0.1 I, terminal 10 Q;
-// |u_i| <= 10 N; 14 rows per stage 1..N: position box (3 ranged rows), approach cone
-// |x|, |z| <= tan(40 deg)(y + 1) (4 half-spaces), a keep-out half-space n'r >= 10 m along the
-// initial line of sight over the first 50 s of the approach, and |v_i| <= 0.3 m/s (6 rows).
+// The Riccati interior-point QP solver on the reference docking QP (docs/mpc.md, "Reference solver
+// figures"): CW translation (n = 1.0831e-3 rad/s, 400 kg) with an exact zero-order hold (matrix
+// exponential), dt = 2 s, N = 50 and 100; cost Q = diag(1,1,1,10,10,10) 1e-2, R = 0.1 I, terminal
+// 10 Q; |u_i| <= 10 N; 14 rows per stage 1..N: position box (3 ranged rows), approach cone |x|, |z|
+// <= tan(40 deg)(y + 1) (4 half-spaces), a keep-out half-space n'r >= 10 m along the initial line
+// of sight over the first 50 s of the approach, and |v_i| <= 0.3 m/s (6 rows).
 //
 // Modes (each timing is UpdateVectors + WarmStart + Solve of one problem):
 //   Cold/N          200 samples of x0 near (-60, 80, 20) m at rest (0.1 m, 1 mm/s), cold starts

@@ -1,15 +1,15 @@
-// Speed of the RL layer (issue 4 acceptance 4), single-threaded:
+// Speed of the RL layer, single-threaded:
 // - one SAC update (critics, actor, alpha, Polyak) with our flat-parameter agent, against the
 //   in-process baseline of the same update written the usual libtorch way (torch::nn::Linear
 //   modules, torch::optim::Adam per network, separate twin critics);
-// - the whole SAC 64-64 Pendulum run of 20 000 steps (acceptance 1's settings, batch 256, and
+// - the whole SAC 64-64 Pendulum run of 20 000 steps (configs/rl/sac_pendulum.yaml, batch 256, and
 //   RLtools' batch 100);
 // - PPO environment steps per second on Pendulum;
 // - single-observation inference of the shipped docking actors, PPO 128-64 and SAC 256-128-64:
 //   the portable path every flight uses (rl::MlpEvaluator in double) against libtorch's float
 //   forward of the same weights (Policy::LibtorchActionMeans), in the same process.
-// Compare with reference/rl-baselines.md (RLtools, Stable-Baselines3, CleanRL on this kind of
-// machine).
+// Compare with docs/rl.md, "Reference figures of other libraries" (RLtools, Stable-Baselines3,
+// CleanRL on this kind of machine).
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 

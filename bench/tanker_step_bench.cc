@@ -1,5 +1,5 @@
-// Speed of the coupled tanker dynamics (issue 2 acceptance 7): one control step of the
-// coupled model (1 s, 10 RK4 substeps, PWM thrusters), the same with the damping terms of issue 23
+// Speed of the coupled tanker dynamics: one control step of the coupled model (1 s, 10 RK4
+// substeps, PWM thrusters), the same with the acceleration-law and quadratic damping terms
 // (c ~ a^p, evaluated once per step; the quadratic hinge damping, once per derivative), one bare
 // RK4 substep, and the rigid-liquid step as the in-process baseline.
 #include <benchmark/benchmark.h>

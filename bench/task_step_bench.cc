@@ -1,5 +1,5 @@
-// Environment steps per second of every learning task, single thread (issue 8, acceptance 6),
-// with the MPC re-plan cost shown on its own, and the heap allocations per step (0 expected).
+// Environment steps per second of every learning task, single thread, with the MPC re-plan cost
+// shown on its own, and the heap allocations per step (0 expected).
 //
 //   build/bench/task_step_bench                      all tasks
 //   build/bench/task_step_bench --benchmark_filter=Docking

@@ -3,16 +3,21 @@
 potential-based shaping) against the same run with the bonuses paid every step (the paper's
 literal form), on the same test episodes, with both runs' validation curves.
 
-    /usr/bin/python3 tools/ablation_table.py WORK TRAIN_COMMAND EVAL_COMMAND > results/ablation.md
+    /usr/bin/python3 tools/ablation_table.py WORK TRAIN_COMMAND EVAL_COMMAND SECONDS > results/ablation.md
 
 WORK holds eval_shipped/ and eval_per_step/ (sloshdock eval folders) and models/docking/sac_mpc
-(the per-step run). Exit status 2 with one line on bad input.
+(the per-step run). SECONDS, the wall time of tools/make_ablation's call, and the per-step run's
+training time (its summary.json) go into the line naming the run. Exit status 2 with one line on
+bad input.
 """
 import csv
 import json
 import sys
 from collections import Counter
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from run_provenance import made_at  # noqa: E402
 
 
 def fail(message):
@@ -54,9 +59,13 @@ def row(label, rows):
 
 
 def main(argv):
-    if len(argv) != 3:
+    if len(argv) != 4:
         sys.exit(__doc__)
-    work, train_command, eval_command = Path(argv[0]), argv[1], argv[2]
+    work, train_command, eval_command, seconds = Path(argv[0]), argv[1], argv[2], float(argv[3])
+    try:
+        training = json.loads((work / "models/docking/sac_mpc/summary.json").read_text())["wall_seconds"]
+    except (OSError, ValueError, KeyError) as error:
+        fail(f"cannot read the per-step run's wall_seconds in {work}/models/docking/sac_mpc/summary.json: {error}")
     shipped, per_step = episodes(work / "eval_shipped"), episodes(work / "eval_per_step")
     if not shipped or not per_step:
         fail("no sac_mpc episodes in the eval folders")
@@ -66,6 +75,9 @@ def main(argv):
           "gamma Phi(s') - Phi(s); the ablation: `per_step`, the paper's literal eq. 15, "
           "configs/tasks/ablation/docking_mpc_per_step_bonuses.yaml). Made by `tools/make_ablation`:\n")
     print("```sh\n" + train_command + "\n" + eval_command + "\n```\n")
+    print(f"Made {made_at(seconds)} (of the call that finished it); the per-step run's training took "
+          f"{training / 60:.1f} min on one thread, its own wall time (a reused or resumed run's is its "
+          "summary.json's).\n")
     print("## Test episodes (test mode, 10 000 s limit)\n")
     print("| bonuses | episodes | capture success | docked precisely | time to dock (s) | control effort (N s) "
           "| port distance at a failed end (m) | failures |")

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""results/cfd/README.md from the work folder of tools/make_cfd_results (issue 11).
+"""results/cfd/README.md from the work folder of tools/make_cfd_results.
 
     /usr/bin/python3 tools/cfd_results_tables.py WORK_DIR REVISION
 
@@ -10,8 +10,10 @@ Exit status 2 with one line on bad input.
 import json
 import math
 import os
-import platform
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_provenance import made_at  # noqa: E402
 
 
 def fail(message):
@@ -41,14 +43,15 @@ def mean_std(pair, digits=3):
 
 def main():
     if len(sys.argv) != 3:
-        fail("usage: cfd_results_tables.py WORK_DIR REVISION")
-    work, revision = sys.argv[1], sys.argv[2]
+        fail("usage: cfd_results_tables.py WORK_DIR SECONDS (the wall time of tools/make_cfd_results' call)")
+    work, seconds = sys.argv[1], float(sys.argv[2])
     cal = load(os.path.join(work, "calibrate", "calibration.json"))
     out = []
     out.append("# The pendulum slosh model against OpenFOAM (interFoam)\n")
-    out.append("Made by `tools/make_cfd_results` (one command, resumable) at revision "
-               f"`{revision}` on {platform.node()} ({os.cpu_count()} cores). Coarse mesh: a 25^3 "
-               "background cube castellated to the sphere (6 403 cells; docs/cfd.md, "What Debian's OpenFOAM v1912 can do here"). "
+    out.append("Made by `tools/make_cfd_results` (one command, resumable) "
+               f"{made_at(seconds)} (of the call that finished it; a resumed run's earlier calls are "
+               "not counted, interFoam's own time per replay is in the table). Coarse mesh: a 25^3 "
+               "background cube castellated to the sphere (6 403 cells; docs/cfd.md, 'What Debian\'s OpenFOAM v1912 can do here'). "
                "Forces are the whole liquid's on the tank wall, body axes; *slosh force* is that minus the "
                "rigid-liquid part m_L a_c. Model and CFD are compared as means over each 1 s control step "
                "(one thrust pulse).\n")
@@ -167,7 +170,7 @@ def main():
         out.append("- The calibrated damping ratios are 2-7 times the SP-106 correlation's. The correlation is an "
                    "extrapolation at these Bond numbers (docs/physics.md 4), and the coarse mesh adds numerical "
                    "dissipation: a fine-mesh check (`--mesh fine`) would tell them apart.")
-    out.append("- The stair-stepped wall gives a spurious pressure torque about the tank centre (docs/cfd.md, "What Debian's OpenFOAM v1912 can do here"); "
+    out.append("- The stair-stepped wall gives a spurious pressure torque about the tank centre (docs/cfd.md, 'What Debian\'s OpenFOAM v1912 can do here'); "
                "the fit uses forces only.")
     print("\n".join(out))
 

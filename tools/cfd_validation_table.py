@@ -19,6 +19,9 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_provenance import made_at  # noqa: E402
+
 WINDOW_S = 100.0      # phase windows
 ACTIVE_N = 0.1        # the target applies where the CFD slosh force RMS exceeds this [N]
 TARGET_ERROR = 0.25   # RMS force error / CFD slosh force RMS
@@ -111,7 +114,7 @@ def table_head(fixed, per_model, models):
 
 
 def main():
-    out_dir, set_file, models_arg, revision = sys.argv[1:5]
+    out_dir, set_file, models_arg, seconds = sys.argv[1:4] + [float(sys.argv[4])]
     labels = [m.split("=", 1) for m in models_arg.split(",") if m]
     cases = []
     with open(set_file) as f:
@@ -128,7 +131,8 @@ def main():
     p = lines.append
     p("# Slosh models against interFoam on held-out docking episodes")
     p("")
-    p(f"Made by `tools/make_cfd_validation` at revision `{revision}` (resumable; about 80 min on 2 cores). "
+    p(f"Made by `tools/make_cfd_validation` (resumable) {made_at(seconds)} (of the call that finished it; a "
+      "resumed run's earlier calls are not counted, interFoam's own time per replay is in the first table). "
       "The episodes are seed 5000 (`sloshdock dock --method METHOD --fill FILL --seed 5000`, flown on the SP-106 "
       "pendulum), listed in [validation_set.txt](validation_set.txt); no calibration used them. Each is replayed "
       "through interFoam (`sloshdock cfd replay`), and every slosh model below is driven by the same tank motion "
@@ -142,7 +146,7 @@ def main():
         [f"**SP-106 (built-in)**: `configs/reference/sphere_pendulum_first_mode.csv` with the SP-106 damping"] +
         [f"**{lab}**: `{table}`" for lab, table in labels]) + ".")
     p("")
-    p(f"Target (issue 23): the default model's RMS force error at most {fmt_pct(TARGET_ERROR)} of the CFD slosh force "
+    p(f"Target: the default model's RMS force error at most {fmt_pct(TARGET_ERROR)} of the CFD slosh force "
       f"with correlation at least {TARGET_CORR}, wherever that force exceeds {ACTIVE_N} N RMS: judged here on every "
       f"replay and on every {WINDOW_S:.0f} s window of a replay.")
     p("")

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures and the self-contained HTML report of a `sloshdock eval` folder (issue 10).
+"""Figures and the self-contained HTML report of a `sloshdock eval` folder.
 
     /usr/bin/python3 tools/eval_report.py EVAL_DIR MODELS_DIR OUT.html [--cfd-snapshots DIR]
 

@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """results/mpc_fuel.md and the trade-off figure from the runs of tools/make_mpc_fuel.
 
-    tools/mpc_fuel_table.py WORK TABLE FIGURE_STEM SPEED...
+    tools/mpc_fuel_table.py [--seconds S --threads N] WORK TABLE FIGURE_STEM SPEED...
 
 WORK holds one `sloshdock dock` output folder per run (quadratic, l1, l1_two_body and
 l1_transfer_speed_<SPEED>); the table goes to TABLE, the figure to FIGURE_STEM.{png,svg}.
+--seconds and --threads, the wall time and threads of those runs, go into the line naming the
+run (revision, machine, wall time; tools/run_provenance.py).
 """
 import math
 import os
@@ -19,6 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results_tables import episode_rows as episodes  # noqa: E402
+from run_provenance import made_at  # noqa: E402
 
 
 def fail(message):
@@ -72,9 +75,16 @@ def row(label, fill, s):
 
 
 def main():
-    if len(sys.argv) < 5:
-        fail("usage: mpc_fuel_table.py WORK TABLE FIGURE_STEM SPEED...")
-    work, table_path, stem, speeds = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3], sys.argv[4:]
+    argv, seconds, threads = sys.argv[1:], None, None
+    while argv[:1] in (["--seconds"], ["--threads"]) and len(argv) > 1:
+        if argv[0] == "--seconds":
+            seconds = float(argv[1])
+        else:
+            threads = int(argv[1])
+        argv = argv[2:]
+    if len(argv) < 4:
+        fail("usage: mpc_fuel_table.py [--seconds S --threads N] WORK TABLE FIGURE_STEM SPEED...")
+    work, table_path, stem, speeds = Path(argv[0]), Path(argv[1]), argv[2], argv[3:]
     runs = {name: episodes(work / name) for name in ("quadratic", "l1", "l1_two_body")}
     fills = sorted({r["fill"] for r in runs["l1"]}, key=float)
     header = ("| planner | fill | success | docked precisely | episodes with a violation | "
@@ -82,11 +92,11 @@ def main():
               "time to dock (s) | slosh force RMS last 100 s (N) | median re-plan QP (ms) | "
               "QP iterations per solve | failures |\n" + "|---" * 14 + "|")
     lines = ["# MPC-only: quadratic input cost against the fuel-optimal guidance (l1)", "",
-             "Made by `tools/make_mpc_fuel` (about 2 minutes on 2 cores): `sloshdock dock` on "
-             "configs/mpc_docking.yaml (its slosh model: the CFD-calibrated pendulum, `builtin:cfd`, "
-             "since issue 23), 100 episodes per fill, seeds 5000-5099 at every fill, the "
+             f"Made by `tools/make_mpc_fuel` {made_at(seconds, threads)}: `sloshdock dock` on "
+             "configs/mpc_docking.yaml (its slosh model: the CFD-calibrated pendulum, `builtin:cfd`), "
+             "100 episodes per fill, seeds 5000-5099 at every fill, the "
              "same start states for every planner. quadratic = `mpc.input_cost: quadratic` (the "
-             "paper's eq. 5 planner, the default before issue 19); l1 = the default, a 1-norm "
+             "paper's eq. 5 planner, the default before the fuel-optimal guidance); l1 = the default, a 1-norm "
              "transfer to the approach gate and the quadratic final approach (docs/mpc.md); "
              "l1, two-body = the same with `orbit.model: two_body` as the truth model. Means +- "
              "sample std over the docked episodes; success = contact inside the capture envelope, "

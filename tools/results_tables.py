@@ -1,22 +1,27 @@
 #!/usr/bin/env python3
-"""Markdown result tables of issue 9 from the output folders of `sloshdock dock`,
-`sloshdock stabilize` and `sloshdock train` (tools/make_results calls it).
+"""Markdown result tables (Table V per fill, the planar lab, training) from the output folders
+of `sloshdock dock`, `sloshdock stabilize` and `sloshdock train` (tools/make_results calls it).
 
 Usage:
-  tools/results_tables.py docking  WORK_DIR COMMAND_FILE > results/docking_table_v.md
-  tools/results_tables.py planar   WORK_DIR COMMAND_FILE > results/planar_lab.md
+  tools/results_tables.py docking  WORK_DIR COMMAND_FILE [SECONDS] > results/docking_table_v.md
+  tools/results_tables.py planar   WORK_DIR COMMAND_FILE [SECONDS] > results/planar_lab.md
   tools/results_tables.py training MODELS_DIR COMMAND_FILE > results/training.md
 
 WORK_DIR/dock/<method>/summary.json (docking) and WORK_DIR/stabilize/<method>/summary.json
 (planar) are the evaluation outputs; MODELS_DIR/<task>/<method>/ are the shipped run folders
 (summary.json, progress.csv). COMMAND_FILE holds the command that made the table; it is
-printed above the table.
+printed above the table; SECONDS, the wall time of those commands, goes into the line naming
+the run (revision, machine, wall time; tools/run_provenance.py).
 """
 import csv
 import json
 import math
+import re
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from run_provenance import made_at  # noqa: E402
 
 DOCKING_METHODS = [
     ("mpc", "MPC-only"),
@@ -118,7 +123,32 @@ def evaluated(work, folder, methods):
     return present, {m: read_json(work / folder / m / "summary.json") for m, _ in present}
 
 
-def docking(work, command):
+def threads(command):
+    """The --threads of the commands that made a table (None when they do not say)."""
+    found = set(re.findall(r"--threads (\d+)", command))
+    return int(found.pop()) if len(found) == 1 else None
+
+
+def policy_slosh_models(methods):
+    """What the shipped docking policies fly: the slosh table their task_config.yaml names (the
+    task reads a file without the key as the SP-106 pendulum it was trained on)."""
+    tables = {}
+    for m in methods:
+        table = "SP-106 (no `tank.slosh_table` in its task_config.yaml)"
+        path = Path("models/docking") / m / "task_config.yaml"
+        if path.exists():
+            for line in path.read_text().splitlines():
+                key, _, value = line.strip().partition(":")
+                if key == "slosh_table":
+                    table = "`" + value.strip().strip('"') + "`"
+        tables.setdefault(table, []).append(m)
+    if len(tables) == 1:
+        return f"every shipped policy flies the table its task_config.yaml names, {next(iter(tables))}"
+    return "the shipped policies fly the tables their task_config.yaml names: " + "; ".join(
+        f"{table} ({', '.join(names)})" for table, names in tables.items())
+
+
+def docking(work, command, seconds=None):
     work = Path(work)
     present, summaries = evaluated(work, "dock", DOCKING_METHODS)
     mpc_effort = {}
@@ -134,9 +164,9 @@ def docking(work, command):
           "as well (docs/physics.md 5); effort / floor = control effort over the episode's fuel floor "
           "(docs/physics.md 5a). Means +- sample std over the successful episodes. MPC-only flies the docking "
           "default slosh model, the CFD-calibrated pendulum (`tank.slosh_table: builtin:cfd`, results/cfd/"
-          "validation.md); a shipped policy flies the SP-106 pendulum it was trained on (its task_config.yaml "
-          "names no table). Made by:\n")
+          f"validation.md); {policy_slosh_models(m for m, _ in present if m != 'mpc')}. Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
+    print(f"Flown {made_at(seconds, threads(command))}.\n")
 
     print("## All fills pooled, beside the paper\n")
     print("| method | success (95 % CI) | paper | docked precisely (95 % CI) | lateral misalignment (m) "
@@ -188,7 +218,7 @@ def docking(work, command):
           "columns compare orders of magnitude, not values.")
 
 
-def planar(work, command):
+def planar(work, command, seconds=None):
     work = Path(work)
     present, summaries = evaluated(work, "stabilize", PLANAR_METHODS)
     first = summaries[present[0][0]]
@@ -198,6 +228,7 @@ def planar(work, command):
           "every push: after each push the true state is inside the docs/physics.md 6 thresholds at some "
           "control instant before the next push (or the end). Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
+    print(f"Flown {made_at(seconds, threads(command))}.\n")
     print("| method | stable after every push | re-stabilise push 1-4 (s) | mean position error (m) "
           "| mean rotation error (deg) | impulse (N s) | paper |")
     print("|---|---|---|---|---|---|---|")
@@ -282,14 +313,16 @@ def with_pretraining(steps, folder):
     return f"{int(steps) + pretrain} ({steps} + {pretrain} pre-training)"
 
 
-def training(models, command):
+def training(models, command, seconds=None):
     models = Path(models)
     print("# Training of the shipped models\n")
     print("Every model was trained by `sloshdock train` through tools/train_all (its seed, resolved "
           "configs, progress.csv and summary.json are in its folder). Validations fly the deterministic "
-          "policy on fixed episodes (docking 10, planar 20); the issue's criterion is the first "
+          "policy on fixed episodes (docking 10, planar 20); the learning criterion is the first "
           "column of steps for docking and the second for planar. Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
+    print("The table was written " + made_at() + ". The machine a model was trained on is not "
+          "recorded in its folder; its training wall time is the column below.\n")
     print("MPC guidance (docs/tasks.md, \"MPC guidance\"): SAC's guided warm-up steps are part of its steps; "
           "PPO's guided pre-training steps come before its first rollout and are not, so the column "
           "lists them.\n")
@@ -331,14 +364,15 @@ def training(models, command):
 
 
 def main(argv):
-    if len(argv) != 3 or argv[0] not in ("docking", "planar", "training"):
+    if len(argv) not in (3, 4) or argv[0] not in ("docking", "planar", "training"):
         sys.exit(__doc__)
-    kind, folder, command_file = argv
+    kind, folder, command_file = argv[:3]
+    seconds = float(argv[3]) if len(argv) == 4 else None
     try:
         command = Path(command_file).read_text()
     except OSError as error:
         fail(f"cannot read {command_file}: {error}")
-    {"docking": docking, "planar": planar, "training": training}[kind](folder, command)
+    {"docking": docking, "planar": planar, "training": training}[kind](folder, command, seconds)
 
 
 if __name__ == "__main__":

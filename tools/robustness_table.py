@@ -8,6 +8,9 @@ import json
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_provenance import made_at  # noqa: E402
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -71,7 +74,7 @@ def main():
     p.add_argument("--work", required=True)
     p.add_argument("--episodes", type=int, required=True)
     p.add_argument("--minutes", required=True)
-    p.add_argument("--revision", required=True)
+    p.add_argument("--threads", type=int, required=True)
     p.add_argument("--out", required=True)
     a = p.parse_args()
 
@@ -85,8 +88,8 @@ def main():
     lines = [
         "# Robustness: every shipped controller on worlds that are not its model",
         "",
-        f"Made by `tools/make_robustness --episodes {a.episodes}` at git revision {a.revision} "
-        f"({a.minutes} min on 2 threads). The faults of each case are `configs/faults/robustness/<case>.yaml` "
+        f"Made by `tools/make_robustness --episodes {a.episodes}` "
+        f"{made_at(float(a.minutes) * 60, a.threads)}. The faults of each case are `configs/faults/robustness/<case>.yaml` "
         "(docs/robustness.md): they change the truth only; every controller keeps its nominal model and the "
         "judge uses the truth. The commands, one per case:",
         "",

@@ -1,5 +1,5 @@
 // `sloshdock cfd replay` and `sloshdock cfd calibrate`: the pendulum slosh model against
-// OpenFOAM's interFoam on flown trajectories, and its calibration (issue 11).
+// OpenFOAM's interFoam on flown trajectories, and its calibration.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -47,7 +47,7 @@ struct CalibrateOptions {
 };
 
 enum class Excitation {
-  kThrust,   // open-loop forward-thrust sequences (issue 11)
+  kThrust,   // open-loop forward-thrust sequences
   kDocking,  // MPC-only docking episodes: burns along every axis, braking, slews and coasts
 };
 
@@ -108,7 +108,8 @@ void RunSelf(const std::string& arguments, const std::string& out_dir) {
 }
 
 // The episode run of a docking excitation: MPC-only on the SP-106 pendulum (the model the
-// controllers flew before issue 23), the episode's history kept.
+// controllers flew before the CFD-calibrated table became the default), the episode's history
+// kept.
 std::string DockingExcitationArguments(double fill, std::uint64_t seed) {
   return fmt::format("dock --controller mpc --fill {:g} --seed {} --episodes 1 --history --threads 1 --slosh-table '{}'",
                      fill, seed, ShippedDataDirectory() + "/configs/reference/sphere_pendulum_first_mode.csv");
@@ -332,7 +333,7 @@ void RegisterCfdCommand(CLI::App* app) {
   c->add_option("--fills", calibrate->fills, "fills (default 0.1,0.3,0.5,0.7,0.9)");
   c->add_option("--replays", calibrate->replays, "excitation runs per fill (default 2)");
   c->add_option("--excitation", calibrate->excitation,
-                "thrust (open-loop forward-thrust sequences, issue 11; default) or docking (MPC-only docking episodes of "
+                "thrust (open-loop forward-thrust sequences; default) or docking (MPC-only docking episodes of "
                 "seeds --seed, --seed + 1, ...: burns on every axis, braking, slews and coasts)");
   c->add_option("--damping-law", calibrate->damping_law,
                 "viscous (a constant hinge coefficient, default), power (c proportional to a^p, the exponent p "

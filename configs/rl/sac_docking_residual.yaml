@@ -1,17 +1,17 @@
-# SAC for the residual SAC-MPC (docking_residual; SAC-MPC reads sac_docking_mpc.yaml, which builds on these): the paper's settings (sac_paper.yaml:
-# Table I networks, Table IV hyper-parameters) plus what the paper does not give:
+# SAC for the residual SAC-MPC (docking_residual; SAC-MPC reads sac_docking_mpc.yaml, which
+# builds on these): the paper's settings (sac_paper.yaml: Table I networks, Table IV
+# hyper-parameters) plus what the paper does not give:
 #   total_steps 200 000: 40 full training episodes; at the paper's network size one update per
-#     step costs about 7 ms (docs/rl.md, rl_bench) and a docking_mpc step about 2 ms
-#     (task_step_bench), so about 30 minutes, inside issue 9's 90-minute budget (an estimate);
+#     step costs about 7 ms (docs/rl.md, rl_bench) and a docking_residual step about 0.2 ms
+#     (task_step_bench), so about 25 minutes (the shipped run: 29), inside the 90-minute target;
 #   reward_scale 0.01: the docking rewards run from about +55 per step (attitude held, near
 #     the port) to -2 000 per step (a tumbling start) with +-10 000 at the end; scaled by 0.01
-#     the Bellman targets stay within the range a freshly initialised critic reaches quickly
-#     (at 1, a 20 000-step probe of docking_mpc had a critic loss of 1e11);
+#     the Bellman targets stay within the range a freshly initialised critic reaches quickly;
 #   validation every 10 000 steps on 10 fixed episodes; final evaluation on 20 episodes;
-#   keep_best_validation (issue 20): policy.pt is the policy of the best validation. With the
-#     fuel term at 10 per N s, the validation return was highest in the first 30 000 steps
-#     (14 194-14 292, every episode docked) and fell to 6 000-8 600 by 200 000 steps, still
-#     docking: the critic learns corrections that cost more fuel than they earn.
+#   keep_best_validation: policy.pt is the policy of the best validation. With the fuel term at
+#     10 per N s the validation return is highest early and then falls while the agent still
+#     docks: the critic learns corrections that cost more fuel than they earn.
+# The measurements behind these settings: docs/rl.md, "Docking and planar training settings".
 # Use: sloshdock train --task docking_residual --algo sac --config configs/rl/sac_docking_residual.yaml
 total_steps: 200000
 reward_scale: 0.01

@@ -1,6 +1,6 @@
-# SAC on Pendulum-v1 with Stable-Baselines3-zoo-style settings (issue 4 acceptance 1):
-# 64-64 ReLU networks, batch 256, learning rate 1e-3, 20 000 steps. Other fields keep the
-# paper defaults of configs/rl/sac_paper.yaml.
+# SAC on Pendulum-v1 with Stable-Baselines3-zoo-style settings (the Pendulum learning check,
+# pendulum_learning_long_test.cc): 64-64 ReLU networks, batch 256, learning rate 1e-3, 20 000
+# steps. Other fields keep the paper defaults of configs/rl/sac_paper.yaml.
 total_steps: 20000
 batch_size: 256
 actor_lr: 0.001

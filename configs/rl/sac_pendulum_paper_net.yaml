@@ -1,6 +1,6 @@
-# SAC on Pendulum-v1 with the paper's Table I networks (issue 4 acceptance 3): actor and twin
-# critics 256-128-64 tanh, softplus standard deviations, batch 256; otherwise the settings of
-# configs/rl/sac_pendulum.yaml.
+# SAC on Pendulum-v1 with the paper's Table I networks (the Pendulum learning check,
+# pendulum_learning_long_test.cc): actor and twin critics 256-128-64 tanh, softplus standard
+# deviations, batch 256; otherwise the settings of configs/rl/sac_pendulum.yaml.
 total_steps: 20000
 batch_size: 256
 actor_lr: 0.001

@@ -35,8 +35,8 @@ reward:                     # paper eqs. 15-16, Table IV weights, plus the scale
   action: [10, 10, 10, 10, 10, 10]  # P on the normalised wrench
   attitude_bonus: 100       # Psi1
   position_bonus: 10        # Psi2
-  attitude_steepness: 5     # k0 of the attitude sigmoid [1/rad] (paper silent; see docking_reward.h)
-  position_steepness: 0.03  # k0 of the position sigmoid [1/m] (paper silent; see docking_reward.h)
+  attitude_steepness: 5     # k0 of the attitude sigmoid [1/rad] (paper silent; see docs/tasks.md)
+  position_steepness: 0.03  # k0 of the position sigmoid [1/m] (paper silent; see docs/tasks.md)
   slosh_force: 5            # Phi [1/N^2]
   slosh_torque: 10          # eta [1/(N m)^2]
   tracking_position_rate: 1         # M, position rate group [s^2/m^2] (docking_mpc, docking_residual)
@@ -44,18 +44,18 @@ reward:                     # paper eqs. 15-16, Table IV weights, plus the scale
   tracking_quaternion_rate: 5       # M, quaternion-vector rate group [s^2]
   tracking_angular_acceleration: 50 # M, angular acceleration group [s^4/rad^2]
   # Each tracking group's error is divided by its scale before M weighs it (paper silent; in SI
-  # units the tracking terms were below 1e-3 of the return; see docking_reward.h). 1 = literal.
+  # units the tracking terms were below 1e-3 of the return; see docs/tasks.md). 1 = literal.
   tracking_scale_position_rate: 0.05        # [m/s]
   tracking_scale_velocity_rate: 0.04        # [m/s^2]
   tracking_scale_quaternion_rate: 0.005     # [1/s]
   tracking_scale_angular_acceleration: 0.05 # [rad/s^2]
-  # Episode ends (paper silent; without them not docking pays best; see docking_reward.h).
+  # Episode ends (paper silent; without them not docking pays best; see docs/tasks.md).
   # 0 and 0 restore the paper's eqs. 15-16.
   docking_bonus: 10000      # added on a successful contact
   failure_penalty: 10000    # subtracted on a failed end (not on the time limit)
-  penalty_saturation: 50    # the step's penalties enter as -S tanh(-P / S) (0 = off; paper silent; see docking_reward.h)
-  impulse: 1                # fuel: penalty per N s of thruster impulse in the step (0 = off; beyond the paper; see docking_reward.h)
-  # No income for loitering (issue 20; see docking_reward.h). per_step, 0, 0 = the paper's literal eq. 15.
+  penalty_saturation: 50    # the step's penalties enter as -S tanh(-P / S) (0 = off; paper silent; see docs/tasks.md)
+  impulse: 1                # fuel: penalty per N s of thruster impulse in the step (0 = off; beyond the paper; see docs/tasks.md)
+  # No income for loitering (docs/tasks.md); per_step and the last four keys at 0: literal eq. 15.
   bonus_form: potential     # potential = the bonuses as shaping gamma Phi(s') - Phi(s); per_step = paid every step
   shaping_discount: 0.999    # gamma of the shaping: the learner's discount
   docking_time_bonus: 5000  # B (1 - t / T_episode) added on a successful contact

@@ -261,7 +261,7 @@ TEST_F(EvalCommand, SloshTableReplacesTheVehiclesPendulumAndNamesItself) {
   const std::string with_table = ReadFile(dir_ / "table" / "episodes.csv");
   ASSERT_EQ(Rows(with_table).size(), 6u);
   EXPECT_NE(with_table, built_in);
-  // Each run names its table: the given file, or the docking default (issue 23).
+  // Each run names its table: the given file, or the docking default.
   EXPECT_THAT(ReadFile(dir_ / "table" / "summary.json"),
               HasSubstr("\"slosh_table\": \"" + table.string() + "\""));
   EXPECT_THAT(ReadFile(dir_ / "built_in" / "summary.json"), HasSubstr("\"slosh_table\": \"builtin:cfd\""));
@@ -289,7 +289,7 @@ TEST_F(EvalCommand, FaultsFlyTheTruthAreTheJobsIdentityAndAreRefusedFieldByField
   // episodes, on other efforts than the nominal truth's; `dock --faults` replays an eval row.
   const fs::path faults = dir_ / "weak.yaml";
   std::ofstream(faults) << "faults:\n  thrusters:\n    thrust_scale: 0.8\n"
-                           "  navigation: {position_noise: 0.002, attitude_bias: 0.02}\n";
+                           "  navigation: {position_noise: 0.002, attitude_bias_deg: 0.02}\n";
   const std::string job = "eval --methods mpc,residual_sac_mpc --runs 2 --fill 0.5 --seed 5000 --quiet --models " + Models();
   ASSERT_EQ(Run(job + " --out " + (dir_ / "nominal").string()), 0) << Stderr();
   ASSERT_EQ(Run(job + " --faults " + faults.string() + " --out " + (dir_ / "faulty").string()), 0) << Stderr();

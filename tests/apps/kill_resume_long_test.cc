@@ -1,5 +1,5 @@
-// Killed runs resume to the same bytes, the count: 10 kill-and-resume chains per program
-// (kill_resume_check.h: what a chain is, what is compared and what is left out).
+// Killed runs resume to the same bytes: 10 kill-and-resume chains per program (kill_resume_check.h:
+// what a chain is, what is compared and what is left out).
 #include "kill_resume_check.h"
 
 namespace {

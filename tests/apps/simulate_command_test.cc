@@ -1,5 +1,5 @@
-// `sloshdock simulate` run as a user would run it: outputs of a good config, and one-line
-// messages naming field, value and allowed range for bad ones (issue 2 acceptance 6).
+// `sloshdock simulate` run as a user would run it: outputs of a good config, and one-line messages
+// naming field, value and allowed range for bad ones.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

@@ -242,8 +242,8 @@ TEST_F(TrainCommand, SacSmokeRunAndEvalPolicy) {
   EXPECT_THAT(Stdout(), HasSubstr("sac policy"));
 }
 
-// The learning tasks from the command line (issue 8): a task config, its resolved copy beside the
-// run, a docking policy flown by `dock --controller policy`, and one-line errors.
+// The learning tasks from the command line: a task config, its resolved copy beside the run, a
+// docking policy flown by `dock --controller policy`, and one-line errors.
 TEST_F(TrainCommand, DockingTaskTrainsAndItsPolicyFliesTheDockingEpisodes) {
   const std::string task_config = WriteConfig("task.yaml", "task:\n  test_time_limit: 60\n");
   ASSERT_EQ(Run("train --task docking_mpc --algo ppo --task-config " + task_config +

@@ -28,7 +28,7 @@ from run_doc_commands import ROOT, broken_links  # noqa: E402
 FORBIDDEN = [
     ("PHYSICS" + ".md", re.compile("PHYSICS" + r"\.md")),
     ("DESIGN" + ".md", re.compile("DESIGN" + r"\.md")),
-    ("a path under " + "shared/", re.compile(r"(?<![\w-])" + "shared" + r"/")),
+    ("a path under " + "shared" + "/", re.compile(r"(?<![\w-])" + "shared" + r"/")),
 ]
 # Markdown files that the commands write into their output folders.
 OUTPUT_PAGES = {"table.md"}

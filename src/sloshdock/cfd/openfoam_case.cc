@@ -132,9 +132,9 @@ void WriteCaseFiles(const std::string& case_dir, const CfdCaseSpec& spec, const 
       spec.radius, Vec(Eigen::Vector3d(0.11 * h, 0.23 * h, 0.37 * h)));
   Write(case_dir, "system/snappyHexMeshDict", snappy);
 
-  // Numerics (openfoam-notes.md: PIMPLE, 1 outer and 2 pressure correctors, no momentum
-  // predictor, semi-implicit MULES). The pressure level is pinned at a cell, not a point: the
-  // mesh moves and a point in global axes would leave it.
+  // Numerics (docs/cfd.md, "What Debian's OpenFOAM v1912 can do here": PIMPLE, 1 outer and 2
+  // pressure correctors, no momentum predictor, semi-implicit MULES). The pressure level is pinned
+  // at a cell, not a point: the mesh moves and a point in global axes would leave it.
   Write(case_dir, "system/fvSchemes",
         Header("dictionary", "fvSchemes") +
             "ddtSchemes { default Euler; }\ngradSchemes { default Gauss linear; }\n"

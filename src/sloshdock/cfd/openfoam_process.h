@@ -1,6 +1,7 @@
 // Running OpenFOAM's programs (Debian package `openfoam`, ESI v1912) on a case folder: they are
-// separate processes, found on PATH or in /usr/bin, with WM_PROJECT_DIR set to the package's
-// data folder (openfoam-notes.md). OpenFOAM is optional at run time; nothing is linked.
+// separate processes, found on PATH or in /usr/bin, with WM_PROJECT_DIR set to the package's data
+// folder (docs/cfd.md, "What Debian's OpenFOAM v1912 can do here"). OpenFOAM is optional at run
+// time; nothing is linked.
 #pragma once
 
 #include <functional>

@@ -35,10 +35,10 @@ struct ReplayHistory {
 
 // Reads RUN_DIR/history.csv and RUN_DIR/resolved_config.yaml. Throws InputError with one line
 // when the folder, the history or the config is missing, when a needed column is absent (the
-// pendulum direction columns pendulum_ux/uy/uz are needed: histories older than issue 11 lack
-// them in `dock`'s output), when a value is not a finite number, when an attitude quaternion or
-// a pendulum direction is not a unit vector (to 1e-6), when times are not evenly spaced, or when
-// the tank holds no liquid.
+// pendulum direction columns pendulum_ux/uy/uz are needed: `dock` histories written before
+// those columns existed lack them), when a value is not a finite number, when an attitude
+// quaternion or a pendulum direction is not a unit vector (to 1e-6), when times are not evenly
+// spaced, or when the tank holds no liquid.
 ReplayHistory ReadReplayHistory(const std::string& run_dir);
 
 // The same from the two files' texts (`run_dir` names them in messages): every check above but

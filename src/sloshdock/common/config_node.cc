@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
+#include <mutex>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -133,6 +135,25 @@ double ParseNumber(const YAML::Node& node, const std::string& path) {
 void ConfigNode::Read(const std::string& key, double* value) const {
   if (!Has(key)) return;
   *value = ParseNumber(Get(key), PathOf(key));
+}
+
+void ConfigNode::ReadRenamed(const std::string& key, const std::string& old_key, double* value) const {
+  if (!Has(old_key)) {
+    Read(key, value);
+    return;
+  }
+  if (Has(key)) {
+    throw InputError(shared_->origin + ": field '" + PathOf(old_key) + "' is the old name of '" +
+                     PathOf(key) + "'; give only '" + PathOf(key) + "'");
+  }
+  Read(old_key, value);
+  static std::mutex mutex;
+  static std::set<std::string> noticed;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (noticed.insert(shared_->origin + "\n" + PathOf(old_key)).second) {
+    std::fprintf(stderr, "sloshdock: %s: '%s' is deprecated, read as '%s' (the same value and unit); rename it\n",
+                 shared_->origin.c_str(), PathOf(old_key).c_str(), PathOf(key).c_str());
+  }
 }
 
 void ConfigNode::Read(const std::string& key, int* value) const {

@@ -47,6 +47,10 @@ class ConfigNode {
   void Read(const std::string& key, std::string* value) const;
   void Read(const std::string& key, Eigen::Vector3d* value) const;
   void Read(const std::string& key, std::vector<double>* value) const;
+  // Reads `key`, or `old_key`, the name the same field had before it was renamed, so that
+  // existing files still load. Reading `old_key` prints a one-line deprecation notice on stderr
+  // (once per origin and key in a process); both keys present is an InputError.
+  void ReadRenamed(const std::string& key, const std::string& old_key, double* value) const;
   // Reads a fixed-length numeric list into a dynamic vector of `expected_size` entries.
   void ReadVector(const std::string& key, int expected_size, Eigen::VectorXd* value) const;
   // Reads one number (every entry takes it) or a list of exactly `expected_size` numbers.

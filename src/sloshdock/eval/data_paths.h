@@ -1,5 +1,5 @@
-// Where the CLI finds what it ships with, from any working directory (issue 10): the default
-// MPC-only docking config is built into the program (a copy of configs/mpc_docking.yaml taken at
+// Where the CLI finds what it ships with, from any working directory: the default MPC-only
+// docking config is built into the program (a copy of configs/mpc_docking.yaml taken at
 // configure time), and the shipped models are looked up relative to the program.
 #pragma once
 

@@ -153,11 +153,11 @@ DockingMethod DockingMethod::Policy(const std::string& policy_path,
     // A policy keeps the planner it was trained with: a task config written before
     // mpc.input_cost existed meant the quadratic planner by its missing keys.
     mpc::PinPreFuelGuidanceDefaults(&spec.mpc);
-    // And the slosh model: one written before issue 23 meant the SP-106 pendulum by its missing
-    // tank.slosh_table.
+    // And the slosh model: one written before the CFD-calibrated pendulum became the default
+    // meant the SP-106 pendulum by its missing tank.slosh_table.
     spec.tanker.slosh.table_path.clear();
-    // And the reward and action: one written before issue 20 meant eq. 15's literal per-step
-    // bonuses and the wrench action.
+    // And the reward and action: one written before the shaped reward and the velocity action
+    // existed meant eq. 15's literal per-step bonuses and the wrench action.
     tasks::PinPreShapingTaskDefaults(&spec);
     const ConfigNode root = ConfigNode::LoadFile(config);
     tasks::ReadDockingTaskSpec(root, &spec, std::filesystem::path(config).parent_path().string());

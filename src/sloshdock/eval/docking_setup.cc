@@ -18,7 +18,7 @@ DockingSetup LoadDockingSetup(const std::string& path, std::optional<double> fil
 
 DockingSetup ReadDockingSetup(const ConfigNode& root, const std::string& folder, std::optional<double> fill) {
   DockingSetup setup;
-  // Docking flies the CFD-calibrated pendulum unless the config names another table (issue 23).
+  // Docking flies the CFD-calibrated pendulum unless the config names another table.
   setup.tanker.slosh.table_path = dynamics::kCfdTableName;
   std::string vehicle = "tanker";
   root.ReadChoice("vehicle", {"tanker"}, &vehicle);

@@ -139,7 +139,7 @@ PlanarEpisodeRecord PlanarMethod::Fly(std::uint64_t seed, std::string* history) 
     r.episode_return += outcome.reward;
     r.impulse += info[i_impulse];
     r.mean_position_error += info[i_position];
-    r.mean_rotation_error += info[i_rotation];
+    r.mean_rotation_error_deg += info[i_rotation];
     const double t = info[i_time];
     if (history != nullptr) {
       const dynamics::PlanarPlatformState& s = task.platform_state();
@@ -173,7 +173,7 @@ PlanarEpisodeRecord PlanarMethod::Fly(std::uint64_t seed, std::string* history) 
     r.restabilise_time.push_back(kNaN);
   }
   r.mean_position_error /= r.steps;
-  r.mean_rotation_error /= r.steps;
+  r.mean_rotation_error_deg /= r.steps;
   impl_->policies->Return(std::move(policy));
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -191,7 +191,7 @@ void AppendPlanarEpisodeCsvRow(const PlanarEpisodeRecord& r, int pushes, std::st
   CsvRow row(csv);
   row.Add(static_cast<unsigned long long>(r.seed)).Add(r.success).Add(r.terminated);
   for (int p = 0; p < pushes; ++p) row.AddOptional(r.push_time[p]).AddOptional(r.restabilise_time[p]);
-  row.AddOptional(r.first_stable_time).Add(r.mean_position_error).Add(r.mean_rotation_error);
+  row.AddOptional(r.first_stable_time).Add(r.mean_position_error).Add(r.mean_rotation_error_deg);
   row.Add(r.impulse).Add(r.episode_return).Add(r.steps);
   if (timings) row.Add(r.wall_time_s);
 }
@@ -202,7 +202,7 @@ std::string SerializePlanarEpisodeRecord(const PlanarEpisodeRecord& r) {
     line += fmt::format(" {:a} {:a}", r.push_time[p], r.restabilise_time[p]);
   }
   line += fmt::format(" {:a} {:a} {:a} {:a} {:a} {} {:a}", r.first_stable_time, r.mean_position_error,
-                      r.mean_rotation_error, r.impulse, r.episode_return, r.steps, r.wall_time_s);
+                      r.mean_rotation_error_deg, r.impulse, r.episode_return, r.steps, r.wall_time_s);
   return line;
 }
 
@@ -222,7 +222,7 @@ bool ParsePlanarEpisodeRecord(const std::string& line, PlanarEpisodeRecord* reco
   }
   r.first_stable_time = fields.Real(true);
   r.mean_position_error = fields.Real();
-  r.mean_rotation_error = fields.Real();
+  r.mean_rotation_error_deg = fields.Real();
   r.impulse = fields.Real();
   r.episode_return = fields.Real();
   r.steps = static_cast<int>(fields.Integer());
@@ -261,7 +261,7 @@ PlanarAggregate AggregatePlanar(const std::vector<const PlanarEpisodeRecord*>& r
     a.successes += r->success ? 1 : 0;
     a.steps += r->steps;
     position.push_back(r->mean_position_error);
-    rotation.push_back(r->mean_rotation_error);
+    rotation.push_back(r->mean_rotation_error_deg);
     impulse.push_back(r->impulse);
     wall.push_back(r->wall_time_s);
     for (int p = 0; p < pushes && p < static_cast<int>(r->restabilise_time.size()); ++p) {

@@ -27,7 +27,7 @@ struct PlanarEpisodeRecord {
   std::vector<double> restabilise_time;  // from the push to the first stable instant [s], NaN: never
   double first_stable_time = 0.0;        // first stable instant after the start [s], NaN: never
   double mean_position_error = 0.0;      // over all control instants [m]
-  double mean_rotation_error = 0.0;      // [deg]
+  double mean_rotation_error_deg = 0.0;  // [deg]
   double impulse = 0.0;                  // total thruster impulse [N s]
   double episode_return = 0.0;
   int steps = 0;

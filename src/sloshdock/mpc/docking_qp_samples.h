@@ -1,7 +1,7 @@
-// A reproducible family of docking QPs for solver tests and benchmarks (issue 3 acceptance 1-2):
-// states drawn across the scenario, including near the zone walls, on the keep-out sphere,
-// in the corridor and close to the port, each convexified about a plan of its own so that
-// every constraint type is active somewhere in the family.
+// A reproducible family of docking QPs for solver tests and benchmarks: states drawn across the
+// scenario, including near the zone walls, on the keep-out sphere, in the corridor and close to the
+// port, each convexified about a plan of its own so that every constraint type is active somewhere
+// in the family.
 #pragma once
 
 #include <cstdint>

@@ -105,7 +105,7 @@ struct AttitudeTrackerSpec {
 void ReadMpcSpec(const ConfigNode& root, MpcSpec* spec);
 void ReadAttitudeTrackerSpec(const ConfigNode& root, AttitudeTrackerSpec* spec);
 void ValidateMpcSpec(const MpcSpec& spec);
-// The settings a config written before the fuel-optimal guidance (issue 19) meant by leaving
+// The settings a config written before the fuel-optimal guidance existed meant by leaving
 // its keys out: the quadratic input cost and the isotropic speed box. A trained policy's task
 // config pins its planner, so these are set before such a file is read.
 void PinPreFuelGuidanceDefaults(MpcSpec* spec);

@@ -1,9 +1,9 @@
-// The docking QP of reference/qp-bench.md, used by the QP solver's tests and benchmark: CW
-// translation (n = 1.0831e-3 rad/s, 400 kg) with an exact zero-order hold, cost
-// Q = diag(1,1,1,10,10,10) 1e-2, R = 0.1 I, terminal 10 Q, |u_i| <= 10 N; 14 rows at stages
-// 1..N: position box |x|, |y| <= 100, |z| <= 60 m (3 ranged rows), approach cone
-// |x|, |z| <= tan(40 deg)(y + 1) (4 half-spaces), a keep-out half-space (row 7, see
-// SetReferenceKeepOut) along the initial line of sight, and |v_i| <= 0.3 m/s (6 rows).
+// The reference docking QP (docs/mpc.md, "Reference solver figures"), used by the QP solver's tests
+// and benchmark: CW translation (n = 1.0831e-3 rad/s, 400 kg) with an exact zero-order hold, cost Q
+// = diag(1,1,1,10,10,10) 1e-2, R = 0.1 I, terminal 10 Q, |u_i| <= 10 N; 14 rows at stages 1..N:
+// position box |x|, |y| <= 100, |z| <= 60 m (3 ranged rows), approach cone |x|, |z| <= tan(40
+// deg)(y + 1) (4 half-spaces), a keep-out half-space (row 7, see SetReferenceKeepOut) along the
+// initial line of sight, and |v_i| <= 0.3 m/s (6 rows).
 #pragma once
 
 #include "sloshdock/mpc/cw_discretization.h"

@@ -1,8 +1,8 @@
 // How many gradient steps an off-policy learner (SAC) makes after a vector step of the
-// environment: `updates_per_step` per environment step, which may be a fraction (issue 20: at
-// 0.25, a run of num_envs 4 makes one gradient step per vector step and sees four times the
-// environment steps in the same wall time). The count is a function of the step counter alone,
-// so a resumed run makes exactly the gradient steps of an uninterrupted one; torch-free.
+// environment: `updates_per_step` per environment step, which may be a fraction (at 0.25, a run
+// of num_envs 4 makes one gradient step per vector step and sees four times the environment
+// steps in the same wall time). The count is a function of the step counter alone, so a resumed
+// run makes exactly the gradient steps of an uninterrupted one; torch-free.
 #pragma once
 
 #include <cstdint>

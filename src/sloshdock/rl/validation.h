@@ -1,9 +1,9 @@
-// Periodic validation during training (issue 8): every `validation_every` environment steps the
-// current deterministic policy plays `validation_episodes` episodes on fresh copies of the task,
-// episode k reset with seed DeriveSeed(validation_seed, k) (the same episodes every time, so
-// that the curve compares like with like), and the success ratio, mean return and mean length
-// go into progress.csv. Shared by ppo.cc and sac.cc, which pass their deterministic actor as a
-// callback; torch-free.
+// Periodic validation during training: every `validation_every` environment steps the current
+// deterministic policy plays `validation_episodes` episodes on fresh copies of the task, episode k
+// reset with seed DeriveSeed(validation_seed, k) (the same episodes every time, so that the curve
+// compares like with like), and the success ratio, mean return and mean length go into
+// progress.csv. Shared by ppo.cc and sac.cc, which pass their deterministic actor as a callback;
+// torch-free.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,8 +1,6 @@
-// The start-distance curriculum of the standalone docking task (task.curriculum_fraction;
-// issue 20) [beyond the paper]. Without guidance an agent that starts 20-100 m out never finds
-// the docking bonus by exploring: eq. 15's position bonus (Psi2 = 10) changes by less than 5
-// over the whole approach, less than the thrust that one metre per second of approach costs.
-// So training starts close to the port and moves out as it goes:
+// The start-distance curriculum of the standalone docking task (task.curriculum_fraction)
+// [beyond the paper]: training starts close to the port, where exploring finds the docking
+// bonus, and moves out as it goes (why: docs/tasks.md, "Docking tasks"):
 //
 //   scale(p) = start_scale + (1 - start_scale) min(1, p / fraction),   p = training progress
 //

@@ -1,4 +1,5 @@
-// Rewards of the 6-DOF docking task (docs/physics.md section 8).
+// Rewards of the 6-DOF docking tasks. Why each term: docs/tasks.md, "Docking rewards: why each
+// term"; the model: docs/physics.md 8.
 //
 // Standalone RL (paper eq. 15):
 //   r = -||u||^2_P + Psi1 / (1 + exp(k_a(t) delta)) + Psi2 / (1 + exp(k_p(t) sigma))
@@ -9,8 +10,8 @@
 // through the episode: k(t) = k0 (1 + t / T_episode), with its own k0 for delta and sigma.
 //
 // RL-MPC (paper eq. 16) adds -||(s_hat' - s') / scale||^2_M over four groups of three, each
-// weighted by one entry of M = diag(1 x3, 10 x3, 5 x3, 50 x3) (Table IV) and divided by the
-// group's characteristic scale (below; the paper gives no units for M):
+// weighted by one entry of M = diag(1 x3, 10 x3, 5 x3, 50 x3) (Table IV; the paper gives no
+// units for M) and divided by the group's scale (below):
 //   group                     agent s'                          reference s_hat'
 //   position rate [m/s]       d r_rsw / dt (dry CoM, RSW)       MPC plan: d r_hat / dt
 //   velocity rate [m/s^2]     d v_rsw / dt (RSW)                MPC plan: d v_hat / dt
@@ -18,82 +19,29 @@
 //                    [1/s]                                      d vec(q_hat_e) / dt (AttitudeReference)
 //   angular acceleration      d w_rel / dt, w_rel = w_body - C_R^B [0, 0, n] (body)
 //                [rad/s^2]                                      theta_hat'' (AttitudeReference)
-// Every derivative, the agent's and the reference's alike, is the MEAN OVER THE CONTROL STEP,
-// (x(t + dt) - x(t)) / dt, from two samples (MeanRates): the agent's state is only known at
-// the step ends, and the mean of an exact derivative over the step is exactly this
-// difference, so agent and reference are compared on the same footing. For the angular
-// acceleration the reference's sample of w_rel is theta_hat' (the rotation-vector rate the
-// AttitudeReference takes as w_rel at its plan time).
+// Every derivative, the agent's and the reference's alike, is the mean over the control step,
+// (x(t + dt) - x(t)) / dt, from two samples (MeanRates); the reference's sample of w_rel is
+// theta_hat'.
 //
-// Tracking scales [assumption]: in SI units the rates of a 250-700 kg tanker are tiny (an
-// acceleration error of 0.01 m/s^2 costs 10 * 1e-4 = 1e-3 per step against an attitude bonus
-// of 50), so the literal eq. 16 leaves tracking without any pull: measured on MPC-only
-// episodes it was below 1e-3 of the return. Each group's error is therefore divided by a
-// scale of the vehicle's authority before M weighs it: 0.05 m/s (the approach speed limit of
-// docs/physics.md 5), 0.04 m/s^2 (20 N over a 500 kg tanker), 0.005 1/s (half of 0.5 deg/s, a
-// quaternion-vector rate) and 0.05 rad/s^2 (10 N m over 150 kg m^2, rounded down). A scale of
-// 1 restores the literal SI reading. Beyond one scale unit the penalty grows linearly instead
-// of quadratically (TrackingPenalty, tracking_penalty.h): a tumbling start (rates of tens of deg/s
-// while the reference holds still) otherwise cost up to -3e4 per step, against +55 for flying
-// well, and a 20 000-step SAC probe on docking_mpc never got its critic below a loss of 1e6.
-//
-// Episode ends [assumption, paper silent]: eq. 15 pays up to Psi1/2 + Psi2/2 = 55 per step for
-// holding attitude and approaching, so an agent that never docks earns more than one that
-// docks (ending the stream): measured on MPC-only episodes, docking after ~600 s returned about
-// +26 000 where loitering for the 5000 s episode would return ~250 000. A terminal
-// docking_bonus on a successful contact and a failure_penalty on every failed end
-// (out-of-tolerance contact, zone exit, keep-out entry, non-finite state) make docking the
-// best end: both exceed the discounted stream, 55 / (1 - gamma) = 5 500 at gamma 0.99. The task
-// charges the penalty once, at the step that decided the failure: a breach of the speed limit
-// inside the keep-out radius is charged when it happens (the episode flies on, but can only
-// end as a failure), not hundreds of steps later at contact. The time limit is a truncation
-// and costs nothing. Setting both to 0 restores the paper's eq. 15/16.
-//
-// Penalty saturation [assumption, paper silent]: with penalty_saturation S > 0 the step's
-// penalties (control, impulse, slosh, tracking; P <= 0) enter as -S tanh(-P / S): unchanged while small
-// (an agent near the MPC pays 2-5 per step), bounded by S far away. Why: a tumbling, thrashing
-// start pays about -1 000 to -2 500 per step (measured with uniformly random actions on
-// docking_mpc), far more than the failure penalty spread over the discount horizon, so leaving
-// the zone at once was the best thing a poor policy could do, and a 20 000-step SAC-MPC probe
-// learned exactly that (validation episodes of 160-350 steps ending in left_zone). With S = 50
-// the worst stream is 50 / (1 - 0.99) = 5 000 < failure_penalty. The defaults set S = 50 for
-// docking and docking_mpc and leave it off for docking_residual, whose bounded correction keeps
-// its penalties small (DefaultDockingTaskSpec). The removed part is its own term, saturation
-// (>= 0), so that the terms still add up to the reward.
-//
-// Loitering income and its remedy (issue 20) [beyond the paper]: even with the terminal terms,
-// eq. 15's per-step bonuses pay up to Psi1/2 + Psi2/2 = 55 for every step spent near the port,
-// and the time limit is free, so an agent whose contacts are not sure to be inside the envelope
-// earns most by hovering: every learned controller of issue 9 hovered 2 cm to 20 m short of the
-// port. bonus_form "potential" pays the two bonuses as potential-based shaping (Ng, Harada and
-// Russell 1999): gamma Phi(s') - Phi(s), with Phi(s) = the eq. 15 bonus of the state (same
-// weights and steepness, k(t) at the state's time) and gamma = shaping_discount (the learner's
-// discount). Over an undiscounted episode the shaping sums to Phi(end) - Phi(start), so it adds
-// nothing a policy can farm: holding still earns -(1 - gamma) Phi per step. The end state keeps
-// its potential (no absorbing-state zero): the last step's shaping differs from that convention
-// by at most gamma Phi(end) <= 55, against the 10 000 of the terminal terms. Beside it:
-//   docking_time_bonus  B (1 - t / T_episode) added on a successful contact: docking sooner pays
-//                       more, as in the AFRL safe-autonomy CWH docking task;
-//   time_penalty        a cost per control step, so that never docking costs what the agent
-//                       can see within its discount horizon;
-//   precision_bonus     B_p score added when the contact is inside the precision envelope as
-//                       well ("docked precisely", docs/physics.md 5), with score = 1 - the mean over
-//                       the five contact errors of min(1, error / its precision bound)
-//                       (ContactPrecisionScore): 1 at a perfect contact, falling linearly toward
-//                       the envelope's edge. Success is judged by the wider capture envelope, so
-//                       without it nothing pays for docking precisely.
-// bonus_form "per_step" is the paper's literal eq. 15 (the ablation).
-//
-// Approach shaping [beyond the paper] for the standalone task, which has no MPC to follow:
-// eq. 15's position bonus changes by less than 5 over a 100 m approach (Psi2 = 10), less than
-// the thrust of starting and stopping the approach costs, so an unguided agent learns to hold
-// still. approach_potential w adds the potential Phi_d(s) = -w (sigma + 2 l), with sigma the port
-// distance and l the port's lateral offset from the approach axis (the corridor's axis), paid as
-// undiscounted shaping Phi_d(s') - Phi_d(s) (w per metre of approach; with gamma < 1 a negative
-// potential would pay (1 - gamma) |Phi_d| per step for staying far out): it is potential-based, so the optimal
-// policy is that of the rest of the reward (Ng et al. 1999); it only tells an exploring agent
-// which way is closer, and lining up with the axis counts double (the keep-out sphere must be
-// entered inside the corridor).
+// Additions [beyond the paper], each switchable back to the literal eqs. 15-16 (scales 1,
+// bonus_form per_step, the other weights 0):
+//   tracking_scale_*    each tracking group's error is divided by its scale [m/s, m/s^2, 1/s,
+//                       rad/s^2], then penalised quadratically up to one scale unit and
+//                       linearly beyond (TrackingPenalty, tracking_penalty.h);
+//   docking_bonus       added on a successful contact, and failure_penalty subtracted once, at
+//                       the step that decided a failure (the time limit is a free truncation);
+//   penalty_saturation  S > 0: the step's penalties P <= 0 (control, impulse, slosh, tracking)
+//                       enter as -S tanh(-P / S); the removed part is the term saturation (>= 0);
+//   bonus_form          per_step: eq. 15's two bonuses every step; potential: paid as shaping
+//                       gamma Phi(s') - Phi(s), Phi(s) the eq. 15 bonus of the state (k(t) at
+//                       its time), gamma = shaping_discount; the end state keeps its potential;
+//   docking_time_bonus  B (1 - t / T_episode) added on a successful contact;
+//   time_penalty        a cost per control step;
+//   precision_bonus     B_p ContactPrecisionScore, added on a contact inside the precision
+//                       envelope as well (docs/physics.md 5);
+//   approach_potential  w: undiscounted shaping Phi_d(s') - Phi_d(s), Phi_d = -w (sigma + 2 l),
+//                       l the port's lateral offset from the approach axis [m];
+//   impulse             a penalty per N s of thruster impulse spent in the step.
 //
 // Everything here is allocation-free except the YAML/config functions.
 #pragma once
@@ -112,7 +60,7 @@
 
 namespace sloshdock::tasks {
 
-// How eq. 15's two sigmoid bonuses are paid (see above).
+// How eq. 15's two sigmoid bonuses are paid (bonus_form, see above).
 enum class DockingBonusForm {
   kPerStep,    // "per_step": the bonus of the state, every step (the paper's literal form)
   kPotential,  // "potential": shaping gamma Phi(s') - Phi(s)
@@ -126,17 +74,11 @@ struct DockingRewardWeights {
   Eigen::Matrix<double, 6, 1> action = Eigen::Matrix<double, 6, 1>::Constant(10.0);
   double attitude_bonus = 100.0;  // Psi1, sigmoid of the rotation error [-]
   double position_bonus = 10.0;   // Psi2, sigmoid of the position error [-]
-  // k0 of the attitude sigmoid [1/rad]; the paper gives none. The bonus peaks at Psi1 / 2 at
-  // delta = 0 and halves at k delta = ln 3. With 5 / rad that is at 0.22 rad (12.6 deg) at the
-  // episode start and 6.3 deg at its end. At the largest start error (30 deg, k delta = 2.6)
-  // the bonus is still 6.8 % of Psi1 with a slope of 32 per rad, so every start attitude sees
-  // a gradient, and the term keeps sharpening toward the 0.5 deg tolerance as k(t) grows.
+  // k0 of the attitude sigmoid [1/rad] (the paper gives none): 5 leaves a slope at every start
+  // attitude, up to 30 deg.
   double attitude_steepness = 5.0;
-  // k0 of the position sigmoid [1/m]. Starts are 20-100 m behind the target: port distances
-  // of about 18-117 m. With 0.03 / m (scale 1/k0 = 33 m) they span k sigma in [0.55, 3.5]: the
-  // bonus goes from 37 % of Psi2 at 18 m to 3 % at 117 m, and its slope stays above a fifth
-  // (at 100 m) and a ninth (at 117 m) of its value at the port; a k0 of 0.1 / m would leave
-  // every start beyond 50 m on a plateau (exp(-5)). k(t) doubles it by the episode's end.
+  // k0 of the position sigmoid [1/m] (the paper gives none): 0.03 leaves a slope at every start,
+  // port distances of about 18-117 m.
   double position_steepness = 0.03;
   double slosh_force = 5.0;       // Phi [1/N^2]
   double slosh_torque = 10.0;     // eta [1/(N m)^2]
@@ -154,14 +96,11 @@ struct DockingRewardWeights {
   double docking_bonus = 10000.0;    // added on a successful contact
   double failure_penalty = 10000.0;  // subtracted on a failed end (not the time limit)
   double penalty_saturation = 0.0;   // S of the penalty saturation (see above); 0 = off [-]
-  // Fuel [assumption, beyond the paper]: a penalty per newton-second of thruster impulse spent in
-  // the step (the control-effort metric of Table V) [1/(N s)]; 0 = off (the default). Why:
-  // eq. 15's -||u||^2_P is quadratic in the normalised wrench, so the small wrenches of a
-  // docking approach cost almost nothing, and torques made by crossed thrusters cost impulse
-  // without showing in it: the first residual SAC-MPC (models/docking/residual_sac_mpc)
-  // docked every test episode but spent 1.5-4 times the MPC's impulse.
+  // Fuel: a penalty per newton-second of thruster impulse spent in the step (the control-effort
+  // metric of Table V), which -||u||^2_P barely sees [1/(N s)]; 0 = off (the default).
   double impulse = 0.0;
-  // Loitering remedies (see above); the struct's defaults are the paper's literal eq. 15.
+  // Shaping, time and precision terms (see above); the struct's defaults are the paper's
+  // literal eq. 15.
   DockingBonusForm bonus_form = DockingBonusForm::kPerStep;
   double shaping_discount = 0.99;  // gamma of the shaping, in (0, 1] [-]
   double docking_time_bonus = 0.0; // B of B (1 - t / T_episode) on a successful contact [-]
@@ -170,9 +109,9 @@ struct DockingRewardWeights {
   double precision_bonus = 0.0;    // added on a contact inside the precision envelope [-]
 };
 
-// A policy trained before issue 20 meant the literal per-step bonuses and no time terms by the
-// missing keys of its task config: sets bonus_form per_step, docking_time_bonus 0, time_penalty 0,
-// approach_potential 0, precision_bonus 0.
+// A policy's task config written before the shaped reward existed meant the literal per-step
+// bonuses and no time terms by its missing keys: sets bonus_form per_step, docking_time_bonus 0,
+// time_penalty 0, approach_potential 0, precision_bonus 0.
 void PinPreShapingRewardDefaults(DockingRewardWeights* weights);
 
 // Throws InputError naming "reward.<field>" (and "reward.action[i]") and the allowed range:

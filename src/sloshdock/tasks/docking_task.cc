@@ -57,7 +57,7 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
   DockingTaskSpec spec;
   spec.kind = kind;
   // The slosh model that best matches CFD on replays it was not fitted to
-  // (results/cfd/validation.md, issue 23).
+  // (results/cfd/validation.md).
   spec.tanker.slosh.table_path = dynamics::kCfdTableName;
   // It misses the validation's target at every fill, so training randomises it per episode over
   // the spread of the best fits on the held-out replays (results/cfd/validation.md: m1/mL 0.82-1.53,
@@ -66,8 +66,9 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
   spec.slosh_length_scale = Eigen::Vector2d(0.8, 1.25);
   spec.slosh_damping_scale = Eigen::Vector2d(0.4, 2.5);
   if (kind != DockingTaskKind::kResidual) spec.reward.penalty_saturation = 50.0;
-  // No income for loitering (docking_reward.h, issue 20): the bonuses as potential-based
-  // shaping, a docking bonus that falls with time, a cost per step and one per newton-second.
+  // No income for loitering (docking_reward.h): the bonuses as potential-based shaping, a
+  // docking bonus that falls with time, a precision bonus, a cost per step and one per
+  // newton-second.
   spec.reward.bonus_form = DockingBonusForm::kPotential;
   spec.reward.docking_time_bonus = 5000.0;
   spec.reward.time_penalty = 1.0;
@@ -84,21 +85,19 @@ DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
     spec.curriculum_fraction = 0.5;
     spec.reward.approach_potential = 100.0;
   }
-  // The residual task corrects the MPC-only controller itself (the fuel guidance of issue 19,
-  // issue 20), within 5 % of each axis limit: its transfer, whose first stage lasts 20 s, does
-  // not reject a constant lateral force along W well: a constant correction of 25 % left the zone
-  // in 11 of 48 episodes (seeds 2-5, every axis and sign), 10 % in 8, 5 % in 2, 3 % in none, all
-  // along W (DockingTask.ResidualWithAConstantFullCorrectionMostlyDocks, measured).
-  // Its fuel term is 10 per N s: at 1, the agent learned corrections that tripled MPC-only's fuel
-  // (3.3 times on 500 test episodes, issue 20), which the fuel term is there to prevent.
+  // The residual task corrects the MPC-only controller itself (the fuel-optimal guidance),
+  // within 5 % of each axis limit: the guidance's transfer, whose first stage lasts 20 s, does
+  // not reject a constant force along W well
+  // (DockingTask.ResidualWithAConstantFullCorrectionMostlyDocks). Its fuel term is 10 per N s:
+  // at 1, the agent learned corrections that tripled MPC-only's fuel. The measurements:
+  // docs/tasks.md, "Docking tasks".
   if (kind == DockingTaskKind::kResidual) {
     spec.residual_fraction = 0.05;
     spec.reward.impulse = 10.0;
   }
-  // The MPC-guided agent's wrench finer near zero (WrenchFromShapedAction): measured on 500 test
-  // episodes (seeds 5000-5099 at 10-90 % fill, issue 20), SAC-MPC trained at 1 docked precisely
-  // in 0 % at 10 % fill (0.07 m off), at 2 and 3 in 100 % at every fill; PPO-MPC at 3 docked
-  // precisely in 100 % (0.2 % at 1).
+  // The MPC-guided agent's wrench finer near zero (WrenchFromShapedAction): at 1 SAC-MPC did not
+  // dock precisely at 10-30 % fill and PPO-MPC almost never did; at 3 both dock precisely at
+  // every fill (docs/tasks.md, "MPC guidance and the wrench map").
   if (kind == DockingTaskKind::kMpcGuided) spec.wrench_exponent = 3.0;
   return spec;
 }

@@ -1,7 +1,9 @@
 // The 6-DOF docking tasks of the paper (sections IV.C and V), behind the Task interface:
 //
-//   docking           standalone RL: the agent commands the normalised body wrench through the
-//                     thruster PWM; reward eq. 15 (Table IV weights).
+//   docking           standalone RL: the agent commands a velocity that a fixed inner loop
+//                     tracks (task.action_mode velocity, the default; velocity_command_loop.h)
+//                     or the normalised body wrench through the thruster PWM (wrench, the
+//                     paper's action); reward eq. 15 (Table IV weights).
 //   docking_mpc       RL-MPC: the same vehicle, with the MPC planner re-planned from the
 //                     current state every mpc.replan_period providing the reference s_hat(t),
 //                     s_hat'(t) (and an attitude reference, mpc/attitude_reference.h); reward
@@ -38,7 +40,7 @@
 //            action that commands it (ShapedActionForWrench, the same for wrench_exponent 1).
 //
 // Info: "success", "outcome" (the DockingOutcome as a number, ToString for its name), the
-// nine reward terms of docking_reward.h, the contact metrics, the step impulse, the running
+// fourteen reward terms of docking_reward.h, the contact metrics, the step impulse, the running
 // control effort, the slosh force magnitude, the largest constraint violation, the fill, and
 // the planner's iterations in this step (0 for docking).
 #pragma once
@@ -108,7 +110,7 @@ struct DockingTaskSpec {
   // curriculum is still under way when training ends (a short run on a longer run's schedule).
   double curriculum_fraction = 0.0;
   double curriculum_start_scale = 0.05;   // the scale of the first starts, in (0, 1]
-  // Domain randomisation of the slosh model, train mode only (issue 23): each episode multiplies
+  // Domain randomisation of the slosh model, train mode only: each episode multiplies
   // the table's m1/mL, L1/R and damping ratio by factors drawn log-uniformly from these ranges
   // [low, high]; [1, 1] = off (default). Test mode flies the table's values.
   Eigen::Vector2d slosh_mass_scale = Eigen::Vector2d::Ones();
@@ -126,45 +128,39 @@ bool RandomizesSlosh(const DockingTaskSpec& spec);
 // The residual correction's bound, a share of each axis limit: residual_fraction beyond
 // residual_taper_distance from the port, falling linearly to zero at residual_off_distance and
 // zero inside it (a taper distance of 0 = no taper), so that the final approach is the MPC's
-// alone. Why: the contact tolerances (0.05 deg/s rate, 0.5 deg, 0.05 m, 0.01 m/s lateral) are
-// finer than any exploring correction: with uniformly random corrections of only 5 % of the
-// limits, 4 of 4 episodes made contact at 0.24-0.38 deg/s where the MPC-only wrench docks every
-// one. And the MPC has no integral action: a correction still acting near the port is a
-// constant disturbance it leaves an offset to; with a taper to zero at the port itself, a
-// constant lateral correction of 25 % gave contact misalignments of 0.053-0.10 m (9 of 9
-// episodes out of tolerance). Inside residual_off_distance the MPC has about 100 s to remove
-// what the agent left.
+// alone. Why: the precision envelope is finer than any exploring correction, and the MPC has
+// no integral action, so a correction still acting near the port leaves an offset at contact;
+// inside residual_off_distance the MPC has about 100 s to remove what the agent left (the
+// measurements: docs/tasks.md, "Docking tasks").
 double ResidualBound(const DockingTaskSpec& spec, double port_distance);
 
 // The residual action through its deadband d, per entry: sign(a) max(0, |a| - d) / (1 - d), so
 // that "no correction" is a whole region of the action space and not the single point a = 0.
 // Why: the thrusters are on/off; a correction of 1 % of an axis limit where the MPC commands
-// nothing fires that axis at a 1 % duty for the whole flight. Measured (issue 20, 500 test
-// episodes each): the l1 residual without a deadband docked 86.2 % on 3.9 times MPC-only's
-// fuel, with 0.5 97.6 % on 3.3 times; neither is shipped.
+// nothing fires that axis at a 1 % duty for the whole flight.
 Eigen::Matrix<double, 6, 1> ResidualDeadband(const DockingTaskSpec& spec, const Eigen::Matrix<double, 6, 1>& action);
 
-// The wrench action "finer near zero" (task.wrench_exponent p, issue 20): the normalised wrench
+// The wrench action "finer near zero" (task.wrench_exponent p): the normalised wrench
 // sign(a) |a|^p of an action a (clipped to [-1, 1]) per entry, and its inverse, the action
 // sign(w) |w|^(1/p) that commands a normalised wrench w (clipped). p = 1 is the identity (the
 // paper's map). Why: near the port the MPC-only wrench is a few thousandths of each axis limit,
-// the size of the minimum impulse bit (0.01 s of a 20 N thruster is 0.005 of a 40 N axis per 1 s
-// step), and SAC-MPC's clone of it erred by that much: mean errors of 0.002-0.0035 on the force
-// axes within 5 m of the port (models/docking/sac_mpc, seeds 5000-5001), a steady offset the MPC
-// has no integral action against, so contacts 0.07 m off at 10 % fill against MPC-only's 0.02 m.
-// With p = 2 an action error e near a wrench w costs 2 sqrt(|w|) e of wrench.
+// the size of the minimum impulse bit, and an action error e near a wrench w costs only
+// p |w|^(1 - 1/p) e of wrench (docs/tasks.md, "MPC guidance and the wrench map").
 Eigen::Matrix<double, 6, 1> WrenchFromShapedAction(double exponent, const Eigen::Matrix<double, 6, 1>& action);
 Eigen::Matrix<double, 6, 1> ShapedActionForWrench(double exponent, const Eigen::Matrix<double, 6, 1>& wrench);
 
-// The defaults of a docking task of `kind`: the struct's, with the penalty saturation of
-// docking_reward.h at 50 for docking and docking_mpc (off for docking_residual), and for
-// docking_mpc the wrench exponent 3.
+// The defaults of a docking task of `kind`: the struct's, with the CFD-calibrated slosh table
+// (randomised per episode in train mode), the shaped reward of docking_reward.h (potential-based
+// bonuses, time and precision bonuses, a cost per step and per N s) and its penalty saturation
+// at 50 for docking and docking_mpc (off for docking_residual); for docking also the velocity
+// action, the start curriculum, a shaping discount of 0.999 and the approach potential; for
+// docking_mpc the wrench exponent 3; for docking_residual a 5 % bound and 10 per N s of fuel.
 DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind);
 
-// A policy trained before issue 20 flew the wrench action on the literal reward by the missing
-// keys of its task config: PinPreShapingRewardDefaults and action_mode wrench; and one written
-// before the residual deadband (issue 20's second session) meant no deadband, and one written
-// before task.wrench_exponent the linear wrench map (1).
+// A policy trained before the shaped reward and the velocity action existed flew the wrench
+// action on the literal reward by the missing keys of its task config:
+// PinPreShapingRewardDefaults and action_mode wrench; one written before the residual deadband
+// meant no deadband, and one written before task.wrench_exponent the linear wrench map (1).
 void PinPreShapingTaskDefaults(DockingTaskSpec* spec);
 
 // Reads the sections of a docking task file (task, orbit, tanker, tank, thrusters, simulation,

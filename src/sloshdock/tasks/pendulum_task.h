@@ -1,5 +1,5 @@
 // Gymnasium's Pendulum-v1, ported exactly, as the known task on which the RL algorithms are
-// validated against the reference libraries (rl-baselines.md).
+// validated against the reference libraries (docs/rl.md, "Reference figures of other libraries").
 //
 // State: angle th [rad] (0 = upright) and rate thdot [rad/s]. Observation [cos th, sin th,
 // thdot]. Action: torque u [N m] in [-2, 2]. Per step (dt = 0.05 s, g = 10, m = 1, l = 1):

@@ -4,17 +4,12 @@
 //   planar_lab      r = -||u||^2_P + Psi1 / (1 + exp(k_rot(t) delta)) + Psi2 / (1 + exp(k_pos(t) sigma))
 //   planar_lab_mpc  r = (the same) - ||x_hat' - x'||^2_M
 //
-// u: the normalised action in [-1, 1]^3 (after clipping); P = diag(10, 10, 10).
-// delta: rotation error |wrap(theta)| [rad]; sigma: position error sqrt(x^2 + y^2) [m]; both of
-// the true state at the end of the step. Psi1 = 100 (rotation), Psi2 = 10 (position).
-// k(t) = k0 (1 + t / T_episode), t the time at the end of the step [s], T_episode the episode
-// length [s]. The paper gives no k0; the defaults (k0_rotation = 4 /rad, k0_position = 3 /m) make
-// k0 times the largest start error (45 deg = 0.785 rad, 1 m) about 3: there the sigmoid still has
-// 4.5 % (rotation 2.4: 8 %) of its largest slope, so the agent is paid for moving towards the
-// target from anywhere in the start region, while near the target the term pays k/4 Psi per unit
-// error, and doubles its sharpness by the episode's end, so that holding the pose inside the
-// stability thresholds (5 deg, 0.05 m) is rewarded more and more precisely as the episode goes on.
-// With k0 = 3 /m, a 0.05 m error already costs 0.37 of the 5 at the start and 0.74 at the end.
+// u: the normalised action in [-1, 1]^3 (after clipping); P = diag(10, 10, 10). delta: rotation
+// error |wrap(theta)| [rad]; sigma: position error sqrt(x^2 + y^2) [m]; both of the true state at
+// the end of the step. Psi1 = 100 (rotation), Psi2 = 10 (position). k(t) = k0 (1 + t / T_episode),
+// t the time at the end of the step [s], T_episode the episode length [s]. The paper gives no k0;
+// the defaults (k0_rotation = 4 /rad, k0_position = 3 /m) keep a slope on each sigmoid anywhere in
+// the start region (why: docs/tasks.md, "Planar lab tasks").
 //
 // Tracking term (eq. 16), the mapping of M = diag(1, 10, 5) onto the planar state (the docs/physics.md 8
 // assumption): the derivative of x = [x, y, theta, vx, vy, omega] has three groups,
@@ -25,10 +20,7 @@
 // divided by its scale (tracking_scales [assumption, the paper gives no units]: 0.02 m/s,
 // 0.05 m/s^2, 0.02 rad/s, 0.5 rad/s^2, about a fifth of the platform's authority in one 0.1 s
 // step) and enters through TrackingPenalty (tracking_penalty.h: squared up to one scale unit,
-// linear beyond). Why: in SI units the force channel was nearly free, M2 * (0.28 m/s^2)^2 = 0.8
-// per step for ignoring the MPC's force entirely against a rotation bonus of 50, and PPO-MPC
-// after 1 000 000 steps held the heading to 0.3 deg but the position only to 0.10 m (stable
-// after every push in 2 of 50 test episodes, using 65 N s where the MPC uses 17). Scales of 1
+// linear beyond); in SI units the force channel would be nearly free (docs/tasks.md). Scales of 1
 // and errors below 1 give the literal eq. 16. Both derivatives are the mean over
 // the control step dt: the agent's (x(t + dt) - x(t)) / dt on the true state, the reference's
 // (x_hat(t + dt) - x_hat(t)) / dt on the MPC plan valid during the step. The mean derivative is
@@ -55,13 +47,8 @@ struct PlanarRewardSpec {
   Eigen::Vector4d tracking_scales{0.02, 0.05, 0.02, 0.5};
   // Charged on the step that ends an episode as a failure (off the floor, non-finite state)
   // [assumption, paper silent]; 0 here, 10 000 in planar_lab_mpc's defaults
-  // (DefaultPlanarLabTaskSpec). Why there: with the scaled tracking term a poor policy earns
-  // about -100 per step, and an episode that ends early stops that stream, so without a price
-  // on leaving the floor leaving it pays (measured: with zero thrust 2 of 3 training episodes
-  // drifted off the floor, after 39 and 44 s); 10 000 exceeds the discounted stream of the worst
-  // steps, 100 / (1 - 0.98) = 5 000. planar_lab's stream is positive (bonuses up to 55 per
-  // step, control at most -30), so leaving early never paid there, and a penalty only slowed
-  // its learning (CI check: 204 800 PPO steps reached -7 162 with it, 29 981 without).
+  // (DefaultPlanarLabTaskSpec), whose poor policies earn a negative stream that leaving the
+  // floor early would stop (why: docs/tasks.md, "Planar lab tasks").
   double failure_penalty = 0.0;
 };
 

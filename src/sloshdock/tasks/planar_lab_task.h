@@ -7,36 +7,17 @@
 //                   from the measured state every mpc.replan_period; reward eq. 16; the
 //                   observation adds the tracking error and the MPC's feed-forward.
 //
-// Platform: dynamics::PlanarPlatformModel with all lab effects of the spec (by default on:
-// motion-capture noise, 20 ms actuation delay, random floor slope), control step 0.1 s, PWM on
-// the eight thrusters (task.actuation: thrusters | ideal).
-//
-// Episode. Reset draws, from the task's generator in this order: the start position at a
-// distance uniform in [0, start.max_distance) (1 m) in a direction uniform in [0, 360) deg;
-// the heading uniform in [-start.max_angle_deg, start.max_angle_deg) (45 deg); the velocity at
-// a speed uniform in [0, start.max_speed) (0.02 m/s: at rest up to the lab's residual drift) in
-// a uniform direction; the turn rate uniform in [-start.max_rate_deg, start.max_rate_deg)
-// (1 deg/s); then the floor slope (ResetPlanarPlatformState); then, in test mode, the pushes.
-//   train mode: task.train_duration (60 s = 600 steps), truncated at the end.
-//   test mode:  task.test_duration (100 s), with pushes.count (4) pushes. Push i (0-based) hits
-//               at a control instant drawn uniformly among those in [first_time + i period,
-//               first_time + i period + jitter] (defaults 20 s, 18 s, 6 s: pushes in 20-26,
-//               38-44, 56-62, 74-80 s, at least period - jitter = 12 s apart, the last at least
-//               20 s before the end), so every push has time to be recovered from, and the
-//               first comes after the start's own approach (about 8 s for the MPC). A push
-//               adds to the true velocity a jump of speed uniform in [0, pushes.max_speed)
-//               (0.3 m/s) in a uniform direction and a turn-rate jump uniform in
-//               [-pushes.max_rate_deg, pushes.max_rate_deg) (20 deg/s). It happens at the
-//               control instant at the end of the step, after the step's reward; the
-//               measurement taken at that instant (velocity fitted over the step's frames)
-//               does not see it yet.
-// An episode terminates (a failure) when the platform centre leaves the floor or the state
-// becomes non-finite.
-//
-// Success ("success" = 1 at the episode's last step): train mode: the true state is stable
-// (dynamics::IsPlanarStable, docs/physics.md 6 thresholds) at the end; test mode: after every push
-// the true state is stable at some control instant before the next push (or the end), and the
-// episode did not terminate.
+// Platform: dynamics::PlanarPlatformModel, all lab effects on by default, control step 0.1 s,
+// PWM on the eight thrusters (task.actuation: thrusters | ideal). Reset draws from the task's
+// generator, in this order: start position, heading, velocity, turn rate, floor slope
+// (ResetPlanarPlatformState), then in test mode the pushes. Train mode runs task.train_duration,
+// truncated at the end; test mode task.test_duration with pushes.count velocity jumps, each at
+// the control instant that ends a step, after its reward and unseen by that instant's
+// measurement. An episode terminates (a failure) when the platform centre leaves the floor or
+// the state becomes non-finite. Success ("success" = 1 at the last step): the true state is
+// stable (dynamics::IsPlanarStable) at the end (train), or after every push before the next
+// one or the end, without termination (test). Distributions and push schedule: docs/tasks.md,
+// "Planar lab tasks".
 //
 // Action: the normalised body wrench a in [-1, 1]^3 (clipped), commanded wrench a .*
 // wrench_limit = a .* [2 sqrt(2) F, 2 sqrt(2) F, 4 sqrt(2) arm F] (PlanarThrusterLayout).
@@ -47,13 +28,10 @@
 //   [5, 8)   velocity [vx, vy, omega] [m/s, m/s, rad/s]
 //   [8, 11)  previous action [-]
 //   then, for planar_lab_mpc:
-//   [11, 17) tracking error of the measurement to the reference of the plan that was valid
-//            during the last step, before re-planning: x - x_hat(t) (theta difference wrapped)
-//            [m, m, rad, m/s, m/s, rad/s] (0 after a reset); a re-plan starts from the
-//            measurement, so this is how far the platform strayed from the plan in one step.
-//   [17, 20) feed-forward: the new plan's wrench for the coming step in body axes at the
-//            measured heading, normalised by wrench_limit [-] (what the MPC-only controller
-//            commands; MpcAction()).
+//   [11, 17) tracking error x - x_hat(t) to the plan valid during the last step, before the
+//            re-plan (theta difference wrapped) [m, m, rad, m/s, m/s, rad/s]; 0 after a reset
+//   [17, 20) feed-forward: the new plan's wrench for the coming step, body axes at the measured
+//            heading, normalised by wrench_limit [-] (what MpcAction() commands)
 //
 // Info values: reward_control, reward_rotation, reward_position, (reward_tracking),
 // reward_failure (-failure_penalty on the step that leaves the floor), success,
@@ -87,7 +65,7 @@ enum class PlanarLabMode {
 
 const char* ToString(PlanarLabMode mode);
 
-// Random start (see the header comment for the distributions).
+// Random start (the distributions: docs/tasks.md, "Planar lab tasks").
 struct PlanarStartSpec {
   double max_distance = 1.0;    // largest distance of the start from the target [m]
   double max_angle_deg = 45.0;  // largest heading error at the start [deg]
@@ -95,7 +73,7 @@ struct PlanarStartSpec {
   double max_rate_deg = 1.0;    // largest start turn rate [deg/s]
 };
 
-// Test-mode pushes (see the header comment for the schedule).
+// Test-mode pushes (the schedule: docs/tasks.md, "Planar lab tasks").
 struct PlanarPushSpec {
   int count = 4;                // pushes per test episode
   double first_time = 20.0;     // earliest time of the first push [s]

@@ -1,5 +1,5 @@
-// The fixed inner loop of the docking task's hierarchical action (task.action_mode: velocity;
-// issue 20) [beyond the paper]: the agent commands a velocity, this loop turns it into the body
+// The fixed inner loop of the docking task's hierarchical action (task.action_mode: velocity)
+// [beyond the paper]: the agent commands a velocity, this loop turns it into the body
 // wrench, as in Hovell and Ulrich's "deep guidance" (the learned policy guides, a fixed
 // controller tracks).
 //
@@ -23,14 +23,13 @@
 // tan(half-angle) (g + 1 m)), and at the port it is gate_floor wide, inside the capture
 // envelope's 0.10 m. Without it an exploring command near the target leaves the narrow corridor
 // or touches the port off-centre (a collision), the failure penalty follows, and the learner's
-// best is to back out of the sphere and wait (measured: after 7.7 million PPO steps with the
-// governor alone, 4 of 6 test episodes held off 12-18 m from the port).
+// best is to back out of the sphere and wait.
 // Zone keeper (after the gate): per RSW axis, the command's speed toward a wall of the admissible
 // zone is at most zone_ramp x (distance to that wall - zone_margin), so the chaser slows to a
 // stop zone_margin inside the zone. Without it SAC's exploration (uniform actions at first, then
-// the entropy bonus) left the zone's 20 m W extent in nearly every early episode (measured: no
-// validation docked in 156 000 steps).
-// All three are fixed rules of the inner loop, not planning; the agent still chooses where to go.
+// the entropy bonus) leaves the zone's 20 m W extent in nearly every early episode.
+// All three are fixed rules of the inner loop, not planning; the agent still chooses where to go;
+// the measurements behind each: docs/tasks.md, "Docking tasks".
 // Translation: a proportional velocity loop with the Clohessy-Wiltshire free-fall acceleration
 // fed forward, on the vehicle's whole mass (liquid rigid):
 //   F_rsw = m (gain (v_cmd - v) - a_cw(r, v)),

@@ -192,8 +192,8 @@ TEST(SloshCalibration, RecoversKnownPendulumParameters) {
   EXPECT_LT(fit.force_rms_error, 1e-3 * PendulumForceRmsError({c.replay}, c.tank, c.start));
 }
 
-// The same with the damping law's acceleration exponent fitted too (issue 23): data made with
-// c proportional to a^0.5 (a constant damping ratio) under forward thrust of changing level (0.5-8 N).
+// The same with the damping law's acceleration exponent fitted too: data made with c proportional
+// to a^0.5 (a constant damping ratio) under forward thrust of changing level (0.5-8 N).
 TEST(SloshCalibration, RecoversKnownDampingExponent) {
   const KnownFitCase c(Record(dynamics::OrbitModelKind::kInertial, 0.5, 200, 1.0, 7, 8.0, 0.05, 0.5), 200, 0.45, 0.52,
                        0.08, 0.5, 0.0);
@@ -209,7 +209,7 @@ TEST(SloshCalibration, RecoversKnownDampingExponent) {
   EXPECT_LT(fit.force_rms_error, 1e-2 * viscous.force_rms_error);
 }
 
-// And the quadratic hinge damping (issue 23): data made with q = 1 on a random-thrust episode.
+// And the quadratic hinge damping: data made with q = 1 on a random-thrust episode.
 TEST(SloshCalibration, RecoversKnownQuadraticDamping) {
   const KnownFitCase c(Record(dynamics::OrbitModelKind::kInertial, 0.5, 150, 1.0, 5, 6.0, 0.05), 150, 0.45, 0.52,
                        0.03, 0.0, 1.0);

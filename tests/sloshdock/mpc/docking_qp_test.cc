@@ -1,6 +1,6 @@
-// The docking QP (issue 3 acceptance 1 and 5): our Riccati interior-point solver against
-// Ipopt on 200 docking QPs per horizon with every constraint type active somewhere, the
-// convexified rows, warm starts along a closed-loop run, exact slack penalties.
+// The docking QP: our Riccati interior-point solver against Ipopt on 200 docking QPs per horizon
+// with every constraint type active somewhere, the convexified rows, warm starts along a
+// closed-loop run, exact slack penalties.
 #include "sloshdock/mpc/docking_qp.h"
 
 #include <gtest/gtest.h>
@@ -49,13 +49,12 @@ void CompareWithIpopt(int horizon, const MpcSpec& base, bool every_group_active 
   int ipopt_failures = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const DockingQp& qp = samples[i].qp;
-    // Both solvers a decade tighter than the planner's 1e-9: on the contact-targeting QPs (issue 8)
-    // the objective error at 1e-9 reaches 1.1e-6 relative for our solver and 2.3e-6 for Ipopt at
-    // 1e-10 (sample 3, horizon 100: optimum 9.8109051, measured with tolerance 1e-12), which
-    // this 1e-6 comparison cannot resolve.
-    // The 1-norm rows make the QP nearly a linear programme, whose degenerate optimum the
-    // interior point approaches more slowly: those QPs are solved with the planner's own
-    // settings (tolerance 1e-9, 100 iterations).
+    // Both solvers a decade tighter than the planner's 1e-9: on the contact-targeting QPs the
+    // objective error at 1e-9 reaches 1.1e-6 relative for our solver and 2.3e-6 for Ipopt at 1e-10
+    // (sample 3, horizon 100: optimum 9.8109051, measured with tolerance 1e-12), which this 1e-6
+    // comparison cannot resolve. The 1-norm rows make the QP nearly a linear programme, whose
+    // degenerate optimum the interior point approaches more slowly: those QPs are solved with the
+    // planner's own settings (tolerance 1e-9, 100 iterations).
     RiccatiIpmSolver<6, 3> own;
     IpmSettings own_settings;
     own_settings.tolerance = base.input_cost == InputCost::kL1 ? base.solver_tolerance : 1e-10;

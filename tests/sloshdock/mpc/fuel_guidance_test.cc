@@ -1,6 +1,6 @@
-// The fuel-optimal guidance (issue 19, mpc.input_cost l1): the 1-norm transfer to the approach
-// gate and the hand-over to the final approach, the planner's settings and their errors, and
-// the absence of heap allocation in re-plans, the hand-over included.
+// The fuel-optimal guidance (mpc.input_cost l1): the 1-norm transfer to the approach gate and the
+// hand-over to the final approach, the planner's settings and their errors, and the absence of heap
+// allocation in re-plans, the hand-over included.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

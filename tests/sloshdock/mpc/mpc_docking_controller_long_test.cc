@@ -1,12 +1,11 @@
-// The MPC-only controller at full size (label "long", `scripts/test --long`; issue 8 acceptance
-// 2 and issue 19's targets): 100 episodes per fill level 10/30/50/70/90 % (seeds 1000-1099) with
-// the default planner, the fuel-optimal guidance (mpc.input_cost l1). At every fill it must
-// dock (capture envelope) and dock precisely (precision envelope, docs/physics.md 5) in at least 99 %
-// of the episodes with no constraint violated, spend on average at most 1.5 times the mean fuel
-// floor of its episodes (docs/physics.md 5a), and take on average at most 1.25 times the quadratic
-// planner's time to dock on the same episodes. With the nonlinear two-body truth model it must
-// still dock in at least 99 % of the episodes. The tables of these figures are made by
-// `tools/make_mpc_fuel` (results/mpc_fuel.md).
+// The MPC-only controller at full size (label "long", `scripts/test --long`): 100 episodes per fill
+// level 10/30/50/70/90 % (seeds 1000-1099) with the default planner, the fuel-optimal guidance
+// (mpc.input_cost l1). At every fill it must dock (capture envelope) and dock precisely (precision
+// envelope, docs/physics.md 5) in at least 99 % of the episodes with no constraint violated, spend
+// on average at most 1.5 times the mean fuel floor of its episodes (docs/physics.md 5a), and take
+// on average at most 1.25 times the quadratic planner's time to dock on the same episodes. With the
+// nonlinear two-body truth model it must still dock in at least 99 % of the episodes. The tables of
+// these figures are made by `tools/make_mpc_fuel` (results/mpc_fuel.md).
 #include <gtest/gtest.h>
 
 #include <atomic>

@@ -1,6 +1,6 @@
-// The MPC-only baseline in closed loop (issue 3 acceptance 3, fast CI version): it docks on
-// the coupled slosh simulator at every fill level without violating a constraint; and the
-// planner's reference trajectory is consistent with its plan.
+// The MPC-only baseline in closed loop (fast CI version): it docks on the coupled slosh simulator
+// at every fill level without violating a constraint; and the planner's reference trajectory is
+// consistent with its plan.
 #include "sloshdock/mpc/mpc_docking_controller.h"
 
 #include <gtest/gtest.h>

@@ -645,8 +645,8 @@ WarmColdCount RecedingHorizon(OcpQp<NX, NU> p, int steps, double position_noise,
 void AdvanceDocking(int step, OcpQp<6, 3>* p) { SetReferenceKeepOut(2.0 * (step + 1), 2.0, p); }
 
 TEST(RiccatiIpmSolver, WarmStartTakesAThirdOfColdIterationsAlongDockingApproach) {
-  // The docking QP of reference/qp-bench.md with N = 100 (dt = 2 s), 40 receding-horizon
-  // steps; x0 perturbed by 5 cm and 2 mm/s around the previous x1.
+  // The reference docking QP (docs/mpc.md, "Reference solver figures") with N = 100 (dt = 2 s), 40
+  // receding-horizon steps; x0 perturbed by 5 cm and 2 mm/s around the previous x1.
   Eigen::Matrix<double, 6, 1> x0;
   x0 << -60.0, 80.0, 20.0, 0.0, 0.0, 0.0;
   const WarmColdCount c = RecedingHorizon(MakeReferenceDockingQp(100, 2.0, x0), 40, 0.05, 0.002, 11, AdvanceDocking);
@@ -656,8 +656,9 @@ TEST(RiccatiIpmSolver, WarmStartTakesAThirdOfColdIterationsAlongDockingApproach)
 }
 
 TEST(RiccatiIpmSolver, WarmStartTakesAThirdOfColdIterationsOnPerturbedSamples) {
-  // The qp-bench.md chain: the same N = 50 docking QP with x0 perturbed around (-60, 80, 20) m
-  // (0.1 m, 1 mm/s per axis), each solve warm-started from the previous sample's solution.
+  // The chain of docs/mpc.md's "Reference solver figures": the same N = 50 docking QP with x0
+  // perturbed around (-60, 80, 20) m (0.1 m, 1 mm/s per axis), each solve warm-started from the
+  // previous sample's solution.
   Eigen::Matrix<double, 6, 1> center;
   center << -60.0, 80.0, 20.0, 0.0, 0.0, 0.0;
   OcpQp<6, 3> p = MakeReferenceDockingQp(50, 2.0, center);

@@ -1,13 +1,13 @@
-// Re-training docking methods for a short budget (label "long", `scripts/test --long`; issues
-// 9 and 20): residual SAC-MPC, PPO-MPC and standalone PPO. First, residual SAC-MPC with the current settings (configs/rl/sac_docking_residual.yaml,
-// configs/tasks/docking_residual.yaml, seed 1) for 30 000 environment steps, about 5 minutes.
-// Its validations (10 fixed episodes of the deterministic policy every 10 000 steps) must stay
-// at or above a success floor of 0.9 while the agent learns, and its final deterministic
-// policy must dock at least 9 of 10 test-mode episodes at 50 % fill. The run is the first
-// 30 000 steps of issue 20's retraining of the residual on the l1 guidance (the same seed and
-// settings; validation leaves training bit-identical), whose validations there read 1.0 at
-// 10 000, 20 000 and 30 000 steps; that run is not shipped (docs/results.md: it docked 86.2 % of
-// the 500 test episodes), models/docking/residual_sac_mpc is still issue 9's.
+// Re-training docking methods for a short budget (label "long", `scripts/test --long`):
+// residual SAC-MPC, PPO-MPC, standalone PPO and standalone SAC. First, residual SAC-MPC with the
+// shipped settings (configs/rl/sac_docking_residual.yaml, configs/tasks/docking_residual.yaml,
+// seed 1) for 30 000 environment steps, about 5 minutes. Its validations (10 fixed episodes of
+// the deterministic policy every 10 000 steps) must stay at or above a success floor of 0.9
+// while the agent learns, and its final deterministic policy must dock at least 9 of 10
+// test-mode episodes at 50 % fill. The run is the first 30 000 steps of the shipped
+// models/docking/residual_sac_mpc run (the same seed and settings; validation leaves training
+// bit-identical), whose validations there read 1.0 at 10 000, 20 000 and 30 000 steps; the
+// shipped policy is the one of step 30 000, its best validation (keep_best_validation).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -86,11 +86,10 @@ TEST_F(DockingLearningLong, ResidualSacMpcKeepsDockingWhileItLearns) {
   EXPECT_GE(docked, 9);
 }
 
-// Issue 20: the RL-MPC method PPO-MPC re-trained with the shipped settings
-// (configs/rl/ppo_docking_mpc.yaml, configs/tasks/docking_mpc.yaml, seed 1) for 100 000 steps
-// after its 20 000 guided pre-training steps, about 2 minutes: the first 100 000 steps of the
-// shipped models/docking/ppo_mpc run, whose validations there read 1.0 at 51 200 and 100 352
-// steps. Floor: both validations at least 0.8.
+// The RL-MPC method PPO-MPC re-trained with the shipped settings (configs/rl/ppo_docking_mpc.yaml,
+// configs/tasks/docking_mpc.yaml, seed 1) for 100 000 steps after its 20 000 guided pre-training
+// steps, about 2 minutes: the first 100 000 steps of the shipped models/docking/ppo_mpc run, whose
+// validations there read 1.0 at 51 200 and 100 352 steps. Floor: both validations at least 0.8.
 TEST_F(DockingLearningLong, PpoMpcDocksAfterAShortBudget) {
   const std::string source = SLOSHDOCK_SOURCE_DIR;
   const ConfigNode task_config = ConfigNode::LoadFile(source + "/configs/tasks/docking_mpc.yaml");
@@ -103,12 +102,12 @@ TEST_F(DockingLearningLong, PpoMpcDocksAfterAShortBudget) {
   RecordProperty("wall_seconds", std::to_string(summary.wall_seconds));
 }
 
-// Issue 20: the standalone method PPO (RL alone: no MPC anywhere) re-trained with the shipped
-// settings (configs/rl/ppo_docking.yaml, configs/tasks/docking.yaml, seed 1) for its first
-// 1 003 520 steps, about 1.5 minutes, with the curriculum's fraction scaled by 10 000 000 /
-// 1 003 520 so that its starts move out on the shipped run's schedule: the first million steps
-// of the shipped models/docking/ppo run, whose validation there read 0.8 at 1 003 520 steps
-// (validation always flies the full start region). Floor: that validation at least 0.7.
+// The standalone method PPO (RL alone: no MPC anywhere) re-trained with the shipped settings
+// (configs/rl/ppo_docking.yaml, configs/tasks/docking.yaml, seed 1) for its first 1 003 520 steps,
+// about 1.5 minutes, with the curriculum's fraction scaled by 10 000 000 / 1 003 520 so that its
+// starts move out on the shipped run's schedule: the first million steps of the shipped
+// models/docking/ppo run, whose validation there read 0.8 at 1 003 520 steps (validation always
+// flies the full start region). Floor: that validation at least 0.7.
 TEST_F(DockingLearningLong, StandalonePpoDocksAfterAShortBudget) {
   const std::string source = SLOSHDOCK_SOURCE_DIR;
   PpoArgs args = LoadArgsFile<PpoArgs>(source + "/configs/rl/ppo_docking.yaml");

@@ -1,9 +1,10 @@
-// Issue 4 acceptance 1-3, in full (label "long"; run with scripts/test --long): mean return of
-// 100 deterministic evaluation episodes on Pendulum-v1 for three seeds each of
+// The Pendulum-v1 learning checks in full (label "long"; run with scripts/test --long): mean return
+// of 100 deterministic evaluation episodes on Pendulum-v1 for three seeds each of
 //   SAC, 64-64, batch 256, lr 1e-3, 20 000 steps (configs/rl/sac_pendulum.yaml)       >= -200
 //   PPO, within 1 000 000 steps (configs/rl/ppo_pendulum.yaml)                        >= -250
 //   SAC with the paper's 256-128-64 networks, 20 000 steps (sac_pendulum_paper_net)   >= -250
-// Reference libraries reach about -140 to -200 (reference/rl-baselines.md).
+// Reference libraries reach about -140 to -200 (docs/rl.md, "Reference figures of other
+// libraries").
 #include <gtest/gtest.h>
 
 #include "sloshdock/rl/args_fields.h"

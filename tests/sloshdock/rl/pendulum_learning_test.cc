@@ -2,9 +2,10 @@
 // pendulum_learning_long_test.cc): the shipped Pendulum configs, shortened, must already beat a
 // random policy (about -1200 on Pendulum-v1) by a wide margin. Deterministic: fixed seeds.
 //
-// Reference curves (rl-baselines.md): Stable-Baselines3's SAC is at -264 after 4 000 steps and
-// -106 after 6 000; our PPO config is near -200 after 90 000 steps. The thresholds below sit
-// well short of those figures, so they test that learning happens, not a lucky seed.
+// Reference curves (docs/rl.md, "Reference figures of other libraries"): Stable-Baselines3's SAC is
+// at -264 after 4 000 steps and -106 after 6 000; our PPO config is near -200 after 90 000 steps.
+// The thresholds below sit well short of those figures, so they test that learning happens, not a
+// lucky seed.
 //
 // SAC runs 10 000 steps: at 6 000 the shipped config is still at the edge of learning. Measured
 // on 2026-12-21 (100 evaluation episodes, seeds 1-4): -514, -147, -431, -143 after 6 000 steps,

@@ -1,11 +1,11 @@
-// The planar lab tasks at their real training length (label "long", `scripts/test --long`;
-// issues 8 and 9): PPO and PPO-MPC with configs/rl/ppo_planar_lab.yaml (3 000 000 steps, the
-// shipped models' run) must beat the one-iteration policy on the same 20 evaluation seeds by at
-// least the CI check's margin, and PPO-MPC must end with a validation success of at least 0.8
-// (the shipped run, models/planar_lab/ppo_mpc: 0.95 at each of its last three validations;
-// PPO alone stays at 0: it holds the heading but not the position). Wall time and the last
-// validation success ratio are recorded (issue 9's budget is 30 minutes per planar policy; no
-// timing is asserted).
+// The planar lab tasks at their real training length (label "long", `scripts/test --long`): PPO and
+// PPO-MPC with configs/rl/ppo_planar_lab.yaml (3 000 000 steps, the shipped models' run) must beat
+// the one-iteration policy on the same 20 evaluation seeds by at least the CI check's margin, and
+// PPO-MPC must end with a validation success of at least 0.8 (the shipped run,
+// models/planar_lab/ppo_mpc: 0.95 at each of its last three validations; PPO alone stays at 0: it
+// holds the heading but not the position). Wall time and the last validation success ratio are
+// recorded (the training-time target is 30 minutes per planar policy, docs/rl.md; no timing is
+// asserted).
 #include <gtest/gtest.h>
 
 #include <string>

@@ -1,7 +1,7 @@
-// A short learning check on the planar lab task for CI (issue 8, acceptance 5): PPO with the
-// paper's settings, trained for 204 800 steps (about 16 s), beats the same network after one
-// iteration (practically untrained: target_kl 0.001 stops its epochs early) by a clear margin
-// on the same 20 fixed evaluation seeds. Deterministic: fixed run and episode seeds.
+// A short learning check on the planar lab task for CI: PPO with the paper's settings, trained for
+// 204 800 steps (about 16 s), beats the same network after one iteration (practically untrained:
+// target_kl 0.001 stops its epochs early) by a clear margin on the same 20 fixed evaluation seeds.
+// Deterministic: fixed run and episode seeds.
 //
 // Measured (2026-12-16): one iteration 7 867 (its near-zero mean action already collects part
 // of the rotation bonus, worth up to 30 000 over a 60 s episode), 204 800 steps 29 981; the

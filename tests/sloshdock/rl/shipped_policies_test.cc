@@ -1,5 +1,5 @@
-// The trained policies shipped in models/pendulum/ (issue 4 acceptance runs) load with the
-// current code and still swing the pendulum up: their deterministic return over 20 fresh
+// The trained policies shipped in models/pendulum/ (the runs of configs/rl/*_pendulum*.yaml) load
+// with the current code and still swing the pendulum up: their deterministic return over 20 fresh
 // episodes stays in the band of the 100-episode evaluation recorded in their summary.json.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// A few hundred PPO and SAC steps on every docking and planar task (issue 8, acceptance 4):
-// the losses stay finite and a policy file comes out that the task accepts.
+// A few hundred PPO and SAC steps on every docking and planar task: the losses stay finite and a
+// policy file comes out that the task accepts.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,8 +1,8 @@
-// Periodic validation during training (issue 8): the episode routine against a hand count on a
-// small task with a "success" info, the progress.csv columns for PPO and SAC (empty where no
-// validation ran, an empty success ratio on Pendulum, which has no success info), the last
-// validation equal to the exported policy's evaluation, training untouched by validation, and
-// the schedule continued across a resume.
+// Periodic validation during training: the episode routine against a hand count on a small task
+// with a "success" info, the progress.csv columns for PPO and SAC (empty where no validation ran,
+// an empty success ratio on Pendulum, which has no success info), the last validation equal to the
+// exported policy's evaluation, training untouched by validation, and the schedule continued across
+// a resume.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <torch/types.h>

@@ -1,5 +1,5 @@
-// The start-distance curriculum of the standalone docking task (issue 20, docking_curriculum.h):
-// the level against progress, where the near starts lie, and that only training sees it.
+// The start-distance curriculum of the standalone docking task (docking_curriculum.h): the level
+// against progress, where the near starts lie, and that only training sees it.
 #include "sloshdock/tasks/docking_curriculum.h"
 
 #include <gtest/gtest.h>

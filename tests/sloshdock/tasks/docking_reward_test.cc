@@ -375,7 +375,7 @@ TEST(DockingReward, UnknownBonusFormIsRejectedWithTheChoices) {
   }
 }
 
-// Issue 20: the shaped bonuses, the time cost and the time bonus against numbers worked by hand.
+// The shaped bonuses, the time cost and the time bonus against numbers worked by hand.
 TEST(DockingReward, ShapedBonusesTimeCostAndTimeBonusEqualTheHandComputation) {
   DockingRewardWeights w;
   w.bonus_form = DockingBonusForm::kPotential;

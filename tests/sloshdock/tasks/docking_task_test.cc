@@ -1,6 +1,6 @@
-// The three docking tasks (issue 8, acceptance 4): determinism from the seed, bit-identical
-// save/load mid-episode, no allocation in Step(), the same start as `sloshdock dock`, the
-// residual's MPC base wrench, the reward terms in info, and one-line errors for bad configs.
+// The three docking tasks: determinism from the seed, bit-identical save/load mid-episode, no
+// allocation in Step(), the same start as `sloshdock dock`, the residual's MPC base wrench, the
+// reward terms in info, and one-line errors for bad configs.
 #include "sloshdock/tasks/docking_task.h"
 
 #include <gmock/gmock.h>
@@ -22,7 +22,7 @@ const DockingTaskKind kKinds[] = {DockingTaskKind::kStandalone, DockingTaskKind:
                                   DockingTaskKind::kResidual};
 
 // The defaults, with the paper's wrench action for the standalone task too (its default, the
-// velocity action of issue 20, has its own tests in docking_velocity_action_test.cc).
+// velocity action, has its own tests in docking_velocity_action_test.cc).
 DockingTaskSpec SpecOf(DockingTaskKind kind) {
   DockingTaskSpec spec = DefaultDockingTaskSpec(kind);
   spec.action_mode = DockingActionMode::kWrench;
@@ -131,9 +131,9 @@ TEST(DockingTask, FillIsDrawnPerEpisodeInItsRange) {
   EXPECT_GT(high, 0.7);
 }
 
-// Issue 23: the slosh model's domain randomisation. In train mode each episode's m1/mL, L1/R and
-// damping ratio are the table's times factors from their ranges, and they vary between
-// episodes; test mode flies the table's values; a saved mid-episode state keeps its factors.
+// The slosh model's domain randomisation. In train mode each episode's m1/mL, L1/R and damping
+// ratio are the table's times factors from their ranges, and they vary between episodes; test mode
+// flies the table's values; a saved mid-episode state keeps its factors.
 TEST(DockingTask, SloshParametersAreRandomisedPerTrainingEpisodeInTheirRanges) {
   DockingTaskSpec spec = SpecOf(DockingTaskKind::kMpcGuided);
   spec.fill = 0.5;
@@ -507,7 +507,7 @@ TEST(DockingTask, FaultsActOnTheTruthAndTheResidualAtZeroFliesTheFaultyMpcOnlyEp
   spec.fill = 0.5;
   spec.mode = TaskMode::kTest;
   spec.faults.navigation.position_noise = 0.005;
-  spec.faults.navigation.attitude_bias = 0.05;
+  spec.faults.navigation.attitude_bias_deg = 0.05;
   spec.faults.thrusters.thrust_scale.fill(0.9);
   spec.faults.mass.dry_mass = 0.1;
   DockingTask task(spec);

@@ -1,6 +1,6 @@
-// The standalone docking task's hierarchical action (task.action_mode: velocity, issue 20): the
-// commanded-velocity shape, the inner loop tracking a command, a hand-written guidance law
-// docking through it, and the shaped reward ranking docking above hovering.
+// The standalone docking task's hierarchical action (task.action_mode: velocity): the
+// commanded-velocity shape, the inner loop tracking a command, a hand-written guidance law docking
+// through it, and the shaped reward ranking docking above hovering.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -156,8 +156,8 @@ TEST(VelocityCommand, TheGovernorCapsTheCommandAtTheScenariosSpeedLimitInsideThe
 }
 
 // An agent that rushes in at full command speed once aligned: with the governor it docks inside
-// the speed limit (the reason the standalone learner of issue 20's first attempt hovered 12 m
-// out: crossing into 10 m at the far-field speed broke the limit and cost the failure penalty).
+// the speed limit (without it, a standalone learner hovered 12 m out: crossing into 10 m at the
+// far-field speed broke the limit and cost the failure penalty).
 TEST(VelocityCommand, ARushingAgentKeepsTheSpeedLimitOnlyThroughTheGovernor) {
   const auto rush = [](const DockingTask& t) -> Eigen::VectorXd {
     Eigen::Vector3d v = GuidanceVelocity(t);
@@ -258,9 +258,9 @@ TEST(VelocityCommand, TheZoneKeeperStopsTheChaserInsideTheZone) {
   }
 }
 
-// Issue 20's acceptance: on a fixed start, hovering (a zero velocity command: the inner loop
-// holds the start) returns less than docking under the default reward; under the paper's literal
-// per-step bonuses it returned more, which is what the agents of issue 9 learned.
+// On a fixed start, hovering (a zero velocity command: the inner loop holds the start) returns
+// less than docking under the default reward; under the paper's literal per-step bonuses it
+// returns more, which is why agents trained on the literal reward learned to hover.
 TEST(VelocityCommand, HoveringReturnsLessThanDockingUnderTheShapedRewardAndMoreUnderTheLiteral) {
   for (const bool literal : {false, true}) {
     DockingTaskSpec spec = VelocitySpec(0.5);

@@ -18,33 +18,17 @@
 //   StepPlanarPlatform(model, wrench_body, &state, &output);   // thrusters -> integrate -> outputs
 // Nothing allocates memory inside MeasurePlanarPlatform or StepPlanarPlatform.
 //
-// Lab effects (each switchable in PlanarLabEffectsSpec):
-//  - Measurement noise: a motion-capture system samples the true pose at measurement_rate
-//    (240 Hz) with independent Gaussian noise per frame and per axis (position_noise_std on x
-//    and y, angle_noise_std_deg on theta). The control loop runs on every N-th frame, N =
-//    floor(control_step * measurement_rate) (24), so the newest frame is taken at the control
-//    instant and is the measured pose. The velocity estimate is the least-squares slope of the
-//    N frames received during the last control step (times t_k - (N-1-j) D, j = 0..N-1, with
-//    D = 1 / measurement_rate); the windows of successive steps do not overlap, so its noise
-//    is independent from step to step. Because the slope is linear in the frames, its noise is
-//    exactly Gaussian with std sigma / sqrt(S), S = D^2 N (N^2 - 1) / 12 (sigma_v = 7.08e-3 m/s
-//    and 0.708 deg/s for the defaults), and is correlated with the newest frame's noise with
-//    coefficient rho = ((N - 1) / 2) / sqrt(N (N^2 - 1) / 12) (0.339). MeasurePlanarPlatform
-//    therefore draws, per axis, the pair (pose noise, slope noise) jointly from that 2-D
-//    Gaussian: the same distribution as fitting N noisy frames, for 2 draws instead of N. The
-//    noise-free part of the slope is fitted to the true trajectory at the frame times, which
-//    StepPlanarPlatform samples by cubic Hermite interpolation inside its RK4 substeps. The
-//    estimator lags: under constant acceleration it returns the velocity at the middle of the
-//    window, (N - 1) D / 2 = 47.9 ms before the control instant. With measurement noise off the
-//    controller sees the true state (pose and velocity) exactly.
-//  - Actuation delay: the thrust of a command starts `delay` (20 ms) after its control instant,
-//    so the previous command's last `delay` seconds fire at the start of the next step (the
-//    state keeps the previous on-times, or the previous wrench for ideal actuation). A
-//    command's whole impulse is still delivered, shifted late by `delay`.
-//  - Floor slope: a constant lab-frame acceleration a_slope (up to 2e-3 m/s^2) on the platform
-//    centre. kFixed uses slope_acceleration at slope_direction_deg; kRandom draws, at every
-//    reset, a magnitude uniform in [0, slope_acceleration] and a direction uniform in
-//    [0, 360) deg from the episode Rng. The episode's value lives in the state.
+// Lab effects (each switchable in PlanarLabEffectsSpec; the models and the noise derivation:
+// docs/simulator.md, "Planar platform"):
+//  - Measurement noise: motion capture at measurement_rate (240 Hz), Gaussian per frame and
+//    axis. The control loop runs on every N-th frame (N = floor(control_step * measurement_rate),
+//    24): the newest frame is the measured pose, the velocity the least-squares slope of the last
+//    step's N frames, its noise drawn per axis jointly with the pose noise from their exact 2-D
+//    Gaussian. With the noise off the controller sees the true state exactly.
+//  - Actuation delay: a command's thrust starts `delay` (20 ms) after its control instant; the
+//    state keeps the previous on-times (or wrench, for ideal actuation) for the next step's start.
+//  - Floor slope: a constant lab-frame acceleration on the centre, fixed (kFixed) or drawn at
+//    every reset from the episode Rng (kRandom); the episode's value lives in the state.
 //
 // Errors. A spec out of range throws InputError naming the field as written in the YAML file
 // ("platform.mass"). A non-finite command is a bug of the caller (SLOSHDOCK_ASSERT). A
@@ -83,7 +67,7 @@ struct PlanarStabilitySpec {
   double rate_tolerance_deg = 1.0;    // the turn rate must stay below this [deg/s]
 };
 
-// The lab's imperfections; see the header comment for the models.
+// The lab's imperfections; see the header comment and docs/simulator.md for the models.
 struct PlanarLabEffectsSpec {
   bool measurement_noise = true;      // noisy motion-capture pose and fitted velocity
   double position_noise_std = 1e-3;   // std of x and y in one frame [m]

@@ -17,16 +17,24 @@ namespace {
 constexpr double kDegree = M_PI / 180.0;
 constexpr char kNavigationStateTag[] = "navigation-errors";
 
-const std::array<std::pair<const char*, double NavigationErrorSpec::*>, 8>& NavigationFields() {
-  static const std::array<std::pair<const char*, double NavigationErrorSpec::*>, 8> fields = {{
-      {"position_noise", &NavigationErrorSpec::position_noise},
-      {"velocity_noise", &NavigationErrorSpec::velocity_noise},
-      {"attitude_noise", &NavigationErrorSpec::attitude_noise},
-      {"rate_noise", &NavigationErrorSpec::rate_noise},
-      {"position_bias", &NavigationErrorSpec::position_bias},
-      {"velocity_bias", &NavigationErrorSpec::velocity_bias},
-      {"attitude_bias", &NavigationErrorSpec::attitude_bias},
-      {"rate_bias", &NavigationErrorSpec::rate_bias},
+// The navigation fields by their YAML names, with the name each had before its unit was part of
+// it ("" = never renamed).
+struct NavigationField {
+  const char* name;
+  const char* old_name;
+  double NavigationErrorSpec::*field;
+};
+
+const std::array<NavigationField, 8>& NavigationFields() {
+  static const std::array<NavigationField, 8> fields = {{
+      {"position_noise", "", &NavigationErrorSpec::position_noise},
+      {"velocity_noise", "", &NavigationErrorSpec::velocity_noise},
+      {"attitude_noise_deg", "attitude_noise", &NavigationErrorSpec::attitude_noise_deg},
+      {"rate_noise_deg_s", "rate_noise", &NavigationErrorSpec::rate_noise_deg_s},
+      {"position_bias", "", &NavigationErrorSpec::position_bias},
+      {"velocity_bias", "", &NavigationErrorSpec::velocity_bias},
+      {"attitude_bias_deg", "attitude_bias", &NavigationErrorSpec::attitude_bias_deg},
+      {"rate_bias_deg_s", "rate_bias", &NavigationErrorSpec::rate_bias_deg_s},
   }};
   return fields;
 }
@@ -67,8 +75,8 @@ Eigen::Vector3d TiltAxis(const Eigen::Vector3d& direction) {
 }  // namespace
 
 bool AnyNavigationError(const NavigationErrorSpec& navigation) {
-  for (const auto& [name, field] : NavigationFields()) {
-    if (navigation.*field != 0.0) return true;
+  for (const NavigationField& item : NavigationFields()) {
+    if (navigation.*item.field != 0.0) return true;
   }
   return false;
 }
@@ -89,8 +97,9 @@ bool AnyTruthFault(const FaultsSpec& f) {
 bool AnyFault(const FaultsSpec& faults) { return AnyNavigationError(faults.navigation) || AnyTruthFault(faults); }
 
 void ValidateFaultsSpec(const FaultsSpec& f) {
-  for (const auto& [name, field] : NavigationFields()) {
-    RequireInRange(std::string("faults.navigation.") + name, f.navigation.*field, 0.0, NavigationLimit(name));
+  for (const NavigationField& item : NavigationFields()) {
+    RequireInRange(std::string("faults.navigation.") + item.name, f.navigation.*item.field, 0.0,
+                   NavigationLimit(item.name));
   }
   for (int i = 0; i < 12; ++i) {
     RequireInRange(Indexed("faults.thrusters.thrust_scale", i), f.thrusters.thrust_scale[i], 0.0, 2.0);
@@ -122,7 +131,13 @@ void ReadFaultsSpec(const ConfigNode& root, FaultsSpec* f, const std::string& co
     const ConfigNode faults = root.Child("faults");
     if (faults.Has("navigation")) {
       const ConfigNode n = faults.Child("navigation");
-      for (const auto& [name, field] : NavigationFields()) n.Read(name, &(f->navigation.*field));
+      for (const NavigationField& item : NavigationFields()) {
+        if (*item.old_name) {
+          n.ReadRenamed(item.name, item.old_name, &(f->navigation.*item.field));
+        } else {
+          n.Read(item.name, &(f->navigation.*item.field));
+        }
+      }
     }
     if (faults.Has("thrusters")) {
       const ConfigNode t = faults.Child("thrusters");
@@ -181,7 +196,9 @@ std::string FaultsSpecToYaml(const FaultsSpec& f) {
   out.precision(17);
   out << "faults:\n  orbit_model: " << (f.orbit_model.empty() ? std::string("\"\"") : f.orbit_model) << "\n";
   out << "  navigation:\n";
-  for (const auto& [name, field] : NavigationFields()) out << "    " << name << ": " << f.navigation.*field << "\n";
+  for (const NavigationField& item : NavigationFields()) {
+    out << "    " << item.name << ": " << f.navigation.*item.field << "\n";
+  }
   out << "  thrusters:\n"
       << "    thrust_scale: " << YamlList(Eigen::Map<const Eigen::VectorXd>(f.thrusters.thrust_scale.data(), 12)) << "\n"
       << "    misalignment_deg: "
@@ -256,8 +273,8 @@ NavigationErrors::NavigationErrors(const NavigationErrorSpec& spec, std::uint64_
     : spec_(spec), active_(AnyNavigationError(spec)), rng_(episode_seed ^ 0x6e61766967617465ULL) {
   position_bias_ = NormalVector(&rng_, spec.position_bias);
   velocity_bias_ = NormalVector(&rng_, spec.velocity_bias);
-  attitude_bias_ = NormalVector(&rng_, spec.attitude_bias * kDegree);
-  rate_bias_ = NormalVector(&rng_, spec.rate_bias * kDegree);
+  attitude_bias_ = NormalVector(&rng_, spec.attitude_bias_deg * kDegree);
+  rate_bias_ = NormalVector(&rng_, spec.rate_bias_deg_s * kDegree);
 }
 
 TankerState NavigationErrors::Measure(const TankerState& truth) {
@@ -265,16 +282,16 @@ TankerState NavigationErrors::Measure(const TankerState& truth) {
   TankerState measured = truth;
   measured.r_rsw += position_bias_ + NormalVector(&rng_, spec_.position_noise);
   measured.v_rsw += velocity_bias_ + NormalVector(&rng_, spec_.velocity_noise);
-  const Eigen::Vector3d theta = attitude_bias_ + NormalVector(&rng_, spec_.attitude_noise * kDegree);
+  const Eigen::Vector3d theta = attitude_bias_ + NormalVector(&rng_, spec_.attitude_noise_deg * kDegree);
   measured.q_rsw_body = (truth.q_rsw_body * RotationOf(theta)).normalized();
-  measured.w_body += rate_bias_ + NormalVector(&rng_, spec_.rate_noise * kDegree);
+  measured.w_body += rate_bias_ + NormalVector(&rng_, spec_.rate_noise_deg_s * kDegree);
   return measured;
 }
 
 std::string NavigationErrors::SaveState() const {
   StateWriter out(kNavigationStateTag);
   out.Value(active_);
-  for (const auto& [name, field] : NavigationFields()) out.Value(spec_.*field);
+  for (const NavigationField& item : NavigationFields()) out.Value(spec_.*item.field);
   out.String(rng_.SaveState());
   out.Matrix(position_bias_);
   out.Matrix(velocity_bias_);
@@ -287,7 +304,9 @@ void NavigationErrors::LoadState(const std::string& text) {
   StateReader in(text, kNavigationStateTag);
   NavigationErrors loaded = *this;
   loaded.active_ = in.Value<bool>("active");
-  for (const auto& [name, field] : NavigationFields()) loaded.spec_.*field = in.Value<double>(name);
+  for (const NavigationField& item : NavigationFields()) {
+    loaded.spec_.*item.field = in.Value<double>(item.name);
+  }
   loaded.rng_.LoadState(in.String("generator"));
   in.Matrix("position bias", &loaded.position_bias_);
   in.Matrix("velocity bias", &loaded.velocity_bias_);

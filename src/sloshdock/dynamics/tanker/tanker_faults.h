@@ -1,4 +1,4 @@
-// Faults and dispersions of the docking tanker (issue 22): how the truth differs from the model
+// Faults and dispersions of the docking tanker: how the truth differs from the model
 // that every controller keeps. The `faults` section of a docking config, task config or
 // `--faults FILE`; off by default (every value neutral), and applied to the truth only:
 //
@@ -17,9 +17,11 @@
 //
 // YAML (every key optional):
 //   faults:
-//     navigation: {position_noise: 0.01, velocity_noise: 0.0005, attitude_noise: 0.05,
-//                  rate_noise: 0.002, position_bias: 0.01, velocity_bias: 0.0002,
-//                  attitude_bias: 0.05, rate_bias: 0.001}   # 1-sigma [m, m/s, deg, deg/s]
+//     navigation: {position_noise: 0.01, velocity_noise: 0.0005, attitude_noise_deg: 0.05,
+//                  rate_noise_deg_s: 0.002, position_bias: 0.01, velocity_bias: 0.0002,
+//                  attitude_bias_deg: 0.05, rate_bias_deg_s: 0.001}   # 1-sigma
+//     (the names without a unit, attitude_noise, rate_noise, attitude_bias and rate_bias, are
+//     still read, in the same units, with a deprecation notice)
 //     thrusters:
 //       thrust_scale: 0.8            # one number for every thruster, or a list of 12
 //       misalignment_deg: 0          # one number or 12 [deg]
@@ -50,12 +52,12 @@ namespace sloshdock::dynamics {
 struct NavigationErrorSpec {
   double position_noise = 0.0;   // [m, RSW, per axis]
   double velocity_noise = 0.0;   // [m/s, RSW, per axis]
-  double attitude_noise = 0.0;   // [deg, body, per axis]
-  double rate_noise = 0.0;       // [deg/s, body, per axis]
-  double position_bias = 0.0;    // [m]
-  double velocity_bias = 0.0;    // [m/s]
-  double attitude_bias = 0.0;    // [deg]
-  double rate_bias = 0.0;        // [deg/s]
+  double attitude_noise_deg = 0.0;  // [deg, body, per axis]
+  double rate_noise_deg_s = 0.0;    // [deg/s, body, per axis]
+  double position_bias = 0.0;       // [m]
+  double velocity_bias = 0.0;       // [m/s]
+  double attitude_bias_deg = 0.0;   // [deg]
+  double rate_bias_deg_s = 0.0;     // [deg/s]
 };
 
 struct ThrusterFailure {

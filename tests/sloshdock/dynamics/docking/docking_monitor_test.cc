@@ -1,6 +1,6 @@
-// The contact event of docs/physics.md section 5 (issue 8, acceptance 1): constructed states that
-// dock, come in too fast, misaligned, drifting sideways or turned, cut through the keep-out
-// sphere, leave the zone or run out of time, each judged by RunDockingEpisode / DockingMonitor.
+// The contact event of docs/physics.md section 5: constructed states that dock, come in too fast,
+// misaligned, drifting sideways or turned, cut through the keep-out sphere, leave the zone or run
+// out of time, each judged by RunDockingEpisode / DockingMonitor.
 #include "sloshdock/dynamics/docking/docking_monitor.h"
 
 #include <gtest/gtest.h>

@@ -40,8 +40,8 @@ TEST(Orbit, StateTransitionMatrixSatisfiesTheCwEquations) {
   EXPECT_LT((CwStateTransition(n, 0.0) - Eigen::Matrix<double, 6, 6>::Identity()).norm(), 1e-15);
 }
 
-// Acceptance 1 of issue 2: free motion from 20 random initial states matches the closed-form
-// CW solution to 1e-9 relative over one orbit, through the full tanker step.
+// Free motion from 20 random initial states matches the closed-form CW solution to 1e-9 relative
+// over one orbit, through the full tanker step.
 TEST(Orbit, TankerFreeMotionMatchesClosedFormCwOverOneOrbit) {
   TankerSpec spec = testing::TestTankerSpec(0.5, OrbitModelKind::kClohessyWiltshire);
   spec.slosh.model = SloshModelKind::kRigid;  // no internal motion: the dry CoM is a CW particle

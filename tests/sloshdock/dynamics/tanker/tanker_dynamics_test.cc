@@ -1,6 +1,6 @@
-// Physics of the coupled tanker (issue 2 acceptance 2-4): conservation laws, small-oscillation
-// frequencies and damping against linearisations derived from the model's own parameters,
-// attitude kinematics against closed forms.
+// Physics of the coupled tanker: conservation laws, small-oscillation frequencies and damping
+// against linearisations derived from the model's own parameters, attitude kinematics against
+// closed forms.
 #include "sloshdock/dynamics/tanker/tanker_dynamics.h"
 
 #include <gtest/gtest.h>
@@ -41,9 +41,9 @@ double RelativeChange(const Eigen::Vector3d& now, const Eigen::Vector3d& start) 
   return (now - start).norm() / start.norm();
 }
 
-// Acceptance 2: no thrust, no damping, 1000 s: momentum, angular momentum about the system CoM
+// Conservation: no thrust, no damping, 1000 s: momentum, angular momentum about the system CoM
 // and energy conserved to 1e-9 relative (inertial frame, orbital terms off), with either damping
-// law (issue 23: the acceleration exponent must not add or remove energy when damping is off).
+// law (the acceleration exponent must not add or remove energy when damping is off).
 TEST(TankerDynamics, UndampedFreeMotionConservesMomentumAndEnergy) {
   for (double fill : {0.1, 0.5, 0.9}) {
    for (double exponent : {0.0, 0.5}) {
@@ -79,7 +79,7 @@ TEST(TankerDynamics, UndampedFreeMotionConservesMomentumAndEnergy) {
 }
 
 TEST(TankerDynamics, DampedFreeMotionLosesEnergyMonotonicallyAndKeepsMomentum) {
- // Linear damping with either law, and quadratic damping alone (issue 23).
+ // Linear damping with either law, and quadratic damping alone.
  for (double exponent : {0.0, 0.5, -1.0}) {
   SCOPED_TRACE("damping exponent " + std::to_string(exponent));
   TankerSpec spec = TestTankerSpec(0.5);
@@ -173,7 +173,7 @@ TankerState DeflectedPendulum(double angle) {
   return state;
 }
 
-// Acceptance 3, hub rotation held fixed: omega^2 = (a / L1)(1 + m1 / M_h) to 1 %, and the
+// Small oscillations, hub rotation held fixed: omega^2 = (a / L1)(1 + m1 / M_h) to 1 %, and the
 // damping ratio zeta = c / (2 sqrt(k m_eff)) of the same linearisation to 5 %.
 TEST(TankerDynamics, FixedHubSloshFrequencyAndDampingMatchLinearisation) {
   for (double fill : {0.1, 0.5, 0.9}) {
@@ -212,10 +212,10 @@ TEST(TankerDynamics, FixedHubSloshFrequencyAndDampingMatchLinearisation) {
   }
 }
 
-// Issue 23, the damping law c(a) = c_ref (a / a_ref)^p: under constant thrust the fixed-hub
-// linearisation's damping ratio is c(a) / (2 sqrt(k m_eff)) with the thrust's acceleration a, at
-// every thrust level. With p = 0.5 the ratio is the same at every level; with p = 0 (a constant
-// coefficient) it halves when the thrust is four times larger.
+// The damping law c(a) = c_ref (a / a_ref)^p: under constant thrust the fixed-hub linearisation's
+// damping ratio is c(a) / (2 sqrt(k m_eff)) with the thrust's acceleration a, at every thrust
+// level. With p = 0.5 the ratio is the same at every level; with p = 0 (a constant coefficient) it
+// halves when the thrust is four times larger.
 TEST(TankerDynamics, DampingLawSetsTheDampingRatioAtEveryThrustLevel) {
   for (double exponent : {0.0, 0.5}) {
     TankerSpec spec = TestTankerSpec(0.5);
@@ -249,9 +249,9 @@ TEST(TankerDynamics, DampingLawSetsTheDampingRatioAtEveryThrustLevel) {
   }
 }
 
-// Issue 23, quadratic hinge damping q m1 L1^2 |w| w: it vanishes in the small-oscillation limit
-// (frequency and damping ratio those of the linear hinge alone, as linearised above) and damps a
-// large swing faster, by at most the harmonic-balance equivalent c_eq = 8 / (3 pi) c2 w_n A.
+// Quadratic hinge damping q m1 L1^2 |w| w: it vanishes in the small-oscillation limit (frequency
+// and damping ratio those of the linear hinge alone, as linearised above) and damps a large swing
+// faster, by at most the harmonic-balance equivalent c_eq = 8 / (3 pi) c2 w_n A.
 TEST(TankerDynamics, QuadraticDampingVanishesForSmallSwingsAndGrowsWithAmplitude) {
   TankerSpec spec = TestTankerSpec(0.5);
   spec.body.dry_inertia = Eigen::Vector3d(1e12, 1e12, 1e12);  // rotation held fixed
@@ -290,7 +290,7 @@ TEST(TankerDynamics, QuadraticDampingVanishesForSmallSwingsAndGrowsWithAmplitude
   EXPECT_LT(zeta_large, zeta_upper);
 }
 
-// Acceptance 3, hub free to rotate: planar linearisation derived by hand.
+// Small oscillations, hub free to rotate: planar linearisation derived by hand.
 //
 // Generalised coordinates (small): y lateral position of the dry CoM, psi hub rotation about z,
 // phi inertial rod angle from -X; nominal acceleration a = F / (M + m_L) along X, tank centre
@@ -349,7 +349,7 @@ TEST(TankerDynamics, FreeHubSloshFrequencyMatchesHandDerivedPlanarLinearisation)
   }
 }
 
-// Acceptance 4: constant-rate attitude against q(t) = q0 (x) exp(w t / 2), unit norm kept.
+// Attitude kinematics: constant-rate attitude against q(t) = q0 (x) exp(w t / 2), unit norm kept.
 TEST(TankerDynamics, ConstantRateAttitudeMatchesClosedForm) {
   TankerSpec spec = TestTankerSpec(0.5);
   spec.slosh.model = SloshModelKind::kRigid;

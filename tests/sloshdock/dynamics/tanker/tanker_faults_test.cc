@@ -1,4 +1,4 @@
-// Faults of the truth (issue 22): thrusters scaled, tilted, failed and stuck through the nominal
+// Faults of the truth: thrusters scaled, tilted, failed and stuck through the nominal
 // allocation; the truth's mass properties; navigation errors with their stated statistics; the
 // `faults` section read, written and refused field by field.
 #include "sloshdock/dynamics/tanker/tanker_faults.h"
@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sloshdock/common/error.h"
@@ -157,9 +158,9 @@ TEST(TankerFaults, TheTruthsMassPropertiesAreTheModelsTimesOnePlusTheFraction) {
 TEST(TankerFaults, NavigationNoiseAndBiasHaveTheirSigmasAndRepeatWithTheSeed) {
   NavigationErrorSpec spec;
   spec.position_noise = 0.02;
-  spec.rate_noise = 0.01;      // [deg/s]
+  spec.rate_noise_deg_s = 0.01;
   spec.velocity_bias = 0.001;
-  spec.attitude_noise = 0.1;   // [deg]
+  spec.attitude_noise_deg = 0.1;
   TankerState truth;
   truth.r_rsw << 5.0, -30.0, 1.0;
   truth.q_rsw_body = math::QuatFromAxisAngle(Eigen::Vector3d(0, 1, 1), 0.3);
@@ -204,10 +205,49 @@ TEST(TankerFaults, NavigationNoiseAndBiasHaveTheirSigmasAndRepeatWithTheSeed) {
   EXPECT_EQ(off.Measure(truth).q_rsw_body.coeffs(), truth.q_rsw_body.coeffs());
 }
 
+// The navigation keys in degrees were renamed to carry their unit; a file with the old names
+// still loads, to the same values, and names the new key in its notice; both names at once is
+// refused.
+TEST(TankerFaults, NavigationKeysReadUnderTheirOldNamesToo) {
+  const char* const renamed[][2] = {{"attitude_noise_deg", "attitude_noise"},
+                                    {"rate_noise_deg_s", "rate_noise"},
+                                    {"attitude_bias_deg", "attitude_bias"},
+                                    {"rate_bias_deg_s", "rate_bias"}};
+  const auto read = [](const std::string& navigation) {
+    const ConfigNode root = ConfigNode::Parse("faults:\n  navigation: {" + navigation + "}\n", "old.yaml");
+    FaultsSpec f;
+    ReadFaultsSpec(root, &f);
+    root.RequireAllKeysUsed();
+    return f.navigation;
+  };
+  for (const auto& names : renamed) {
+    const std::string new_name = names[0], old_name = names[1];
+    ::testing::internal::CaptureStderr();
+    const NavigationErrorSpec from_old = read(old_name + ": 0.03");
+    const std::string notice = ::testing::internal::GetCapturedStderr();
+    const NavigationErrorSpec from_new = read(new_name + ": 0.03");
+    EXPECT_EQ(from_old.attitude_noise_deg, from_new.attitude_noise_deg) << old_name;
+    EXPECT_EQ(from_old.rate_noise_deg_s, from_new.rate_noise_deg_s) << old_name;
+    EXPECT_EQ(from_old.attitude_bias_deg, from_new.attitude_bias_deg) << old_name;
+    EXPECT_EQ(from_old.rate_bias_deg_s, from_new.rate_bias_deg_s) << old_name;
+    EXPECT_TRUE(AnyNavigationError(from_old)) << old_name;
+    EXPECT_NE(notice.find("faults.navigation." + old_name), std::string::npos) << notice;
+    EXPECT_NE(notice.find("faults.navigation." + new_name), std::string::npos) << notice;
+    EXPECT_EQ(std::count(notice.begin(), notice.end(), '\n'), 1) << notice;
+    EXPECT_THROW(read(old_name + ": 0.03, " + new_name + ": 0.03"), InputError) << old_name;
+  }
+  // The written section uses the new names only.
+  FaultsSpec f;
+  f.navigation.rate_bias_deg_s = 0.001;
+  const std::string yaml = FaultsSpecToYaml(f);
+  EXPECT_NE(yaml.find("rate_bias_deg_s: 0.001"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.find("rate_bias:"), std::string::npos) << yaml;
+}
+
 TEST(TankerFaults, TheSectionReadsWritesAndReadsBack) {
   const ConfigNode root = ConfigNode::Parse(
       "faults:\n"
-      "  navigation: {position_noise: 0.01, attitude_bias: 0.05}\n"
+      "  navigation: {position_noise: 0.01, attitude_bias_deg: 0.05}\n"
       "  thrusters:\n"
       "    thrust_scale: 0.8\n"
       "    misalignment_deg: [0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2]\n"
