@@ -290,9 +290,10 @@ class PolicyCore {
 #endif  // SLOSHDOCK_HAVE_RL
 
 // The MPC-only docking controller (mpc/mpc_docking_controller.h) flying a `docking` environment
-// (wrench action): it reads the environment's true vehicle state, as `sloshdock dock
-// --controller mpc` does, and returns the normalised body wrench the task's action space takes.
-// It is rebuilt for every episode (each has its own vehicle model for its fill).
+// (wrench action): it is given the episode's measured state (the truth seen through the
+// environment's navigation errors, as `sloshdock dock --controller mpc` gives it) and returns the
+// normalised body wrench the task's action space takes. It is rebuilt for every episode (each
+// has its own vehicle model for its fill).
 class MpcControllerCore {
  public:
   explicit MpcControllerCore(Env* env) : env_(env) {
@@ -313,14 +314,12 @@ class MpcControllerCore {
       if (episode_ != env_->episode() || !controller_) {
         // A new episode (or a loaded state): a controller on this episode's model and scenario.
         const tasks::DockingTaskSpec& spec = task_->spec();
-        // The scenario as the task flies it: the time limit of its mode (docking_task.cc).
-        dynamics::DockingScenarioSpec scenario = spec.scenario;
-        scenario.time_limit = spec.mode == tasks::TaskMode::kTest ? spec.test_time_limit : spec.train_time_limit;
-        controller_ = std::make_unique<mpc::MpcDockingController>(spec.mpc, spec.attitude, scenario, task_->model());
-        controller_->Reset(task_->state());
+        controller_ = std::make_unique<mpc::MpcDockingController>(spec.mpc, spec.attitude, task_->scenario(),
+                                                                  task_->model());
+        controller_->Reset(task_->episode().measured());
         episode_ = env_->episode();
       }
-      const dynamics::TankerWrench wrench = controller_->Act(task_->state());
+      const dynamics::TankerWrench wrench = controller_->Act(task_->episode().measured());
       const dynamics::TankerWrench& limits = task_->model().thrusters.wrench_limit;
       action = wrench.cwiseQuotient(limits).cwiseMax(-1.0).cwiseMin(1.0);
     }

@@ -12,7 +12,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "sloshdock/dynamics/docking/navigated_controller.h"
 #include "sloshdock/eval/csv_row.h"
 #include "sloshdock/eval/policy_pool.h"
 #include "sloshdock/eval/policy_task_config.h"
@@ -21,9 +20,11 @@
 #include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
-#include "sloshdock/mpc/fuel_floor.h"
 #include "sloshdock/mpc/mpc_docking_controller.h"
+#include "sloshdock/tasks/docking_episode.h"
+#include "sloshdock/tasks/docking_task_spec.h"
 #if defined(SLOSHDOCK_HAVE_RL)
+#include "sloshdock/eval/policy_controller.h"
 #include "sloshdock/rl/policy.h"
 #include "sloshdock/tasks/docking_task.h"
 #endif
@@ -36,11 +37,11 @@ constexpr double kDegree = M_PI / 180.0;
 
 // Writes the per-step history of one episode, with the MPC reference next to the state and
 // each thruster's on-time as a fraction of the control step.
-class HistoryWriter : public dynamics::DockingEpisodeObserver {
+class HistoryWriter : public tasks::DockingEpisodeObserver {
  public:
-  // `controller` gives the reference columns (zero without one: a standalone policy).
-  HistoryWriter(const mpc::MpcDockingController* controller, double control_step)
-      : controller_(controller), control_step_(control_step) {
+  // `guidance` gives the reference columns (zero without one: a standalone policy).
+  HistoryWriter(const mpc::MpcDockingController* guidance, double control_step)
+      : guidance_(guidance), control_step_(control_step) {
     csv_ = "time,x_rsw,y_rsw,z_rsw,vx_rsw,vy_rsw,vz_rsw,ref_x,ref_y,ref_z,ref_vx,ref_vy,ref_vz,"
            "qx,qy,qz,q4,wx_body,wy_body,wz_body,pendulum_deflection_deg,fs_x,fs_y,fs_z,taus_x,"
            "taus_y,taus_z,real_fx,real_fy,real_fz,real_mx,real_my,real_mz,impulse,"
@@ -50,10 +51,12 @@ class HistoryWriter : public dynamics::DockingEpisodeObserver {
     // The slosh pendulum's direction (unit, body), for `sloshdock cfd replay`'s initial liquid.
     csv_ += ",pendulum_ux,pendulum_uy,pendulum_uz\n";
   }
-  void OnStep(const dynamics::TankerState& s, const dynamics::TankerStepOutput& out,
-              const dynamics::DockingErrors& e, const dynamics::DockingViolation& v) override {
+  void OnStep(const tasks::DockingEpisode& episode) override {
+    const dynamics::TankerState& s = episode.state();
+    const dynamics::TankerStepOutput& out = episode.last_step_output();
+    const dynamics::DockingErrors& e = episode.monitor().last_errors();
     mpc::Vector6 ref = mpc::Vector6::Zero(), ref_dot;
-    if (controller_ != nullptr) controller_->planner().Reference(s.time, &ref, &ref_dot);
+    if (guidance_ != nullptr) guidance_->planner().Reference(s.time, &ref, &ref_dot);
     CsvRow row(&csv_);
     row.Add(s.time).AddAll(s.r_rsw).AddAll(s.v_rsw).AddAll(ref).AddAll(s.q_rsw_body.coeffs());
     row.AddAll(s.w_body);
@@ -62,32 +65,17 @@ class HistoryWriter : public dynamics::DockingEpisodeObserver {
     row.AddAll(out.pwm.realised).Add(out.pwm.impulse);
     row.Add(e.position).Add(e.speed).Add(e.attitude / kDegree).Add(e.rate / kDegree);
     row.Add(e.port_s_gap).Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
-    row.Add(v.Max());
+    row.Add(episode.monitor().last_violation().Max());
     for (int k = 0; k < 12; ++k) row.Add(out.pwm.on_time(k) / control_step_);
     row.AddAll(s.pendulum_direction_body);
   }
   const std::string& csv() const { return csv_; }
 
  private:
-  const mpc::MpcDockingController* controller_;
+  const mpc::MpcDockingController* guidance_;
   double control_step_;
   std::string csv_;
 };
-
-// The fuel floor of a docked episode (docs/physics.md 5a) from its start and flight time; NaN for
-// an episode that did not dock or whose floor problem has no solution.
-double EpisodeFuelFloor(const dynamics::DockingEpisodeResult& result,
-                        const dynamics::DockingScenarioSpec& scenario,
-                        const dynamics::TankerModel& model, const dynamics::TankerState& initial,
-                        double contact_speed) {
-  if (!result.success || !(result.metrics.elapsed_time > 0.0)) return std::nan("");
-  mpc::Vector6 start;
-  start << initial.r_rsw, initial.v_rsw;
-  const mpc::FuelFloorResult floor = mpc::ComputeFuelFloor(mpc::DockingFuelFloorProblem(
-      scenario, start, model.total_mass, model.orbit.mean_motion, result.metrics.elapsed_time,
-      contact_speed));
-  return floor.status == mpc::QpStatus::kSolved ? floor.impulse : std::nan("");
-}
 
 const std::vector<dynamics::DockingOutcome>& FailureKinds() {
   static const std::vector<dynamics::DockingOutcome> kinds = {
@@ -271,71 +259,74 @@ std::string ResolveSloshTableOption(const std::string& option, const std::string
 }
 
 DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::string* history) const {
+  const auto wall_start = std::chrono::steady_clock::now();
+  // The method's vehicle, scenario and faults: the MPC-only config's, or the policy's task in
+  // test mode. The controller keeps the nominal vehicle and sees the navigated state; the truth
+  // flies (and the fuel floor is of) the faulty vehicle.
+  dynamics::TankerSpec vehicle;
+  dynamics::DockingScenarioSpec scenario;
+  dynamics::FaultsSpec faults;
+  double contact_speed = 0.0;
+#if defined(SLOSHDOCK_HAVE_RL)
+  tasks::DockingTaskSpec task;
+  if (impl_->policy) {
+    task = impl_->task;
+    task.fill = fill;
+    vehicle = tasks::DockingVehicle(task, fill);
+    scenario = tasks::DockingTaskScenario(task);
+    faults = task.faults;
+    contact_speed = task.mpc.contact_speed;
+  } else
+#endif
+  {
+    vehicle = impl_->setup.tanker;
+    vehicle.slosh.fill = fill;
+    scenario = impl_->setup.scenario;
+    faults = impl_->setup.faults;
+    contact_speed = impl_->setup.mpc.contact_speed;
+  }
+  tasks::DockingEpisode episode(vehicle, scenario, faults);
+  // The start of docs/physics.md 5 from the episode seed (the same for every method), or the
+  // config's.
+  Rng rng(seed);
+  episode.Reset(impl_->initial_state_from_config
+                    ? impl_->setup.initial_state
+                    : dynamics::SampleDockingInitialState(scenario, episode.model().orbit.mean_motion, &rng),
+                seed);
+
+  // The controller: the MPC-only controller, or the policy.
+  std::unique_ptr<mpc::MpcDockingController> mpc_only;
+  std::unique_ptr<tasks::DockingEpisodeController> controller;
+#if defined(SLOSHDOCK_HAVE_RL)
+  std::unique_ptr<rl::Policy> policy;
+  if (impl_->policy) {
+    policy = impl_->policies->Borrow();
+    controller = std::make_unique<PolicyDockingController>(*policy, task, episode);
+  } else
+#endif
+  {
+    mpc_only = std::make_unique<mpc::MpcDockingController>(impl_->setup.mpc, impl_->setup.attitude,
+                                                           scenario, episode.model());
+    controller = std::make_unique<tasks::MeasuredStateController>(mpc_only.get(), mpc_only.get());
+  }
+
+  HistoryWriter writer(controller->guidance(), episode.model().spec.integrator.control_step);
+  tasks::FlyDockingEpisode(&episode, controller.get(), history != nullptr ? &writer : nullptr);
+
   DockingEpisodeRecord record;
   record.fill = fill;
-#if defined(SLOSHDOCK_HAVE_RL)
-  if (impl_->policy) {
-    const auto wall_start = std::chrono::steady_clock::now();
-    std::unique_ptr<rl::Policy> borrowed = impl_->policies->Borrow();
-    const rl::Policy& policy = *borrowed;
-    tasks::DockingTaskSpec spec = impl_->task;
-    spec.fill = fill;
-    tasks::DockingTask task(spec);
-    Eigen::VectorXd observation(task.observation_space().dim());
-    Eigen::VectorXd action(task.action_space().dim());
-    Eigen::VectorXd info(task.info_names().size());
-    task.Reset(seed, observation);
-    const dynamics::TankerState initial = task.state();
-    HistoryWriter writer(task.controller(), task.model().spec.integrator.control_step);
-    tasks::StepOutcome outcome;
-    do {
-      policy.Act(observation, action);
-      outcome = task.Step(action, observation, info);
-      if (history != nullptr) {
-        writer.OnStep(task.state(), task.last_step_output(), task.monitor().last_errors(),
-                      task.monitor().last_violation());
-      }
-    } while (!outcome.terminated && !outcome.truncated);
-    record.result.seed = seed;
-    record.result.metrics = task.metrics();
-    record.result.success = task.metrics().outcome == dynamics::DockingOutcome::kDocked;
-    if (task.controller() != nullptr) record.planner = task.controller()->planner().stats();
-    record.fuel_floor = EpisodeFuelFloor(record.result, spec.scenario, task.truth_model(), initial,
-                                         spec.mpc.contact_speed);
-    if (history != nullptr) *history = writer.csv();
-    record.result.wall_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    impl_->policies->Return(std::move(borrowed));
-    return record;
-  }
-#endif
-  dynamics::TankerSpec spec = impl_->setup.tanker;
-  spec.slosh.fill = fill;
-  const dynamics::TankerModel model = dynamics::BuildTankerModel(spec);
-  Rng rng(seed);
-  const dynamics::TankerState initial =
-      impl_->initial_state_from_config
-          ? impl_->setup.initial_state
-          : dynamics::SampleDockingInitialState(impl_->setup.scenario, model.orbit.mean_motion, &rng);
-  mpc::MpcDockingController controller(impl_->setup.mpc, impl_->setup.attitude,
-                                       impl_->setup.scenario, model);
-  // The faults: the truth flies (and the floor is of) the faulty vehicle; the controller keeps
-  // the nominal model and sees the navigated state.
-  const dynamics::FaultsSpec& faults = impl_->setup.faults;
-  std::optional<dynamics::TankerModel> truth;
-  if (dynamics::AnyTruthFault(faults)) truth = dynamics::BuildTruthTankerModel(spec, faults);
-  const dynamics::TankerModel& flown = truth ? *truth : model;
-  dynamics::NavigatedController navigated(&controller, dynamics::NavigationErrors(faults.navigation, seed));
-  dynamics::DockingController* acting =
-      dynamics::AnyNavigationError(faults.navigation) ? static_cast<dynamics::DockingController*>(&navigated)
-                                                      : &controller;
-  HistoryWriter writer(&controller, model.spec.integrator.control_step);
-  record.result = dynamics::RunDockingEpisode(flown, impl_->setup.scenario, acting, initial,
-                                              seed, history != nullptr ? &writer : nullptr);
-  record.planner = controller.planner().stats();
-  record.fuel_floor = EpisodeFuelFloor(record.result, impl_->setup.scenario, flown, initial,
-                                       impl_->setup.mpc.contact_speed);
+  record.result.seed = seed;
+  record.result.metrics = episode.metrics();
+  record.result.success = episode.outcome() == dynamics::DockingOutcome::kDocked;
+  if (controller->guidance() != nullptr) record.planner = controller->guidance()->planner().stats();
+  record.fuel_floor = episode.FuelFloor(contact_speed);
   if (history != nullptr) *history = writer.csv();
+#if defined(SLOSHDOCK_HAVE_RL)
+  controller.reset();
+  if (policy) impl_->policies->Return(std::move(policy));
+#endif
+  record.result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return record;
 }
 

@@ -13,14 +13,14 @@
 
 #include "sloshdock/eval/docking_setup.h"
 #include "sloshdock/eval/table_statistics.h"
-#include "sloshdock/dynamics/docking/docking_episode.h"
 #include "sloshdock/mpc/mpc_planner.h"
+#include "sloshdock/tasks/docking_episode.h"
 
 namespace sloshdock::eval {
 
 struct DockingEpisodeRecord {
   double fill = 0.0;
-  dynamics::DockingEpisodeResult result;
+  tasks::DockingEpisodeResult result;
   mpc::MpcPlannerStats planner;
   // The episode's fuel floor (docs/physics.md 5a, mpc/fuel_floor.h) [N s]: NaN unless docked.
   double fuel_floor = std::numeric_limits<double>::quiet_NaN();

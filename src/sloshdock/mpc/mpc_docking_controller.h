@@ -3,7 +3,8 @@
 // thruster PWM (inside StepTanker).
 #pragma once
 
-#include "sloshdock/dynamics/docking/docking_episode.h"
+#include "sloshdock/dynamics/docking/docking_controller.h"
+#include "sloshdock/dynamics/docking/docking_monitor.h"
 #include "sloshdock/mpc/attitude_tracker.h"
 #include "sloshdock/mpc/mpc_planner.h"
 

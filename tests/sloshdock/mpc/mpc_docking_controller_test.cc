@@ -22,7 +22,7 @@ TEST(MpcDockingController, DocksAtEveryFillWithoutViolatingConstraints) {
     const dynamics::TankerModel model = dynamics::BuildTankerModel(spec);
     for (std::uint64_t seed : {11u, 12u}) {
       const testing::SeededEpisode episode = testing::RunSeededMpcEpisode(model, scenario, seed);
-      const dynamics::DockingEpisodeResult& r = episode.result;
+      const tasks::DockingEpisodeResult& r = episode.result;
       EXPECT_TRUE(r.success) << "fill " << fill << " seed " << seed << ": "
                              << ToString(r.metrics.outcome) << ", peak violation "
                              << r.metrics.peak_violation.Max() << ", lateral misalignment "

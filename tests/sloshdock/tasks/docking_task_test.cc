@@ -10,7 +10,6 @@
 
 #include "allocation_counter.h"
 #include "sloshdock/common/error.h"
-#include "sloshdock/dynamics/docking/navigated_controller.h"
 #include "sloshdock/tasks/task_registry.h"
 
 namespace sloshdock::tasks {
@@ -59,6 +58,19 @@ Trace RunSteps(Task* task, int steps, std::optional<std::uint64_t> seed, bool re
     }
   }
   return t;
+}
+
+// The MPC-only controller on the task's vehicle, scenario and faults, flown as `dock` flies it
+// from the episode of `seed`.
+dynamics::DockingEpisodeMetrics FlyMpcOnly(const DockingTaskSpec& spec, std::uint64_t seed) {
+  DockingEpisode episode(DockingVehicle(spec, spec.fill), DockingTaskScenario(spec), spec.faults);
+  Rng rng(seed);
+  episode.Reset(dynamics::SampleDockingInitialState(episode.scenario(), episode.model().orbit.mean_motion, &rng),
+                seed);
+  mpc::MpcDockingController controller(spec.mpc, spec.attitude, episode.scenario(), episode.model());
+  MeasuredStateController measured(&controller);
+  FlyDockingEpisode(&episode, &measured, nullptr);
+  return episode.metrics();
 }
 
 void ExpectIdentical(const Trace& a, const Trace& b) {
@@ -275,17 +287,10 @@ TEST(DockingTask, ResidualWithZeroCorrectionFliesTheMpcOnlyController) {
   do {
     o = task.Step(zero, obs, info);
   } while (!o.terminated && !o.truncated);
-  mpc::MpcDockingController controller(spec.mpc, spec.attitude, task.spec().scenario, task.model());
-  Rng rng(1003);
-  dynamics::DockingScenarioSpec scenario = spec.scenario;
-  scenario.time_limit = spec.test_time_limit;
-  const dynamics::TankerState start =
-      dynamics::SampleDockingInitialState(scenario, task.model().orbit.mean_motion, &rng);
-  const dynamics::DockingEpisodeResult mpc_only =
-      dynamics::RunDockingEpisode(task.model(), scenario, &controller, start, 1003, nullptr);
-  EXPECT_EQ(task.metrics().outcome, mpc_only.metrics.outcome);
-  EXPECT_EQ(task.metrics().steps, mpc_only.metrics.steps);
-  EXPECT_EQ(task.metrics().control_effort, mpc_only.metrics.control_effort);
+  const dynamics::DockingEpisodeMetrics mpc_only = FlyMpcOnly(spec, 1003);
+  EXPECT_EQ(task.metrics().outcome, mpc_only.outcome);
+  EXPECT_EQ(task.metrics().steps, mpc_only.steps);
+  EXPECT_EQ(task.metrics().control_effort, mpc_only.control_effort);
   EXPECT_EQ(task.metrics().outcome, dynamics::DockingOutcome::kDocked);
   EXPECT_TRUE(o.terminated);
   EXPECT_EQ(info[0], 1.0);  // success
@@ -522,19 +527,11 @@ TEST(DockingTask, FaultsActOnTheTruthAndTheResidualAtZeroFliesTheFaultyMpcOnlyEp
     o = task.Step(zero, obs, info);
   } while (!o.terminated && !o.truncated);
 
-  dynamics::DockingScenarioSpec scenario = spec.scenario;
-  scenario.time_limit = spec.test_time_limit;
-  mpc::MpcDockingController controller(spec.mpc, spec.attitude, task.spec().scenario, task.model());
-  dynamics::NavigatedController navigated(&controller, dynamics::NavigationErrors(spec.faults.navigation, 1003));
-  Rng rng(1003);
-  const dynamics::TankerState start =
-      dynamics::SampleDockingInitialState(scenario, task.model().orbit.mean_motion, &rng);
-  const dynamics::DockingEpisodeResult mpc_only =
-      dynamics::RunDockingEpisode(task.truth_model(), scenario, &navigated, start, 1003, nullptr);
-  EXPECT_EQ(task.metrics().outcome, mpc_only.metrics.outcome);
-  EXPECT_EQ(task.metrics().steps, mpc_only.metrics.steps);
-  EXPECT_EQ(task.metrics().control_effort, mpc_only.metrics.control_effort);
-  EXPECT_EQ(task.metrics().final_errors.lateral_misalignment, mpc_only.metrics.final_errors.lateral_misalignment);
+  const dynamics::DockingEpisodeMetrics mpc_only = FlyMpcOnly(spec, 1003);
+  EXPECT_EQ(task.metrics().outcome, mpc_only.outcome);
+  EXPECT_EQ(task.metrics().steps, mpc_only.steps);
+  EXPECT_EQ(task.metrics().control_effort, mpc_only.control_effort);
+  EXPECT_EQ(task.metrics().final_errors.lateral_misalignment, mpc_only.final_errors.lateral_misalignment);
 
   // A mid-episode save with navigation errors continues bit-identically (their generator and
   // bias are part of the state).

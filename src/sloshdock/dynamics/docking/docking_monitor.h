@@ -3,7 +3,7 @@
 // zone, entering the keep-out sphere outside the corridor, the time limit, a non-finite state)
 // and accumulates the episode metrics (paper Table V and more).
 //
-// The MPC-only episode loop (RunDockingEpisode) and the learning tasks both use it, so every
+// The docking episode (tasks/docking_episode.h) judges every controller with it, so every
 // method is judged by one piece of code. Allocation-free after construction.
 #pragma once
 

@@ -1,6 +1,6 @@
 // The contact event of docs/physics.md section 5: constructed states that dock, come in too fast,
 // misaligned, drifting sideways or turned, cut through the keep-out sphere, leave the zone or run
-// out of time, each judged by RunDockingEpisode / DockingMonitor.
+// out of time, each judged by DockingMonitor (the docking episode's judge, tasks/docking_episode.h).
 #include "sloshdock/dynamics/docking/docking_monitor.h"
 
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
-#include "sloshdock/dynamics/docking/docking_episode.h"
+#include "sloshdock/dynamics/tanker/tanker_step.h"
 #include "sloshdock/math/rotation.h"
 
 namespace sloshdock::dynamics {
@@ -16,17 +16,21 @@ namespace {
 
 constexpr double kDegree = M_PI / 180.0;
 
-// A controller that commands a fixed wrench.
-class ConstantController : public DockingController {
- public:
-  explicit ConstantController(const TankerWrench& w) : wrench_(w) {}
-  void Reset(const TankerState&) override { ++resets; }
-  TankerWrench Act(const TankerState&) override { return wrench_; }
-  int resets = 0;
-
- private:
-  TankerWrench wrench_;
-};
+// The judgement of a vehicle flown under no command from `start` until the monitor ends it
+// (the truth's step, then the judge, as a docking episode does).
+DockingEpisodeMetrics Judge(const TankerModel& model, const DockingScenarioSpec& spec,
+                            const TankerState& start) {
+  DockingMonitor monitor(spec, model.orbit.mean_motion, model.spec.integrator.control_step,
+                         spec.time_limit);
+  monitor.Reset(start);
+  TankerState state = start;
+  TankerStepOutput out;
+  while (monitor.metrics().outcome == DockingOutcome::kRunning) {
+    StepTanker(model, TankerWrench::Zero(), &state, &out);
+    monitor.Update(state, out);
+  }
+  return monitor.metrics();
+}
 
 // Rigid liquid and no thrust: the state coasts, so the contact values are known in advance.
 TankerModel CoastingModel() {
@@ -47,17 +51,24 @@ TankerState Approach(const DockingScenarioSpec& spec, double n, double gap, doub
   return s;
 }
 
-DockingEpisodeResult Coast(const DockingScenarioSpec& spec, const TankerState& start) {
-  const TankerModel model = CoastingModel();
-  ConstantController idle(TankerWrench::Zero());
-  return RunDockingEpisode(model, spec, &idle, start, 7, nullptr);
+// What the tests read of a judged episode.
+struct Judged {
+  DockingEpisodeMetrics metrics;
+  bool success = false;
+};
+
+Judged Coast(const DockingScenarioSpec& spec, const TankerState& start) {
+  Judged j;
+  j.metrics = Judge(CoastingModel(), spec, start);
+  j.success = j.metrics.outcome == DockingOutcome::kDocked;
+  return j;
 }
 
 double MeanMotion() { return CoastingModel().orbit.mean_motion; }
 
 TEST(DockingContact, SlowAlignedContactDocks) {
   const DockingScenarioSpec spec;
-  const DockingEpisodeResult r =
+  const Judged r =
       Coast(spec, Approach(spec, MeanMotion(), 0.105, 0.02, Eigen::Vector3d(0, 0.01, 0)));
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kDocked);
   EXPECT_TRUE(r.success);
@@ -80,12 +91,12 @@ TEST(DockingContact, SlowAlignedContactDocks) {
 
 // A contact inside the capture envelope but outside the precision one docks (success) without
 // "docked precisely"; beyond the capture envelope it is a collision.
-void ExpectCapturedNotPrecise(const DockingEpisodeResult& r) {
+void ExpectCapturedNotPrecise(const Judged& r) {
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kDocked);
   EXPECT_TRUE(r.success);
   EXPECT_FALSE(r.metrics.docked_precisely);
 }
-void ExpectCollision(const DockingEpisodeResult& r) {
+void ExpectCollision(const Judged& r) {
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kContactOutOfTolerance);
   EXPECT_FALSE(r.success);
   EXPECT_FALSE(r.metrics.docked_precisely);
@@ -95,7 +106,7 @@ TEST(DockingContact, ClosingSpeedDecidesBetweenPreciseCapturedAndCollision) {
   const DockingScenarioSpec spec;
   const double n = MeanMotion();
   // 0.03 m/s: above the precision envelope's 0.02, inside IDSS capture's 0.10.
-  DockingEpisodeResult r = Coast(spec, Approach(spec, n, 0.1, 0.0, Eigen::Vector3d(0, 0.03, 0)));
+  Judged r = Coast(spec, Approach(spec, n, 0.1, 0.0, Eigen::Vector3d(0, 0.03, 0)));
   ExpectCapturedNotPrecise(r);
   EXPECT_NEAR(r.metrics.final_errors.closing_speed, 0.03, 1e-5);
   r = Coast(spec, Approach(spec, n, 0.1, 0.0, Eigen::Vector3d(0, 0.12, 0)));
@@ -109,7 +120,7 @@ TEST(DockingContact, MisalignmentDecidesBetweenPreciseCapturedAndCollision) {
   // An offset x0 along R at the crossing (t = 10.5 s) has grown by CW's 3 n^2 x term and the
   // Coriolis push: x0 (1 + 1.5 n^2 t^2) + n v t^2 (to second order in n t).
   const double t = 10.5;
-  DockingEpisodeResult r = Coast(spec, Approach(spec, n, 0.105, 0.08, Eigen::Vector3d(0, 0.01, 0)));
+  Judged r = Coast(spec, Approach(spec, n, 0.105, 0.08, Eigen::Vector3d(0, 0.01, 0)));
   ExpectCapturedNotPrecise(r);
   EXPECT_NEAR(r.metrics.contact_lateral_misalignment, 0.08 * (1 + 1.5 * n * n * t * t) + n * 0.01 * t * t, 2e-5);
   r = Coast(spec, Approach(spec, n, 0.105, 0.13, Eigen::Vector3d(0, 0.01, 0)));
@@ -124,7 +135,7 @@ TEST(DockingContact, LateralDriftDecidesBetweenPreciseCapturedAndCollision) {
   for (const double drift : {0.015, 0.05}) {
     TankerState start = Approach(spec, MeanMotion(), 0.05, 0.0, Eigen::Vector3d(0, 0.01, drift));
     start.r_rsw.z() -= 5.0 * drift;
-    const DockingEpisodeResult r = Coast(spec, start);
+    const Judged r = Coast(spec, start);
     if (drift < 0.04) {
       ExpectCapturedNotPrecise(r);
     } else {
@@ -145,7 +156,7 @@ TEST(DockingContact, AttitudeDecidesBetweenPreciseCapturedAndCollision) {
     start.q_rsw_body =
         DockingAttitude() * math::QuatFromAxisAngle(Eigen::Vector3d::UnitY(), degrees * kDegree);
     start.w_body = RswHoldingRate(start.q_rsw_body, n);
-    const DockingEpisodeResult r = Coast(spec, start);
+    const Judged r = Coast(spec, start);
     if (degrees < 4.0) {
       ExpectCapturedNotPrecise(r);
     } else {
@@ -164,7 +175,7 @@ TEST(DockingContact, CuttingThroughTheKeepOutSphereFailsBeforeContact) {
   start.r_rsw = Eigen::Vector3d(10.02, -3.0, 0.0);
   const Eigen::Vector3d to_port = DockedPosition(spec) - start.r_rsw;
   start.v_rsw = 0.05 * to_port.normalized();
-  const DockingEpisodeResult r = Coast(spec, start);
+  const Judged r = Coast(spec, start);
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kKeepOut);
   EXPECT_FALSE(r.metrics.contact);
   EXPECT_TRUE(r.metrics.violated);
@@ -176,7 +187,7 @@ TEST(DockingContact, LeavingTheZoneFails) {
   const DockingScenarioSpec spec;
   TankerState start = Approach(spec, MeanMotion(), 0.0, 0.0, Eigen::Vector3d(0.05, 0, 0));
   start.r_rsw = Eigen::Vector3d(59.88, -50.0, 0.0);
-  const DockingEpisodeResult r = Coast(spec, start);
+  const Judged r = Coast(spec, start);
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kLeftZone);
   EXPECT_GT(r.metrics.peak_violation.zone, 0.0);
   // 0.12 m at 0.05 m/s (plus a little CW drift): out during the third step.
@@ -188,36 +199,11 @@ TEST(DockingContact, TimeLimitEndsAnEpisodeWithoutContact) {
   spec.time_limit = 20.0;
   TankerState start = Approach(spec, MeanMotion(), 0.0, 0.0, Eigen::Vector3d::Zero());
   start.r_rsw = Eigen::Vector3d(0.0, -50.0, 0.0);
-  const DockingEpisodeResult r = Coast(spec, start);
+  const Judged r = Coast(spec, start);
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kTimeLimit);
   EXPECT_FALSE(IsTerminal(r.metrics.outcome));
   EXPECT_EQ(r.metrics.steps, 20);
   EXPECT_FALSE(r.metrics.contact);
-}
-
-TEST(DockingContact, ThrustAddsUpAsEffortAndANanCommandEndsTheEpisode) {
-  const TankerModel model = BuildTankerModel(TankerSpec());
-  DockingScenarioSpec spec;
-  spec.time_limit = 50;
-  TankerWrench push = TankerWrench::Zero();
-  push(0) = 20.0;  // straight ahead along body x
-  ConstantController pusher(push);
-  TankerState start;
-  start.r_rsw = Eigen::Vector3d(0, -50, 0);
-  start.q_rsw_body = Eigen::Quaterniond::Identity();  // body x along R
-  const DockingEpisodeResult r = RunDockingEpisode(model, spec, &pusher, start, 1, nullptr);
-  EXPECT_EQ(r.metrics.outcome, DockingOutcome::kTimeLimit);
-  EXPECT_EQ(pusher.resets, 1);
-  EXPECT_EQ(r.seed, 1u);
-  // Two +x thrusters full on for 50 s.
-  EXPECT_NEAR(r.metrics.control_effort, 2 * 10.0 * 50.0, 1e-9);
-
-  TankerWrench nan = TankerWrench::Zero();
-  nan(2) = std::nan("");
-  ConstantController broken(nan);
-  const DockingEpisodeResult bad = RunDockingEpisode(model, spec, &broken, start, 1, nullptr);
-  EXPECT_EQ(bad.metrics.outcome, DockingOutcome::kNonFinite);
-  EXPECT_EQ(bad.metrics.steps, 0);
 }
 
 TEST(DockingMonitor, SaveAndLoadContinueIdentically) {

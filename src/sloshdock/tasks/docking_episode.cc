@@ -1,0 +1,127 @@
+#include "sloshdock/tasks/docking_episode.h"
+
+#include <cmath>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/mpc/fuel_floor.h"
+
+namespace sloshdock::tasks {
+
+DockingEpisode::DockingEpisode(const dynamics::TankerSpec& vehicle,
+                               const dynamics::DockingScenarioSpec& scenario,
+                               const dynamics::FaultsSpec& faults)
+    : model_(std::make_unique<dynamics::TankerModel>(dynamics::BuildTankerModel(vehicle))),
+      faults_(faults),
+      monitor_(scenario, model_->orbit.mean_motion, model_->spec.integrator.control_step,
+               scenario.time_limit) {
+  dynamics::ValidateFaultsSpec(faults_);
+  if (dynamics::AnyTruthFault(faults_)) {
+    truth_model_ = std::make_unique<dynamics::TankerModel>(dynamics::BuildTruthTankerModel(vehicle, faults_));
+  }
+}
+
+void DockingEpisode::Reset(const dynamics::TankerState& start, std::uint64_t navigation_seed) {
+  if (dynamics::AnyNavigationError(faults_.navigation)) {
+    navigation_ = dynamics::NavigationErrors(faults_.navigation, navigation_seed);
+  }
+  start_ = start;
+  state_ = start;
+  measured_ = navigation_.Measure(state_);
+  step_output_ = dynamics::TankerStepOutput();
+  monitor_.Reset(state_);
+  outcome_ = dynamics::DockingOutcome::kRunning;
+}
+
+dynamics::DockingOutcome DockingEpisode::Step(const dynamics::TankerWrench& command) {
+  SLOSHDOCK_ASSERT(running(), "docking episode stepped before Reset() or after its end");
+  if (!command.allFinite()) {
+    outcome_ = monitor_.MarkNonFinite();
+    return outcome_;
+  }
+  dynamics::StepTanker(truth_model(), command, &state_, &step_output_);
+  measured_ = navigation_.Measure(state_);
+  outcome_ = monitor_.Update(state_, step_output_);
+  return outcome_;
+}
+
+double DockingEpisode::FuelFloor(double contact_speed) const {
+  const dynamics::DockingEpisodeMetrics& m = metrics();
+  if (m.outcome != dynamics::DockingOutcome::kDocked || !(m.elapsed_time > 0.0)) return std::nan("");
+  const dynamics::TankerModel& truth = truth_model();
+  mpc::Vector6 start;
+  start << start_.r_rsw, start_.v_rsw;
+  const mpc::FuelFloorResult floor = mpc::ComputeFuelFloor(mpc::DockingFuelFloorProblem(
+      scenario(), start, truth.total_mass, truth.orbit.mean_motion, m.elapsed_time, contact_speed));
+  return floor.status == mpc::QpStatus::kSolved ? floor.impulse : std::nan("");
+}
+
+void DockingEpisode::SaveMotion(StateWriter* out) const {
+  out->Value(state_.time);
+  out->Matrix(state_.r_rsw);
+  out->Matrix(state_.v_rsw);
+  out->Quaternion(state_.q_rsw_body);
+  out->Matrix(state_.w_body);
+  out->Matrix(state_.pendulum_direction_body);
+  out->Matrix(state_.pendulum_rate_body);
+  out->Matrix(step_output_.slosh_mean.force_body);
+  out->Matrix(step_output_.slosh_mean.torque_body);
+  out->Value(step_output_.pwm.impulse);
+}
+
+void DockingEpisode::LoadMotion(StateReader* in) {
+  dynamics::TankerState& s = state_;
+  s.time = in->Value<double>("time");
+  in->Matrix("position", &s.r_rsw);
+  in->Matrix("velocity", &s.v_rsw);
+  s.q_rsw_body = in->Quaternion("attitude");
+  in->Matrix("body rate", &s.w_body);
+  in->Matrix("pendulum direction", &s.pendulum_direction_body);
+  in->Matrix("pendulum rate", &s.pendulum_rate_body);
+  in->Matrix("slosh force", &step_output_.slosh_mean.force_body);
+  in->Matrix("slosh torque", &step_output_.slosh_mean.torque_body);
+  step_output_.pwm.impulse = in->Value<double>("impulse");
+  measured_ = state_;
+}
+
+void DockingEpisode::LoadJudge(StateReader* in) {
+  monitor_.Load(in);
+  outcome_ = monitor_.metrics().outcome;
+}
+
+void DockingEpisode::SaveNavigation(StateWriter* out) const {
+  if (!dynamics::AnyNavigationError(faults_.navigation)) return;
+  out->String(navigation_.SaveState());
+  out->Matrix(measured_.r_rsw);
+  out->Matrix(measured_.v_rsw);
+  out->Quaternion(measured_.q_rsw_body);
+  out->Matrix(measured_.w_body);
+}
+
+void DockingEpisode::LoadNavigation(StateReader* in) {
+  measured_ = state_;
+  if (!dynamics::AnyNavigationError(faults_.navigation)) return;
+  try {
+    navigation_.LoadState(in->String("navigation errors"));
+  } catch (const InputError&) {
+    in->Fail("bad navigation errors state");
+  }
+  in->Matrix("measured position", &measured_.r_rsw);
+  in->Matrix("measured velocity", &measured_.v_rsw);
+  measured_.q_rsw_body = in->Quaternion("measured attitude");
+  in->Matrix("measured body rate", &measured_.w_body);
+}
+
+void FlyDockingEpisode(DockingEpisode* episode, DockingEpisodeController* controller,
+                       DockingEpisodeObserver* observer) {
+  controller->Begin(*episode);
+  while (episode->running()) {
+    const dynamics::TankerWrench command = controller->Command(*episode);
+    episode->Step(command);
+    controller->AfterStep(*episode);
+    if (observer != nullptr && command.allFinite() && episode->last_step_output().state_finite) {
+      observer->OnStep(*episode);
+    }
+  }
+}
+
+}  // namespace sloshdock::tasks

@@ -1,0 +1,139 @@
+// The docking episode: one steppable closed loop, the same whatever flies it (the MPC-only
+// controller, a policy, RL-MPC, the residual) and whoever calls it (`dock`, `eval`, `run`,
+// training, Python). It holds the truth (the vehicle with its faults), the navigation errors
+// through which every controller sees it, the thrusters' allocation and PWM (inside the truth's
+// step), the judge of docs/physics.md 5 and, at its end, the episode's fuel floor
+// (docs/physics.md 5a). A new part of the closed loop is wired here once.
+//
+// Each control step: command (from the measured state) -> the truth's step (coupled slosh, PWM)
+// -> the measurement of the new state (this step's navigation noise) -> the judgement.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "sloshdock/common/state_archive.h"
+#include "sloshdock/dynamics/docking/docking_monitor.h"
+#include "sloshdock/dynamics/tanker/tanker_faults.h"
+#include "sloshdock/dynamics/tanker/tanker_model.h"
+#include "sloshdock/dynamics/tanker/tanker_step.h"
+#include "sloshdock/mpc/mpc_docking_controller.h"
+
+namespace sloshdock::tasks {
+
+// The outcome of one flown episode, as evaluation records it.
+struct DockingEpisodeResult {
+  std::uint64_t seed = 0;                   // episode seed (replays the episode)
+  dynamics::DockingEpisodeMetrics metrics;  // outcome and metrics (the judge's)
+  bool success = false;                     // outcome docked
+  double wall_time_s = 0.0;
+};
+
+class DockingEpisode {
+ public:
+  // `vehicle` is the nominal vehicle of the episode (its fill and slosh scales set), what every
+  // controller knows; the truth is `vehicle` with `faults` applied. `scenario.time_limit` ends
+  // the episode. Throws InputError for a vehicle or faults that do not validate.
+  DockingEpisode(const dynamics::TankerSpec& vehicle, const dynamics::DockingScenarioSpec& scenario,
+                 const dynamics::FaultsSpec& faults);
+
+  // Starts at the true state `start`; the navigation errors (when the faults have any) are
+  // drawn from a generator of their own seeded by `navigation_seed`, and the start is measured
+  // through them (the first draw).
+  void Reset(const dynamics::TankerState& start, std::uint64_t navigation_seed);
+  // One control step under the commanded body wrench [N; N m about the dry CoM]. A command that
+  // is not finite ends the episode as non-finite without a step. Returns the judgement.
+  dynamics::DockingOutcome Step(const dynamics::TankerWrench& command);
+
+  bool running() const { return outcome_ == dynamics::DockingOutcome::kRunning; }
+  dynamics::DockingOutcome outcome() const { return outcome_; }
+  // The nominal vehicle (stable address for the episode's life) and the truth (the nominal one
+  // without truth faults).
+  const dynamics::TankerModel& model() const { return *model_; }
+  const dynamics::TankerModel& truth_model() const { return truth_model_ ? *truth_model_ : *model_; }
+  const dynamics::DockingScenarioSpec& scenario() const { return monitor_.scenario(); }
+  const dynamics::FaultsSpec& faults() const { return faults_; }
+  const dynamics::TankerState& start() const { return start_; }
+  const dynamics::TankerState& state() const { return state_; }        // the truth
+  const dynamics::TankerState& measured() const { return measured_; }  // what controllers see
+  // True when the faults have navigation errors (the measured state is not the truth).
+  bool navigated() const { return dynamics::AnyNavigationError(faults_.navigation); }
+  const dynamics::TankerStepOutput& last_step_output() const { return step_output_; }
+  const dynamics::DockingMonitor& monitor() const { return monitor_; }
+  const dynamics::DockingEpisodeMetrics& metrics() const { return monitor_.metrics(); }
+
+  // The least translational impulse from the start to the docked state in the episode's
+  // flight time (docs/physics.md 5a, mpc/fuel_floor.h) [N s], for the truth's mass and a
+  // contact at `contact_speed`; NaN unless the episode docked or when the floor problem has
+  // no solution.
+  double FuelFloor(double contact_speed) const;
+
+  // The time-varying state in three parts, for a bit-identical resume (Task::SaveState writes
+  // them among its own): the truth's motion and last slosh loads and impulse; the judge; the
+  // navigation errors' generator and the measured state (written only when navigated()).
+  void SaveMotion(StateWriter* out) const;
+  void LoadMotion(StateReader* in);
+  void SaveJudge(StateWriter* out) const { monitor_.Save(out); }
+  void LoadJudge(StateReader* in);
+  void SaveNavigation(StateWriter* out) const;
+  void LoadNavigation(StateReader* in);
+
+ private:
+  std::unique_ptr<dynamics::TankerModel> model_;
+  std::unique_ptr<dynamics::TankerModel> truth_model_;  // null: no truth faults
+  dynamics::FaultsSpec faults_;
+  dynamics::NavigationErrors navigation_;  // inactive without navigation errors
+  dynamics::DockingMonitor monitor_;
+  dynamics::TankerState start_;
+  dynamics::TankerState state_;
+  dynamics::TankerState measured_;
+  dynamics::TankerStepOutput step_output_;
+  dynamics::DockingOutcome outcome_ = dynamics::DockingOutcome::kRunning;
+};
+
+// What flies a docking episode: the command of each control step from what the vehicle
+// observes. Begin is called once after the episode's Reset, Command once per step while the
+// episode runs, and AfterStep after each step (the last one included), before any observer.
+class DockingEpisodeController {
+ public:
+  virtual ~DockingEpisodeController() = default;
+  virtual void Begin(const DockingEpisode& episode) = 0;
+  virtual dynamics::TankerWrench Command(const DockingEpisode& episode) = 0;
+  virtual void AfterStep(const DockingEpisode& /*episode*/) {}
+  // The MPC guidance that flies or guides the vehicle (its reference goes into histories, its
+  // statistics into records); null without one.
+  virtual const mpc::MpcDockingController* guidance() const { return nullptr; }
+};
+
+// A state-feedback controller (dynamics::DockingController) given the measured state.
+class MeasuredStateController : public DockingEpisodeController {
+ public:
+  // `inner` must outlive this; `guidance` is what guidance() reports (the MPC-only controller
+  // itself, or null).
+  explicit MeasuredStateController(dynamics::DockingController* inner,
+                                   const mpc::MpcDockingController* guidance = nullptr)
+      : inner_(inner), guidance_(guidance) {}
+  void Begin(const DockingEpisode& episode) override { inner_->Reset(episode.measured()); }
+  dynamics::TankerWrench Command(const DockingEpisode& episode) override {
+    return inner_->Act(episode.measured());
+  }
+  const mpc::MpcDockingController* guidance() const override { return guidance_; }
+
+ private:
+  dynamics::DockingController* inner_;
+  const mpc::MpcDockingController* guidance_;
+};
+
+// Receives every step that was taken and left a finite state (for histories and logs).
+class DockingEpisodeObserver {
+ public:
+  virtual ~DockingEpisodeObserver() = default;
+  virtual void OnStep(const DockingEpisode& episode) = 0;
+};
+
+// Flies `episode` (already Reset) with `controller` until the judge ends it; `observer` may be
+// null.
+void FlyDockingEpisode(DockingEpisode* episode, DockingEpisodeController* controller,
+                       DockingEpisodeObserver* observer);
+
+}  // namespace sloshdock::tasks

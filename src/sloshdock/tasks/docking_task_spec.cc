@@ -1,0 +1,242 @@
+#include "sloshdock/tasks/docking_task_spec.h"
+
+#include <sstream>
+
+#include "sloshdock/common/error.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
+#include "sloshdock/dynamics/tanker/tanker_config.h"
+
+namespace sloshdock::tasks {
+
+const char* TaskName(DockingTaskKind kind) {
+  switch (kind) {
+    case DockingTaskKind::kStandalone: return "docking";
+    case DockingTaskKind::kMpcGuided: return "docking_mpc";
+    case DockingTaskKind::kResidual: return "docking_residual";
+  }
+  return "docking";
+}
+
+const char* ToString(DockingActionMode mode) {
+  return mode == DockingActionMode::kWrench ? "wrench" : "velocity";
+}
+
+const char* ToString(TaskMode mode) { return mode == TaskMode::kTrain ? "train" : "test"; }
+
+dynamics::TankerSpec DockingVehicle(const DockingTaskSpec& spec, double fill,
+                                    const Eigen::Vector3d& slosh_scales) {
+  dynamics::TankerSpec vehicle = spec.tanker;
+  vehicle.slosh.fill = fill;
+  vehicle.slosh.slosh_mass_scale = slosh_scales(0);
+  vehicle.slosh.length_scale = slosh_scales(1);
+  vehicle.slosh.damping_scale = slosh_scales(2);
+  return vehicle;
+}
+
+dynamics::DockingScenarioSpec DockingTaskScenario(const DockingTaskSpec& spec) {
+  dynamics::DockingScenarioSpec scenario = spec.scenario;
+  scenario.time_limit = spec.mode == TaskMode::kTrain ? spec.train_time_limit : spec.test_time_limit;
+  return scenario;
+}
+
+DockingTaskSpec DefaultDockingTaskSpec(DockingTaskKind kind) {
+  DockingTaskSpec spec;
+  spec.kind = kind;
+  // The slosh model that best matches CFD on replays it was not fitted to
+  // (results/cfd/validation.md).
+  spec.tanker.slosh.table_path = dynamics::kCfdTableName;
+  // It misses the validation's target at every fill, so training randomises it per episode over
+  // the spread of the best fits on the held-out replays (results/cfd/validation.md: m1/mL 0.82-1.53,
+  // L1/R 0.83-1.22, the damping mostly 0.4-2.6 times the calibration's).
+  spec.slosh_mass_scale = Eigen::Vector2d(0.8, 1.5);
+  spec.slosh_length_scale = Eigen::Vector2d(0.8, 1.25);
+  spec.slosh_damping_scale = Eigen::Vector2d(0.4, 2.5);
+  if (kind != DockingTaskKind::kResidual) spec.reward.penalty_saturation = 50.0;
+  // No income for loitering (docking_reward.h): the bonuses as potential-based shaping, a
+  // docking bonus that falls with time, a precision bonus, a cost per step and one per
+  // newton-second.
+  spec.reward.bonus_form = DockingBonusForm::kPotential;
+  spec.reward.docking_time_bonus = 5000.0;
+  spec.reward.time_penalty = 1.0;
+  spec.reward.impulse = 1.0;
+  spec.reward.precision_bonus = 5000.0;
+  // Standalone RL flies the hierarchical action (velocity_command_loop.h) and discounts over
+  // the whole approach: an agent 100 m out needs about 600 s to dock, and at the paper's
+  // 0.98-0.99 the docking bonus is 0.99^600 = 0.2 % of itself from there.
+  if (kind == DockingTaskKind::kStandalone) {
+    spec.action_mode = DockingActionMode::kVelocity;
+    spec.reward.shaping_discount = 0.999;
+    // And it learns without guidance, so its starts move out from the port over the first half
+    // of training (docking_curriculum.h).
+    spec.curriculum_fraction = 0.5;
+    spec.reward.approach_potential = 100.0;
+  }
+  // The residual task corrects the MPC-only controller itself (the fuel-optimal guidance),
+  // within 5 % of each axis limit: the guidance's transfer, whose first stage lasts 20 s, does
+  // not reject a constant force along W well
+  // (DockingTask.ResidualWithAConstantFullCorrectionMostlyDocks). Its fuel term is 10 per N s:
+  // at 1, the agent learned corrections that tripled MPC-only's fuel. The measurements:
+  // docs/tasks.md, "Docking tasks".
+  if (kind == DockingTaskKind::kResidual) {
+    spec.residual_fraction = 0.05;
+    spec.reward.impulse = 10.0;
+  }
+  // The MPC-guided agent's wrench finer near zero (WrenchFromShapedAction): at 1 SAC-MPC did not
+  // dock precisely at 10-30 % fill and PPO-MPC almost never did; at 3 both dock precisely at
+  // every fill (docs/tasks.md, "MPC guidance and the wrench map").
+  if (kind == DockingTaskKind::kMpcGuided) spec.wrench_exponent = 3.0;
+  return spec;
+}
+
+void PinPreShapingTaskDefaults(DockingTaskSpec* spec) {
+  PinPreShapingRewardDefaults(&spec->reward);
+  spec->action_mode = DockingActionMode::kWrench;
+  spec->residual_deadband = 0.0;
+  spec->wrench_exponent = 1.0;
+}
+
+bool RandomizesSlosh(const DockingTaskSpec& spec) {
+  if (spec.mode != TaskMode::kTrain) return false;
+  for (const auto& [name, range] : SloshScaleRanges(spec)) {
+    if (*range != Eigen::Vector2d::Ones()) return true;
+  }
+  return false;
+}
+
+void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
+  for (const auto& [name, range] : SloshScaleRanges(s)) {
+    RequireInRange(std::string("task.") + name + "[0]", (*range)(0), 0.05, 20.0);
+    RequireInRange(std::string("task.") + name + "[1]", (*range)(1), (*range)(0), 20.0);
+  }
+  RequireInRange("task.residual_deadband", s.residual_deadband, 0.0, 0.95);
+  if (s.fill != 0.0) RequireInOpenRange("task.fill", s.fill, 0.0, 1.0);
+  RequireInOpenRange("task.fill_min", s.fill_min, 0.0, 1.0);
+  RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
+  if (!(s.fill_max < 1.0)) ThrowOutOfRange("task.fill_max", s.fill_max, "[task.fill_min, 1)");
+  RequireInRange("task.train_time_limit", s.train_time_limit, 1.0, 1e6);
+  RequireInRange("task.test_time_limit", s.test_time_limit, 1.0, 1e6);
+  RequireInRange("task.residual_fraction", s.residual_fraction, 0.0, 1.0);
+  RequireInRange("task.residual_taper_distance", s.residual_taper_distance, 0.0, 1e4);
+  if (s.residual_taper_distance > 0.0 &&
+      !(s.residual_off_distance >= 0.0 && s.residual_off_distance < s.residual_taper_distance)) {
+    ThrowOutOfRange("task.residual_off_distance", s.residual_off_distance,
+                    "[0, task.residual_taper_distance)");
+  }
+  if (s.action_mode == DockingActionMode::kVelocity && s.kind != DockingTaskKind::kStandalone) {
+    throw InputError(std::string("task.action_mode: 'velocity' is for task 'docking' only (task '") +
+                     TaskName(s.kind) + "' flies the MPC's wrench); allowed here: wrench");
+  }
+  ValidateVelocityCommandSpec(s.velocity);
+  RequireInRange("task.wrench_exponent", s.wrench_exponent, 1.0, 4.0);
+  if (s.wrench_exponent != 1.0 &&
+      (s.kind == DockingTaskKind::kResidual || s.action_mode == DockingActionMode::kVelocity)) {
+    throw InputError("task.wrench_exponent: " + FormatNumber(s.wrench_exponent) +
+                     " shapes the wrench action of 'docking' and 'docking_mpc' only (this task's action is " +
+                     (s.kind == DockingTaskKind::kResidual ? "a correction" : "a velocity") +
+                     "); allowed here: 1");
+  }
+  RequireInRange("task.curriculum_fraction", s.curriculum_fraction, 0.0, 100.0);
+  if (!(s.curriculum_start_scale > 0.0 && s.curriculum_start_scale <= 1.0)) {
+    ThrowOutOfRange("task.curriculum_start_scale", s.curriculum_start_scale, "(0, 1]");
+  }
+  ValidateDockingScenarioSpec(s.scenario);
+  mpc::ValidateMpcSpec(s.mpc);
+  mpc::ValidateAttitudeTrackerSpec(s.attitude);
+  ValidateDockingRewardWeights(s.reward);
+  dynamics::ValidateFaultsSpec(s.faults);
+  // The vehicle is validated by BuildTankerModel (with the episode's fill).
+  dynamics::TankerSpec probe = s.tanker;
+  probe.slosh.fill = s.fill != 0.0 ? s.fill : s.fill_min;
+  dynamics::BuildTankerModel(probe);
+}
+
+void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
+                         const std::string& config_folder) {
+  if (root.Has("task")) {
+    const ConfigNode n = root.Child("task");
+    std::string mode = ToString(s->mode);
+    n.ReadChoice("mode", {"train", "test"}, &mode);
+    s->mode = mode == "train" ? TaskMode::kTrain : TaskMode::kTest;
+    n.Read("fill", &s->fill);
+    n.Read("fill_min", &s->fill_min);
+    n.Read("fill_max", &s->fill_max);
+    n.Read("train_time_limit", &s->train_time_limit);
+    n.Read("test_time_limit", &s->test_time_limit);
+    n.Read("observe_slosh_loads", &s->observe_slosh_loads);
+    n.Read("observe_pendulum", &s->observe_pendulum);
+    n.Read("residual_fraction", &s->residual_fraction);
+    n.Read("residual_taper_distance", &s->residual_taper_distance);
+    n.Read("residual_off_distance", &s->residual_off_distance);
+    n.Read("residual_deadband", &s->residual_deadband);
+    std::string action_mode = ToString(s->action_mode);
+    n.ReadChoice("action_mode", {"wrench", "velocity"}, &action_mode);
+    s->action_mode = action_mode == "wrench" ? DockingActionMode::kWrench : DockingActionMode::kVelocity;
+    n.Read("wrench_exponent", &s->wrench_exponent);
+    n.Read("velocity_speed_limit", &s->velocity.speed_limit);
+    n.Read("velocity_exponent", &s->velocity.exponent);
+    n.Read("velocity_gain", &s->velocity.gain);
+    n.Read("velocity_governor_margin", &s->velocity.governor_margin);
+    n.Read("velocity_governor_ramp", &s->velocity.governor_ramp);
+    n.Read("velocity_gate_cone", &s->velocity.gate_cone);
+    n.Read("velocity_gate_margin", &s->velocity.gate_margin);
+    n.Read("velocity_gate_floor", &s->velocity.gate_floor);
+    n.Read("velocity_zone_ramp", &s->velocity.zone_ramp);
+    n.Read("velocity_zone_margin", &s->velocity.zone_margin);
+    n.Read("curriculum_fraction", &s->curriculum_fraction);
+    n.Read("curriculum_start_scale", &s->curriculum_start_scale);
+    for (const auto& [name, range] : SloshScaleRanges(*s)) {
+      Eigen::VectorXd value = *range;
+      n.ReadVector(name, 2, &value);
+      *range = value;
+    }
+  }
+  dynamics::ReadTankerSpec(root, &s->tanker, config_folder);
+  dynamics::ReadDockingScenarioSpec(root, &s->scenario);
+  mpc::ReadMpcSpec(root, &s->mpc);
+  mpc::ReadAttitudeTrackerSpec(root, &s->attitude);
+  ReadDockingRewardWeights(root, &s->reward);
+  dynamics::ReadFaultsSpec(root, &s->faults, config_folder);
+  ValidateDockingTaskSpec(*s);
+}
+
+std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "# " << TaskName(s.kind) << " task, resolved\n"
+      << "task:\n"
+      << "  mode: " << ToString(s.mode) << "\n"
+      << "  fill: " << s.fill << "\n"
+      << "  fill_min: " << s.fill_min << "\n"
+      << "  fill_max: " << s.fill_max << "\n"
+      << "  train_time_limit: " << s.train_time_limit << "\n"
+      << "  test_time_limit: " << s.test_time_limit << "\n"
+      << "  observe_slosh_loads: " << (s.observe_slosh_loads ? "true" : "false") << "\n"
+      << "  observe_pendulum: " << (s.observe_pendulum ? "true" : "false") << "\n"
+      << "  residual_fraction: " << s.residual_fraction << "\n"
+      << "  residual_taper_distance: " << s.residual_taper_distance << "\n"
+      << "  residual_off_distance: " << s.residual_off_distance << "\n"
+      << "  residual_deadband: " << s.residual_deadband << "\n"
+      << "  action_mode: " << ToString(s.action_mode) << "\n"
+      << "  wrench_exponent: " << s.wrench_exponent << "\n"
+      << "  velocity_speed_limit: " << s.velocity.speed_limit << "\n"
+      << "  velocity_exponent: " << s.velocity.exponent << "\n"
+      << "  velocity_gain: " << s.velocity.gain << "\n"
+      << "  velocity_governor_margin: " << s.velocity.governor_margin << "\n"
+      << "  velocity_governor_ramp: " << s.velocity.governor_ramp << "\n"
+      << "  velocity_gate_cone: " << s.velocity.gate_cone << "\n"
+      << "  velocity_gate_margin: " << s.velocity.gate_margin << "\n"
+      << "  velocity_gate_floor: " << s.velocity.gate_floor << "\n"
+      << "  velocity_zone_ramp: " << s.velocity.zone_ramp << "\n"
+      << "  velocity_zone_margin: " << s.velocity.zone_margin << "\n"
+      << "  curriculum_fraction: " << s.curriculum_fraction << "\n"
+      << "  curriculum_start_scale: " << s.curriculum_start_scale << "\n";
+  for (const auto& [name, range] : SloshScaleRanges(s)) {
+    out << "  " << name << ": [" << (*range)(0) << ", " << (*range)(1) << "]\n";
+  }
+  return out.str() + dynamics::TankerSpecToYaml(s.tanker) +
+         dynamics::DockingScenarioSpecToYaml(s.scenario) + mpc::MpcSpecToYaml(s.mpc, s.attitude) +
+         DockingRewardWeightsToYaml(s.reward) +
+         (dynamics::AnyFault(s.faults) ? dynamics::FaultsSpecToYaml(s.faults) : std::string());
+}
+
+}  // namespace sloshdock::tasks

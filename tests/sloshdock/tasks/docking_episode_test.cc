@@ -1,0 +1,132 @@
+// The docking episode: the truth flies the command, the controller sees the measured state, a
+// non-finite command ends the episode, the thrusters' impulse adds up as control effort, the
+// faults reach the truth only, and a saved episode goes on bit-identically.
+#include "sloshdock/tasks/docking_episode.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sloshdock/common/rng.h"
+
+namespace sloshdock::tasks {
+namespace {
+
+// A controller that commands a fixed wrench and records what it was shown.
+class ConstantController : public DockingEpisodeController {
+ public:
+  explicit ConstantController(const dynamics::TankerWrench& w) : wrench_(w) {}
+  void Begin(const DockingEpisode&) override { ++begins; }
+  dynamics::TankerWrench Command(const DockingEpisode& episode) override {
+    last_seen = episode.measured();
+    last_truth = episode.state();
+    ++commands;
+    return wrench_;
+  }
+  int begins = 0;
+  int commands = 0;
+  dynamics::TankerState last_seen;
+  dynamics::TankerState last_truth;
+
+ private:
+  dynamics::TankerWrench wrench_;
+};
+
+dynamics::TankerState FarStart() {
+  dynamics::TankerState start;
+  start.r_rsw = Eigen::Vector3d(0, -50, 0);
+  start.q_rsw_body = Eigen::Quaterniond::Identity();  // body x along R
+  return start;
+}
+
+TEST(DockingEpisode, ThrustAddsUpAsEffortAndANanCommandEndsTheEpisode) {
+  dynamics::DockingScenarioSpec scenario;
+  scenario.time_limit = 50;
+  dynamics::TankerWrench push = dynamics::TankerWrench::Zero();
+  push(0) = 20.0;  // straight ahead along body x
+  ConstantController pusher(push);
+  DockingEpisode episode(dynamics::TankerSpec(), scenario, dynamics::FaultsSpec());
+  episode.Reset(FarStart(), 1);
+  FlyDockingEpisode(&episode, &pusher, nullptr);
+  EXPECT_EQ(episode.outcome(), dynamics::DockingOutcome::kTimeLimit);
+  EXPECT_EQ(pusher.begins, 1);
+  EXPECT_EQ(pusher.commands, 50);
+  EXPECT_EQ(episode.metrics().steps, 50);
+  // Two +x thrusters full on for 50 s.
+  EXPECT_NEAR(episode.metrics().control_effort, 2 * 10.0 * 50.0, 1e-9);
+  // No fuel floor for an episode that did not dock.
+  EXPECT_TRUE(std::isnan(episode.FuelFloor(0.01)));
+
+  dynamics::TankerWrench nan = dynamics::TankerWrench::Zero();
+  nan(2) = std::nan("");
+  ConstantController broken(nan);
+  episode.Reset(FarStart(), 1);
+  FlyDockingEpisode(&episode, &broken, nullptr);
+  EXPECT_EQ(episode.outcome(), dynamics::DockingOutcome::kNonFinite);
+  EXPECT_EQ(episode.metrics().steps, 0);
+  EXPECT_EQ(episode.state().time, 0.0);  // no step was taken
+}
+
+TEST(DockingEpisode, FaultsReachTheTruthAndTheControllerSeesTheMeasuredState) {
+  dynamics::DockingScenarioSpec scenario;
+  scenario.time_limit = 20;
+  dynamics::FaultsSpec faults;
+  faults.thrusters.thrust_scale.fill(0.5);
+  faults.navigation.position_noise = 0.01;
+  dynamics::TankerWrench push = dynamics::TankerWrench::Zero();
+  push(0) = 20.0;
+  DockingEpisode faulty(dynamics::TankerSpec(), scenario, faults);
+  DockingEpisode nominal(dynamics::TankerSpec(), scenario, dynamics::FaultsSpec());
+  EXPECT_TRUE(faulty.navigated());
+  EXPECT_FALSE(nominal.navigated());
+  ConstantController a(push), b(push);
+  faulty.Reset(FarStart(), 3);
+  nominal.Reset(FarStart(), 3);
+  FlyDockingEpisode(&faulty, &a, nullptr);
+  FlyDockingEpisode(&nominal, &b, nullptr);
+  // Half the thrust: half the effort, from the truth's thrusters.
+  EXPECT_NEAR(faulty.metrics().control_effort, 0.5 * nominal.metrics().control_effort, 1e-9);
+  // The controller of the navigated episode was shown a measured position, not the truth's;
+  // without navigation errors it sees the truth.
+  EXPECT_NE(a.last_seen.r_rsw, a.last_truth.r_rsw);
+  EXPECT_EQ(b.last_seen.r_rsw, b.last_truth.r_rsw);
+  EXPECT_EQ(b.last_seen.q_rsw_body.coeffs(), b.last_truth.q_rsw_body.coeffs());
+}
+
+TEST(DockingEpisode, ASavedEpisodeGoesOnBitIdentically) {
+  dynamics::DockingScenarioSpec scenario;
+  scenario.time_limit = 200;
+  dynamics::FaultsSpec faults;
+  faults.navigation.position_noise = 0.01;
+  faults.navigation.rate_bias_deg_s = 0.01;
+  dynamics::TankerWrench push = dynamics::TankerWrench::Zero();
+  push(0) = 2.0;
+  push(4) = 0.5;
+  DockingEpisode a(dynamics::TankerSpec(), scenario, faults);
+  a.Reset(FarStart(), 11);
+  for (int k = 0; k < 30; ++k) a.Step(push);
+  ASSERT_TRUE(a.running());
+  StateWriter out("docking-episode-test");
+  a.SaveMotion(&out);
+  a.SaveJudge(&out);
+  a.SaveNavigation(&out);
+  DockingEpisode b(dynamics::TankerSpec(), scenario, faults);
+  b.Reset(FarStart(), 99);  // another episode, overwritten by the load
+  StateReader in(out.bytes(), "docking-episode-test");
+  b.LoadMotion(&in);
+  b.LoadJudge(&in);
+  b.LoadNavigation(&in);
+  in.Finish();
+  EXPECT_EQ(a.measured().r_rsw, b.measured().r_rsw);
+  for (int k = 30; k < 60; ++k) {
+    a.Step(push);
+    b.Step(push);
+    ASSERT_EQ(a.state().r_rsw, b.state().r_rsw) << "step " << k;
+    ASSERT_EQ(a.measured().w_body, b.measured().w_body) << "step " << k;
+  }
+  EXPECT_EQ(a.metrics().control_effort, b.metrics().control_effort);
+  EXPECT_EQ(a.metrics().steps, b.metrics().steps);
+}
+
+}  // namespace
+}  // namespace sloshdock::tasks
