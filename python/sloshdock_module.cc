@@ -26,6 +26,7 @@
 #include "sloshdock/dynamics/docking/docking_monitor.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
 #include "sloshdock/eval/data_paths.h"
+#include "sloshdock/eval/docking_job.h"
 #include "sloshdock/eval/docking_runs.h"
 #include "sloshdock/eval/docking_setup.h"
 #include "sloshdock/eval/evaluation.h"
@@ -335,12 +336,16 @@ class MpcControllerCore {
 
 // `sloshdock dock --method NAME`: the MPC-only controller (method mpc, from `config`, "" = the
 // built-in configs/mpc_docking.yaml) or a shipped or given policy, flown at every fill for
-// seeds seed .. seed + episodes - 1. Returns episodes.csv's text for these episodes: the method
-// column, then dock's columns without the timings, as `sloshdock eval` writes them.
+// seeds seed .. seed + episodes - 1 as the same job as the CLI's (eval/docking_job.h: worker
+// threads, the truth's faults of the file `faults`, the slosh table `slosh_table` for the
+// vehicle). Returns episodes.csv's text for these episodes: the method column, then dock's
+// columns without the timings, as `sloshdock eval` writes them.
 std::string DockEpisodesCsv(const std::string& method_name, const std::string& config, const std::string& policy,
                             const std::string& task_config, const std::vector<double>& fills_given,
-                            std::uint64_t seed, int episodes, const std::string& models_dir) {
+                            std::uint64_t seed, int episodes, const std::string& models_dir,
+                            const std::string& faults, const std::string& slosh_table, int threads) {
   RequireInRange("episodes", episodes, 1, 1000000);
+  RequireInRange("threads", threads, 1, 64);
   // A given policy file, else the method's shipped model (none for mpc), as `dock --method`.
   const std::string policy_path =
       !policy.empty() ? policy : eval::DockingMethodPolicyPath("method", method_name, models_dir);
@@ -351,17 +356,24 @@ std::string DockEpisodesCsv(const std::string& method_name, const std::string& c
     method.emplace(eval::DockingMethod::Mpc(eval::LoadDockingSetup(config, std::nullopt),
                                             config.empty() ? eval::kBuiltInMpcDockingName : config, false));
   }
+  if (!slosh_table.empty()) method->SetSloshTable(eval::ResolveSloshTableOption("slosh_table", slosh_table));
+  if (!faults.empty()) method->SetFaults(eval::LoadFaultsOption("faults", faults));
   std::vector<double> fills = fills_given;
   if (fills.empty()) fills.push_back(method->default_fill());
   for (double fill : fills) RequireInOpenRange("fill", fill, 0.0, 1.0);
+  eval::DockingJobOptions job;
+  job.label = "dock";
+  job.fills = fills;
+  job.episodes_per_fill = episodes;
+  job.seed = seed;
+  job.threads = threads;
+  job.quiet = true;
+  const eval::DockingJobResult flown = eval::FlyDockingJob(*method, job);
   const std::string label = policy.empty() ? method_name : policy;
   std::string csv = "method," + eval::DockingEpisodeCsvHeader(false);
-  for (double fill : fills) {
-    for (int k = 0; k < episodes; ++k) {
-      const eval::DockingEpisodeRecord record = method->Fly(fill, seed + static_cast<std::uint64_t>(k), nullptr);
-      csv += label + ",";
-      eval::AppendDockingEpisodeCsvRow(record, &csv, false);
-    }
+  for (const eval::DockingEpisodeRecord& record : flown.records) {
+    csv += label + ",";
+    eval::AppendDockingEpisodeCsvRow(record, &csv, false);
   }
   return csv;
 }
@@ -437,12 +449,14 @@ PYBIND11_MODULE(_sloshdock, m) {
       "dock_csv",
       [](const std::string& method, const std::string& config, const std::string& policy,
          const std::string& task_config, const std::vector<double>& fills, std::uint64_t seed, int episodes,
-         const std::string& models_dir) {
+         const std::string& models_dir, const std::string& faults, const std::string& slosh_table, int threads) {
         py::gil_scoped_release release;
-        return DockEpisodesCsv(method, config, policy, task_config, fills, seed, episodes, models_dir);
+        return DockEpisodesCsv(method, config, policy, task_config, fills, seed, episodes, models_dir, faults,
+                               slosh_table, threads);
       },
       py::arg("method"), py::arg("config"), py::arg("policy"), py::arg("task_config"), py::arg("fills"),
-      py::arg("seed"), py::arg("episodes"), py::arg("models_dir"));
+      py::arg("seed"), py::arg("episodes"), py::arg("models_dir"), py::arg("faults"), py::arg("slosh_table"),
+      py::arg("threads"));
 
   m.def(
       "simulate",
@@ -461,7 +475,7 @@ PYBIND11_MODULE(_sloshdock, m) {
       "run_evaluation",
       [](const std::string& task, const std::string& methods, int runs, const std::string& fills,
          std::uint64_t seed, int threads, const std::string& models_dir, const std::string& out_dir,
-         const std::string& slosh_table) {
+         const std::string& slosh_table, const std::string& faults) {
         eval::EvalOptions options;
         options.task = task;
         options.methods = methods;
@@ -473,9 +487,10 @@ PYBIND11_MODULE(_sloshdock, m) {
         options.out_dir = out_dir;
         options.quiet = true;
         options.slosh_table = slosh_table;
+        options.faults = faults;
         py::gil_scoped_release release;
         return eval::RunEvaluation(options);
       },
       py::arg("task"), py::arg("methods"), py::arg("runs"), py::arg("fills"), py::arg("seed"), py::arg("threads"),
-      py::arg("models_dir"), py::arg("out_dir"), py::arg("slosh_table"));
+      py::arg("models_dir"), py::arg("out_dir"), py::arg("slosh_table"), py::arg("faults"));
 }

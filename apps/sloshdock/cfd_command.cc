@@ -3,15 +3,12 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "cfd_replay.h"
 #include "commands.h"
@@ -21,6 +18,7 @@
 #include "sloshdock/cfd/slosh_calibration.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
+#include "sloshdock/common/parallel_items.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/slosh/slosh_damping.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
@@ -150,57 +148,50 @@ void RunCalibrate(const CalibrateOptions& o) {
       items.push_back(item);
     }
   }
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> finished{0};
-  std::mutex mutex;
-  std::string first_error;
+  int finished = 0;
   const auto began = Clock::now();
-  auto worker = [&]() {
-    for (std::size_t i; (i = next++) < items.size();) {
-      Item& item = items[i];
-      try {
-        const std::uint64_t seed = o.seed * 1000003ull + static_cast<std::uint64_t>(std::lround(item.fill * 1000)) * 101 +
-                                   static_cast<std::uint64_t>(item.replay);
-        CreateDirectories(item.dir);
-        CfdReplayOptions replay;
-        if (excitation == Excitation::kThrust) {
-          WriteFileAtomically(item.dir + "/config.yaml", ExcitationConfig(item.fill, thrust_duration, seed));
-          if (!fs::exists(item.dir + "/run/history.csv")) {
-            RunSelf("simulate --config '" + item.dir + "/config.yaml'", item.dir + "/run");
-          }
-        } else {
-          // Docking episodes of seeds seed, seed + 1, ... at every fill; --duration caps the replay.
-          if (!fs::exists(item.dir + "/run/history.csv")) {
-            RunSelf(DockingExcitationArguments(item.fill, o.seed + static_cast<std::uint64_t>(item.replay)),
-                    item.dir + "/run");
-          }
-          replay.duration = o.duration;  // < 0: the whole episode
-        }
-        replay.run_dir = item.dir + "/run";
-        replay.out_dir = item.dir + "/cfd";
-        replay.mesh = mesh;
-        replay.figures = false;
-        replay.quiet = true;
-        item.result = RunCfdReplay(replay);
-        const int done = ++finished;
-        if (!o.quiet) {
-          const double wall = std::chrono::duration<double>(Clock::now() - began).count();
-          std::lock_guard<std::mutex> lock(mutex);
-          std::fprintf(stderr, "cfd calibrate: %d/%zu replays (fill %.0f %%, excitation %d: model RMS force error %.3g N), "
-                       "%.1f min, ETA %.1f min\n", done, items.size(), 100.0 * item.fill, item.replay,
-                       item.result.model.force_rms_error, wall / 60.0, wall / done * (items.size() - done) / 60.0);
-        }
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (first_error.empty()) first_error = e.what();
-        next = items.size();
+  ParallelItems work;
+  work.count = static_cast<int>(items.size());
+  work.threads = o.jobs;
+  work.work = [&](int i) {
+    Item& item = items[i];
+    const std::uint64_t seed = o.seed * 1000003ull + static_cast<std::uint64_t>(std::lround(item.fill * 1000)) * 101 +
+                               static_cast<std::uint64_t>(item.replay);
+    CreateDirectories(item.dir);
+    CfdReplayOptions replay;
+    if (excitation == Excitation::kThrust) {
+      WriteFileAtomically(item.dir + "/config.yaml", ExcitationConfig(item.fill, thrust_duration, seed));
+      if (!fs::exists(item.dir + "/run/history.csv")) {
+        RunSelf("simulate --config '" + item.dir + "/config.yaml'", item.dir + "/run");
       }
+    } else {
+      // Docking episodes of seeds seed, seed + 1, ... at every fill; --duration caps the replay.
+      if (!fs::exists(item.dir + "/run/history.csv")) {
+        RunSelf(DockingExcitationArguments(item.fill, o.seed + static_cast<std::uint64_t>(item.replay)),
+                item.dir + "/run");
+      }
+      replay.duration = o.duration;  // < 0: the whole episode
     }
+    replay.run_dir = item.dir + "/run";
+    replay.out_dir = item.dir + "/cfd";
+    replay.mesh = mesh;
+    replay.figures = false;
+    replay.quiet = true;
+    item.result = RunCfdReplay(replay);
   };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::min<int>(o.jobs, static_cast<int>(items.size())); ++j) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
-  if (!first_error.empty()) throw InputError(first_error);
+  work.finished = [&](int i) {
+    const Item& item = items[i];
+    const int done = ++finished;
+    if (o.quiet) return;
+    const double wall = std::chrono::duration<double>(Clock::now() - began).count();
+    std::fprintf(stderr, "cfd calibrate: %d/%zu replays (fill %.0f %%, excitation %d: model RMS force error %.3g N), "
+                 "%.1f min, ETA %.1f min\n", done, items.size(), 100.0 * item.fill, item.replay,
+                 item.result.model.force_rms_error, wall / 60.0, wall / done * (items.size() - done) / 60.0);
+  };
+  work.name = [&](int i) {
+    return fmt::format("replay {} at fill {:.0f} % ({})", items[i].replay, 100.0 * items[i].fill, items[i].dir);
+  };
+  RunParallelItems(work);
 
   const std::string command_line =
       fmt::format("sloshdock cfd calibrate --excitation {} --damping-law {} --fills {} --replays {}{} --mesh {} --seed {} "

@@ -5,16 +5,15 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <atomic>
 #include <cstdio>
-#include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "commands.h"
 #include "sloshdock/eval/data_paths.h"
+#include "sloshdock/eval/docking_job.h"
 #include "sloshdock/eval/docking_runs.h"
 #include "sloshdock/eval/docking_setup.h"
+#include "sloshdock/eval/process_group.h"
 #include "sloshdock/eval/shipped_models.h"
 #include "sloshdock/eval/table_statistics.h"
 #include "sloshdock/common/error.h"
@@ -33,6 +32,7 @@ struct DockOptions {
   int threads = 2;
   bool history = false;
   bool initial_state_from_config = false;
+  bool resume = false;
   std::string out_dir = "out/dock";
   std::string policy_path;       // --controller policy
   std::string task_config_path;  // --controller policy: the task's settings
@@ -88,46 +88,32 @@ void RunDock(const DockOptions& options) {
                                options.config_path.empty() ? kBuiltInMpcDockingName
                                                            : options.config_path,
                                options.initial_state_from_config);
-  const std::string table_path = options.slosh_table.empty()
-                                     ? std::string()
+  // The option's table file is read here, once for the whole job.
+  const SloshTableOption table_option = options.slosh_table.empty()
+                                     ? SloshTableOption()
                                      : ResolveSloshTableOption("--slosh-table", options.slosh_table);
-  if (!table_path.empty()) method.SetSloshTable(table_path);
+  const std::string& table_path = table_option.path;
+  if (!table_path.empty()) method.SetSloshTable(table_option);
   if (!options.faults_path.empty()) method.SetFaults(LoadFaultsOption("--faults", options.faults_path));
   const std::vector<double> fills = ParseFillList("--fill", options.fills, method.default_fill());
   CreateDirectories(options.out_dir);
 
-  // Episodes (fill-major), spread over worker threads; results are stored by index, so the
-  // output does not depend on the thread count.
+  // Episodes (fill-major), a job of the Monte Carlo engine: over worker threads and, under
+  // mpirun, the ranks; results by index, so the output depends on neither count. Its state
+  // file in --out lets --resume fly only what an interrupted run left.
   const int total = static_cast<int>(fills.size()) * options.episodes;
   const bool write_history = options.history || total == 1;
-  std::vector<DockingEpisodeRecord> records(total);
-  std::vector<std::string> histories(write_history ? total : 0);
-  std::atomic<int> next{0};
-  std::atomic<int> done{0};
-  std::mutex print_mutex;
-  auto worker = [&]() {
-    for (int index = next++; index < total; index = next++) {
-      const int f = index / options.episodes;
-      const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index % options.episodes);
-      records[index] = method.Fly(fills[f], seed, write_history ? &histories[index] : nullptr);
-      const int finished = ++done;
-      std::lock_guard<std::mutex> lock(print_mutex);
-      if (total <= 20 || finished % std::max(1, total / 10) == 0 || finished == total) {
-        std::fprintf(stderr, "dock: %d/%d episodes (fill %.0f %%, seed %llu: %s in %.0f s)\n",
-                     finished, total, 100.0 * fills[f], static_cast<unsigned long long>(seed),
-                     ToString(records[index].result.metrics.outcome),
-                     records[index].result.metrics.elapsed_time);
-      }
-    }
-  };
-  int threads = std::min(options.threads, total);
-  if (!method.thread_safe() && threads > 1) {
-    std::fprintf(stderr, "dock: mpc.solver ipopt is not thread-safe; running on one thread\n");
-    threads = 1;
-  }
-  std::vector<std::thread> pool;
-  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-  for (std::thread& thread : pool) thread.join();
+  DockingJobOptions job;
+  job.fills = fills;
+  job.episodes_per_fill = options.episodes;
+  job.seed = options.seed;
+  job.threads = options.threads;
+  job.out_dir = options.out_dir;
+  job.resume = options.resume;
+  job.histories = write_history;
+  const DockingJobResult flown = FlyDockingJob(method, job);
+  if (!ProcessGroup::Get().is_writer()) return;
+  const std::vector<DockingEpisodeRecord>& records = flown.records;
 
   // Per-episode table (failed episodes included, with their reason).
   std::string csv = DockingEpisodeCsvHeader();
@@ -179,15 +165,6 @@ void RunDock(const DockOptions& options) {
     for (double fill : fills) {
       WriteFileAtomically(fmt::format("{}/resolved_config_fill{:.0f}.yaml", options.out_dir, 100.0 * fill),
                           method.ResolvedConfigYaml(fill));
-    }
-  }
-  if (write_history) {
-    for (int index = 0; index < total; ++index) {
-      const std::string name = total == 1 ? "history.csv"
-                                          : fmt::format("history_fill{:.0f}_seed{}.csv",
-                                                        100.0 * records[index].fill,
-                                                        records[index].result.seed);
-      WriteFileAtomically(options.out_dir + "/" + name, histories[index]);
     }
   }
   std::printf("%s", table.c_str());
@@ -242,6 +219,9 @@ void RegisterDockCommand(CLI::App* app) {
   command->add_flag("--initial-state-from-config", options->initial_state_from_config,
                     "start every episode from the config's initial_state instead of a random one");
   command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
+  command->add_flag("--resume", options->resume,
+                    "continue an interrupted run of the same job in --out: fly only the episodes "
+                    "missing from its eval_state.txt");
   command->callback([options, controller]() {
     DockOptions resolved = *options;
     ApplyMethod(controller->count() > 0, &resolved);

@@ -12,16 +12,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "commands.h"
+#include "sloshdock/eval/planar_job.h"
 #include "sloshdock/eval/planar_runs.h"
+#include "sloshdock/eval/process_group.h"
 #include "sloshdock/eval/table_statistics.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
@@ -38,6 +36,7 @@ struct StabilizeOptions {
   std::uint64_t seed = 1;
   int threads = 2;
   std::string out_dir = "out/stabilize";
+  bool resume = false;
 };
 
 void RunStabilize(const StabilizeOptions& options) {
@@ -62,31 +61,19 @@ void RunStabilize(const StabilizeOptions& options) {
                                   : PlanarMethod::Mpc(options.task_config);
   CreateDirectories(options.out_dir);
 
-  // Episodes on worker threads; episode i uses seed S + i and is stored at index i, so the
-  // output does not depend on the thread count.
+  // Episodes, a job of the Monte Carlo engine (threads, mpirun ranks, --resume); episode i uses
+  // seed S + i and is stored at index i, so the output depends on neither count.
   const int total = options.episodes;
-  std::vector<PlanarEpisodeRecord> records(total);
-  std::atomic<int> next{0}, done{0};
-  std::mutex print_mutex;
-  auto worker = [&]() {
-    for (int index = next++; index < total; index = next++) {
-      const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index);
-      records[index] = method.Fly(seed, nullptr);
-      const int finished = ++done;
-      std::lock_guard<std::mutex> lock(print_mutex);
-      if (total <= 20 || finished % std::max(1, total / 10) == 0 || finished == total) {
-        std::fprintf(stderr, "stabilize: %d/%d episodes (seed %llu: %s, %.1f s wall)\n", finished,
-                     total, static_cast<unsigned long long>(seed),
-                     records[index].success ? "stable after every push" : "not stabilised",
-                     records[index].wall_time_s);
-      }
-    }
-  };
-  const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (int i = 0; i < std::min(options.threads, total); ++i) pool.emplace_back(worker);
-  for (std::thread& thread : pool) thread.join();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  PlanarJobOptions job;
+  job.episodes = total;
+  job.seed = options.seed;
+  job.threads = options.threads;
+  job.out_dir = options.out_dir;
+  job.resume = options.resume;
+  const PlanarJobResult flown = FlyPlanarJob(method, job);
+  if (!ProcessGroup::Get().is_writer()) return;
+  const std::vector<PlanarEpisodeRecord>& records = flown.records;
+  const double wall = flown.run.wall_seconds;
 
   // Per-episode table.
   const int pushes = method.pushes();
@@ -139,7 +126,7 @@ void RunStabilize(const StabilizeOptions& options) {
   std::printf("%s", table.c_str());
   std::printf("%d episodes, %.0f control steps/s on %d thread(s); wrote "
               "%s/{episodes.csv,summary.json,table.md,resolved_config.yaml}\n",
-              total, a.steps / std::max(wall, 1e-9), std::min(options.threads, total),
+              total, a.steps / std::max(wall, 1e-9), flown.run.threads,
               options.out_dir.c_str());
 }
 
@@ -164,6 +151,9 @@ void RegisterStabilizeCommand(CLI::App* app) {
       ->capture_default_str();
   command->add_option("--threads", options->threads, "worker threads")->capture_default_str();
   command->add_option("--out", options->out_dir, "output folder")->capture_default_str();
+  command->add_flag("--resume", options->resume,
+                    "continue an interrupted run of the same job in --out: fly only the episodes "
+                    "missing from its eval_state.txt");
   command->callback([options]() { RunStabilize(*options); });
 }
 

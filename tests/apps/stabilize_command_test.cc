@@ -51,7 +51,10 @@ TEST_F(StabilizeCommand, TwoMpcEpisodesWriteTheTablesAndDoNotDependOnThreads) {
   EXPECT_THAT(table, HasSubstr("| mpc | 2 | 100.0 % (2/2) |"));
   EXPECT_THAT(table, HasSubstr("re-stabilise push 4 (s)"));
   EXPECT_THAT(Stdout(), HasSubstr("stable after every push"));
-  EXPECT_THAT(Stderr(), HasSubstr("stabilize: 2/2 episodes"));
+  // The Monte Carlo engine's progress line, and its state file for --resume.
+  EXPECT_THAT(Stderr(), HasSubstr("stabilize ["));
+  EXPECT_THAT(Stderr(), HasSubstr("] 2/2 episodes"));
+  EXPECT_TRUE(std::filesystem::exists(out / "eval_state.txt"));
   // The resolved config is a valid task config in test mode.
   EXPECT_THAT(ReadFile(out / "resolved_config.yaml"), HasSubstr("mode: test"));
 

@@ -26,7 +26,7 @@ def assert_row_equal(columns, index, row):
         value = columns[name][index]
         if columns[name].dtype.kind == "U":
             assert value == text, name
-        elif text == "":
+        elif text in ("", "nan"):  # eval leaves a NaN empty, dock writes "nan"
             assert math.isnan(value), name
         else:
             assert value == float(text), name  # the same {:.10g} text parsed the same way
@@ -49,6 +49,27 @@ def test_dock_mpc_equals_cli_episodes_row(cli_mpc_eval):
     both = sloshdock.dock(method="mpc", fill=[0.3, 0.7], seed=41)
     for i in range(2):
         assert_row_equal(both, i, rows[i])
+
+
+@pytest.mark.parametrize("faults", ["navigation_noise.yaml", "failed_plus_s.yaml"])
+def test_dock_with_faults_and_slosh_table_equals_cli_dock_rows(cli, tmp_path, faults):
+    """The same job as `sloshdock dock`: the truth's faults and another slosh table reach
+    Python's dock, on two threads, and give the CLI's rows (all but its timing columns)."""
+    faults_file = os.path.join(SOURCE_DIR, "configs", "faults", "robustness", faults)
+    out = tmp_path / "cli_dock"
+    cli("dock", "--method", "mpc", "--fill", "0.4", "--seed", "17", "--episodes", "2", "--faults", faults_file,
+        "--slosh-table", "builtin:sp106", "--threads", "1", "--out", str(out))
+    rows = read_csv_rows(out / "episodes.csv")
+    columns = sloshdock.dock(method="mpc", fill=0.4, seed=17, episodes=2, faults=faults_file,
+                             slosh_table="builtin:sp106", threads=2)
+    assert columns["seed"].tolist() == [17, 18]
+    for i, row in enumerate(rows):
+        del row["mean_qp_ms"], row["wall_time_s"]
+        row["method"] = "mpc"
+        assert_row_equal(columns, i, row)
+    # Without the faults the episodes differ: the faults were flown.
+    nominal = sloshdock.dock(method="mpc", fill=0.4, seed=17, episodes=2, slosh_table="builtin:sp106")
+    assert nominal["control_effort_N_s"].tolist() != columns["control_effort_N_s"].tolist()
 
 
 def test_evaluate_equals_cli_eval(cli_mpc_eval, tmp_path):

@@ -210,14 +210,24 @@ std::string DockingMethod::slosh_table() const {
   return impl_->setup.tanker.slosh.table_path;
 }
 
-void DockingMethod::SetSloshTable(const std::string& path) {
+std::string DockingMethod::slosh_table_text() const {
 #if defined(SLOSHDOCK_HAVE_RL)
-  if (impl_->policy) {
-    impl_->task.tanker.slosh.table_path = path;
-    return;
-  }
+  const dynamics::SloshSpec& slosh = impl_->policy ? impl_->task.tanker.slosh : impl_->setup.tanker.slosh;
+#else
+  const dynamics::SloshSpec& slosh = impl_->setup.tanker.slosh;
 #endif
-  impl_->setup.tanker.slosh.table_path = path;
+  if (slosh.table != nullptr && slosh.table->origin() == slosh.table_path) return slosh.table->source_text();
+  return dynamics::SpherePendulumTable::SourceText(slosh.table_path);
+}
+
+void DockingMethod::SetSloshTable(const SloshTableOption& table) {
+#if defined(SLOSHDOCK_HAVE_RL)
+  dynamics::SloshSpec& slosh = impl_->policy ? impl_->task.tanker.slosh : impl_->setup.tanker.slosh;
+#else
+  dynamics::SloshSpec& slosh = impl_->setup.tanker.slosh;
+#endif
+  slosh.table_path = table.path;
+  slosh.table = table.table;
 }
 
 void DockingMethod::SetFaults(const dynamics::FaultsSpec& faults) {
@@ -246,16 +256,21 @@ dynamics::FaultsSpec LoadFaultsOption(const std::string& option, const std::stri
   }
 }
 
-std::string ResolveSloshTableOption(const std::string& option, const std::string& path) {
-  if (dynamics::SpherePendulumTable::Named(path, option) != nullptr) return path;  // builtin:sp106, builtin:cfd
+SloshTableOption ResolveSloshTableOption(const std::string& option, const std::string& path) {
+  SloshTableOption table;
+  if (dynamics::SpherePendulumTable::Named(path, option) != nullptr) {  // builtin:sp106, builtin:cfd
+    table.path = path;
+    return table;
+  }
   // Absolute, so that the resolved configs and the job fingerprint name one file.
-  const std::string absolute = std::filesystem::absolute(path).lexically_normal().string();
+  table.path = std::filesystem::absolute(path).lexically_normal().string();
   try {
-    dynamics::SpherePendulumTable::LoadFile(absolute);
+    table.table = std::make_shared<const dynamics::SpherePendulumTable>(
+        dynamics::SpherePendulumTable::LoadFile(table.path));
   } catch (const InputError& e) {
     throw InputError("option '" + option + "' = '" + path + "': " + e.what());
   }
-  return absolute;
+  return table;
 }
 
 DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::string* history) const {

@@ -13,6 +13,7 @@
 
 #include "sloshdock/eval/docking_setup.h"
 #include "sloshdock/eval/table_statistics.h"
+#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 #include "sloshdock/mpc/mpc_planner.h"
 #include "sloshdock/tasks/docking_episode.h"
 
@@ -27,6 +28,8 @@ struct DockingEpisodeRecord {
   // Control effort over the fuel floor [-], NaN without a floor.
   double effort_over_floor() const { return result.metrics.control_effort / fuel_floor; }
 };
+
+struct SloshTableOption;
 
 class DockingMethod {
  public:
@@ -56,9 +59,12 @@ class DockingMethod {
   // The equivalent-pendulum table file of the method's vehicle (tank.slosh_table), "" for the
   // built-in table.
   std::string slosh_table() const;
-  // Replaces the vehicle's table by the file `path` (absolute, already checked by
-  // ResolveSloshTableOption) for every episode flown afterwards; "" restores the built-in one.
-  void SetSloshTable(const std::string& path);
+  // That table's CSV text (a job's identity hashes it): a keyword's compiled-in text, a file's
+  // as it was read for the job.
+  std::string slosh_table_text() const;
+  // Replaces the vehicle's table by `table` (ResolveSloshTableOption) for every episode flown
+  // afterwards; a SloshTableOption() restores the built-in one.
+  void SetSloshTable(const SloshTableOption& table);
 
   // The truth's faults (tanker_faults.h) for every episode flown afterwards; the controller
   // keeps its nominal model. A FaultsSpec() restores the fault-free truth.
@@ -75,10 +81,16 @@ class DockingMethod {
   std::unique_ptr<Impl> impl_;
 };
 
-// The file given to option `option` ("--slosh-table") as an absolute path (a relative one is
-// taken from the current directory), after checking that it reads as an equivalent-pendulum
-// table (SpherePendulumTable::Parse). Throws InputError naming the option and the file.
-std::string ResolveSloshTableOption(const std::string& option, const std::string& path);
+// A table given to a command's option: a keyword, or a file's absolute path and the file as it
+// was read, once, for the whole job.
+struct SloshTableOption {
+  std::string path;
+  std::shared_ptr<const dynamics::SpherePendulumTable> table;  // null for a keyword
+};
+// The table given to option `option` ("--slosh-table"): a keyword (builtin:sp106, builtin:cfd)
+// as it is, a file as an absolute path (a relative one is taken from the current directory),
+// read and parsed (SpherePendulumTable::Parse). Throws InputError naming the option and the file.
+SloshTableOption ResolveSloshTableOption(const std::string& option, const std::string& path);
 
 // The `faults` section of the file given to option `option` ("--faults"), read and validated
 // (tanker_faults.h). Throws InputError naming the option and the file.

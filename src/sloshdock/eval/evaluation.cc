@@ -10,15 +10,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "sloshdock/eval/data_paths.h"
 #include "sloshdock/eval/docking_runs.h"
@@ -31,6 +28,7 @@
 #include "sloshdock/common/content_hash.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
+#include "sloshdock/common/parallel_items.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 
 namespace sloshdock::eval {
@@ -156,13 +154,16 @@ struct HistoryEpisode {
 void WriteHistories(const std::string& out_dir, const std::vector<HistoryEpisode>& episodes, int threads,
                     const std::function<std::string(std::size_t m, std::string* csv)>& fly) {
   std::vector<std::string> csv(episodes.size()), records(episodes.size());
-  std::atomic<std::size_t> next{0};
-  auto worker = [&]() {
-    for (std::size_t m = next++; m < episodes.size(); m = next++) records[m] = fly(m, &csv[m]);
+  ParallelItems items;
+  items.count = static_cast<int>(episodes.size());
+  items.threads = threads;
+  items.work = [&](int m) { records[m] = fly(m, &csv[m]); };
+  items.name = [&](int m) {
+    return "history episode " + episodes[m].method +
+           (std::isfinite(episodes[m].fill) ? fmt::format(" at fill {:.0f} %", 100.0 * episodes[m].fill) : "") +
+           ", seed " + std::to_string(episodes[m].seed);
   };
-  std::vector<std::thread> pool;
-  for (int i = 0; i < std::max(1, std::min<int>(threads, episodes.size())); ++i) pool.emplace_back(worker);
-  for (std::thread& thread : pool) thread.join();
+  RunParallelItems(items);
   CreateDirectories(out_dir + "/histories");
   nlohmann::json index;
   index["episodes"] = nlohmann::json::array();
@@ -205,8 +206,10 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   const std::string models_dir =
       options.models_dir.empty() ? ShippedDataDirectory() + "/models" : options.models_dir;
   const DockingSetup mpc_setup = LoadDockingSetup("", std::nullopt);
-  const std::string table_path =
-      slosh_table.empty() ? std::string() : ResolveSloshTableOption("--slosh-table", slosh_table);
+  // The option's table file is read here, once for the whole job.
+  const SloshTableOption table_option =
+      slosh_table.empty() ? SloshTableOption() : ResolveSloshTableOption("--slosh-table", slosh_table);
+  const std::string& table_path = table_option.path;
   const dynamics::FaultsSpec faults =
       options.faults.empty() ? dynamics::FaultsSpec() : LoadFaultsOption("--faults", options.faults);
   std::vector<DockingMethod> flown;
@@ -216,7 +219,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
     } else {
       flown.push_back(DockingMethod::Policy(ModelPath(models_dir, "docking", m->name), ""));
     }
-    if (!table_path.empty()) flown.back().SetSloshTable(table_path);
+    if (!table_path.empty()) flown.back().SetSloshTable(table_option);
     if (!options.faults.empty()) flown.back().SetFaults(faults);
   }
   std::string episodes = fmt::format("task {} runs {} seed {} fills", options.task, options.runs, options.seed);
@@ -227,7 +230,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
     const std::string table = flown[m].slosh_table();
     if (table.empty()) continue;
     episodes += fmt::format(" | {} slosh_table {} {}", methods[m]->name, table,
-                            ContentHash(dynamics::SpherePendulumTable::SourceText(table)));
+                            ContentHash(flown[m].slosh_table_text()));
   }
   // The faults are in each method's resolved config; a truth table file by its content too.
   if (!faults.slosh.table.empty()) {
@@ -262,6 +265,13 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
     std::uint64_t seed = 0;
     episode_of(index, &m, &fill, &seed);
     return SerializeDockingEpisodeRecord(flown[m].Fly(fill, seed, nullptr));
+  };
+  mc.describe = [&](int index) {
+    int m = 0;
+    double fill = 0.0;
+    std::uint64_t seed = 0;
+    episode_of(index, &m, &fill, &seed);
+    return fmt::format("episode {} at fill {:.0f} %, seed {}", methods[m]->name, 100.0 * fill, seed);
   };
   mc.is_record = [](const std::string& line) {
     DockingEpisodeRecord record;
@@ -485,6 +495,10 @@ std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& s
   mc.fly = [&](int index) {
     return SerializePlanarEpisodeRecord(
         flown[index / per_method].Fly(options.seed + static_cast<std::uint64_t>(index % per_method), nullptr));
+  };
+  mc.describe = [&](int index) {
+    return fmt::format("episode {}, seed {}", methods[index / per_method]->name,
+                       options.seed + static_cast<std::uint64_t>(index % per_method));
   };
   // A record of this job holds the task's pushes (the CSV rows below read that many).
   const int pushes = flown.front().pushes();

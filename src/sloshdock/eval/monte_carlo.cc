@@ -4,18 +4,17 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "sloshdock/eval/process_group.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
+#include "sloshdock/common/parallel_items.h"
 
 namespace sloshdock::eval {
 
@@ -128,6 +127,7 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
   // while cheap (below), so that a killed run loses little.
   double last_save_seconds = 0.0;  // how long the last save took
   auto save_state = [&]() {
+    if (job.out_dir.empty()) return;  // a job without a state file
     const auto start = std::chrono::steady_clock::now();
     std::string text = std::string(kStateFormat) + "\njob " + job.fingerprint + "\n";
     for (int index = 0; index < job.total; ++index) {
@@ -141,6 +141,10 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
   // killed from here on can be resumed; it also checks that out_dir can be written); an error
   // there stops every rank before the first episode.
   group.OnWriter([&]() {
+    if (job.out_dir.empty()) {
+      SLOSHDOCK_ASSERT(!job.resume, "a job without out_dir cannot resume");
+      return;
+    }
     if (job.resume) result.resumed = ReadState(job, state_path, &records, &have);
     CreateDirectories(job.out_dir);
     save_state();
@@ -169,49 +173,41 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
   const std::string label =
       group.size() > 1 ? fmt::format("{} (rank 0 of {})", job.label, group.size()) : job.label;
   ProgressBar progress(label, static_cast<int>(mine.size()), job.quiet || !group.is_writer());
-  std::atomic<int> next{0};
   int done = 0;
-  std::mutex mutex;
-  std::string error;
   auto last_save = std::chrono::steady_clock::now();
   const auto wall_start = std::chrono::steady_clock::now();
-  auto worker = [&]() {
-    for (int k = next++; k < static_cast<int>(mine.size()); k = next++) {
-      const int index = mine[k];
-      std::string record;
-      try {
-        record = job.fly(index);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (error.empty()) error = e.what();
-        next = static_cast<int>(mine.size());  // stop the other workers
-        return;
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      records[index] = record;
-      have[index] = 1;
-      progress.Done(++done);
-      const auto now = std::chrono::steady_clock::now();
-      // Saved after an item when the last save took at most 0.1 % of the time since, and at
-      // least every 5 s: after about every item of a small job (a save of a few kB takes well
-      // under a millisecond), every 2 s or so in one of thousands of episodes (a few MB).
-      const double since = std::chrono::duration<double>(now - last_save).count();
-      if (group.is_writer() && (since >= 5.0 || since >= 1000.0 * last_save_seconds)) {
-        // A failed save (a full disk) stops the run like a failed episode, not the program.
-        try {
-          save_state();
-        } catch (const std::exception& e) {
-          if (error.empty()) error = e.what();
-          next = static_cast<int>(mine.size());
-          return;
-        }
-        last_save = now;
-      }
+  std::vector<std::string> flown(mine.size());  // each item's record until it is kept
+  ParallelItems items;
+  items.count = static_cast<int>(mine.size());
+  items.threads = result.threads;
+  items.work = [&](int k) { flown[k] = job.fly(mine[k]); };
+  items.finished = [&](int k) {
+    const int index = mine[k];
+    records[index] = std::move(flown[k]);
+    have[index] = 1;
+    progress.Done(++done);
+    const auto now = std::chrono::steady_clock::now();
+    // Saved after an item when the last save took at most 0.1 % of the time since, and at
+    // least every 5 s: after about every item of a small job (a save of a few kB takes well
+    // under a millisecond), every 2 s or so in one of thousands of episodes (a few MB). A failed
+    // save (a full disk) stops the run like a failed episode, not the program.
+    const double since = std::chrono::duration<double>(now - last_save).count();
+    if (group.is_writer() && (since >= 5.0 || since >= 1000.0 * last_save_seconds)) {
+      save_state();
+      last_save = now;
     }
   };
-  std::vector<std::thread> pool;
-  for (int i = 0; i < result.threads; ++i) pool.emplace_back(worker);
-  for (std::thread& thread : pool) thread.join();
+  items.name = [&](int k) { return job.describe ? job.describe(mine[k]) : "episode " + std::to_string(mine[k]); };
+  std::string error;
+  bool input_error = true;
+  try {
+    RunParallelItems(items);
+  } catch (const InputError& e) {
+    error = e.what();
+  } catch (const std::exception& e) {
+    error = e.what();
+    input_error = false;
+  }
   if (!error.empty()) {
     // What was flown is kept for --resume, if it can be written (the error is reported anyway).
     if (group.is_writer()) {
@@ -224,7 +220,8 @@ MonteCarloResult RunMonteCarlo(const MonteCarloJob& job) {
       std::fprintf(stderr, "sloshdock: error: rank %d: %s\n", group.rank(), error.c_str());
       group.AbortAll(2);
     }
-    throw InputError(error);
+    if (input_error) throw InputError(error);
+    throw std::runtime_error(error);
   }
 
   // Rank 0 gathers the other ranks' records.

@@ -19,7 +19,7 @@ struct MonteCarloJob {
   std::string fingerprint;
   int total = 0;           // work items 0 .. total - 1
   int threads = 1;         // worker threads per process
-  std::string out_dir;     // holds the state file eval_state.txt
+  std::string out_dir;     // holds the state file eval_state.txt ("" = none: no resume)
   bool resume = false;     // continue from out_dir's state file
   bool quiet = false;      // no progress on stderr
   // The order in which the items are flown (a permutation of 0 .. total - 1; empty: by index).
@@ -28,6 +28,9 @@ struct MonteCarloJob {
   std::vector<int> order;
   // The record of item `index` (one line, no newline). Called from worker threads.
   std::function<std::string(int index)> fly;
+  // What an error message calls item `index` ("episode ppo at fill 10 %, seed 5003"); empty:
+  // "episode <index>". A failed item's exception reaches RunMonteCarlo's caller under this name.
+  std::function<std::string(int index)> describe;
   // True for a line that is a record (the state file's check on --resume).
   std::function<bool(const std::string& line)> is_record;
 };

@@ -18,6 +18,8 @@ namespace {
 // process (thousands of episodes build models, from several threads).
 const SpherePendulumTable& PendulumTableOf(const SloshSpec& spec, const std::string& prefix) {
   if (spec.table_path.empty()) return SpherePendulumTable::BuiltIn();
+  // The table read once for the job, when it is still the one table_path names.
+  if (spec.table != nullptr && spec.table->origin() == spec.table_path) return *spec.table;
   if (const SpherePendulumTable* named = SpherePendulumTable::Named(spec.table_path, prefix + ".slosh_table")) {
     return *named;
   }

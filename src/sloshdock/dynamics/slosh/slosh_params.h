@@ -5,9 +5,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 
 namespace sloshdock::dynamics {
+
+class SpherePendulumTable;  // sphere_pendulum_table.h
 
 enum class SloshModelKind {
   kCoupled,  // pendulum coupled to the hub (default)
@@ -27,6 +30,10 @@ struct SloshSpec {
   // (builtin:sp106, builtin:cfd; sphere_pendulum_table.h). Empty = builtin:sp106 (default of the
   // tanker; the docking tasks and commands default to builtin:cfd).
   std::string table_path;
+  // The file table_path names, as it was read once for the job (ReadTankerSpec, a command's
+  // --slosh-table; LoadSloshTableFile); null = read when a model is built (once per path and
+  // process). Not a config key.
+  std::shared_ptr<const SpherePendulumTable> table;
   // Damping ratio of the fixed-tank pendulum at the reference acceleration. Negative = from the
   // table's damping_ratio column when it has one, else the SP-106 correlation (default).
   double damping_ratio = -1.0;

@@ -82,6 +82,8 @@ std::vector<std::string> SplitCells(const std::string& line) {
 SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
                                                const std::string& origin) {
   SpherePendulumTable table;
+  table.source_text_ = csv_text;
+  table.origin_ = origin;
   std::istringstream in(csv_text);
   std::string line;
   int line_number = 0;
@@ -165,6 +167,16 @@ SpherePendulumTable SpherePendulumTable::Parse(const std::string& csv_text,
 
 SpherePendulumTable SpherePendulumTable::LoadFile(const std::string& path) {
   return Parse(ReadTextFile(path, "slosh table"), path);
+}
+
+std::shared_ptr<const SpherePendulumTable> LoadSloshTableFile(const std::string& table_path,
+                                                              const std::string& field) {
+  if (table_path.empty() || SpherePendulumTable::Named(table_path, field) != nullptr) return nullptr;
+  try {
+    return std::make_shared<const SpherePendulumTable>(SpherePendulumTable::LoadFile(table_path));
+  } catch (const InputError& e) {
+    throw InputError("field '" + field + "' = '" + table_path + "': " + e.what());
+  }
 }
 
 double SpherePendulumTable::Interpolate(double volume_fraction,

@@ -6,6 +6,7 @@
 // slosh_damping.h), and an eighth, quadratic_damping.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,11 +74,23 @@ class SpherePendulumTable {
   double QuadraticDamping(double volume_fraction) const;
 
   const std::vector<SpherePendulumRow>& rows() const { return rows_; }
+  // The CSV text the table was parsed from (what a job's identity hashes) and where it came from
+  // (Parse's `origin`: the file's path for LoadFile).
+  const std::string& source_text() const { return source_text_; }
+  const std::string& origin() const { return origin_; }
 
  private:
   double Interpolate(double volume_fraction, double SpherePendulumRow::*column) const;
   std::vector<SpherePendulumRow> rows_;
   bool has_damping_ratio_ = false;
+  std::string source_text_;
+  std::string origin_;
 };
+
+// The file a tank.slosh_table value names, read and parsed once (for a job's every episode:
+// SloshSpec::table); null for a keyword or "" (a compiled-in table). Throws InputError
+// "field '<field>' = '<path>': ..." when the file cannot be read or parsed.
+std::shared_ptr<const SpherePendulumTable> LoadSloshTableFile(const std::string& table_path,
+                                                              const std::string& field);
 
 }  // namespace sloshdock::dynamics

@@ -90,6 +90,8 @@ void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string&
       tank.Read("slosh_table", &table);
       // A keyword (builtin:...) names a compiled-in table; anything else is a file.
       spec->slosh.table_path = table.empty() || IsBuiltInTableName(table) ? table : ResolvePath(config_folder, table);
+      // A file is read here, once for every model built from the spec.
+      spec->slosh.table = LoadSloshTableFile(spec->slosh.table_path, tank.PathOf("slosh_table"));
     }
     ReadNumberOrAuto(tank, "damping_ratio", -1.0, &spec->slosh.damping_ratio);
     ReadNumberOrAuto(tank, "damping_reference_acceleration", -1.0,
