@@ -20,6 +20,11 @@ DockingEpisode::DockingEpisode(const dynamics::TankerSpec& vehicle,
   }
 }
 
+void DockingEpisode::SetSloshLoadProvider(dynamics::SloshLoadProvider* provider) {
+  outside_slosh_ = provider != nullptr ? std::make_unique<dynamics::OutsideSloshStepper>(truth_model(), provider)
+                                       : nullptr;
+}
+
 void DockingEpisode::Reset(const dynamics::TankerState& start, std::uint64_t navigation_seed) {
   if (dynamics::AnyNavigationError(faults_.navigation)) {
     navigation_ = dynamics::NavigationErrors(faults_.navigation, navigation_seed);
@@ -30,6 +35,7 @@ void DockingEpisode::Reset(const dynamics::TankerState& start, std::uint64_t nav
   step_output_ = dynamics::TankerStepOutput();
   monitor_.Reset(state_);
   outcome_ = dynamics::DockingOutcome::kRunning;
+  if (outside_slosh_) outside_slosh_->Start(state_);
 }
 
 dynamics::DockingOutcome DockingEpisode::Step(const dynamics::TankerWrench& command) {
@@ -38,7 +44,11 @@ dynamics::DockingOutcome DockingEpisode::Step(const dynamics::TankerWrench& comm
     outcome_ = monitor_.MarkNonFinite();
     return outcome_;
   }
-  dynamics::StepTanker(truth_model(), command, &state_, &step_output_);
+  if (outside_slosh_) {
+    outside_slosh_->Step(command, &state_, &step_output_);
+  } else {
+    dynamics::StepTanker(truth_model(), command, &state_, &step_output_);
+  }
   measured_ = navigation_.Measure(state_);
   outcome_ = monitor_.Update(state_, step_output_);
   return outcome_;

@@ -37,6 +37,11 @@ class DockingEpisode {
   DockingEpisode(const dynamics::TankerSpec& vehicle, const dynamics::DockingScenarioSpec& scenario,
                  const dynamics::FaultsSpec& faults);
 
+  // The truth's slosh loads from an outside provider (dynamics/slosh/slosh_load_provider.h: a
+  // CFD co-simulation) instead of the built-in pendulum, for every episode Reset afterwards;
+  // null restores the built-in pendulum. `provider` must outlive the episode.
+  void SetSloshLoadProvider(dynamics::SloshLoadProvider* provider);
+
   // Starts at the true state `start`; the navigation errors (when the faults have any) are
   // drawn from a generator of their own seeded by `navigation_seed`, and the start is measured
   // through them (the first draw).
@@ -89,6 +94,7 @@ class DockingEpisode {
   dynamics::TankerState measured_;
   dynamics::TankerStepOutput step_output_;
   dynamics::DockingOutcome outcome_ = dynamics::DockingOutcome::kRunning;
+  std::unique_ptr<dynamics::OutsideSloshStepper> outside_slosh_;  // null: the built-in pendulum
 };
 
 // What flies a docking episode: the command of each control step from what the vehicle

@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "../dynamics/tanker/pendulum_co_simulation.h"
 #include "sloshdock/common/rng.h"
+#include "sloshdock/mpc/mpc_docking_controller.h"
 
 namespace sloshdock::tasks {
 namespace {
@@ -126,6 +129,44 @@ TEST(DockingEpisode, ASavedEpisodeGoesOnBitIdentically) {
   }
   EXPECT_EQ(a.metrics().control_effort, b.metrics().control_effort);
   EXPECT_EQ(a.metrics().steps, b.metrics().steps);
+}
+
+// The slosh-load seam inside the episode: an MPC-only docking flown with the pendulum
+// co-simulated outside the truth's step (the provider a CFD coupling takes the place of) follows
+// the built-in coupled episode, closer at a finer substep.
+TEST(DockingEpisode, AnOutsideSloshProviderFliesTheEpisode) {
+  auto fly = [](double max_substep, bool outside, double* effort) {
+    dynamics::TankerSpec vehicle;
+    vehicle.slosh.fill = 0.5;
+    vehicle.integrator.max_substep = max_substep;
+    dynamics::DockingScenarioSpec scenario;
+    scenario.time_limit = 300;
+    DockingEpisode episode(vehicle, scenario, dynamics::FaultsSpec());
+    dynamics::testing::PendulumCoSimulation pendulum(episode.truth_model());
+    if (outside) episode.SetSloshLoadProvider(&pendulum);
+    Rng rng(21);
+    episode.Reset(dynamics::SampleDockingInitialState(scenario, episode.model().orbit.mean_motion, &rng), 21);
+    mpc::MpcDockingController mpc_only(mpc::MpcSpec(), mpc::AttitudeTrackerSpec(), scenario, episode.model());
+    MeasuredStateController controller(&mpc_only);
+    FlyDockingEpisode(&episode, &controller, nullptr);
+    EXPECT_GT(pendulum.calls, outside ? 300 : -1);
+    *effort = episode.metrics().control_effort;
+    return episode.state();
+  };
+  double effort_builtin = 0, effort_outside = 0, effort_fine_builtin = 0, effort_fine_outside = 0;
+  const dynamics::TankerState builtin = fly(0.1, false, &effort_builtin);
+  const dynamics::TankerState outside = fly(0.1, true, &effort_outside);
+  const dynamics::TankerState fine_builtin = fly(0.025, false, &effort_fine_builtin);
+  const dynamics::TankerState fine_outside = fly(0.025, true, &effort_fine_outside);
+  const double coarse = (builtin.r_rsw - outside.r_rsw).norm();
+  const double fine = (fine_builtin.r_rsw - fine_outside.r_rsw).norm();
+  std::printf("300 s of MPC-only flight: co-simulated vs coupled position difference %.3e m at 0.1 s, %.3e m "
+              "at 0.025 s substeps; control effort %.3f vs %.3f N s at 0.1 s, %.3f vs %.3f N s at 0.025 s\n",
+              coarse, fine, effort_outside, effort_builtin, effort_fine_outside, effort_fine_builtin);
+  EXPECT_GT(coarse, 0.0);  // the provider, not the built-in pendulum, flew the outside episode
+  // Closer at the finer substep, in the state and in the fuel the closed loop spends.
+  EXPECT_LT(fine, coarse);
+  EXPECT_LT(std::abs(effort_fine_outside - effort_fine_builtin), std::abs(effort_outside - effort_builtin));
 }
 
 }  // namespace

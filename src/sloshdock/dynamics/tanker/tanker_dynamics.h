@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "sloshdock/dynamics/slosh/slosh_loads.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/dynamics/tanker/tanker_state.h"
 
@@ -19,12 +20,6 @@ namespace sloshdock::dynamics {
 
 using TankerWrench = Eigen::Matrix<double, 6, 1>;  // [force N; torque N m], body, about dry CoM
 
-// Loads of the liquid's slosh mass on the tank: the force the hinge transmits to the tank and
-// its moment about the dry CoM including the hinge damping torque (docs/physics.md section 4).
-struct SloshLoads {
-  Eigen::Vector3d force_body = Eigen::Vector3d::Zero();   // f_s [N, body]
-  Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();  // tau_s about the dry CoM [N m, body]
-};
 
 // dx/dt at x under the body wrench `applied` (constant thrust of the current window). Writes
 // the slosh loads at x when `loads` is not null. Allocation-free.

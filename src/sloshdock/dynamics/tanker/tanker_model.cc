@@ -56,6 +56,22 @@ Eigen::Matrix3d PointMassInertia(double m, const Eigen::Vector3d& p) {
   return m * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
 }
 
+// The hub's first moment, inertia and mass matrix about the dry CoM: the dry body, m0 at the
+// tank centre and m1 at `slosh_mass_position` (total_mass already set).
+void SetHubMassProperties(const Eigen::Vector3d& slosh_mass_position, TankerModel* model) {
+  const Eigen::Vector3d& b = model->tank_offset;
+  model->hub_first_moment = model->slosh.fixed_mass * b + model->slosh.slosh_mass * slosh_mass_position;
+  model->hub_inertia = model->dry_inertia + PointMassInertia(model->slosh.fixed_mass, b) +
+                       PointMassInertia(model->slosh.slosh_mass, slosh_mass_position);
+  // Hub mass matrix for the unknowns [a_body; alpha_body] about the dry CoM.
+  Eigen::Matrix<double, 6, 6> hub_mass_matrix;
+  hub_mass_matrix.block<3, 3>(0, 0) = model->total_mass * Eigen::Matrix3d::Identity();
+  hub_mass_matrix.block<3, 3>(0, 3) = -math::Skew(model->hub_first_moment);
+  hub_mass_matrix.block<3, 3>(3, 0) = math::Skew(model->hub_first_moment);
+  hub_mass_matrix.block<3, 3>(3, 3) = model->hub_inertia;
+  model->hub_mass_matrix_inverse = hub_mass_matrix.inverse();
+}
+
 }  // namespace
 
 TankerModel BuildTankerModel(const TankerSpec& spec) {
@@ -93,19 +109,20 @@ TankerModel BuildTankerModel(const TankerSpec& spec) {
       spec.slosh.model == SloshModelKind::kFrozen
           ? Eigen::Vector3d(b + model.slosh.pendulum_length * model.slosh.frozen_direction)
           : b;
-  model.hub_first_moment =
-      model.slosh.fixed_mass * b + model.slosh.slosh_mass * slosh_mass_position;
-  model.hub_inertia = model.dry_inertia + PointMassInertia(model.slosh.fixed_mass, b) +
-                      PointMassInertia(model.slosh.slosh_mass, slosh_mass_position);
-
-  // Hub mass matrix for the unknowns [a_body; alpha_body] about the dry CoM.
-  Eigen::Matrix<double, 6, 6> hub_mass_matrix;
-  hub_mass_matrix.block<3, 3>(0, 0) = model.total_mass * Eigen::Matrix3d::Identity();
-  hub_mass_matrix.block<3, 3>(0, 3) = -math::Skew(model.hub_first_moment);
-  hub_mass_matrix.block<3, 3>(3, 0) = math::Skew(model.hub_first_moment);
-  hub_mass_matrix.block<3, 3>(3, 3) = model.hub_inertia;
-  model.hub_mass_matrix_inverse = hub_mass_matrix.inverse();
+  SetHubMassProperties(slosh_mass_position, &model);
   return model;
+}
+
+TankerModel OutsideSloshHubModel(const TankerModel& model, double rigid_liquid_mass) {
+  RequireInRange("rigid_liquid_mass (the slosh-load provider's)", rigid_liquid_mass, 0.0,
+                 model.slosh.liquid_mass);
+  TankerModel hub = model;
+  hub.slosh.fixed_mass = rigid_liquid_mass;
+  hub.slosh.slosh_mass = 0.0;
+  hub.pendulum_free = false;
+  hub.total_mass = hub.dry_mass + rigid_liquid_mass;
+  SetHubMassProperties(hub.tank_offset, &hub);
+  return hub;
 }
 
 }  // namespace sloshdock::dynamics

@@ -91,4 +91,9 @@ struct TankerModel {
 // Validates the spec and derives the model. Throws InputError naming the field on bad input.
 TankerModel BuildTankerModel(const TankerSpec& spec);
 
+// The hub of `model` for an outside slosh-load provider (slosh/slosh_load_provider.h): the dry
+// body with `rigid_liquid_mass` [kg, in [0, m_L]] rigidly at the tank centre and no pendulum;
+// the rest of the liquid is the provider's. Throws InputError for a mass out of range.
+TankerModel OutsideSloshHubModel(const TankerModel& model, double rigid_liquid_mass);
+
 }  // namespace sloshdock::dynamics

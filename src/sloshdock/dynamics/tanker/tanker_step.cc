@@ -101,7 +101,90 @@ int IntegrateWindows(const TankerModel& model, const Windows& windows, double hi
   return substeps;
 }
 
+// The hub's non-gravitational acceleration and angular acceleration (body) at x under `applied`
+// (a hub without a free pendulum), from the same derivative the integrator uses.
+void HubAccelerations(const TankerModel& hub, const TankerVector& x, const TankerWrench& applied,
+                      Eigen::Vector3d* acceleration, Eigen::Vector3d* angular_acceleration) {
+  TankerVector dx;
+  TankerDerivative(hub, x, applied, hub.slosh.hinge_damping, &dx, nullptr);
+  const Eigen::Vector4d q = x.segment<4>(6);
+  const Eigen::Matrix3d body_to_rsw = Eigen::Quaterniond(q(3), q(0), q(1), q(2)).toRotationMatrix();
+  const Eigen::Vector3d v = x.segment<3>(3);
+  *acceleration = body_to_rsw.transpose() * (dx.segment<3>(3) - RelativeGravityAcceleration(hub.orbit, x.segment<3>(0), v));
+  *angular_acceleration = dx.segment<3>(10);
+}
+
+TankerWrench LoadsWrench(const SloshLoads& loads) {
+  TankerWrench w;
+  w << loads.force_body, loads.torque_body;
+  return w;
+}
+
 }  // namespace
+
+OutsideSloshStepper::OutsideSloshStepper(const TankerModel& model, SloshLoadProvider* provider)
+    : hub_(OutsideSloshHubModel(model, provider->rigid_liquid_mass())), provider_(provider) {}
+
+void OutsideSloshStepper::Start(const TankerState& start) {
+  const TankerVector x = PackTankerState(start);
+  HubMotion motion;
+  motion.substep = -1;
+  motion.start_time = motion.end_time = start.time;
+  motion.rate_start = motion.rate_end = start.w_body;
+  HubAccelerations(hub_, x, TankerWrench::Zero(), &motion.acceleration_start, &motion.angular_acceleration_start);
+  motion.acceleration_end = motion.acceleration_start;
+  motion.angular_acceleration_end = motion.angular_acceleration_start;
+  held_ = provider_->Start(start.pendulum_direction_body, start.pendulum_rate_body, motion);
+  substep_ = 0;
+  started_ = true;
+}
+
+void OutsideSloshStepper::Step(const TankerWrench& commanded_body, TankerState* state, TankerStepOutput* out) {
+  SLOSHDOCK_ASSERT(started_, "OutsideSloshStepper::Step before Start");
+  SLOSHDOCK_ASSERT(commanded_body.allFinite(), "OutsideSloshStepper: commanded wrench is not finite");
+  Windows windows;
+  ActuateThrusters(hub_, commanded_body, state->time, &windows, &out->pwm);
+  const double dt = hub_.spec.integrator.control_step;
+  const double max_substep = hub_.spec.integrator.max_substep;
+  TankerVector x = PackTankerState(*state);
+  const TankerVector start = x;
+  double time = state->time;
+  out->substeps = 0;
+  out->slosh_mean = SloshLoads();
+  for (int k = 0; k < windows.window_count; ++k) {
+    const double duration = windows.start[k + 1] - windows.start[k];
+    if (!(duration > 0.0)) continue;
+    const int count = std::max(1, static_cast<int>(std::ceil(duration / max_substep - 1e-9)));
+    const double h = duration / count;
+    for (int i = 0; i < count; ++i) {
+      // The hub flies the substep under the thrust and the loads held over it.
+      const TankerWrench applied = windows.wrench[k] + LoadsWrench(held_);
+      HubMotion motion;
+      motion.substep = substep_;
+      motion.start_time = time;
+      motion.end_time = time + h;
+      motion.rate_start = x.segment<3>(10);
+      HubAccelerations(hub_, x, applied, &motion.acceleration_start, &motion.angular_acceleration_start);
+      Rk4Step(&x, h, [&](const TankerVector& y, TankerVector* dy) {
+        TankerDerivative(hub_, y, applied, hub_.slosh.hinge_damping, dy, nullptr);
+      });
+      ProjectTankerConstraints(hub_, &x);
+      motion.rate_end = x.segment<3>(10);
+      HubAccelerations(hub_, x, applied, &motion.acceleration_end, &motion.angular_acceleration_end);
+      out->slosh_mean.force_body += (h / dt) * held_.force_body;
+      out->slosh_mean.torque_body += (h / dt) * held_.torque_body;
+      held_ = provider_->Advance(motion);
+      ++substep_;
+      time += h;
+    }
+    out->substeps += count;
+  }
+  out->slosh_end = held_;
+  out->state_finite = x.allFinite();
+  if (!out->state_finite) x = start;
+  UnpackTankerState(x, state);
+  if (out->state_finite) state->time += dt;
+}
 
 TankerWrench TankerWrenchFromAction(const TankerModel& model, const TankerWrench& action) {
   return WrenchFromAction(model.thrusters, action);

@@ -2,6 +2,7 @@
 // outputs (docs/design.md rule 2).
 #pragma once
 
+#include "sloshdock/dynamics/slosh/slosh_load_provider.h"
 #include "sloshdock/dynamics/tanker/tanker_dynamics.h"
 #include "sloshdock/dynamics/thrusters/pwm_allocation.h"
 
@@ -23,6 +24,29 @@ struct TankerStepOutput {
 // out->state_finite is false. Allocation-free.
 void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, TankerState* state,
                 TankerStepOutput* out);
+
+// The tanker's control step with the slosh loads of an outside provider
+// (slosh/slosh_load_provider.h): the same thrusters and PWM as StepTanker, the hub
+// (OutsideSloshHubModel) integrated by RK4 substeps under the thrust plus the loads the provider
+// returned for each substep, and the provider called after every substep. The state's pendulum
+// fields are not used (they hold the locked direction). out->slosh_mean is the substeps' loads
+// averaged over the step, out->slosh_end the loads held after it.
+class OutsideSloshStepper {
+ public:
+  // `provider` must outlive this; `model` is the whole vehicle (its truth, with its faults).
+  OutsideSloshStepper(const TankerModel& model, SloshLoadProvider* provider);
+  // The episode's start: asks the provider for the first substep's loads.
+  void Start(const TankerState& start);
+  void Step(const TankerWrench& commanded_body, TankerState* state, TankerStepOutput* out);
+  const TankerModel& hub_model() const { return hub_; }
+
+ private:
+  TankerModel hub_;
+  SloshLoadProvider* provider_;
+  SloshLoads held_;   // the loads over the coming substep
+  long substep_ = 0;  // index of the coming substep
+  bool started_ = false;
+};
 
 // Maps a normalised action in [-1, 1]^6 to the wrench it commands (action .* wrench limits).
 TankerWrench TankerWrenchFromAction(const TankerModel& model, const TankerWrench& action);
