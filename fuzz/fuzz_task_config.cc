@@ -1,7 +1,7 @@
 // Task configs (configs/tasks/*.yaml; `train --task T --config`'s task sections, a policy's
 // task_config.yaml): the first byte picks how the rest, a YAML document, is read.
 //   0-5: tasks::MakeTask(TaskNames()[b], &root), as `train`, the vector env and the Python module.
-//   6-8: a flown docking policy's task config (docking_runs.cc): the defaults of older configs
+//   6-8: a flown docking policy's task config (docking_method.cc): the defaults of older configs
 //        pinned, then ReadDockingTaskSpec and the unknown-key check, then the task built.
 // An accepted config's resolved YAML (Task::ConfigYaml, written as task_config.yaml) must read
 // back to the same YAML.

@@ -13,7 +13,7 @@
 #include "cfd_replay.h"
 #include "commands.h"
 #include "sloshdock/eval/data_paths.h"
-#include "sloshdock/eval/docking_runs.h"
+#include "sloshdock/eval/docking_method.h"
 #include "sloshdock/cfd/openfoam_process.h"
 #include "sloshdock/cfd/slosh_calibration.h"
 #include "sloshdock/common/error.h"

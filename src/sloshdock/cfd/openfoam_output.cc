@@ -130,19 +130,6 @@ SliceSamples ReadSliceSamples(const std::string& case_dir) {
   return out;
 }
 
-std::vector<double> WrittenTimes(const std::string& case_dir) {
-  std::vector<double> times;
-  if (!fs::is_directory(case_dir)) return times;
-  for (const auto& entry : fs::directory_iterator(case_dir)) {
-    const double t = FolderTime(entry.path());
-    if (entry.is_directory() && std::isfinite(t) && t > 0.0 && fs::exists(entry.path() / "U")) {
-      times.push_back(t);
-    }
-  }
-  std::sort(times.begin(), times.end());
-  return times;
-}
-
 std::string WrittenTimeFolder(const std::string& case_dir, double time) {
   for (const auto& entry : fs::directory_iterator(case_dir)) {
     const double t = FolderTime(entry.path());

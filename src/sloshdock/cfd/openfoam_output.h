@@ -35,8 +35,6 @@ struct SliceSamples {
 };
 SliceSamples ReadSliceSamples(const std::string& case_dir);
 
-// Time folders of a case with a number > 0 (restart points), ascending.
-std::vector<double> WrittenTimes(const std::string& case_dir);
 // The name of the folder of a written time (as OpenFOAM spelled it).
 std::string WrittenTimeFolder(const std::string& case_dir, double time);
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sloshdock/eval/docking_runs.h"
+#include "sloshdock/eval/docking_method.h"
 #include "sloshdock/eval/monte_carlo.h"
 
 namespace sloshdock::eval {

@@ -18,7 +18,9 @@
 #include <sstream>
 
 #include "sloshdock/eval/data_paths.h"
-#include "sloshdock/eval/docking_runs.h"
+#include "sloshdock/eval/docking_aggregate.h"
+#include "sloshdock/eval/docking_episode_csv.h"
+#include "sloshdock/eval/docking_method.h"
 #include "sloshdock/eval/docking_setup.h"
 #include "sloshdock/eval/evaluation.h"
 #include "sloshdock/eval/monte_carlo.h"

@@ -1,6 +1,6 @@
 // Loaded copies of one exported policy, one per episode in flight: an episode borrows a copy
 // (loading it when none is free) and gives it back, so the file is read once per worker thread,
-// not once per episode. Shared by the docking and planar methods (docking_runs.h, planar_runs.h).
+// not once per episode. Shared by the docking and planar methods (docking_method.h, planar_runs.h).
 //
 // Exists only in builds with the RL layer (SLOSHDOCK_HAVE_RL).
 #pragma once

@@ -1,4 +1,4 @@
-#include "sloshdock/eval/docking_runs.h"
+#include "sloshdock/eval/docking_method.h"
 
 #include <fmt/format.h>
 
@@ -15,7 +15,6 @@
 #include "sloshdock/eval/csv_row.h"
 #include "sloshdock/eval/policy_pool.h"
 #include "sloshdock/eval/policy_task_config.h"
-#include "sloshdock/eval/record_fields.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/rng.h"
@@ -76,14 +75,6 @@ class HistoryWriter : public tasks::DockingEpisodeObserver {
   double control_step_;
   std::string csv_;
 };
-
-const std::vector<dynamics::DockingOutcome>& FailureKinds() {
-  static const std::vector<dynamics::DockingOutcome> kinds = {
-      dynamics::DockingOutcome::kContactOutOfTolerance, dynamics::DockingOutcome::kSpeedViolation,
-      dynamics::DockingOutcome::kLeftZone, dynamics::DockingOutcome::kKeepOut,
-      dynamics::DockingOutcome::kTimeLimit, dynamics::DockingOutcome::kNonFinite};
-  return kinds;
-}
 
 }  // namespace
 
@@ -366,185 +357,6 @@ std::vector<double> ParseFillList(const std::string& option, const std::string& 
   }
   if (fills.empty()) throw InputError("option '" + option + "' lists no fill: allowed numbers in (0, 1)");
   return fills;
-}
-
-std::string DockingEpisodeCsvHeader(bool timings) {
-  return std::string(
-             "fill,seed,outcome,success,docked_precisely,contact,violated,time_to_dock_s,"
-             "lateral_misalignment_m,closing_speed_m_s,lateral_speed_m_s,attitude_error_deg,"
-             "rate_deg_s,final_port_distance_m,control_effort_N_s,fuel_floor_N_s,"
-             "effort_over_floor,slosh_force_rms_N,slosh_torque_rms_N_m,"
-             "peak_zone_violation_m,peak_keep_out_violation_m,peak_speed_violation_m_s,plans,"
-             "qp_failures,mean_qp_iterations,") +
-         (timings ? "mean_qp_ms,max_slack,wall_time_s\n" : "max_slack\n");
-}
-
-void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv, bool timings) {
-  const dynamics::DockingEpisodeMetrics& m = r.result.metrics;
-  const dynamics::DockingErrors& e = m.final_errors;
-  const double solves = std::max(1, r.planner.qp_solves);
-  CsvRow row(csv);
-  row.Add(r.fill).Add(static_cast<unsigned long long>(r.result.seed)).Add(ToString(m.outcome));
-  row.Add(r.result.success).Add(m.docked_precisely).Add(m.contact).Add(m.violated);
-  row.Add(m.elapsed_time).Add(e.lateral_misalignment).Add(e.closing_speed).Add(e.lateral_speed);
-  row.Add(e.attitude / kDegree).Add(e.rate / kDegree).Add(e.position);
-  row.Add(m.control_effort).Add(r.fuel_floor).Add(r.effort_over_floor());
-  row.Add(m.slosh_force_rms).Add(m.slosh_torque_rms);
-  row.Add(m.peak_violation.zone).Add(m.peak_violation.keep_out).Add(m.peak_violation.speed);
-  row.Add(r.planner.plans).Add(r.planner.failures).Add(r.planner.total_iterations / solves);
-  if (timings) row.Add(1e3 * r.planner.total_solve_time_s / solves);
-  row.Add(r.planner.max_slack);
-  if (timings) row.Add(r.result.wall_time_s);
-}
-
-std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& r) {
-  const dynamics::DockingEpisodeMetrics& m = r.result.metrics;
-  const dynamics::DockingErrors& e = m.final_errors;
-  const mpc::MpcPlannerStats& p = r.planner;
-  return fmt::format(
-      "{:a} {} {} {} {} {} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} "
-      "{:a} {:a} {} {} {} {} {} {:a} {:a} {} {:a}",
-      r.fill, r.result.seed, r.result.success ? 1 : 0, static_cast<int>(m.outcome), m.contact ? 1 : 0,
-      m.violated ? 1 : 0, m.elapsed_time, m.steps, m.contact_lateral_misalignment, m.control_effort,
-      m.slosh_force_rms, m.slosh_torque_rms, m.peak_violation.zone, m.peak_violation.keep_out,
-      m.peak_violation.speed, e.position, e.speed, e.attitude, e.rate, e.port_s_gap,
-      e.lateral_misalignment, e.closing_speed, e.lateral_speed, p.plans, p.qp_solves, p.failures,
-      p.cold_retries, p.total_iterations, p.total_solve_time_s, p.max_slack,
-      m.docked_precisely ? 1 : 0, r.fuel_floor) +
-         fmt::format(" {:a}", r.result.wall_time_s);
-}
-
-bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r) {
-  RecordFields fields(line);
-  if (fields.size() != 33) return false;
-  DockingEpisodeRecord out;
-  dynamics::DockingEpisodeMetrics& m = out.result.metrics;
-  dynamics::DockingErrors& e = m.final_errors;
-  mpc::MpcPlannerStats& p = out.planner;
-  out.fill = fields.Real();
-  out.result.seed = static_cast<std::uint64_t>(fields.Seed());
-  out.result.success = fields.Integer() != 0;
-  const long long outcome = fields.Integer();
-  fields.Require(outcome <= static_cast<long long>(dynamics::DockingOutcome::kNonFinite));
-  m.outcome = static_cast<dynamics::DockingOutcome>(outcome);
-  m.contact = fields.Integer() != 0;
-  m.violated = fields.Integer() != 0;
-  m.elapsed_time = fields.Real();
-  m.steps = static_cast<int>(fields.Integer());
-  m.contact_lateral_misalignment = fields.Real();
-  m.control_effort = fields.Real();
-  m.slosh_force_rms = fields.Real();
-  m.slosh_torque_rms = fields.Real();
-  m.peak_violation.zone = fields.Real();
-  m.peak_violation.keep_out = fields.Real();
-  m.peak_violation.speed = fields.Real();
-  e.position = fields.Real();
-  e.speed = fields.Real();
-  e.attitude = fields.Real();
-  e.rate = fields.Real();
-  e.port_s_gap = fields.Real();
-  e.lateral_misalignment = fields.Real();
-  e.closing_speed = fields.Real();
-  e.lateral_speed = fields.Real();
-  p.plans = static_cast<int>(fields.Integer());
-  p.qp_solves = static_cast<int>(fields.Integer());
-  p.failures = static_cast<int>(fields.Integer());
-  p.cold_retries = static_cast<int>(fields.Integer());
-  p.total_iterations = static_cast<long>(fields.Integer(std::numeric_limits<long>::max()));
-  p.total_solve_time_s = fields.Real();
-  p.max_slack = fields.Real();
-  m.docked_precisely = fields.Integer() != 0;
-  out.fuel_floor = fields.RealOrNonFinite();
-  out.result.wall_time_s = fields.Real();
-  if (!fields.ok()) return false;
-  *r = out;
-  return true;
-}
-
-std::string DockingAggregate::FailureText() const {
-  std::string text;
-  for (const auto& [reason, count] : failures) {
-    text += fmt::format("{}{} {}", text.empty() ? "" : ", ", reason, count);
-  }
-  return text.empty() ? "none" : text;
-}
-
-nlohmann::json DockingAggregate::ToJson(bool timings) const {
-  nlohmann::json failure_counts = nlohmann::json::object();
-  for (dynamics::DockingOutcome kind : FailureKinds()) failure_counts[ToString(kind)] = 0;
-  for (const auto& [reason, count] : failures) failure_counts[reason] = count;
-  auto pair = [](const MeanStd& a) { return nlohmann::json::array({a.mean, a.stddev}); };
-  nlohmann::json json = {{"episodes", episodes},
-          {"success_ratio", success_ratio()},
-          {"success_ratio_95ci", {success_low, success_high}},
-          {"precise_docking_ratio", precise_ratio()},
-          {"precise_docking_ratio_95ci", {precise_low, precise_high}},
-          {"failures", failure_counts},
-          {"peak_violation", peak_violation},
-          {"lateral_misalignment_m", pair(lateral_misalignment)},
-          {"closing_speed_m_s", pair(closing_speed)},
-          {"attitude_error_deg", pair(attitude_error_deg)},
-          {"control_effort_N_s", pair(control_effort)},
-          {"fuel_floor_N_s", pair(fuel_floor)},
-          {"effort_over_floor", pair(effort_over_floor)},
-          {"mean_effort_over_mean_floor", mean_effort_over_mean_floor},
-          {"time_to_dock_s", pair(time_to_dock)},
-          {"slosh_force_rms_N", pair(slosh_force_rms)},
-          {"slosh_torque_rms_N_m", pair(slosh_torque_rms)}};
-  if (timings) json["wall_time_per_episode_s"] = pair(wall_time);
-  return json;
-}
-
-DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records) {
-  DockingAggregate a;
-  std::vector<double> lateral, closing, attitude, effort, time, slosh, torque, wall;
-  std::vector<double> floor, over_floor, effort_with_floor;
-  std::vector<int> failure_counts(FailureKinds().size(), 0);
-  for (const DockingEpisodeRecord* r : records) {
-    const dynamics::DockingEpisodeMetrics& m = r->result.metrics;
-    ++a.episodes;
-    a.peak_violation = std::max(a.peak_violation, m.peak_violation.Max());
-    wall.push_back(r->result.wall_time_s);
-    if (!r->result.success) {
-      for (std::size_t k = 0; k < FailureKinds().size(); ++k) {
-        if (FailureKinds()[k] == m.outcome) ++failure_counts[k];
-      }
-      continue;
-    }
-    ++a.successes;
-    if (m.docked_precisely) ++a.precise;
-    if (std::isfinite(r->fuel_floor)) {
-      floor.push_back(r->fuel_floor);
-      over_floor.push_back(r->effort_over_floor());
-      effort_with_floor.push_back(m.control_effort);
-    }
-    lateral.push_back(m.final_errors.lateral_misalignment);
-    closing.push_back(m.final_errors.closing_speed);
-    attitude.push_back(m.final_errors.attitude / kDegree);
-    effort.push_back(m.control_effort);
-    time.push_back(m.elapsed_time);
-    slosh.push_back(m.slosh_force_rms);
-    torque.push_back(m.slosh_torque_rms);
-  }
-  for (std::size_t k = 0; k < FailureKinds().size(); ++k) {
-    if (failure_counts[k] > 0) a.failures.emplace_back(ToString(FailureKinds()[k]), failure_counts[k]);
-  }
-  if (a.episodes > 0) {
-    std::tie(a.success_low, a.success_high) = WilsonInterval(a.successes, a.episodes);
-    std::tie(a.precise_low, a.precise_high) = WilsonInterval(a.precise, a.episodes);
-  }
-  a.fuel_floor = ComputeMeanStd(floor);
-  a.effort_over_floor = ComputeMeanStd(over_floor);
-  if (!floor.empty()) a.mean_effort_over_mean_floor = ComputeMeanStd(effort_with_floor).mean / a.fuel_floor.mean;
-  a.lateral_misalignment = ComputeMeanStd(lateral);
-  a.closing_speed = ComputeMeanStd(closing);
-  a.attitude_error_deg = ComputeMeanStd(attitude);
-  a.control_effort = ComputeMeanStd(effort);
-  a.time_to_dock = ComputeMeanStd(time);
-  a.slosh_force_rms = ComputeMeanStd(slosh);
-  a.slosh_torque_rms = ComputeMeanStd(torque);
-  a.wall_time = ComputeMeanStd(wall);
-  return a;
 }
 
 }  // namespace sloshdock::eval

@@ -1,33 +1,20 @@
-// A docking method flown on the random episodes of docs/physics.md 5, shared by `dock` and `eval`:
-// the MPC-only controller or a trained policy on its own task (in test mode), one episode per
-// (fill, seed), its per-episode CSV row and the per-group aggregates (success ratio with its
-// Wilson interval, failures by reason, mean +- std of each metric over the successful episodes).
+// A docking method flown on the random episodes of docs/physics.md 5, shared by `dock`, `eval`
+// and Python: the MPC-only controller or a trained policy on its own task (in test mode), one
+// docking episode (tasks/docking_episode.h) per (fill, seed); and the options that set its
+// vehicle (--slosh-table, --faults, --fill).
 #pragma once
 
 #include <cstdint>
-#include <limits>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "sloshdock/eval/docking_setup.h"
-#include "sloshdock/eval/table_statistics.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
-#include "sloshdock/mpc/mpc_planner.h"
-#include "sloshdock/tasks/docking_episode.h"
+#include "sloshdock/dynamics/tanker/tanker_faults.h"
+#include "sloshdock/eval/docking_record.h"
+#include "sloshdock/eval/docking_setup.h"
 
 namespace sloshdock::eval {
-
-struct DockingEpisodeRecord {
-  double fill = 0.0;
-  tasks::DockingEpisodeResult result;
-  mpc::MpcPlannerStats planner;
-  // The episode's fuel floor (docs/physics.md 5a, mpc/fuel_floor.h) [N s]: NaN unless docked.
-  double fuel_floor = std::numeric_limits<double>::quiet_NaN();
-  // Control effort over the fuel floor [-], NaN without a floor.
-  double effort_over_floor() const { return result.metrics.control_effort / fuel_floor; }
-};
 
 struct SloshTableOption;
 
@@ -100,54 +87,5 @@ dynamics::FaultsSpec LoadFaultsOption(const std::string& option, const std::stri
 // `default_fill` alone when `text` is empty. Throws InputError naming the option and the item.
 std::vector<double> ParseFillList(const std::string& option, const std::string& text,
                                   double default_fill);
-
-// The per-episode CSV: header line (with its newline) and one row per episode. Without
-// `timings` the two timing columns (mean_qp_ms, wall_time_s) are left out, so that the file
-// depends only on the episodes.
-std::string DockingEpisodeCsvHeader(bool timings = true);
-void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& record, std::string* csv,
-                                bool timings = true);
-
-// One record as one line of exact text (hex floats), and back: the state file of an
-// interrupted evaluation. Parse returns false for a line that is not such a record.
-std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& record);
-bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* record);
-
-// The note under every docking table: what its means are over and what the ratios count.
-inline constexpr const char* kDockingTableFootnote =
-    "Means +- sample std over the successful episodes; success = contact inside the capture "
-    "envelope (the IDSS initial-contact bounds) with no constraint violated; docked precisely = "
-    "success with the contact inside the precision envelope as well (docs/physics.md 5; bounds in "
-    "resolved_config.yaml). Fuel floor = the least translational impulse from the episode's start "
-    "to the docked state in its flight time (docs/physics.md 5a); effort / floor = the per-episode "
-    "ratio.\n";
-
-// Aggregates of a group of episodes (one fill of one method, or all of them).
-struct DockingAggregate {
-  int episodes = 0;
-  int successes = 0;
-  double success_low = 0.0, success_high = 0.0;  // 95 % Wilson interval
-  int precise = 0;                               // docked precisely (precision envelope)
-  double precise_low = 0.0, precise_high = 0.0;  // 95 % Wilson interval
-  std::vector<std::pair<std::string, int>> failures;  // by reason, in a fixed order, count > 0
-  double peak_violation = 0.0;
-  // Means +- std over the successful episodes.
-  MeanStd lateral_misalignment, closing_speed, attitude_error_deg, control_effort, time_to_dock,
-      slosh_force_rms, slosh_torque_rms;
-  // The fuel floor and effort / floor over the successful episodes that have a floor, and the
-  // ratio of the mean effort to the mean floor over the same episodes.
-  MeanStd fuel_floor, effort_over_floor;
-  double mean_effort_over_mean_floor = std::numeric_limits<double>::quiet_NaN();
-  MeanStd wall_time;  // over every episode
-
-  double success_ratio() const { return episodes > 0 ? static_cast<double>(successes) / episodes : 0.0; }
-  double precise_ratio() const { return episodes > 0 ? static_cast<double>(precise) / episodes : 0.0; }
-  // "none" or "reason n, reason m".
-  std::string FailureText() const;
-  // The summary.json entry (metrics as [mean, std], NaN as null); `timings` adds the wall time
-  // per episode.
-  nlohmann::json ToJson(bool timings = true) const;
-};
-DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records);
 
 }  // namespace sloshdock::eval

@@ -1,0 +1,75 @@
+#include "sloshdock/eval/docking_record.h"
+
+#include <fmt/format.h>
+
+#include <limits>
+
+#include "sloshdock/eval/record_fields.h"
+
+namespace sloshdock::eval {
+
+std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& r) {
+  const dynamics::DockingEpisodeMetrics& m = r.result.metrics;
+  const dynamics::DockingErrors& e = m.final_errors;
+  const mpc::MpcPlannerStats& p = r.planner;
+  return fmt::format(
+      "{:a} {} {} {} {} {} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} "
+      "{:a} {:a} {} {} {} {} {} {:a} {:a} {} {:a}",
+      r.fill, r.result.seed, r.result.success ? 1 : 0, static_cast<int>(m.outcome), m.contact ? 1 : 0,
+      m.violated ? 1 : 0, m.elapsed_time, m.steps, m.contact_lateral_misalignment, m.control_effort,
+      m.slosh_force_rms, m.slosh_torque_rms, m.peak_violation.zone, m.peak_violation.keep_out,
+      m.peak_violation.speed, e.position, e.speed, e.attitude, e.rate, e.port_s_gap,
+      e.lateral_misalignment, e.closing_speed, e.lateral_speed, p.plans, p.qp_solves, p.failures,
+      p.cold_retries, p.total_iterations, p.total_solve_time_s, p.max_slack,
+      m.docked_precisely ? 1 : 0, r.fuel_floor) +
+         fmt::format(" {:a}", r.result.wall_time_s);
+}
+
+bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r) {
+  RecordFields fields(line);
+  if (fields.size() != 33) return false;
+  DockingEpisodeRecord out;
+  dynamics::DockingEpisodeMetrics& m = out.result.metrics;
+  dynamics::DockingErrors& e = m.final_errors;
+  mpc::MpcPlannerStats& p = out.planner;
+  out.fill = fields.Real();
+  out.result.seed = static_cast<std::uint64_t>(fields.Seed());
+  out.result.success = fields.Integer() != 0;
+  const long long outcome = fields.Integer();
+  fields.Require(outcome <= static_cast<long long>(dynamics::DockingOutcome::kNonFinite));
+  m.outcome = static_cast<dynamics::DockingOutcome>(outcome);
+  m.contact = fields.Integer() != 0;
+  m.violated = fields.Integer() != 0;
+  m.elapsed_time = fields.Real();
+  m.steps = static_cast<int>(fields.Integer());
+  m.contact_lateral_misalignment = fields.Real();
+  m.control_effort = fields.Real();
+  m.slosh_force_rms = fields.Real();
+  m.slosh_torque_rms = fields.Real();
+  m.peak_violation.zone = fields.Real();
+  m.peak_violation.keep_out = fields.Real();
+  m.peak_violation.speed = fields.Real();
+  e.position = fields.Real();
+  e.speed = fields.Real();
+  e.attitude = fields.Real();
+  e.rate = fields.Real();
+  e.port_s_gap = fields.Real();
+  e.lateral_misalignment = fields.Real();
+  e.closing_speed = fields.Real();
+  e.lateral_speed = fields.Real();
+  p.plans = static_cast<int>(fields.Integer());
+  p.qp_solves = static_cast<int>(fields.Integer());
+  p.failures = static_cast<int>(fields.Integer());
+  p.cold_retries = static_cast<int>(fields.Integer());
+  p.total_iterations = static_cast<long>(fields.Integer(std::numeric_limits<long>::max()));
+  p.total_solve_time_s = fields.Real();
+  p.max_slack = fields.Real();
+  m.docked_precisely = fields.Integer() != 0;
+  out.fuel_floor = fields.RealOrNonFinite();
+  out.result.wall_time_s = fields.Real();
+  if (!fields.ok()) return false;
+  *r = out;
+  return true;
+}
+
+}  // namespace sloshdock::eval
