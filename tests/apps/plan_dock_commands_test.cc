@@ -135,4 +135,25 @@ TEST_F(PlanDockCommands, DockAndPlanWorkFromAnyFolderWithTheBuiltInConfig) {
             WithoutTimings(ReadFile(dir_ / "file" / "episodes.csv")));
 }
 
+TEST_F(PlanDockCommands, AFailedDockEpisodeNamesItsSeedAndResumeFliesTheRest) {
+  // The history of seed 7 cannot be written (a folder stands at its path): the job stops with one
+  // line naming that episode, keeps the episodes flown, and --resume flies only the others.
+  const fs::path out = dir_ / "failing";
+  fs::create_directories(out / "history_fill30_seed7.csv");
+  EXPECT_EQ(Run("dock --config " + Config() + " --fill 0.3 --seed 5 --episodes 4 --threads 1 --history --out " +
+                out.string()), 2);
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("sloshdock: error: episode at fill 30 %, seed 7: "));
+  fs::remove_all(out / "history_fill30_seed7.csv");
+  ASSERT_EQ(Run("dock --config " + Config() + " --fill 0.3 --seed 5 --episodes 4 --threads 1 --history --resume --out " +
+                out.string()), 0) << Stderr();
+  EXPECT_THAT(Stderr(), ::testing::HasSubstr("resuming: 2 of 4 episodes already flown"));
+  for (int seed = 5; seed < 9; ++seed) {
+    EXPECT_TRUE(fs::exists(out / ("history_fill30_seed" + std::to_string(seed) + ".csv"))) << seed;
+  }
+  // The same rows as an uninterrupted run.
+  ASSERT_EQ(Run("dock --config " + Config() + " --fill 0.3 --seed 5 --episodes 4 --out " + (dir_ / "whole").string()), 0)
+      << Stderr();
+  EXPECT_EQ(WithoutTimings(ReadFile(out / "episodes.csv")), WithoutTimings(ReadFile(dir_ / "whole" / "episodes.csv")));
+}
+
 }  // namespace
