@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fuzz_support.h"
+#include "sloshdock/eval/docking_episode_csv.h"
 #include "sloshdock/eval/docking_record.h"
 #include "sloshdock/eval/monte_carlo.h"
 #include "sloshdock/eval/planar_runs.h"  // planar eval exists only with the RL layer
