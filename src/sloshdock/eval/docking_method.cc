@@ -90,6 +90,20 @@ struct DockingMethod::Impl {
   tasks::DockingTaskSpec task;
   std::unique_ptr<PolicyPool> policies;  // copies of the policy for the episodes in flight
 #endif
+
+  // The method's nominal vehicle and the truth's faults: the policy's task's, else the setup's.
+  dynamics::TankerSpec& vehicle() {
+#if defined(SLOSHDOCK_HAVE_RL)
+    if (policy) return task.tanker;
+#endif
+    return setup.tanker;
+  }
+  dynamics::FaultsSpec& faults() {
+#if defined(SLOSHDOCK_HAVE_RL)
+    if (policy) return task.faults;
+#endif
+    return setup.faults;
+  }
 };
 
 DockingMethod::DockingMethod(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -194,50 +208,26 @@ std::string DockingMethod::source() const {
   return impl_->policy ? impl_->policy_path : impl_->config_name;
 }
 
-std::string DockingMethod::slosh_table() const {
-#if defined(SLOSHDOCK_HAVE_RL)
-  if (impl_->policy) return impl_->task.tanker.slosh.table_path;
-#endif
-  return impl_->setup.tanker.slosh.table_path;
-}
+std::string DockingMethod::slosh_table() const { return impl_->vehicle().slosh.table_path; }
 
 std::string DockingMethod::slosh_table_text() const {
-#if defined(SLOSHDOCK_HAVE_RL)
-  const dynamics::SloshSpec& slosh = impl_->policy ? impl_->task.tanker.slosh : impl_->setup.tanker.slosh;
-#else
-  const dynamics::SloshSpec& slosh = impl_->setup.tanker.slosh;
-#endif
-  if (slosh.table != nullptr && slosh.table->origin() == slosh.table_path) return slosh.table->source_text();
+  const dynamics::SloshSpec& slosh = impl_->vehicle().slosh;
+  if (const dynamics::SpherePendulumTable* loaded = dynamics::LoadedSloshTable(slosh)) return loaded->source_text();
   return dynamics::SpherePendulumTable::SourceText(slosh.table_path);
 }
 
 void DockingMethod::SetSloshTable(const SloshTableOption& table) {
-#if defined(SLOSHDOCK_HAVE_RL)
-  dynamics::SloshSpec& slosh = impl_->policy ? impl_->task.tanker.slosh : impl_->setup.tanker.slosh;
-#else
-  dynamics::SloshSpec& slosh = impl_->setup.tanker.slosh;
-#endif
+  dynamics::SloshSpec& slosh = impl_->vehicle().slosh;
   slosh.table_path = table.path;
   slosh.table = table.table;
 }
 
 void DockingMethod::SetFaults(const dynamics::FaultsSpec& faults) {
   dynamics::ValidateFaultsSpec(faults);
-#if defined(SLOSHDOCK_HAVE_RL)
-  if (impl_->policy) {
-    impl_->task.faults = faults;
-    return;
-  }
-#endif
-  impl_->setup.faults = faults;
+  impl_->faults() = faults;
 }
 
-const dynamics::FaultsSpec& DockingMethod::faults() const {
-#if defined(SLOSHDOCK_HAVE_RL)
-  if (impl_->policy) return impl_->task.faults;
-#endif
-  return impl_->setup.faults;
-}
+const dynamics::FaultsSpec& DockingMethod::faults() const { return impl_->faults(); }
 
 dynamics::FaultsSpec LoadFaultsOption(const std::string& option, const std::string& path) {
   try {

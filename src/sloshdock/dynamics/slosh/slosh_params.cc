@@ -18,8 +18,7 @@ namespace {
 // process (thousands of episodes build models, from several threads).
 const SpherePendulumTable& PendulumTableOf(const SloshSpec& spec, const std::string& prefix) {
   if (spec.table_path.empty()) return SpherePendulumTable::BuiltIn();
-  // The table read once for the job, when it is still the one table_path names.
-  if (spec.table != nullptr && spec.table->origin() == spec.table_path) return *spec.table;
+  if (const SpherePendulumTable* loaded = LoadedSloshTable(spec)) return *loaded;
   if (const SpherePendulumTable* named = SpherePendulumTable::Named(spec.table_path, prefix + ".slosh_table")) {
     return *named;
   }
@@ -41,6 +40,12 @@ const SpherePendulumTable& PendulumTableOf(const SloshSpec& spec, const std::str
 }
 
 }  // namespace
+
+const SpherePendulumTable* LoadedSloshTable(const SloshSpec& spec) {
+  return spec.table != nullptr && !spec.table_path.empty() && spec.table->origin() == spec.table_path
+             ? spec.table.get()
+             : nullptr;
+}
 
 SloshModelKind ParseSloshModelKind(const std::string& field, const std::string& text) {
   if (text == "coupled") return SloshModelKind::kCoupled;

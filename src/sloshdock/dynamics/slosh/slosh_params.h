@@ -77,6 +77,10 @@ struct SloshParams {
   Eigen::Vector3d frozen_direction = Eigen::Vector3d(-1.0, 0.0, 0.0);  // unit, body (kFrozen)
 };
 
+// The table `spec.table` holds when it is still the one spec.table_path names (read once for the
+// job), else null (a keyword, "", or a table of another path).
+const SpherePendulumTable* LoadedSloshTable(const SloshSpec& spec);
+
 // Builds the parameters; `default_reference_acceleration` [m/s^2] is used when the spec asks
 // for the automatic value. Throws InputError naming `prefix`.field on bad input.
 SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acceleration,
