@@ -31,6 +31,7 @@ void RunParallelItems(const ParallelItems& items) {
       try {
         items.work(item);
       } catch (const std::exception& e) {
+        next = items.count;  // first of all: the other workers claim nothing more
         const std::string name = items.name ? items.name(item) : "item " + std::to_string(item);
         std::lock_guard<std::mutex> lock(mutex);
         stop(name + ": " + e.what(), dynamic_cast<const InputError*>(&e) != nullptr);

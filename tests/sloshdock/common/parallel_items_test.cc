@@ -7,6 +7,8 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "sloshdock/common/error.h"
@@ -43,10 +45,36 @@ TEST(ParallelItems, AWorkersInputErrorReachesTheCallerWithTheItemsName) {
     };
     items.name = [](int i) { return "episode of seed " + std::to_string(5000 + i); };
     EXPECT_THAT([&] { RunParallelItems(items); },
-                ::testing::ThrowsMessage<InputError>("episode of seed 5003: field 'x' = 7 is out of range"));
-    // The others stopped claiming: far fewer than every item ran.
-    EXPECT_LT(started.load(), 1000);
+                ::testing::ThrowsMessage<InputError>("episode of seed 5003: field 'x' = 7 is out of range"))
+        << threads << " threads";
+    // One worker claims in order and stops at the failure: items 4 .. 999 never run. With two
+    // workers the other one may finish every cheap item while the exception unwinds, so only the
+    // message is asserted there (the stop itself is asserted below, where it is deterministic).
+    if (threads == 1) EXPECT_EQ(started.load(), 4);
   }
+}
+
+TEST(ParallelItems, AfterAFailureTheOtherWorkersClaimNothingMore) {
+  // Item 0 fails; the other worker holds item 1 until the failing worker asks for item 0's name,
+  // which it does only after it has closed the claims. So the other worker finishes item 1 (if it
+  // had claimed it at all) and finds nothing left: at most two items ever start, whatever the
+  // scheduling.
+  std::atomic<bool> failure_named{false};
+  std::atomic<int> started{0};
+  ParallelItems items;
+  items.count = 1000;
+  items.threads = 2;
+  items.work = [&](int i) {
+    ++started;
+    if (i == 0) throw InputError("no");
+    while (!failure_named.load()) std::this_thread::yield();
+  };
+  items.name = [&](int i) {
+    failure_named = true;
+    return "item " + std::to_string(i);
+  };
+  EXPECT_THROW(RunParallelItems(items), InputError);
+  EXPECT_LE(started.load(), 2);
 }
 
 TEST(ParallelItems, OtherExceptionsStayRuntimeErrorsAndAFailedFinishStopsTheJob) {
