@@ -13,10 +13,10 @@
 
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
-#include "sloshdock/mpc/docking_qp_samples.h"
-#include "sloshdock/mpc/mpc_docking_controller.h"
-#include "sloshdock/mpc/ipopt_qp_solver.h"
-#include "sloshdock/mpc/riccati_ipm_solver.h"
+#include "sloshdock/mpc/docking/docking_qp_samples.h"
+#include "sloshdock/mpc/docking/mpc_docking_controller.h"
+#include "sloshdock/mpc/qp/ipopt_qp_solver.h"
+#include "sloshdock/mpc/qp/riccati_ipm_solver.h"
 
 namespace {
 

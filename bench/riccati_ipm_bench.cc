@@ -23,8 +23,8 @@
 #include <random>
 #include <vector>
 
-#include "sloshdock/mpc/reference_docking_qp.h"
-#include "sloshdock/mpc/riccati_ipm_solver.h"
+#include "sloshdock/mpc/docking/reference_docking_qp.h"
+#include "sloshdock/mpc/qp/riccati_ipm_solver.h"
 
 // Counts heap allocations (Eigen and C++ both allocate through malloc) while enabled.
 namespace {

@@ -15,9 +15,9 @@
 
 #include <filesystem>
 
-#include "sloshdock/rl/policy.h"
-#include "sloshdock/rl/train.h"
-#include "sloshdock/rl/torch_runtime.h"
+#include "sloshdock/rl/algorithms/policy.h"
+#include "sloshdock/rl/algorithms/train.h"
+#include "sloshdock/rl/algorithms/torch_runtime.h"
 #include "sloshdock/tasks/pendulum_task.h"
 
 namespace {

@@ -15,8 +15,8 @@
 
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/planar/planar_platform.h"
-#include "sloshdock/mpc/mpc_planner.h"
-#include "sloshdock/mpc/planar_mpc.h"
+#include "sloshdock/mpc/docking/mpc_planner.h"
+#include "sloshdock/mpc/planar/planar_mpc.h"
 #include "sloshdock/tasks/docking_task.h"
 #include "sloshdock/tasks/task_registry.h"
 #include "sloshdock/tasks/vector_env.h"

@@ -6,10 +6,10 @@
 # Torch-free: the RL readers (args files, policy metadata) are compiled in from their torch-free
 # sources of src/sloshdock/rl/, so every target exists with SLOSHDOCK_WITH_TORCH=OFF.
 set(sloshdock_fuzz_rl_sources
-  ${PROJECT_SOURCE_DIR}/src/sloshdock/rl/args_fields.cc
-  ${PROJECT_SOURCE_DIR}/src/sloshdock/rl/mlp_evaluator.cc
-  ${PROJECT_SOURCE_DIR}/src/sloshdock/rl/policy_metadata.cc
-  ${PROJECT_SOURCE_DIR}/src/sloshdock/rl/running_normalizer.cc)
+  ${PROJECT_SOURCE_DIR}/src/sloshdock/rl/io/args_fields.cc
+  ${PROJECT_SOURCE_DIR}/src/sloshdock/rl/nets/mlp_evaluator.cc
+  ${PROJECT_SOURCE_DIR}/src/sloshdock/rl/io/policy_metadata.cc
+  ${PROJECT_SOURCE_DIR}/src/sloshdock/rl/nets/running_normalizer.cc)
 
 # The CLI's command sources without main() (and without the RL commands when there is no RL
 # layer, as apps/CMakeLists.txt leaves them out).

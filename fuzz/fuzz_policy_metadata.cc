@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "fuzz_support.h"
-#include "sloshdock/rl/mlp_evaluator.h"
-#include "sloshdock/rl/policy_metadata.h"
+#include "sloshdock/rl/nets/mlp_evaluator.h"
+#include "sloshdock/rl/io/policy_metadata.h"
 
 namespace rl = sloshdock::rl;
 

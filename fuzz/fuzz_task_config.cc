@@ -12,7 +12,7 @@
 
 #include "fuzz_support.h"
 #include "sloshdock/common/config_node.h"
-#include "sloshdock/mpc/mpc_spec.h"
+#include "sloshdock/mpc/docking/mpc_spec.h"
 #include "sloshdock/tasks/docking_task.h"
 #include "sloshdock/tasks/task_registry.h"
 

@@ -33,9 +33,9 @@
 #include "sloshdock/eval/evaluation.h"
 #include "sloshdock/eval/shipped_models.h"
 #include "sloshdock/eval/simulation.h"
-#include "sloshdock/mpc/mpc_docking_controller.h"
+#include "sloshdock/mpc/docking/mpc_docking_controller.h"
 #if defined(SLOSHDOCK_HAVE_RL)
-#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/algorithms/policy.h"
 #endif
 #include "sloshdock/tasks/docking_task.h"
 #include "sloshdock/tasks/task.h"
@@ -291,7 +291,7 @@ class PolicyCore {
 };
 #endif  // SLOSHDOCK_HAVE_RL
 
-// The MPC-only docking controller (mpc/mpc_docking_controller.h) flying a `docking` environment
+// The MPC-only docking controller (mpc/docking/mpc_docking_controller.h) flying a `docking` environment
 // (wrench action): it is given the episode's measured state (the truth seen through the
 // environment's navigation errors, as `sloshdock dock --controller mpc` gives it) and returns the
 // normalised body wrench the task's action space takes. It is rebuilt for every episode (each

@@ -13,6 +13,10 @@ function(sloshdock_test_program target label)
   if(SLOSHDOCK_WITH_MPI)
     target_compile_definitions(${target} PRIVATE SLOSHDOCK_TEST_MPIRUN="${MPIEXEC_EXECUTABLE}")
   endif()
+  # Tests of the RL layer's commands and methods skip themselves without it (cli_test_support.h).
+  if(SLOSHDOCK_WITH_TORCH)
+    target_compile_definitions(${target} PRIVATE SLOSHDOCK_TEST_HAVE_RL=1)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endfunction()
 
@@ -86,9 +90,13 @@ endif()
 # every one that runs in under a minute, the others marked skip with their reason) and the
 # README's headline table against results/table_v_1000.md (tools/readme_headline --check).
 # Label docs: not excluded by scripts/test's ctest -LE 'long|python', so CI runs them.
-add_test(NAME docs.commands COMMAND /usr/bin/python3
-         ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py --build-dir ${CMAKE_BINARY_DIR})
-set_tests_properties(docs.commands PROPERTIES LABELS docs TIMEOUT 900)
+# The pages document the full build: without the RL layer their train, eval-policy, stabilize and
+# policy commands do not exist, so the commands are run only in builds that have it.
+if(SLOSHDOCK_WITH_TORCH)
+  add_test(NAME docs.commands COMMAND /usr/bin/python3
+           ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py --build-dir ${CMAKE_BINARY_DIR})
+  set_tests_properties(docs.commands PROPERTIES LABELS docs TIMEOUT 900)
+endif()
 add_test(NAME docs.headline
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/readme_headline --check)
 set_tests_properties(docs.headline PROPERTIES LABELS docs TIMEOUT 60)

@@ -51,7 +51,7 @@ void RegisterCfdCommand(CLI::App* app);
 #if defined(SLOSHDOCK_HAVE_RL)
 // `sloshdock train --task T --algo ppo|sac [--config FILE] [--steps N] [--seed S] [--threads T]
 // [--out DIR] [--resume] [--quiet] [--print-config]`: trains an agent; the run folder gets the
-// files listed in rl/train.h.
+// files listed in rl/algorithms/train.h.
 void RegisterTrainCommand(CLI::App* app);
 
 // `sloshdock eval-policy --task T --policy FILE [--episodes N] [--seed S] [--out DIR]`:

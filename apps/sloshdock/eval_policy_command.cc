@@ -8,7 +8,7 @@
 #include "commands.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
-#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/algorithms/policy.h"
 #include "sloshdock/tasks/task_registry.h"
 #include "sloshdock/tasks/vector_env.h"
 

@@ -12,7 +12,7 @@
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
-#include "sloshdock/mpc/mpc_planner.h"
+#include "sloshdock/mpc/docking/mpc_planner.h"
 
 namespace sloshdock::cli {
 

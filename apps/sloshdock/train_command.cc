@@ -1,5 +1,5 @@
 // `sloshdock train`: trains PPO or SAC on a task. The Args come from the struct defaults, then
-// --config, then the command-line overrides; the run folder gets what rl/train.h lists.
+// --config, then the command-line overrides; the run folder gets what rl/algorithms/train.h lists.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -8,8 +8,8 @@
 #include "commands.h"
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/file_io.h"
-#include "sloshdock/rl/args_fields.h"
-#include "sloshdock/rl/train.h"
+#include "sloshdock/rl/io/args_fields.h"
+#include "sloshdock/rl/algorithms/train.h"
 #include "sloshdock/tasks/task_registry.h"
 
 namespace sloshdock::cli {

@@ -1,5 +1,5 @@
 # PPO with the paper's settings (Table I networks, Table II/IV hyper-parameters): exactly the
-# defaults of sloshdock::rl::PpoArgs (src/sloshdock/rl/ppo_args.h), as written by ArgsToYaml.
+# defaults of sloshdock::rl::PpoArgs (src/sloshdock/rl/algorithms/ppo_args.h), as written by ArgsToYaml.
 # A test keeps the two identical. Use: sloshdock train --algo ppo --config configs/rl/ppo_paper.yaml
 # Field docs and ranges: sloshdock train --help
 

@@ -1,5 +1,5 @@
 # SAC with the paper's settings (Table I networks, Table IV hyper-parameters): exactly the
-# defaults of sloshdock::rl::SacArgs (src/sloshdock/rl/sac_args.h), as written by ArgsToYaml.
+# defaults of sloshdock::rl::SacArgs (src/sloshdock/rl/algorithms/sac_args.h), as written by ArgsToYaml.
 # A test keeps the two identical. Use: sloshdock train --algo sac --config configs/rl/sac_paper.yaml
 # Field docs and ranges: sloshdock train --help
 

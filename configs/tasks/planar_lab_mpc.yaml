@@ -66,7 +66,7 @@ lab_effects:
   slope_acceleration: 0.002      # magnitude (fixed) or upper bound (random) [m/s^2]
   slope_direction_deg: 0.0       # direction from lab x (fixed only) [deg]
 
-mpc:                             # planar MPC (src/sloshdock/mpc/planar_mpc.h), PlanarMpcSpec
+mpc:                             # planar MPC (src/sloshdock/mpc/planar/planar_mpc.h), PlanarMpcSpec
   horizon: 50                    # stages (plus the LQR terminal cost)
   stage_dt: 0.1                  # stage length [s], = platform.control_step
   replan_period: 0.1             # re-plan from the measured state this often [s]

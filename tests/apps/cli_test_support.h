@@ -19,6 +19,17 @@
 #include <string>
 #include <vector>
 
+// Skips a test that needs a command or a method of the RL layer (train, eval-policy, stabilize,
+// the policies of eval), which a build with SLOSHDOCK_WITH_TORCH=OFF leaves out.
+#if defined(SLOSHDOCK_TEST_HAVE_RL)
+#define SLOSHDOCK_SKIP_WITHOUT_RL() \
+  do {                              \
+  } while (0)
+#else
+#define SLOSHDOCK_SKIP_WITHOUT_RL() \
+  GTEST_SKIP() << "needs the RL layer (a build with SLOSHDOCK_WITH_TORCH=ON)"
+#endif
+
 namespace sloshdock::testing {
 
 inline std::string ReadFile(const std::filesystem::path& path) {

@@ -170,6 +170,7 @@ long long SizeOf(const fs::path& file) { return static_cast<long long>(fs::file_
 std::string Models() { return std::string(SLOSHDOCK_SOURCE_DIR) + "/models"; }
 
 TEST_F(DiskFull, EvalKeepsItsStateAndResultFilesWhole) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const std::string job = "eval --methods mpc,sac --runs 4 --fill 0.5 --quiet --threads 1 --models " + Models() +
                           " --out run --seed ";
   const std::string before = job + "5000", now = job + "6000";
@@ -211,6 +212,7 @@ std::string TrainArguments(const fs::path& dir, const std::string& algorithm, in
 }
 
 TEST_F(DiskFull, TrainingKeepsItsCheckpointPolicyAndLogWhole) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const Volatile v{{}, {"wall_seconds", "cpu_seconds"}, {"steps_per_second", "wall_seconds"}};
   for (const std::string algorithm : {"ppo", "sac"}) {
     const std::string job = TrainArguments(dir_, algorithm, 1);
@@ -244,6 +246,7 @@ TEST_F(DiskFull, TrainingKeepsItsCheckpointPolicyAndLogWhole) {
 // fills up at one of the first checkpoints. The files left are whole: the checkpoint is the
 // one of before, or one of the new run that --resume carries on to the unlimited run's files.
 TEST_F(DiskFull, TrainingOnAFullFilesystemKeepsItsCheckpoint) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const fs::path probe = dir_ / "probe";
   fs::create_directories(probe);
   if (std::system(("unshare -m sh -c 'mount -t tmpfs -o size=64k tmpfs " + probe.string() + "' 2> /dev/null").c_str()) !=

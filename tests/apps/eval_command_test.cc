@@ -56,6 +56,7 @@ std::vector<std::vector<std::string>> Rows(const std::string& csv) {
 }
 
 TEST_F(EvalCommand, EveryMethodFliesTheSameEpisodesAndThreadsDoNotChangeTheFiles) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   ASSERT_EQ(SmallEval("one", 1), 0) << Stderr();
   ASSERT_EQ(SmallEval("two", 2), 0) << Stderr();
   for (const char* file : {"episodes.csv", "summary.json", "table.md"}) {
@@ -82,6 +83,7 @@ TEST_F(EvalCommand, EveryMethodFliesTheSameEpisodesAndThreadsDoNotChangeTheFiles
 // default choice (docs/reproducibility.md). PPO is in the set because its
 // libtorch forward was the one that moved.
 TEST_F(EvalCommand, ResultFilesDoNotDependOnTheKernelsTheProcessorSelects) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const std::string job = "eval --methods mpc,ppo,sac_mpc --runs 4 --fill 0.3,0.8 --seed 5000 --quiet --threads 2 "
                           "--models " + Models() + " --out ";
   ASSERT_EQ(Run(job + (dir_ / "default").string()), 0) << Stderr();
@@ -98,6 +100,7 @@ TEST_F(EvalCommand, ResultFilesDoNotDependOnTheKernelsTheProcessorSelects) {
 }
 
 TEST_F(EvalCommand, DockReplaysAnEvaluationRowBySeed) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   ASSERT_EQ(SmallEval("eval", 2), 0) << Stderr();
   const auto rows = Rows(ReadFile(dir_ / "eval" / "episodes.csv"));
   const std::vector<std::string>& header = rows[0];
@@ -122,6 +125,7 @@ TEST_F(EvalCommand, DockReplaysAnEvaluationRowBySeed) {
 }
 
 TEST_F(EvalCommand, BadInputIsOneLineAndWritesNothing) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const std::string out = (dir_ / "bad").string();
   struct Case {
     std::string arguments;
@@ -155,6 +159,7 @@ TEST_F(EvalCommand, BadInputIsOneLineAndWritesNothing) {
 }
 
 TEST_F(EvalCommand, HistoriesHoldOneReplayedEpisodePerMethodWithTheThrusters) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   ASSERT_EQ(SmallEval("eval", 2), 0) << Stderr();
   const fs::path histories = dir_ / "eval" / "histories";
   const std::string index = ReadFile(histories / "index.json");
@@ -188,6 +193,7 @@ TEST_F(EvalCommand, HistoriesHoldOneReplayedEpisodePerMethodWithTheThrusters) {
 }
 
 TEST_F(EvalCommand, PlanarLabMethodsFlyTheSameEpisodesAndThreadsDoNotChangeTheFiles) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const std::string job = "eval --task planar_lab --methods mpc,sac_mpc --runs 4 --seed 6000 --quiet --models " +
                           Models();
   ASSERT_EQ(Run(job + " --threads 1 --out " + (dir_ / "one").string()), 0) << Stderr();
@@ -221,6 +227,7 @@ TEST_F(EvalCommand, PlanarLabMethodsFlyTheSameEpisodesAndThreadsDoNotChangeTheFi
 #if defined(SLOSHDOCK_TEST_MPIRUN)
 // `mpirun -np K sloshdock eval` writes the files of a single process, for K = 1 and 2.
 TEST_F(EvalCommand, MpiRanksWriteTheFilesOfOneProcess) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const std::string mpirun = std::string(SLOSHDOCK_TEST_MPIRUN) + " --oversubscribe" +
                              (::geteuid() == 0 ? " --allow-run-as-root" : "");
   for (const std::string task : {"docking", "planar_lab"}) {
@@ -247,6 +254,7 @@ TEST_F(EvalCommand, MpiRanksWriteTheFilesOfOneProcess) {
 #endif
 
 TEST_F(EvalCommand, SloshTableReplacesTheVehiclesPendulumAndNamesItself) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   // A table whose slosh mass fraction (0.1) is far from the built-in one (0.58 at half fill).
   const fs::path table = dir_ / "light_slosh.csv";
   std::ofstream(table) << "fill_height,volume_fraction,freq_param,slosh_mass_fraction,pendulum_length_over_R\n"
@@ -285,6 +293,7 @@ TEST_F(EvalCommand, SloshTableReplacesTheVehiclesPendulumAndNamesItself) {
 }
 
 TEST_F(EvalCommand, FaultsFlyTheTruthAreTheJobsIdentityAndAreRefusedFieldByField) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   // Every thruster at 80 % and a failed one: the MPC-only controller and a policy still fly the
   // episodes, on other efforts than the nominal truth's; `dock --faults` replays an eval row.
   const fs::path faults = dir_ / "weak.yaml";
@@ -330,6 +339,7 @@ TEST_F(EvalCommand, FaultsFlyTheTruthAreTheJobsIdentityAndAreRefusedFieldByField
 }
 
 TEST_F(EvalCommand, AnInterruptedEvaluationResumesWithOnlyTheMissingEpisodes) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const std::string job = "eval --methods mpc,sac --runs 4 --fill 0.3,0.8 --seed 5000 --quiet --models " + Models();
   ASSERT_EQ(Run(job + " --out " + (dir_ / "full").string()), 0) << Stderr();
   // An interrupted run: its state file holds the first 3 of the 8 episodes.
@@ -398,6 +408,7 @@ TEST_F(EvalCommand, AResumedRecordMustHoldItsCountersAndSeedExactly) {
 // layer, which the fuzz build has not): a planar record with another push count than the task's
 // passed the resume check, and its CSV row then read push times past the record's end.
 TEST_F(EvalCommand, AResumedPlanarRecordMustHoldTheTasksPushes) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const std::string job = "eval --task planar_lab --methods mpc --runs 1 --seed 6000 --quiet --models " + Models();
   ASSERT_EQ(Run(job + " --out " + (dir_ / "full").string()), 0) << Stderr();
   std::istringstream in(ReadFile(dir_ / "full" / "eval_state.txt"));

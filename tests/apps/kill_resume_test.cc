@@ -6,13 +6,18 @@ namespace {
 
 constexpr int kChains = 3;  // two kills each: 6 kills per program
 
-TEST_F(KillResume, EvalResumesToTheUninterruptedFiles) { Check(EvalProgram(), kChains); }
+TEST_F(KillResume, EvalResumesToTheUninterruptedFiles) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
+  Check(EvalProgram(), kChains);
+}
 
 TEST_F(KillResume, PpoTrainingResumesToTheUninterruptedFiles) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   Check(TrainProgram("ppo", dir_), kChains);
 }
 
 TEST_F(KillResume, SacTrainingResumesToTheUninterruptedFiles) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   Check(TrainProgram("sac", dir_), kChains);
 }
 

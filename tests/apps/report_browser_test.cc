@@ -65,6 +65,7 @@ class ReportInBrowser : public ::testing::Test {
 };
 
 TEST_F(ReportInBrowser, TheReportRendersWithEveryFigureDecodedAndNoConsoleError) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   ASSERT_EQ(Run("eval --methods mpc,sac --runs 2 --fill 0.3,0.8 --quiet --out " +
                 (dir_ / "eval").string()), 0) << Stderr();
   ASSERT_EQ(Run("report --in " + (dir_ / "eval").string()), 0) << Stderr();

@@ -49,6 +49,7 @@ class ReportCommand : public ::testing::Test {
 };
 
 TEST_F(ReportCommand, WritesOneHtmlPageWithTablesAndDecodableFigures) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0) {
     GTEST_SKIP() << "Debian's python3-matplotlib is not installed (scripts/setup installs it)";
   }
@@ -86,6 +87,7 @@ TEST_F(ReportCommand, AFolderWithoutAnEvaluationIsOneLine) {
 }
 
 TEST_F(ReportCommand, TheMainJobPrintsTheTableAndTheReportPath) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0) {
     GTEST_SKIP() << "Debian's python3-matplotlib is not installed (scripts/setup installs it)";
   }

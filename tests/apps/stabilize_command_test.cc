@@ -30,6 +30,7 @@ class StabilizeCommand : public ::testing::Test {
 };
 
 TEST_F(StabilizeCommand, TwoMpcEpisodesWriteTheTablesAndDoNotDependOnThreads) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const fs::path out = dir_ / "run";
   ASSERT_EQ(Run("stabilize --controller mpc --episodes 2 --seed 1 --threads 2 --out " + out.string()), 0)
       << Stderr();
@@ -79,6 +80,7 @@ TEST_F(StabilizeCommand, TwoMpcEpisodesWriteTheTablesAndDoNotDependOnThreads) {
 }
 
 TEST_F(StabilizeCommand, BadInputIsRefusedWithOneLine) {
+  SLOSHDOCK_SKIP_WITHOUT_RL();
   const std::string out = " --out " + (dir_ / "bad").string();
   EXPECT_EQ(Run("stabilize --controller pid --episodes 1" + out), 2);
   EXPECT_THAT(Stderr(), HasSubstr("option '--controller' = 'pid' is not allowed: allowed mpc, policy"));

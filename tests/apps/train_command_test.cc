@@ -9,8 +9,8 @@
 #include <regex>
 
 #include "cli_test_support.h"
-#include "sloshdock/rl/ppo_args.h"
-#include "sloshdock/rl/sac_args.h"
+#include "sloshdock/rl/algorithms/ppo_args.h"
+#include "sloshdock/rl/algorithms/sac_args.h"
 
 namespace {
 

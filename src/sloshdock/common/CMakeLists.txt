@@ -1,4 +1,4 @@
-add_library(sloshdock_common error.cc config_node.cc content_hash.cc file_io.cc parallel_items.cc portable_math.cc rng.cc)
+add_library(sloshdock_common error.cc config_node.cc content_hash.cc file_io.cc parallel_items.cc portable_math.cc rng.cc spec_fields.cc)
 add_library(sloshdock::common ALIAS sloshdock_common)
 target_include_directories(sloshdock_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)

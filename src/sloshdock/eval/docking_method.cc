@@ -19,12 +19,12 @@
 #include "sloshdock/common/portable_math.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
-#include "sloshdock/mpc/mpc_docking_controller.h"
+#include "sloshdock/mpc/docking/mpc_docking_controller.h"
 #include "sloshdock/tasks/docking_episode.h"
 #include "sloshdock/tasks/docking_task_spec.h"
 #if defined(SLOSHDOCK_HAVE_RL)
 #include "sloshdock/eval/policy_controller.h"
-#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/algorithms/policy.h"
 #include "sloshdock/tasks/docking_task.h"
 #endif
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "sloshdock/mpc/mpc_planner.h"
+#include "sloshdock/mpc/docking/mpc_planner.h"
 #include "sloshdock/tasks/docking_episode.h"
 
 namespace sloshdock::eval {
@@ -15,7 +15,7 @@ struct DockingEpisodeRecord {
   double fill = 0.0;
   tasks::DockingEpisodeResult result;
   mpc::MpcPlannerStats planner;
-  // The episode's fuel floor (docs/physics.md 5a, mpc/fuel_floor.h) [N s]: NaN unless docked.
+  // The episode's fuel floor (docs/physics.md 5a, mpc/docking/fuel_floor.h) [N s]: NaN unless docked.
   double fuel_floor = std::numeric_limits<double>::quiet_NaN();
   // Control effort over the fuel floor [-], NaN without a floor.
   double effort_over_floor() const { return result.metrics.control_effort / fuel_floor; }

@@ -9,7 +9,7 @@
 #include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/dynamics/tanker/tanker_faults.h"
 #include "sloshdock/dynamics/tanker/tanker_config.h"
-#include "sloshdock/mpc/mpc_spec.h"
+#include "sloshdock/mpc/docking/mpc_spec.h"
 
 namespace sloshdock::eval {
 

@@ -14,7 +14,7 @@
 #include "sloshdock/eval/record_fields.h"
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/error.h"
-#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/algorithms/policy.h"
 #include "sloshdock/tasks/planar_lab_task.h"
 
 namespace sloshdock::eval {

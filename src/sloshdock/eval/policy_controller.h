@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/algorithms/policy.h"
 #include "sloshdock/tasks/docking_agent_maps.h"
 
 namespace sloshdock::eval {

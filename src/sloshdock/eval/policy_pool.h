@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "sloshdock/rl/policy.h"
+#include "sloshdock/rl/algorithms/policy.h"
 
 namespace sloshdock::eval {
 

@@ -29,8 +29,8 @@
 #include <memory>
 
 #include "sloshdock/common/state_archive.h"
-#include "sloshdock/mpc/attitude_reference.h"
-#include "sloshdock/mpc/mpc_docking_controller.h"
+#include "sloshdock/mpc/attitude/attitude_reference.h"
+#include "sloshdock/mpc/docking/mpc_docking_controller.h"
 #include "sloshdock/tasks/docking_episode.h"
 #include "sloshdock/tasks/docking_task_spec.h"
 #include "sloshdock/tasks/velocity_command_loop.h"

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "sloshdock/common/error.h"
-#include "sloshdock/mpc/fuel_floor.h"
+#include "sloshdock/mpc/docking/fuel_floor.h"
 
 namespace sloshdock::tasks {
 

@@ -17,7 +17,7 @@
 #include "sloshdock/dynamics/tanker/tanker_faults.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
-#include "sloshdock/mpc/mpc_docking_controller.h"
+#include "sloshdock/mpc/docking/mpc_docking_controller.h"
 
 namespace sloshdock::tasks {
 
@@ -68,7 +68,7 @@ class DockingEpisode {
   const dynamics::DockingEpisodeMetrics& metrics() const { return monitor_.metrics(); }
 
   // The least translational impulse from the start to the docked state in the episode's
-  // flight time (docs/physics.md 5a, mpc/fuel_floor.h) [N s], for the truth's mass and a
+  // flight time (docs/physics.md 5a, mpc/docking/fuel_floor.h) [N s], for the truth's mass and a
   // contact at `contact_speed`; NaN unless the episode docked or when the floor problem has
   // no solution.
   double FuelFloor(double contact_speed) const;

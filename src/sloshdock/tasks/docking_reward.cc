@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
+#include "sloshdock/common/spec_fields.h"
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
 #include "sloshdock/math/rotation.h"
 
@@ -15,6 +15,43 @@ const char* ToString(DockingBonusForm form) {
   return form == DockingBonusForm::kPerStep ? "per_step" : "potential";
 }
 
+namespace {
+
+// The fields of the `reward` section, in the order of the task configs.
+template <class Fields>
+void VisitRewardFields(Fields& f, DockingRewardWeights& w) {
+  f.Section("reward", [&] {
+    f.List("action", w.action.data(), 6, Allowed::NonNegative());
+    f.Number("attitude_bonus", &w.attitude_bonus, Allowed::NonNegative());
+    f.Number("position_bonus", &w.position_bonus, Allowed::NonNegative());
+    f.Number("attitude_steepness", &w.attitude_steepness, Allowed::Positive());
+    f.Number("position_steepness", &w.position_steepness, Allowed::Positive());
+    f.Number("slosh_force", &w.slosh_force, Allowed::NonNegative());
+    f.Number("slosh_torque", &w.slosh_torque, Allowed::NonNegative());
+    f.Number("tracking_position_rate", &w.tracking_position_rate, Allowed::NonNegative());
+    f.Number("tracking_velocity_rate", &w.tracking_velocity_rate, Allowed::NonNegative());
+    f.Number("tracking_quaternion_rate", &w.tracking_quaternion_rate, Allowed::NonNegative());
+    f.Number("tracking_angular_acceleration", &w.tracking_angular_acceleration, Allowed::NonNegative());
+    f.Number("tracking_scale_position_rate", &w.tracking_scale_position_rate, Allowed::Positive());
+    f.Number("tracking_scale_velocity_rate", &w.tracking_scale_velocity_rate, Allowed::Positive());
+    f.Number("tracking_scale_quaternion_rate", &w.tracking_scale_quaternion_rate, Allowed::Positive());
+    f.Number("tracking_scale_angular_acceleration", &w.tracking_scale_angular_acceleration, Allowed::Positive());
+    f.Number("docking_bonus", &w.docking_bonus, Allowed::NonNegative());
+    f.Number("failure_penalty", &w.failure_penalty, Allowed::NonNegative());
+    f.Number("penalty_saturation", &w.penalty_saturation, Allowed::NonNegative());
+    f.Number("impulse", &w.impulse, Allowed::NonNegative());
+    f.Choice("bonus_form", &w.bonus_form,
+             {{"per_step", DockingBonusForm::kPerStep}, {"potential", DockingBonusForm::kPotential}});
+    f.Number("shaping_discount", &w.shaping_discount, Allowed::InLeftOpen(0.0, 1.0));
+    f.Number("docking_time_bonus", &w.docking_time_bonus, Allowed::NonNegative());
+    f.Number("time_penalty", &w.time_penalty, Allowed::NonNegative());
+    f.Number("approach_potential", &w.approach_potential, Allowed::NonNegative());
+    f.Number("precision_bonus", &w.precision_bonus, Allowed::NonNegative());
+  });
+}
+
+}  // namespace
+
 void PinPreShapingRewardDefaults(DockingRewardWeights* w) {
   w->bonus_form = DockingBonusForm::kPerStep;
   w->docking_time_bonus = 0.0;
@@ -23,104 +60,23 @@ void PinPreShapingRewardDefaults(DockingRewardWeights* w) {
   w->precision_bonus = 0.0;
 }
 
-void ValidateDockingRewardWeights(const DockingRewardWeights& w) {
-  for (int i = 0; i < 6; ++i) {
-    RequireNonNegative("reward.action[" + std::to_string(i) + "]", w.action(i));
-  }
-  RequireNonNegative("reward.attitude_bonus", w.attitude_bonus);
-  RequireNonNegative("reward.position_bonus", w.position_bonus);
-  RequirePositive("reward.attitude_steepness", w.attitude_steepness);
-  RequirePositive("reward.position_steepness", w.position_steepness);
-  RequireNonNegative("reward.slosh_force", w.slosh_force);
-  RequireNonNegative("reward.slosh_torque", w.slosh_torque);
-  RequireNonNegative("reward.tracking_position_rate", w.tracking_position_rate);
-  RequireNonNegative("reward.tracking_velocity_rate", w.tracking_velocity_rate);
-  RequireNonNegative("reward.tracking_quaternion_rate", w.tracking_quaternion_rate);
-  RequireNonNegative("reward.tracking_angular_acceleration", w.tracking_angular_acceleration);
-  RequirePositive("reward.tracking_scale_position_rate", w.tracking_scale_position_rate);
-  RequirePositive("reward.tracking_scale_velocity_rate", w.tracking_scale_velocity_rate);
-  RequirePositive("reward.tracking_scale_quaternion_rate", w.tracking_scale_quaternion_rate);
-  RequirePositive("reward.tracking_scale_angular_acceleration", w.tracking_scale_angular_acceleration);
-  RequireNonNegative("reward.docking_bonus", w.docking_bonus);
-  RequireNonNegative("reward.failure_penalty", w.failure_penalty);
-  RequireNonNegative("reward.penalty_saturation", w.penalty_saturation);
-  RequireNonNegative("reward.impulse", w.impulse);
-  if (!(w.shaping_discount > 0.0 && w.shaping_discount <= 1.0)) {
-    ThrowOutOfRange("reward.shaping_discount", w.shaping_discount, "(0, 1]");
-  }
-  RequireNonNegative("reward.docking_time_bonus", w.docking_time_bonus);
-  RequireNonNegative("reward.time_penalty", w.time_penalty);
-  RequireNonNegative("reward.approach_potential", w.approach_potential);
-  RequireNonNegative("reward.precision_bonus", w.precision_bonus);
+void ValidateDockingRewardWeights(const DockingRewardWeights& weights) {
+  DockingRewardWeights w = weights;
+  SpecValidator validator;
+  VisitRewardFields(validator, w);
 }
 
 void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
-  if (root.Has("reward")) {
-    const ConfigNode n = root.Child("reward");
-    Eigen::VectorXd action = w->action;
-    n.ReadVector("action", 6, &action);
-    w->action = action;
-    n.Read("attitude_bonus", &w->attitude_bonus);
-    n.Read("position_bonus", &w->position_bonus);
-    n.Read("attitude_steepness", &w->attitude_steepness);
-    n.Read("position_steepness", &w->position_steepness);
-    n.Read("slosh_force", &w->slosh_force);
-    n.Read("slosh_torque", &w->slosh_torque);
-    n.Read("tracking_position_rate", &w->tracking_position_rate);
-    n.Read("tracking_velocity_rate", &w->tracking_velocity_rate);
-    n.Read("tracking_quaternion_rate", &w->tracking_quaternion_rate);
-    n.Read("tracking_angular_acceleration", &w->tracking_angular_acceleration);
-    n.Read("tracking_scale_position_rate", &w->tracking_scale_position_rate);
-    n.Read("tracking_scale_velocity_rate", &w->tracking_scale_velocity_rate);
-    n.Read("tracking_scale_quaternion_rate", &w->tracking_scale_quaternion_rate);
-    n.Read("tracking_scale_angular_acceleration", &w->tracking_scale_angular_acceleration);
-    n.Read("docking_bonus", &w->docking_bonus);
-    n.Read("failure_penalty", &w->failure_penalty);
-    n.Read("penalty_saturation", &w->penalty_saturation);
-    n.Read("impulse", &w->impulse);
-    std::string form = ToString(w->bonus_form);
-    n.ReadChoice("bonus_form", {"per_step", "potential"}, &form);
-    w->bonus_form = form == "per_step" ? DockingBonusForm::kPerStep : DockingBonusForm::kPotential;
-    n.Read("shaping_discount", &w->shaping_discount);
-    n.Read("docking_time_bonus", &w->docking_time_bonus);
-    n.Read("time_penalty", &w->time_penalty);
-    n.Read("approach_potential", &w->approach_potential);
-    n.Read("precision_bonus", &w->precision_bonus);
-  }
+  SpecReader reader(root);
+  VisitRewardFields(reader, *w);
   ValidateDockingRewardWeights(*w);
 }
 
-std::string DockingRewardWeightsToYaml(const DockingRewardWeights& w) {
-  std::ostringstream out;
-  out << "reward:\n  action: [";
-  for (int i = 0; i < 6; ++i) out << (i ? ", " : "") << FormatNumber(w.action(i));
-  out << "]\n"
-      << "  attitude_bonus: " << FormatNumber(w.attitude_bonus) << "\n"
-      << "  position_bonus: " << FormatNumber(w.position_bonus) << "\n"
-      << "  attitude_steepness: " << FormatNumber(w.attitude_steepness) << "\n"
-      << "  position_steepness: " << FormatNumber(w.position_steepness) << "\n"
-      << "  slosh_force: " << FormatNumber(w.slosh_force) << "\n"
-      << "  slosh_torque: " << FormatNumber(w.slosh_torque) << "\n"
-      << "  tracking_position_rate: " << FormatNumber(w.tracking_position_rate) << "\n"
-      << "  tracking_velocity_rate: " << FormatNumber(w.tracking_velocity_rate) << "\n"
-      << "  tracking_quaternion_rate: " << FormatNumber(w.tracking_quaternion_rate) << "\n"
-      << "  tracking_angular_acceleration: " << FormatNumber(w.tracking_angular_acceleration) << "\n"
-      << "  tracking_scale_position_rate: " << FormatNumber(w.tracking_scale_position_rate) << "\n"
-      << "  tracking_scale_velocity_rate: " << FormatNumber(w.tracking_scale_velocity_rate) << "\n"
-      << "  tracking_scale_quaternion_rate: " << FormatNumber(w.tracking_scale_quaternion_rate) << "\n"
-      << "  tracking_scale_angular_acceleration: "
-      << FormatNumber(w.tracking_scale_angular_acceleration) << "\n"
-      << "  docking_bonus: " << FormatNumber(w.docking_bonus) << "\n"
-      << "  failure_penalty: " << FormatNumber(w.failure_penalty) << "\n"
-      << "  penalty_saturation: " << FormatNumber(w.penalty_saturation) << "\n"
-      << "  impulse: " << FormatNumber(w.impulse) << "\n"
-      << "  bonus_form: " << ToString(w.bonus_form) << "\n"
-      << "  shaping_discount: " << FormatNumber(w.shaping_discount) << "\n"
-      << "  docking_time_bonus: " << FormatNumber(w.docking_time_bonus) << "\n"
-      << "  time_penalty: " << FormatNumber(w.time_penalty) << "\n"
-      << "  approach_potential: " << FormatNumber(w.approach_potential) << "\n"
-      << "  precision_bonus: " << FormatNumber(w.precision_bonus) << "\n";
-  return out.str();
+std::string DockingRewardWeightsToYaml(const DockingRewardWeights& weights) {
+  DockingRewardWeights w = weights;
+  SpecYamlWriter writer(NumberStyle::kShortest);
+  VisitRewardFields(writer, w);
+  return writer.text();
 }
 
 KinematicSample AgentKinematics(const dynamics::TankerState& state, const Eigen::Quaterniond& q_ref,

@@ -54,8 +54,8 @@
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/dynamics/tanker/tanker_state.h"
-#include "sloshdock/mpc/attitude_reference.h"
-#include "sloshdock/mpc/cw_discretization.h"
+#include "sloshdock/mpc/attitude/attitude_reference.h"
+#include "sloshdock/mpc/docking/cw_discretization.h"
 #include "sloshdock/tasks/tracking_penalty.h"
 
 namespace sloshdock::tasks {

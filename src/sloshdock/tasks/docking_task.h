@@ -6,7 +6,7 @@
 //                     paper's action); reward eq. 15 (Table IV weights).
 //   docking_mpc       RL-MPC: the same vehicle, with the MPC planner re-planned from the
 //                     current state every mpc.replan_period providing the reference s_hat(t),
-//                     s_hat'(t) (and an attitude reference, mpc/attitude_reference.h); reward
+//                     s_hat'(t) (and an attitude reference, mpc/attitude/attitude_reference.h); reward
 //                     eq. 16; the observation adds the tracking error and the reference's
 //                     feed-forward.
 //   docking_residual  beyond the paper: the MPC-only controller's wrench plus the agent's

@@ -1,10 +1,13 @@
 #include "sloshdock/tasks/docking_task_spec.h"
 
-#include <sstream>
+#include <cmath>
+#include <string>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/spec_fields.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 #include "sloshdock/dynamics/tanker/tanker_config.h"
+#include "sloshdock/tasks/velocity_command_fields.h"
 
 namespace sloshdock::tasks {
 
@@ -103,41 +106,77 @@ bool RandomizesSlosh(const DockingTaskSpec& spec) {
   return false;
 }
 
-void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
-  for (const auto& [name, range] : SloshScaleRanges(s)) {
-    RequireInRange(std::string("task.") + name + "[0]", (*range)(0), 0.05, 20.0);
-    RequireInRange(std::string("task.") + name + "[1]", (*range)(1), (*range)(0), 20.0);
-  }
-  RequireInRange("task.residual_deadband", s.residual_deadband, 0.0, 0.95);
+namespace {
+
+// The factors a slosh scale range's ends may take; its high end is also at least its low end.
+constexpr double kSloshScaleMin = 0.05;
+constexpr double kSloshScaleMax = 20.0;
+
+// The fields of the `task` section, in the order of its resolved YAML (the checks between fields
+// are plain code in ValidateDockingTaskSpec).
+template <class Fields>
+void VisitDockingTaskFields(Fields& f, DockingTaskSpec& s) {
+  f.Section("task", [&] {
+    f.Choice("mode", &s.mode, {{"train", TaskMode::kTrain}, {"test", TaskMode::kTest}});
+    f.Number("fill", &s.fill);  // 0 or in (0, 1)
+    f.Number("fill_min", &s.fill_min, Allowed::InOpen(0.0, 1.0));
+    f.Number("fill_max", &s.fill_max);  // in [fill_min, 1)
+    f.Number("train_time_limit", &s.train_time_limit, Allowed::In(1.0, 1e6));
+    f.Number("test_time_limit", &s.test_time_limit, Allowed::In(1.0, 1e6));
+    f.Flag("observe_slosh_loads", &s.observe_slosh_loads);
+    f.Flag("observe_pendulum", &s.observe_pendulum);
+    f.Number("residual_fraction", &s.residual_fraction, Allowed::In(0.0, 1.0));
+    f.Number("residual_taper_distance", &s.residual_taper_distance, Allowed::In(0.0, 1e4));
+    f.Number("residual_off_distance", &s.residual_off_distance);  // below the taper distance
+    f.Number("residual_deadband", &s.residual_deadband, Allowed::In(0.0, 0.95));
+    f.Choice("action_mode", &s.action_mode,
+             {{"wrench", DockingActionMode::kWrench}, {"velocity", DockingActionMode::kVelocity}});
+    f.Number("wrench_exponent", &s.wrench_exponent, Allowed::In(1.0, 4.0));
+    VisitVelocityCommandFields(f, s.velocity);
+    f.Number("curriculum_fraction", &s.curriculum_fraction, Allowed::In(0.0, 100.0));
+    f.Number("curriculum_start_scale", &s.curriculum_start_scale, Allowed::InLeftOpen(0.0, 1.0));
+    for (const auto& [name, range] : SloshScaleRanges(s)) {
+      f.List(name, range->data(), 2, Allowed::In(kSloshScaleMin, kSloshScaleMax), NumberStyle::kDigits17);
+    }
+  });
+}
+
+}  // namespace
+
+void ValidateDockingTaskSpec(const DockingTaskSpec& spec) {
+  DockingTaskSpec s = spec;
+  // Before the walk, so that a non-finite value is named with its range rather than as not
+  // finite: the fill when fixed, a non-finite fill_max, and the residual's off distance against
+  // the taper distance (an off distance that fails here is bad for every valid taper distance).
   if (s.fill != 0.0) RequireInOpenRange("task.fill", s.fill, 0.0, 1.0);
-  RequireInOpenRange("task.fill_min", s.fill_min, 0.0, 1.0);
-  RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
-  if (!(s.fill_max < 1.0)) ThrowOutOfRange("task.fill_max", s.fill_max, "[task.fill_min, 1)");
-  RequireInRange("task.train_time_limit", s.train_time_limit, 1.0, 1e6);
-  RequireInRange("task.test_time_limit", s.test_time_limit, 1.0, 1e6);
-  RequireInRange("task.residual_fraction", s.residual_fraction, 0.0, 1.0);
-  RequireInRange("task.residual_taper_distance", s.residual_taper_distance, 0.0, 1e4);
+  if (!std::isfinite(s.fill_max)) RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
   if (s.residual_taper_distance > 0.0 &&
       !(s.residual_off_distance >= 0.0 && s.residual_off_distance < s.residual_taper_distance)) {
     ThrowOutOfRange("task.residual_off_distance", s.residual_off_distance,
                     "[0, task.residual_taper_distance)");
   }
+  // A slosh range's high end against its low end, when that is valid (else the walk names the
+  // low end): before the walk, so that a high end below 0.05 too is named against the low end.
+  for (const auto& [name, range] : SloshScaleRanges(s)) {
+    const double low = (*range)(0);
+    if (low >= kSloshScaleMin && low <= kSloshScaleMax) {
+      RequireInRange(std::string("task.") + name + "[1]", (*range)(1), low, kSloshScaleMax);
+    }
+  }
+  SpecValidator validator;
+  VisitDockingTaskFields(validator, s);
+  RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
+  if (!(s.fill_max < 1.0)) ThrowOutOfRange("task.fill_max", s.fill_max, "[task.fill_min, 1)");
   if (s.action_mode == DockingActionMode::kVelocity && s.kind != DockingTaskKind::kStandalone) {
     throw InputError(std::string("task.action_mode: 'velocity' is for task 'docking' only (task '") +
                      TaskName(s.kind) + "' flies the MPC's wrench); allowed here: wrench");
   }
-  ValidateVelocityCommandSpec(s.velocity);
-  RequireInRange("task.wrench_exponent", s.wrench_exponent, 1.0, 4.0);
   if (s.wrench_exponent != 1.0 &&
       (s.kind == DockingTaskKind::kResidual || s.action_mode == DockingActionMode::kVelocity)) {
     throw InputError("task.wrench_exponent: " + FormatNumber(s.wrench_exponent) +
                      " shapes the wrench action of 'docking' and 'docking_mpc' only (this task's action is " +
                      (s.kind == DockingTaskKind::kResidual ? "a correction" : "a velocity") +
                      "); allowed here: 1");
-  }
-  RequireInRange("task.curriculum_fraction", s.curriculum_fraction, 0.0, 100.0);
-  if (!(s.curriculum_start_scale > 0.0 && s.curriculum_start_scale <= 1.0)) {
-    ThrowOutOfRange("task.curriculum_start_scale", s.curriculum_start_scale, "(0, 1]");
   }
   ValidateDockingScenarioSpec(s.scenario);
   mpc::ValidateMpcSpec(s.mpc);
@@ -152,44 +191,8 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
 
 void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
                          const std::string& config_folder) {
-  if (root.Has("task")) {
-    const ConfigNode n = root.Child("task");
-    std::string mode = ToString(s->mode);
-    n.ReadChoice("mode", {"train", "test"}, &mode);
-    s->mode = mode == "train" ? TaskMode::kTrain : TaskMode::kTest;
-    n.Read("fill", &s->fill);
-    n.Read("fill_min", &s->fill_min);
-    n.Read("fill_max", &s->fill_max);
-    n.Read("train_time_limit", &s->train_time_limit);
-    n.Read("test_time_limit", &s->test_time_limit);
-    n.Read("observe_slosh_loads", &s->observe_slosh_loads);
-    n.Read("observe_pendulum", &s->observe_pendulum);
-    n.Read("residual_fraction", &s->residual_fraction);
-    n.Read("residual_taper_distance", &s->residual_taper_distance);
-    n.Read("residual_off_distance", &s->residual_off_distance);
-    n.Read("residual_deadband", &s->residual_deadband);
-    std::string action_mode = ToString(s->action_mode);
-    n.ReadChoice("action_mode", {"wrench", "velocity"}, &action_mode);
-    s->action_mode = action_mode == "wrench" ? DockingActionMode::kWrench : DockingActionMode::kVelocity;
-    n.Read("wrench_exponent", &s->wrench_exponent);
-    n.Read("velocity_speed_limit", &s->velocity.speed_limit);
-    n.Read("velocity_exponent", &s->velocity.exponent);
-    n.Read("velocity_gain", &s->velocity.gain);
-    n.Read("velocity_governor_margin", &s->velocity.governor_margin);
-    n.Read("velocity_governor_ramp", &s->velocity.governor_ramp);
-    n.Read("velocity_gate_cone", &s->velocity.gate_cone);
-    n.Read("velocity_gate_margin", &s->velocity.gate_margin);
-    n.Read("velocity_gate_floor", &s->velocity.gate_floor);
-    n.Read("velocity_zone_ramp", &s->velocity.zone_ramp);
-    n.Read("velocity_zone_margin", &s->velocity.zone_margin);
-    n.Read("curriculum_fraction", &s->curriculum_fraction);
-    n.Read("curriculum_start_scale", &s->curriculum_start_scale);
-    for (const auto& [name, range] : SloshScaleRanges(*s)) {
-      Eigen::VectorXd value = *range;
-      n.ReadVector(name, 2, &value);
-      *range = value;
-    }
-  }
+  SpecReader reader(root);
+  VisitDockingTaskFields(reader, *s);
   dynamics::ReadTankerSpec(root, &s->tanker, config_folder);
   dynamics::ReadDockingScenarioSpec(root, &s->scenario);
   mpc::ReadMpcSpec(root, &s->mpc);
@@ -199,43 +202,13 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
   ValidateDockingTaskSpec(*s);
 }
 
-std::string DockingTaskSpecToYaml(const DockingTaskSpec& s) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "# " << TaskName(s.kind) << " task, resolved\n"
-      << "task:\n"
-      << "  mode: " << ToString(s.mode) << "\n"
-      << "  fill: " << s.fill << "\n"
-      << "  fill_min: " << s.fill_min << "\n"
-      << "  fill_max: " << s.fill_max << "\n"
-      << "  train_time_limit: " << s.train_time_limit << "\n"
-      << "  test_time_limit: " << s.test_time_limit << "\n"
-      << "  observe_slosh_loads: " << (s.observe_slosh_loads ? "true" : "false") << "\n"
-      << "  observe_pendulum: " << (s.observe_pendulum ? "true" : "false") << "\n"
-      << "  residual_fraction: " << s.residual_fraction << "\n"
-      << "  residual_taper_distance: " << s.residual_taper_distance << "\n"
-      << "  residual_off_distance: " << s.residual_off_distance << "\n"
-      << "  residual_deadband: " << s.residual_deadband << "\n"
-      << "  action_mode: " << ToString(s.action_mode) << "\n"
-      << "  wrench_exponent: " << s.wrench_exponent << "\n"
-      << "  velocity_speed_limit: " << s.velocity.speed_limit << "\n"
-      << "  velocity_exponent: " << s.velocity.exponent << "\n"
-      << "  velocity_gain: " << s.velocity.gain << "\n"
-      << "  velocity_governor_margin: " << s.velocity.governor_margin << "\n"
-      << "  velocity_governor_ramp: " << s.velocity.governor_ramp << "\n"
-      << "  velocity_gate_cone: " << s.velocity.gate_cone << "\n"
-      << "  velocity_gate_margin: " << s.velocity.gate_margin << "\n"
-      << "  velocity_gate_floor: " << s.velocity.gate_floor << "\n"
-      << "  velocity_zone_ramp: " << s.velocity.zone_ramp << "\n"
-      << "  velocity_zone_margin: " << s.velocity.zone_margin << "\n"
-      << "  curriculum_fraction: " << s.curriculum_fraction << "\n"
-      << "  curriculum_start_scale: " << s.curriculum_start_scale << "\n";
-  for (const auto& [name, range] : SloshScaleRanges(s)) {
-    out << "  " << name << ": [" << (*range)(0) << ", " << (*range)(1) << "]\n";
-  }
-  return out.str() + dynamics::TankerSpecToYaml(s.tanker) +
-         dynamics::DockingScenarioSpecToYaml(s.scenario) + mpc::MpcSpecToYaml(s.mpc, s.attitude) +
-         DockingRewardWeightsToYaml(s.reward) +
+std::string DockingTaskSpecToYaml(const DockingTaskSpec& spec) {
+  DockingTaskSpec s = spec;
+  SpecYamlWriter writer;
+  VisitDockingTaskFields(writer, s);
+  return std::string("# ") + TaskName(s.kind) + " task, resolved\n" + writer.text() +
+         dynamics::TankerSpecToYaml(s.tanker) + dynamics::DockingScenarioSpecToYaml(s.scenario) +
+         mpc::MpcSpecToYaml(s.mpc, s.attitude) + DockingRewardWeightsToYaml(s.reward) +
          (dynamics::AnyFault(s.faults) ? dynamics::FaultsSpecToYaml(s.faults) : std::string());
 }
 

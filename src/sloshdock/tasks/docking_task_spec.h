@@ -11,8 +11,8 @@
 #include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/dynamics/tanker/tanker_faults.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
-#include "sloshdock/mpc/attitude_tracker.h"
-#include "sloshdock/mpc/mpc_spec.h"
+#include "sloshdock/mpc/attitude/attitude_tracker.h"
+#include "sloshdock/mpc/docking/mpc_spec.h"
 #include "sloshdock/tasks/docking_reward.h"
 #include "sloshdock/tasks/velocity_command_loop.h"
 

@@ -5,6 +5,7 @@
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
+#include "sloshdock/common/spec_fields.h"
 #include "sloshdock/tasks/tracking_penalty.h"
 
 namespace sloshdock::tasks {
@@ -24,39 +25,40 @@ double Sigmoid(double psi, double k, double error) {
   return psi / (1.0 + portable::Exp(z));
 }
 
-}  // namespace
-
-void ValidatePlanarRewardSpec(const PlanarRewardSpec& s) {
-  const char* axis[3] = {"[0]", "[1]", "[2]"};
-  for (int i = 0; i < 3; ++i) {
-    RequireNonNegative(std::string("reward.control_weights") + axis[i], s.control_weights(i));
-    RequireNonNegative(std::string("reward.tracking_weights") + axis[i], s.tracking_weights(i));
-  }
-  for (int i = 0; i < 4; ++i) {
-    RequirePositive("reward.tracking_scales[" + std::to_string(i) + "]", s.tracking_scales(i));
-  }
-  RequireNonNegative("reward.failure_penalty", s.failure_penalty);
-  RequireNonNegative("reward.psi_rotation", s.psi_rotation);
-  RequireNonNegative("reward.psi_position", s.psi_position);
-  RequireInOpenRange("reward.k0_rotation", s.k0_rotation, 0.0, kMaxSharpness);
-  RequireInOpenRange("reward.k0_position", s.k0_position, 0.0, kMaxSharpness);
+// The fields of the `reward` section, in the order of configs/tasks/planar_lab.yaml.
+template <class Fields>
+void VisitPlanarRewardFields(Fields& f, PlanarRewardSpec& s) {
+  f.Section("reward", [&] {
+    f.Vector("control_weights", &s.control_weights, Allowed::NonNegative());
+    f.Number("psi_rotation", &s.psi_rotation, Allowed::NonNegative());
+    f.Number("psi_position", &s.psi_position, Allowed::NonNegative());
+    f.Number("k0_rotation", &s.k0_rotation, Allowed::InOpen(0.0, kMaxSharpness));
+    f.Number("k0_position", &s.k0_position, Allowed::InOpen(0.0, kMaxSharpness));
+    f.Vector("tracking_weights", &s.tracking_weights, Allowed::NonNegative());
+    f.List("tracking_scales", s.tracking_scales.data(), 4, Allowed::Positive());
+    f.Number("failure_penalty", &s.failure_penalty, Allowed::NonNegative());
+  });
 }
 
-void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* s) {
-  if (root.Has("reward")) {
-    const ConfigNode n = root.Child("reward");
-    n.Read("control_weights", &s->control_weights);
-    n.Read("psi_rotation", &s->psi_rotation);
-    n.Read("psi_position", &s->psi_position);
-    n.Read("k0_rotation", &s->k0_rotation);
-    n.Read("k0_position", &s->k0_position);
-    n.Read("tracking_weights", &s->tracking_weights);
-    n.Read("failure_penalty", &s->failure_penalty);
-    Eigen::VectorXd scales = s->tracking_scales;
-    n.ReadVector("tracking_scales", 4, &scales);
-    s->tracking_scales = scales;
-  }
-  ValidatePlanarRewardSpec(*s);
+}  // namespace
+
+void ValidatePlanarRewardSpec(const PlanarRewardSpec& spec) {
+  PlanarRewardSpec s = spec;
+  SpecValidator validator;
+  VisitPlanarRewardFields(validator, s);
+}
+
+void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* spec) {
+  SpecReader reader(root);
+  VisitPlanarRewardFields(reader, *spec);
+  ValidatePlanarRewardSpec(*spec);
+}
+
+std::string PlanarRewardSpecToYaml(const PlanarRewardSpec& spec) {
+  PlanarRewardSpec s = spec;
+  SpecYamlWriter writer;
+  VisitPlanarRewardFields(writer, s);
+  return writer.text();
 }
 
 double PlanarSharpness(double k0, double t, double episode_duration) {

@@ -28,6 +28,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/dynamics/planar/planar_platform.h"
@@ -57,6 +58,8 @@ void ValidatePlanarRewardSpec(const PlanarRewardSpec& spec);
 // Reads the `reward` section of `root` when present (keys = the field names; the weight
 // vectors as 3-element lists) and validates.
 void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* spec);
+// The `reward` section, every field, as YAML (the keys ReadPlanarRewardSpec reads).
+std::string PlanarRewardSpecToYaml(const PlanarRewardSpec& spec);
 
 // The reward terms of one step; total = control + rotation + position + tracking + failure.
 struct PlanarRewardTerms {

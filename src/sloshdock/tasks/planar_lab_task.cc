@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
+#include "sloshdock/common/spec_fields.h"
 #include "sloshdock/common/state_archive.h"
 #include "sloshdock/dynamics/planar/planar_platform_config.h"
 #include "sloshdock/dynamics/planar/planar_platform_yaml.h"
@@ -27,20 +27,39 @@ int StepsOf(double duration, double control_step) {
   return static_cast<int>(std::lround(duration / control_step));
 }
 
-void ReadStart(const ConfigNode& n, PlanarStartSpec* s) {
-  n.Read("max_distance", &s->max_distance);
-  n.Read("max_angle_deg", &s->max_angle_deg);
-  n.Read("max_speed", &s->max_speed);
-  n.Read("max_rate_deg", &s->max_rate_deg);
-}
-
-void ReadPushes(const ConfigNode& n, PlanarPushSpec* s) {
-  n.Read("count", &s->count);
-  n.Read("first_time", &s->first_time);
-  n.Read("period", &s->period);
-  n.Read("jitter", &s->jitter);
-  n.Read("max_speed", &s->max_speed);
-  n.Read("max_rate_deg", &s->max_rate_deg);
+// The fields of the `task` section, in the order of configs/tasks/planar_lab.yaml. Durations and
+// the start region are bounded by the platform (validated first); the push windows must all end
+// before the test episode does (checked after the walk).
+template <class Fields>
+void VisitPlanarLabTaskFields(Fields& f, PlanarLabTaskSpec& s) {
+  const double dt = s.platform.control_step;
+  f.Section("task", [&] {
+    f.Choice("mode", &s.mode, {{"train", PlanarLabMode::kTrain}, {"test", PlanarLabMode::kTest}});
+    f.Choice("actuation", &s.platform.actuation,
+             {{"thrusters", dynamics::PlanarActuation::kThrusters},
+              {"ideal", dynamics::PlanarActuation::kIdeal}});
+    f.Number("train_duration", &s.train_duration, Allowed::In(dt, kMaxDuration));
+    f.Number("test_duration", &s.test_duration, Allowed::In(dt, kMaxDuration));
+    // The start region lies on the floor.
+    const double half_floor = 0.5 * std::min(s.platform.floor_length_x, s.platform.floor_length_y);
+    PlanarStartSpec& start = s.start;
+    f.Section("start", [&] {
+      f.Number("max_distance", &start.max_distance, Allowed::In(0.0, 0.9 * half_floor));
+      f.Number("max_angle_deg", &start.max_angle_deg, Allowed::In(0.0, 180.0));
+      f.Number("max_speed", &start.max_speed, Allowed::In(0.0, 10.0));
+      f.Number("max_rate_deg", &start.max_rate_deg, Allowed::In(0.0, 3600.0));
+    });
+    // Separated windows: jitter < period.
+    PlanarPushSpec& p = s.pushes;
+    f.Section("pushes", [&] {
+      f.Number("count", &p.count, Allowed::In(0, kMaxPushes));
+      f.Number("first_time", &p.first_time, Allowed::In(dt, kMaxDuration));
+      f.Number("period", &p.period, Allowed::In(dt, kMaxDuration));
+      f.Number("jitter", &p.jitter, Allowed::InRightOpen(0.0, p.period, "task.pushes.period"));
+      f.Number("max_speed", &p.max_speed, Allowed::In(0.0, 10.0));
+      f.Number("max_rate_deg", &p.max_rate_deg, Allowed::In(0.0, 3600.0));
+    });
+  });
 }
 
 }  // namespace
@@ -55,19 +74,8 @@ PlanarLabTaskSpec DefaultPlanarLabTaskSpec(bool with_mpc) {
 
 void ReadPlanarLabTaskSpec(const ConfigNode& root, bool with_mpc, PlanarLabTaskSpec* spec) {
   SLOSHDOCK_ASSERT(spec != nullptr, "ReadPlanarLabTaskSpec needs a spec");
-  if (root.Has("task")) {
-    const ConfigNode n = root.Child("task");
-    std::string mode = ToString(spec->mode);
-    n.ReadChoice("mode", {"train", "test"}, &mode);
-    spec->mode = mode == "train" ? PlanarLabMode::kTrain : PlanarLabMode::kTest;
-    std::string actuation = dynamics::ToString(spec->platform.actuation);
-    n.ReadChoice("actuation", {"thrusters", "ideal"}, &actuation);
-    spec->platform.actuation = dynamics::ParsePlanarActuation(n.PathOf("actuation"), actuation);
-    n.Read("train_duration", &spec->train_duration);
-    n.Read("test_duration", &spec->test_duration);
-    if (n.Has("start")) ReadStart(n.Child("start"), &spec->start);
-    if (n.Has("pushes")) ReadPushes(n.Child("pushes"), &spec->pushes);
-  }
+  SpecReader reader(root);
+  VisitPlanarLabTaskFields(reader, *spec);
   ReadPlanarRewardSpec(root, &spec->reward);
   dynamics::ReadPlanarPlatformSpec(root, &spec->platform);
   if (with_mpc) mpc::ReadPlanarMpcSpec(root, &spec->mpc);
@@ -77,28 +85,10 @@ void ReadPlanarLabTaskSpec(const ConfigNode& root, bool with_mpc, PlanarLabTaskS
 void ValidatePlanarLabTaskSpec(const PlanarLabTaskSpec& s, bool with_mpc) {
   dynamics::ValidatePlanarPlatformSpec(s.platform);
   ValidatePlanarRewardSpec(s.reward);
-  const double dt = s.platform.control_step;
-  RequireInRange("task.train_duration", s.train_duration, dt, kMaxDuration);
-  RequireInRange("task.test_duration", s.test_duration, dt, kMaxDuration);
-
-  // The start region lies on the floor.
-  const double half_floor = 0.5 * std::min(s.platform.floor_length_x, s.platform.floor_length_y);
-  RequireInRange("task.start.max_distance", s.start.max_distance, 0.0, 0.9 * half_floor);
-  RequireInRange("task.start.max_angle_deg", s.start.max_angle_deg, 0.0, 180.0);
-  RequireInRange("task.start.max_speed", s.start.max_speed, 0.0, 10.0);
-  RequireInRange("task.start.max_rate_deg", s.start.max_rate_deg, 0.0, 3600.0);
-
-  // Pushes: separated windows that all end before the test episode does.
+  PlanarLabTaskSpec copy = s;
+  SpecValidator validator;
+  VisitPlanarLabTaskFields(validator, copy);
   const PlanarPushSpec& p = s.pushes;
-  RequireInRange("task.pushes.count", p.count, 0, kMaxPushes);
-  RequireInRange("task.pushes.first_time", p.first_time, dt, kMaxDuration);
-  RequireInRange("task.pushes.period", p.period, dt, kMaxDuration);
-  if (!(std::isfinite(p.jitter) && p.jitter >= 0.0 && p.jitter < p.period)) {
-    ThrowOutOfRange("task.pushes.jitter", p.jitter,
-                    "[0, task.pushes.period = " + FormatNumber(p.period) + ")");
-  }
-  RequireInRange("task.pushes.max_speed", p.max_speed, 0.0, 10.0);
-  RequireInRange("task.pushes.max_rate_deg", p.max_rate_deg, 0.0, 3600.0);
   if (p.count > 0) {
     const double last = p.first_time + (p.count - 1) * p.period + p.jitter;
     if (!(last < s.test_duration)) {
@@ -109,6 +99,7 @@ void ValidatePlanarLabTaskSpec(const PlanarLabTaskSpec& s, bool with_mpc) {
   }
   if (with_mpc) {
     mpc::ValidatePlanarMpcSpec(s.mpc);
+    const double dt = s.platform.control_step;
     if (std::fabs(s.mpc.stage_dt - dt) > 1e-12) {
       ThrowOutOfRange("mpc.stage_dt", s.mpc.stage_dt,
                       "equal to platform.control_step = " + FormatNumber(dt));
@@ -441,40 +432,14 @@ void PlanarLabTask::LoadState(const std::string& bytes) {
 
 std::unique_ptr<Task> PlanarLabTask::Clone() const { return std::make_unique<PlanarLabTask>(*this); }
 
-std::string PlanarLabTaskSpecToYaml(const tasks::PlanarLabTaskSpec& s, bool with_mpc) {
-  std::ostringstream out;
-  out.precision(17);
-  const auto list = [](const Eigen::Vector3d& v) { return YamlList(v); };
-  out << "task:\n"
-      << "  mode: " << ToString(s.mode) << "\n"
-      << "  actuation: " << dynamics::ToString(s.platform.actuation) << "\n"
-      << "  train_duration: " << s.train_duration << "\n"
-      << "  test_duration: " << s.test_duration << "\n"
-      << "  start:\n"
-      << "    max_distance: " << s.start.max_distance << "\n"
-      << "    max_angle_deg: " << s.start.max_angle_deg << "\n"
-      << "    max_speed: " << s.start.max_speed << "\n"
-      << "    max_rate_deg: " << s.start.max_rate_deg << "\n"
-      << "  pushes:\n"
-      << "    count: " << s.pushes.count << "\n"
-      << "    first_time: " << s.pushes.first_time << "\n"
-      << "    period: " << s.pushes.period << "\n"
-      << "    jitter: " << s.pushes.jitter << "\n"
-      << "    max_speed: " << s.pushes.max_speed << "\n"
-      << "    max_rate_deg: " << s.pushes.max_rate_deg << "\n"
-      << "reward:\n"
-      << "  control_weights: " << list(s.reward.control_weights) << "\n"
-      << "  psi_rotation: " << s.reward.psi_rotation << "\n"
-      << "  psi_position: " << s.reward.psi_position << "\n"
-      << "  k0_rotation: " << s.reward.k0_rotation << "\n"
-      << "  k0_position: " << s.reward.k0_position << "\n"
-      << "  tracking_weights: " << list(s.reward.tracking_weights) << "\n"
-      << "  tracking_scales: " << YamlList(s.reward.tracking_scales) << "\n"
-      << "  failure_penalty: " << s.reward.failure_penalty << "\n"
-      << dynamics::PlanarPlatformSpecToYaml(s.platform);
-  if (with_mpc) out << mpc::PlanarMpcSpecToYaml(s.mpc);
-  return out.str();
+std::string PlanarLabTaskSpecToYaml(const tasks::PlanarLabTaskSpec& spec, bool with_mpc) {
+  PlanarLabTaskSpec s = spec;
+  SpecYamlWriter writer;
+  VisitPlanarLabTaskFields(writer, s);
+  std::string yaml = writer.text() + PlanarRewardSpecToYaml(s.reward) +
+                     dynamics::PlanarPlatformSpecToYaml(s.platform);
+  if (with_mpc) yaml += mpc::PlanarMpcSpecToYaml(s.mpc);
+  return yaml;
 }
-
 
 }  // namespace sloshdock::tasks

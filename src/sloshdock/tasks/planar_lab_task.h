@@ -3,7 +3,7 @@
 //
 //   planar_lab      standalone RL: the agent commands the normalised body wrench of the 3-DOF
 //                   platform; reward eq. 15 without the slosh terms (planar_lab_reward.h).
-//   planar_lab_mpc  RL-MPC: the same platform with the planar MPC (mpc/planar_mpc.h) re-planned
+//   planar_lab_mpc  RL-MPC: the same platform with the planar MPC (mpc/planar/planar_mpc.h) re-planned
 //                   from the measured state every mpc.replan_period; reward eq. 16; the
 //                   observation adds the tracking error and the MPC's feed-forward.
 //
@@ -52,7 +52,7 @@
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/rng.h"
 #include "sloshdock/dynamics/planar/planar_platform.h"
-#include "sloshdock/mpc/planar_mpc.h"
+#include "sloshdock/mpc/planar/planar_mpc.h"
 #include "sloshdock/tasks/planar_lab_reward.h"
 #include "sloshdock/tasks/task.h"
 

@@ -7,20 +7,14 @@
 #include "sloshdock/common/portable_math.h"
 #include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/dynamics/orbit/orbit.h"
+#include "sloshdock/tasks/velocity_command_fields.h"
 
 namespace sloshdock::tasks {
 
-void ValidateVelocityCommandSpec(const VelocityCommandSpec& s) {
-  RequireInRange("task.velocity_speed_limit", s.speed_limit, 1e-4, 10.0);
-  RequireInRange("task.velocity_exponent", s.exponent, 1.0, 5.0);
-  RequireInRange("task.velocity_gain", s.gain, 1e-4, 10.0);
-  RequireInRange("task.velocity_governor_margin", s.governor_margin, 0.0, 1.0);
-  RequireInRange("task.velocity_governor_ramp", s.governor_ramp, 0.0, 10.0);
-  RequireInRange("task.velocity_gate_cone", s.gate_cone, 0.0, 1.0);
-  RequireInRange("task.velocity_gate_margin", s.gate_margin, 0.0, 100.0);
-  RequireInRange("task.velocity_gate_floor", s.gate_floor, 0.0, 1.0);
-  RequireInRange("task.velocity_zone_ramp", s.zone_ramp, 0.0, 10.0);
-  RequireInRange("task.velocity_zone_margin", s.zone_margin, 0.0, 50.0);
+void ValidateVelocityCommandSpec(const VelocityCommandSpec& spec) {
+  VelocityCommandSpec s = spec;
+  SpecValidator validator("task");
+  VisitVelocityCommandFields(validator, s);
 }
 
 Eigen::Vector3d CommandedVelocity(const VelocityCommandSpec& s, const Eigen::Vector3d& action) {

@@ -34,7 +34,7 @@
 // fed forward, on the vehicle's whole mass (liquid rigid):
 //   F_rsw = m (gain (v_cmd - v) - a_cw(r, v)),
 // rotated to body axes and scaled down as a whole when an axis exceeds its force limit (the
-// direction is kept). Rotation: the MPC-only controller's attitude LQR (mpc/attitude_tracker.h,
+// direction is kept). Rotation: the MPC-only controller's attitude LQR (mpc/attitude/attitude_tracker.h,
 // a fixed-gain state feedback, not the planner) holds the docking attitude given that force.
 // No MPC is involved: the standalone methods stay RL alone.
 #pragma once
@@ -46,7 +46,7 @@
 #include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/dynamics/tanker/tanker_state.h"
 #include "sloshdock/dynamics/thrusters/thruster_layout.h"
-#include "sloshdock/mpc/attitude_tracker.h"
+#include "sloshdock/mpc/attitude/attitude_tracker.h"
 
 namespace sloshdock::tasks {
 

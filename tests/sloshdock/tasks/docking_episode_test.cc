@@ -10,7 +10,7 @@
 
 #include "../dynamics/tanker/pendulum_co_simulation.h"
 #include "sloshdock/common/rng.h"
-#include "sloshdock/mpc/mpc_docking_controller.h"
+#include "sloshdock/mpc/docking/mpc_docking_controller.h"
 
 namespace sloshdock::tasks {
 namespace {

@@ -12,7 +12,7 @@
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
 #include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/math/rotation.h"
-#include "sloshdock/mpc/attitude_reference.h"
+#include "sloshdock/mpc/attitude/attitude_reference.h"
 
 namespace sloshdock::tasks {
 namespace {

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
+#include "sloshdock/common/spec_fields.h"
 #include "sloshdock/dynamics/attitude/attitude_kinematics.h"
 #include "sloshdock/math/rotation.h"
 
@@ -14,32 +14,6 @@ namespace sloshdock::dynamics {
 namespace {
 constexpr double kDegree = M_PI / 180.0;
 
-void RequireFinite3(const std::string& field, const Eigen::Vector3d& v) {
-  for (int i = 0; i < 3; ++i) RequireFinite(field + "[" + std::to_string(i) + "]", v(i));
-}
-void ValidateEnvelope(const std::string& prefix, const ContactEnvelope& e) {
-  RequirePositive(prefix + "lateral_misalignment", e.lateral_misalignment);
-  RequirePositive(prefix + "closing_speed", e.closing_speed);
-  RequirePositive(prefix + "lateral_speed", e.lateral_speed);
-  RequireInOpenRange(prefix + "attitude_deg", e.attitude_deg, 0.0, 180.0);
-  RequirePositive(prefix + "rate_deg", e.rate_deg);
-}
-
-void ReadEnvelope(const ConfigNode& n, const std::string& prefix, ContactEnvelope* e) {
-  n.Read(prefix + "lateral_misalignment", &e->lateral_misalignment);
-  n.Read(prefix + "closing_speed", &e->closing_speed);
-  n.Read(prefix + "lateral_speed", &e->lateral_speed);
-  n.Read(prefix + "attitude_deg", &e->attitude_deg);
-  n.Read(prefix + "rate_deg", &e->rate_deg);
-}
-
-void WriteEnvelope(const std::string& prefix, const ContactEnvelope& e, std::ostream& out) {
-  out << "  " << prefix << "lateral_misalignment: " << e.lateral_misalignment << "\n"
-      << "  " << prefix << "closing_speed: " << e.closing_speed << "\n"
-      << "  " << prefix << "lateral_speed: " << e.lateral_speed << "\n"
-      << "  " << prefix << "attitude_deg: " << e.attitude_deg << "\n"
-      << "  " << prefix << "rate_deg: " << e.rate_deg << "\n";
-}
 
 // The single contact test of earlier versions became two envelopes (docs/physics.md 5): its keys
 // are refused with the names of the new ones rather than silently ignored or reinterpreted.
@@ -55,15 +29,49 @@ void RefuseRenamedContactKeys(const ConfigNode& n) {
     }
   }
 }
+
+// The five bounds of a contact envelope, their keys starting with `prefix`.
+template <class Fields>
+void VisitEnvelopeFields(Fields& f, const std::string& prefix, ContactEnvelope& e) {
+  f.Number(prefix + "lateral_misalignment", &e.lateral_misalignment, Allowed::Positive());
+  f.Number(prefix + "closing_speed", &e.closing_speed, Allowed::Positive());
+  f.Number(prefix + "lateral_speed", &e.lateral_speed, Allowed::Positive());
+  f.Number(prefix + "attitude_deg", &e.attitude_deg, Allowed::InOpen(0.0, 180.0));
+  f.Number(prefix + "rate_deg", &e.rate_deg, Allowed::Positive());
+}
+
+// The fields of the `scenario` section, in the order of configs (the vectors' entries finite, the
+// zone's and the start box's bounds are checked together after the walk).
+template <class Fields>
+void VisitScenarioFields(Fields& f, DockingScenarioSpec& s) {
+  f.Section("scenario", [&] {
+    f.Vector("target_port", &s.target_port);
+    f.Vector("chaser_port", &s.chaser_port);
+    f.Vector("zone_min", &s.zone_min);
+    f.Vector("zone_max", &s.zone_max);
+    f.Number("keep_out_radius", &s.keep_out_radius, Allowed::Positive());
+    f.Number("corridor_half_angle_deg", &s.corridor_half_angle_deg, Allowed::InOpen(0.0, 90.0));
+    f.Number("speed_limit_base", &s.speed_limit_base, Allowed::Positive());
+    f.Number("speed_limit_slope", &s.speed_limit_slope, Allowed::NonNegative());
+    f.Number("contact_face_radius", &s.contact_face_radius, Allowed::Positive());
+    VisitEnvelopeFields(f, "capture_", s.capture);
+    VisitEnvelopeFields(f, "precision_", s.precision);
+    f.Number("time_limit", &s.time_limit, Allowed::In(1.0, 1e6));
+    f.Vector("start_min", &s.start_min);
+    f.Vector("start_max", &s.start_max);
+    f.Number("start_speed_per_axis", &s.start_speed_per_axis, Allowed::NonNegative());
+    f.Number("start_attitude_error_deg", &s.start_attitude_error_deg, Allowed::In(0.0, 180.0));
+    f.Number("start_rate_deg", &s.start_rate_deg, Allowed::NonNegative());
+    f.Number("start_pendulum_deg", &s.start_pendulum_deg, Allowed::In(0.0, 180.0));
+  });
+}
 }  // namespace
 
-void ValidateDockingScenarioSpec(const DockingScenarioSpec& s) {
-  RequireFinite3("scenario.target_port", s.target_port);
-  RequireFinite3("scenario.chaser_port", s.chaser_port);
-  RequireFinite3("scenario.zone_min", s.zone_min);
-  RequireFinite3("scenario.zone_max", s.zone_max);
-  RequireFinite3("scenario.start_min", s.start_min);
-  RequireFinite3("scenario.start_max", s.start_max);
+void ValidateDockingScenarioSpec(const DockingScenarioSpec& spec) {
+  DockingScenarioSpec s = spec;
+  SpecValidator validator;
+  VisitScenarioFields(validator, s);
+  // The start box lies inside the zone box.
   for (int i = 0; i < 3; ++i) {
     const std::string index = "[" + std::to_string(i) + "]";
     if (!(s.zone_max(i) > s.zone_min(i))) {
@@ -73,69 +81,20 @@ void ValidateDockingScenarioSpec(const DockingScenarioSpec& s) {
     RequireInRange("scenario.start_min" + index, s.start_min(i), s.zone_min(i), s.zone_max(i));
     RequireInRange("scenario.start_max" + index, s.start_max(i), s.start_min(i), s.zone_max(i));
   }
-  RequirePositive("scenario.keep_out_radius", s.keep_out_radius);
-  RequireInOpenRange("scenario.corridor_half_angle_deg", s.corridor_half_angle_deg, 0.0, 90.0);
-  RequirePositive("scenario.speed_limit_base", s.speed_limit_base);
-  RequireNonNegative("scenario.speed_limit_slope", s.speed_limit_slope);
-  RequirePositive("scenario.contact_face_radius", s.contact_face_radius);
-  ValidateEnvelope("scenario.capture_", s.capture);
-  ValidateEnvelope("scenario.precision_", s.precision);
-  RequireInRange("scenario.time_limit", s.time_limit, 1.0, 1e6);
-  RequireNonNegative("scenario.start_speed_per_axis", s.start_speed_per_axis);
-  RequireInRange("scenario.start_attitude_error_deg", s.start_attitude_error_deg, 0.0, 180.0);
-  RequireNonNegative("scenario.start_rate_deg", s.start_rate_deg);
-  RequireInRange("scenario.start_pendulum_deg", s.start_pendulum_deg, 0.0, 180.0);
 }
 
 void ReadDockingScenarioSpec(const ConfigNode& root, DockingScenarioSpec* s) {
-  if (root.Has("scenario")) {
-    const ConfigNode n = root.Child("scenario");
-    n.Read("target_port", &s->target_port);
-    n.Read("chaser_port", &s->chaser_port);
-    n.Read("zone_min", &s->zone_min);
-    n.Read("zone_max", &s->zone_max);
-    n.Read("keep_out_radius", &s->keep_out_radius);
-    n.Read("corridor_half_angle_deg", &s->corridor_half_angle_deg);
-    n.Read("speed_limit_base", &s->speed_limit_base);
-    n.Read("speed_limit_slope", &s->speed_limit_slope);
-    n.Read("contact_face_radius", &s->contact_face_radius);
-    RefuseRenamedContactKeys(n);
-    ReadEnvelope(n, "capture_", &s->capture);
-    ReadEnvelope(n, "precision_", &s->precision);
-    n.Read("time_limit", &s->time_limit);
-    n.Read("start_min", &s->start_min);
-    n.Read("start_max", &s->start_max);
-    n.Read("start_speed_per_axis", &s->start_speed_per_axis);
-    n.Read("start_attitude_error_deg", &s->start_attitude_error_deg);
-    n.Read("start_rate_deg", &s->start_rate_deg);
-    n.Read("start_pendulum_deg", &s->start_pendulum_deg);
-  }
+  if (root.Has("scenario")) RefuseRenamedContactKeys(root.Child("scenario"));
+  SpecReader reader(root);
+  VisitScenarioFields(reader, *s);
   ValidateDockingScenarioSpec(*s);
 }
 
-std::string DockingScenarioSpecToYaml(const DockingScenarioSpec& s) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "scenario:\n"
-      << "  target_port: " << YamlList(s.target_port) << "\n"
-      << "  chaser_port: " << YamlList(s.chaser_port) << "\n"
-      << "  zone_min: " << YamlList(s.zone_min) << "\n"
-      << "  zone_max: " << YamlList(s.zone_max) << "\n"
-      << "  keep_out_radius: " << s.keep_out_radius << "\n"
-      << "  corridor_half_angle_deg: " << s.corridor_half_angle_deg << "\n"
-      << "  speed_limit_base: " << s.speed_limit_base << "\n"
-      << "  speed_limit_slope: " << s.speed_limit_slope << "\n"
-      << "  contact_face_radius: " << s.contact_face_radius << "\n";
-  WriteEnvelope("capture_", s.capture, out);
-  WriteEnvelope("precision_", s.precision, out);
-  out << "  time_limit: " << s.time_limit << "\n"
-      << "  start_min: " << YamlList(s.start_min) << "\n"
-      << "  start_max: " << YamlList(s.start_max) << "\n"
-      << "  start_speed_per_axis: " << s.start_speed_per_axis << "\n"
-      << "  start_attitude_error_deg: " << s.start_attitude_error_deg << "\n"
-      << "  start_rate_deg: " << s.start_rate_deg << "\n"
-      << "  start_pendulum_deg: " << s.start_pendulum_deg << "\n";
-  return out.str();
+std::string DockingScenarioSpecToYaml(const DockingScenarioSpec& spec) {
+  DockingScenarioSpec s = spec;
+  SpecYamlWriter writer;
+  VisitScenarioFields(writer, s);
+  return writer.text();
 }
 
 Eigen::Quaterniond DockingAttitude() {

@@ -5,6 +5,7 @@
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
+#include "sloshdock/dynamics/planar/planar_platform_fields.h"
 #include "sloshdock/dynamics/rk4.h"
 
 namespace sloshdock::dynamics {
@@ -13,29 +14,7 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-// Validation bounds beyond plain positivity, chosen wide enough for ablations.
-constexpr double kMaxControlStep = 10.0;            // [s]
-constexpr double kMaxPositionNoiseStd = 0.1;        // [m]
-constexpr double kMaxAngleNoiseStdDeg = 10.0;       // [deg]
-constexpr double kMaxMeasurementRate = 1e4;         // [Hz]
-// 25 times the lab's residual slope: beyond that the floor is tilted, not levelled.
-constexpr double kMaxSlopeAcceleration = 0.05;      // [m/s^2]
-
 using PlanarWindows = ThrustWindows<3, 8>;
-
-// Value in (lo, hi]; the message states the interval.
-void RequireInLeftOpenRange(const std::string& field, double value, double lo, double hi) {
-  if (!(std::isfinite(value) && value > lo && value <= hi)) {
-    ThrowOutOfRange(field, value, "(" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
-  }
-}
-
-// Value in [lo, hi).
-void RequireInRightOpenRange(const std::string& field, double value, double lo, double hi) {
-  if (!(std::isfinite(value) && value >= lo && value < hi)) {
-    ThrowOutOfRange(field, value, "[" + FormatNumber(lo) + ", " + FormatNumber(hi) + ")");
-  }
-}
 
 // Frames of one control step: the newest at the control instant, spaced 1 / rate.
 int FramesPerStep(double control_step, double measurement_rate) {
@@ -184,36 +163,9 @@ void FinishPlanarStep(const PlanarPlatformModel& model, PlanarPlatformState* sta
 }  // namespace
 
 void ValidatePlanarPlatformSpec(const PlanarPlatformSpec& spec) {
-  // platform
-  RequirePositive("platform.mass", spec.mass);
-  RequirePositive("platform.inertia", spec.inertia);
-  RequirePositive("platform.floor_length_x", spec.floor_length_x);
-  RequirePositive("platform.floor_length_y", spec.floor_length_y);
-  RequireInLeftOpenRange("platform.control_step", spec.control_step, 0.0, kMaxControlStep);
-  RequireInLeftOpenRange("platform.max_substep", spec.max_substep, 0.0, spec.control_step);
-  RequirePositive("platform.position_tolerance", spec.stability.position_tolerance);
-  RequirePositive("platform.speed_tolerance", spec.stability.speed_tolerance);
-  RequireInLeftOpenRange("platform.angle_tolerance_deg", spec.stability.angle_tolerance_deg, 0.0,
-                         180.0);
-  RequirePositive("platform.rate_tolerance_deg", spec.stability.rate_tolerance_deg);
-
-  // thrusters: the minimum impulse bit must fit into a control step
-  ValidateThrusterSpec(spec.thrusters, "thrusters");
-  RequireInRange("thrusters.min_on_time", spec.thrusters.min_on_time, 0.0, spec.control_step);
-
-  // lab_effects (checked even when switched off: a bad value is a bad value)
-  const PlanarLabEffectsSpec& lab = spec.lab_effects;
-  RequireInRange("lab_effects.position_noise_std", lab.position_noise_std, 0.0,
-                 kMaxPositionNoiseStd);
-  RequireInRange("lab_effects.angle_noise_std_deg", lab.angle_noise_std_deg, 0.0,
-                 kMaxAngleNoiseStdDeg);
-  // At least two frames per control step, so that a velocity can be fitted.
-  RequireInRange("lab_effects.measurement_rate", lab.measurement_rate, 2.0 / spec.control_step,
-                 kMaxMeasurementRate);
-  RequireInRightOpenRange("lab_effects.delay", lab.delay, 0.0, spec.control_step);
-  RequireInRange("lab_effects.slope_acceleration", lab.slope_acceleration, 0.0,
-                 kMaxSlopeAcceleration);
-  RequireInRange("lab_effects.slope_direction_deg", lab.slope_direction_deg, -360.0, 360.0);
+  PlanarPlatformSpec s = spec;
+  SpecValidator validator;
+  VisitPlanarPlatformFields(validator, s);
 }
 
 PlanarActuation ParsePlanarActuation(const std::string& field, const std::string& text) {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "sloshdock/common/error.h"
-#include "sloshdock/dynamics/thrusters/thruster_config.h"
+#include "sloshdock/dynamics/planar/planar_platform_fields.h"
 
 namespace sloshdock::dynamics {
 
@@ -26,42 +26,12 @@ void ReadPair(const ConfigNode& node, const std::string& key, double* first, dou
   *second = numbers[1];
 }
 
-void ReadPlatformSection(const ConfigNode& node, PlanarPlatformSpec* spec) {
-  node.Read("mass", &spec->mass);
-  node.Read("inertia", &spec->inertia);
-  node.Read("floor_length_x", &spec->floor_length_x);
-  node.Read("floor_length_y", &spec->floor_length_y);
-  node.Read("control_step", &spec->control_step);
-  node.Read("max_substep", &spec->max_substep);
-  node.Read("position_tolerance", &spec->stability.position_tolerance);
-  node.Read("speed_tolerance", &spec->stability.speed_tolerance);
-  node.Read("angle_tolerance_deg", &spec->stability.angle_tolerance_deg);
-  node.Read("rate_tolerance_deg", &spec->stability.rate_tolerance_deg);
-}
-
-void ReadLabEffectsSection(const ConfigNode& node, PlanarLabEffectsSpec* lab) {
-  node.Read("measurement_noise", &lab->measurement_noise);
-  node.Read("position_noise_std", &lab->position_noise_std);
-  node.Read("angle_noise_std_deg", &lab->angle_noise_std_deg);
-  node.Read("measurement_rate", &lab->measurement_rate);
-  node.Read("actuation_delay", &lab->actuation_delay);
-  node.Read("delay", &lab->delay);
-  node.Read("floor_slope", &lab->floor_slope);
-  std::string mode = ToString(lab->slope_mode);
-  node.ReadChoice("slope_mode", {"fixed", "random"}, &mode);
-  lab->slope_mode = ParsePlanarSlopeMode(node.PathOf("slope_mode"), mode);
-  node.Read("slope_acceleration", &lab->slope_acceleration);
-  node.Read("slope_direction_deg", &lab->slope_direction_deg);
-}
-
 }  // namespace
 
 void ReadPlanarPlatformSpec(const ConfigNode& root, PlanarPlatformSpec* spec) {
   SLOSHDOCK_ASSERT(spec != nullptr, "ReadPlanarPlatformSpec needs a spec");
-  if (root.Has("platform")) ReadPlatformSection(root.Child("platform"), spec);
-  // ReadThrusterSpec validates the thruster fields on their own ("thrusters.max_thrust").
-  if (root.Has("thrusters")) ReadThrusterSpec(root.Child("thrusters"), &spec->thrusters);
-  if (root.Has("lab_effects")) ReadLabEffectsSection(root.Child("lab_effects"), &spec->lab_effects);
+  SpecReader reader(root);
+  VisitPlanarPlatformFields(reader, *spec);
   ValidatePlanarPlatformSpec(*spec);
 }
 

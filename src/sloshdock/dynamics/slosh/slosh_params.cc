@@ -7,7 +7,9 @@
 #include <mutex>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/spec_fields.h"
 #include "sloshdock/dynamics/slosh/slosh_damping.h"
+#include "sloshdock/dynamics/slosh/slosh_spec_fields.h"
 #include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
 
 namespace sloshdock::dynamics {
@@ -66,12 +68,10 @@ const char* ToString(SloshModelKind kind) {
 
 SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acceleration,
                              const std::string& prefix) {
-  // Input ranges: a physical tank, liquid and fill.
-  RequireInRange(prefix + ".radius", spec.radius, 1e-3, 100.0);
-  RequireInOpenRange(prefix + ".fill", spec.fill, 0.0, 1.0);
-  RequirePositive(prefix + ".liquid_density", spec.liquid_density);
-  RequirePositive(prefix + ".liquid_viscosity", spec.liquid_viscosity);
-  RequirePositive(prefix + ".surface_tension", spec.surface_tension);
+  // Input ranges: a physical tank, liquid and fill; the auto numbers only when set.
+  SloshSpec checked = spec;
+  SpecValidator validator(prefix);
+  VisitSloshFields(validator, checked);
   if (spec.damping_ratio >= 0.0 || !std::isfinite(spec.damping_ratio)) {
     RequireInRange(prefix + ".damping_ratio", spec.damping_ratio, 0.0, 1.0);
   }
@@ -90,9 +90,6 @@ SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acc
   RequireInRange(prefix + " slosh mass scale", spec.slosh_mass_scale, 1e-3, 1e3);
   RequireInRange(prefix + " pendulum length scale", spec.length_scale, 1e-3, 1e3);
   RequireInRange(prefix + " damping ratio scale", spec.damping_scale, 1e-3, 1e3);
-  for (int i = 0; i < 3; ++i) {
-    RequireFinite(prefix + ".frozen_direction[" + std::to_string(i) + "]", spec.frozen_direction(i));
-  }
   if (spec.frozen_direction.norm() < 1e-9) {
     ThrowOutOfRange(prefix + ".frozen_direction (norm)", spec.frozen_direction.norm(), "> 0");
   }

@@ -27,11 +27,6 @@ void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec,
 // pendulum_relative_rate_deg [deg/s, body, relative to the tank].
 void ReadTankerInitialState(const ConfigNode& root, TankerState* state);
 
-// `path` made absolute: a relative one is taken from `folder` ("" = the current directory).
-std::string ResolvePath(const std::string& folder, const std::string& path);
-// A YAML scalar for a path: plain when that is unambiguous, else double-quoted.
-std::string YamlPath(const std::string& path);
-
 // Writes the resolved spec as YAML (every field), for the run folder (docs/design.md rule 8);
 // tank.slosh_table only when a table file is set.
 std::string TankerSpecToYaml(const TankerSpec& spec);

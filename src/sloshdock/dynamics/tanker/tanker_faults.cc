@@ -3,12 +3,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/spec_fields.h"
 #include "sloshdock/common/state_archive.h"
-#include "sloshdock/dynamics/slosh/sphere_pendulum_table.h"
-#include "sloshdock/dynamics/tanker/tanker_config.h"
 
 namespace sloshdock::dynamics {
 
@@ -47,7 +45,54 @@ double NavigationLimit(const std::string& name) {
   return 10.0;                                      // rate [deg/s]
 }
 
-std::string Indexed(const std::string& field, int i) { return field + "[" + std::to_string(i) + "]"; }
+// The fields of the `faults` section, in the order of FaultsSpecToYaml (a stuck thruster's end
+// after its start and the orbit model's word are checked after the walk).
+template <class Fields>
+void VisitFaultsFields(Fields& f, FaultsSpec& s) {
+  f.Section("faults", [&] {
+    f.Word("orbit_model", &s.orbit_model, {"", "cw", "two_body", "inertial"});
+    f.Section("navigation", [&] {
+      for (const NavigationField& item : NavigationFields()) {
+        const Allowed allowed = Allowed::In(0.0, NavigationLimit(item.name));
+        if (*item.old_name) {
+          f.Renamed(item.name, item.old_name, &(s.navigation.*item.field), allowed);
+        } else {
+          f.Number(item.name, &(s.navigation.*item.field), allowed);
+        }
+      }
+    });
+    f.Section("thrusters", [&] {
+      ThrusterFaultSpec& t = s.thrusters;
+      f.List("thrust_scale", t.thrust_scale.data(), 12, Allowed::In(0.0, 2.0), NumberStyle::kShortest, true);
+      f.List("misalignment_deg", t.misalignment_deg.data(), 12, Allowed::In(0.0, 30.0), NumberStyle::kShortest,
+             true);
+      ThrusterFailure failure;
+      failure.thruster = -1;
+      f.Records("failed_off", &t.failed_off, failure, [](auto& r, ThrusterFailure& x) {
+        r.Number("thruster", &x.thruster, Allowed::In(0, 11));
+        r.Number("from", &x.from, Allowed::NonNegative());
+      });
+      ThrusterStuckOn stuck;
+      stuck.thruster = -1;
+      f.Records("stuck_on", &t.stuck_on, stuck, [](auto& r, ThrusterStuckOn& x) {
+        r.Number("thruster", &x.thruster, Allowed::In(0, 11));
+        r.Number("start", &x.start, Allowed::NonNegative());
+        // The end is bounded by the start alone, checked after the walk (an end of +inf, stuck
+        // for good, is allowed).
+        r.Number("end", &x.end, Allowed::Any());
+      });
+    });
+    f.Section("mass", [&] {
+      f.Number("dry_mass", &s.mass.dry_mass, Allowed::InLeftOpen(-0.5, 1.0));
+      f.Number("inertia", &s.mass.inertia, Allowed::InLeftOpen(-0.5, 1.0));
+      f.Number("tank_offset", &s.mass.tank_offset, Allowed::In(-1.0, 1.0));
+    });
+    f.Section("slosh", [&] {
+      f.Number("damping_scale", &s.slosh.damping_scale, Allowed::In(0.05, 20.0));
+      f.Path("table", &s.slosh.table, EmptyPath::kQuotedEmpty);
+    });
+  });
+}
 
 Eigen::Vector3d NormalVector(Rng* rng, double sigma) {
   if (!(sigma > 0.0)) return Eigen::Vector3d::Zero();
@@ -96,131 +141,31 @@ bool AnyTruthFault(const FaultsSpec& f) {
 
 bool AnyFault(const FaultsSpec& faults) { return AnyNavigationError(faults.navigation) || AnyTruthFault(faults); }
 
-void ValidateFaultsSpec(const FaultsSpec& f) {
-  for (const NavigationField& item : NavigationFields()) {
-    RequireInRange(std::string("faults.navigation.") + item.name, f.navigation.*item.field, 0.0,
-                   NavigationLimit(item.name));
-  }
-  for (int i = 0; i < 12; ++i) {
-    RequireInRange(Indexed("faults.thrusters.thrust_scale", i), f.thrusters.thrust_scale[i], 0.0, 2.0);
-    RequireInRange(Indexed("faults.thrusters.misalignment_deg", i), f.thrusters.misalignment_deg[i], 0.0, 30.0);
-  }
-  for (std::size_t k = 0; k < f.thrusters.failed_off.size(); ++k) {
-    const std::string item = "faults.thrusters.failed_off[" + std::to_string(k) + "]";
-    RequireInRange(item + ".thruster", f.thrusters.failed_off[k].thruster, 0, 11);
-    RequireNonNegative(item + ".from", f.thrusters.failed_off[k].from);
-  }
+void ValidateFaultsSpec(const FaultsSpec& faults) {
+  FaultsSpec f = faults;
+  SpecValidator validator;
+  VisitFaultsFields(validator, f);
   for (std::size_t k = 0; k < f.thrusters.stuck_on.size(); ++k) {
-    const std::string item = "faults.thrusters.stuck_on[" + std::to_string(k) + "]";
     const ThrusterStuckOn& stuck = f.thrusters.stuck_on[k];
-    RequireInRange(item + ".thruster", stuck.thruster, 0, 11);
-    RequireNonNegative(item + ".start", stuck.start);
     if (!(stuck.end > stuck.start)) {
-      ThrowOutOfRange(item + ".end", stuck.end, "> start (" + FormatNumber(stuck.start) + ")");
+      ThrowOutOfRange("faults.thrusters.stuck_on[" + std::to_string(k) + "].end", stuck.end,
+                      "> start (" + FormatNumber(stuck.start) + ")");
     }
   }
-  if (!(f.mass.dry_mass > -0.5 && f.mass.dry_mass <= 1.0)) ThrowOutOfRange("faults.mass.dry_mass", f.mass.dry_mass, "(-0.5, 1]");
-  if (!(f.mass.inertia > -0.5 && f.mass.inertia <= 1.0)) ThrowOutOfRange("faults.mass.inertia", f.mass.inertia, "(-0.5, 1]");
-  RequireInRange("faults.mass.tank_offset", f.mass.tank_offset, -1.0, 1.0);
-  RequireInRange("faults.slosh.damping_scale", f.slosh.damping_scale, 0.05, 20.0);
   if (!f.orbit_model.empty()) ParseOrbitModelKind("faults.orbit_model", f.orbit_model);
 }
 
 void ReadFaultsSpec(const ConfigNode& root, FaultsSpec* f, const std::string& config_folder) {
-  if (root.Has("faults")) {
-    const ConfigNode faults = root.Child("faults");
-    if (faults.Has("navigation")) {
-      const ConfigNode n = faults.Child("navigation");
-      for (const NavigationField& item : NavigationFields()) {
-        if (*item.old_name) {
-          n.ReadRenamed(item.name, item.old_name, &(f->navigation.*item.field));
-        } else {
-          n.Read(item.name, &(f->navigation.*item.field));
-        }
-      }
-    }
-    if (faults.Has("thrusters")) {
-      const ConfigNode t = faults.Child("thrusters");
-      Eigen::VectorXd scale = Eigen::Map<const Eigen::VectorXd>(f->thrusters.thrust_scale.data(), 12);
-      t.ReadNumberOrVector("thrust_scale", 12, &scale);
-      Eigen::VectorXd tilt = Eigen::Map<const Eigen::VectorXd>(f->thrusters.misalignment_deg.data(), 12);
-      t.ReadNumberOrVector("misalignment_deg", 12, &tilt);
-      for (int i = 0; i < 12; ++i) {
-        f->thrusters.thrust_scale[i] = scale[i];
-        f->thrusters.misalignment_deg[i] = tilt[i];
-      }
-      if (t.Has("failed_off")) {
-        f->thrusters.failed_off.clear();
-        for (const ConfigNode& item : t.Sequence("failed_off")) {
-          ThrusterFailure failure;
-          failure.thruster = -1;
-          item.Read("thruster", &failure.thruster);
-          item.Read("from", &failure.from);
-          f->thrusters.failed_off.push_back(failure);
-        }
-      }
-      if (t.Has("stuck_on")) {
-        f->thrusters.stuck_on.clear();
-        for (const ConfigNode& item : t.Sequence("stuck_on")) {
-          ThrusterStuckOn stuck;
-          stuck.thruster = -1;
-          item.Read("thruster", &stuck.thruster);
-          item.Read("start", &stuck.start);
-          item.Read("end", &stuck.end);
-          f->thrusters.stuck_on.push_back(stuck);
-        }
-      }
-    }
-    if (faults.Has("orbit_model")) {
-      faults.ReadChoice("orbit_model", {"", "cw", "two_body", "inertial"}, &f->orbit_model);
-    }
-    if (faults.Has("mass")) {
-      const ConfigNode m = faults.Child("mass");
-      m.Read("dry_mass", &f->mass.dry_mass);
-      m.Read("inertia", &f->mass.inertia);
-      m.Read("tank_offset", &f->mass.tank_offset);
-    }
-    if (faults.Has("slosh")) {
-      const ConfigNode s = faults.Child("slosh");
-      s.Read("damping_scale", &f->slosh.damping_scale);
-      std::string table = f->slosh.table;
-      s.Read("table", &table);
-      f->slosh.table = table.empty() || IsBuiltInTableName(table) ? table : ResolvePath(config_folder, table);
-    }
-  }
+  SpecReader reader(root, config_folder);
+  VisitFaultsFields(reader, *f);
   ValidateFaultsSpec(*f);
 }
 
-std::string FaultsSpecToYaml(const FaultsSpec& f) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "faults:\n  orbit_model: " << (f.orbit_model.empty() ? std::string("\"\"") : f.orbit_model) << "\n";
-  out << "  navigation:\n";
-  for (const NavigationField& item : NavigationFields()) {
-    out << "    " << item.name << ": " << f.navigation.*item.field << "\n";
-  }
-  out << "  thrusters:\n"
-      << "    thrust_scale: " << YamlList(Eigen::Map<const Eigen::VectorXd>(f.thrusters.thrust_scale.data(), 12)) << "\n"
-      << "    misalignment_deg: "
-      << YamlList(Eigen::Map<const Eigen::VectorXd>(f.thrusters.misalignment_deg.data(), 12)) << "\n";
-  out << "    failed_off: [";
-  for (std::size_t k = 0; k < f.thrusters.failed_off.size(); ++k) {
-    out << (k ? ", " : "") << "{thruster: " << f.thrusters.failed_off[k].thruster
-        << ", from: " << f.thrusters.failed_off[k].from << "}";
-  }
-  out << "]\n    stuck_on: [";
-  for (std::size_t k = 0; k < f.thrusters.stuck_on.size(); ++k) {
-    const ThrusterStuckOn& s = f.thrusters.stuck_on[k];
-    out << (k ? ", " : "") << "{thruster: " << s.thruster << ", start: " << s.start << ", end: " << s.end << "}";
-  }
-  out << "]\n  mass:\n"
-      << "    dry_mass: " << f.mass.dry_mass << "\n"
-      << "    inertia: " << f.mass.inertia << "\n"
-      << "    tank_offset: " << f.mass.tank_offset << "\n"
-      << "  slosh:\n"
-      << "    damping_scale: " << f.slosh.damping_scale << "\n"
-      << "    table: " << (f.slosh.table.empty() ? std::string("\"\"") : YamlPath(f.slosh.table)) << "\n";
-  return out.str();
+std::string FaultsSpecToYaml(const FaultsSpec& faults) {
+  FaultsSpec f = faults;
+  SpecYamlWriter writer;
+  VisitFaultsFields(writer, f);
+  return writer.text();
 }
 
 FaultsSpec LoadFaultsFile(const std::string& path) {

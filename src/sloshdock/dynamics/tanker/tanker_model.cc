@@ -5,6 +5,8 @@
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
+#include "sloshdock/common/spec_fields.h"
+#include "sloshdock/dynamics/tanker/tanker_spec_fields.h"
 #include "sloshdock/math/rotation.h"
 
 namespace sloshdock::dynamics {
@@ -21,15 +23,10 @@ const char* ToString(ActuationKind kind) {
 
 namespace {
 
-void RequireFiniteVector(const std::string& field, const Eigen::Vector3d& v) {
-  for (int i = 0; i < 3; ++i) RequireFinite(field + "[" + std::to_string(i) + "]", v(i));
-}
-
 void ValidateBody(const TankerBodySpec& body) {
-  RequirePositive("tanker.dry_mass", body.dry_mass);
-  for (int i = 0; i < 3; ++i) {
-    RequirePositive("tanker.dry_inertia[" + std::to_string(i) + "]", body.dry_inertia(i));
-  }
+  TankerBodySpec s = body;
+  SpecValidator validator("tanker");
+  VisitTankerBodyFields(validator, s);
   // Principal moments of a real body satisfy the triangle inequality I_i <= I_j + I_k.
   for (int i = 0; i < 3; ++i) {
     const double others = body.dry_inertia((i + 1) % 3) + body.dry_inertia((i + 2) % 3);
@@ -39,16 +36,15 @@ void ValidateBody(const TankerBodySpec& body) {
                           FormatNumber(others) + ")");
     }
   }
-  RequireFiniteVector("tanker.tank_offset", body.tank_offset);
   if (body.tank_offset.norm() > 100.0) {
     ThrowOutOfRange("tanker.tank_offset (norm)", body.tank_offset.norm(), "[0, 100] m");
   }
-  RequireFiniteVector("tanker.docking_port", body.docking_port);
 }
 
 void ValidateIntegrator(const IntegratorSpec& integrator) {
-  RequireInRange("simulation.control_step", integrator.control_step, 1e-4, 100.0);
-  RequireInRange("simulation.max_substep", integrator.max_substep, 1e-6, integrator.control_step);
+  IntegratorSpec s = integrator;
+  SpecValidator validator("simulation");
+  VisitIntegratorFields(validator, s);
 }
 
 // Mass and inertia about the dry CoM of a point mass m at p [m, body].

@@ -1,14 +1,13 @@
 #include "sloshdock/dynamics/thrusters/thruster_config.h"
 
+#include "sloshdock/common/spec_fields.h"
+#include "sloshdock/dynamics/thrusters/thruster_spec_fields.h"
+
 namespace sloshdock::dynamics {
 
 void ReadThrusterSpec(const ConfigNode& node, ThrusterSpec* spec) {
-  node.Read("max_thrust", &spec->max_thrust);
-  node.Read("arm", &spec->arm);
-  node.Read("min_on_time", &spec->min_on_time);
-  std::string policy = ToString(spec->min_impulse_policy);
-  node.ReadChoice("min_impulse_policy", {"round", "exact"}, &policy);
-  spec->min_impulse_policy = ParseMinImpulsePolicy(node.PathOf("min_impulse_policy"), policy);
+  SpecReader reader(node);
+  VisitThrusterFields(reader, *spec);
   ValidateThrusterSpec(*spec, node.path());
 }
 

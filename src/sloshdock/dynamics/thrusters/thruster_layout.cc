@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "sloshdock/common/error.h"
+#include "sloshdock/common/spec_fields.h"
+#include "sloshdock/dynamics/thrusters/thruster_spec_fields.h"
 #include "sloshdock/math/rotation.h"
 
 namespace sloshdock::dynamics {
@@ -41,10 +43,10 @@ void FindOppositePairs(ThrusterLayout<kDim, kThrusters>* layout) {
 }  // namespace
 
 void ValidateThrusterSpec(const ThrusterSpec& spec, const std::string& prefix) {
-  RequirePositive(prefix + ".max_thrust", spec.max_thrust);
-  RequirePositive(prefix + ".arm", spec.arm);
-  // Compared with the control step where that is known (AllocatePwm asserts it).
-  RequireNonNegative(prefix + ".min_on_time", spec.min_on_time);
+  // min_on_time is compared with the control step where that is known (AllocatePwm asserts it).
+  ThrusterSpec s = spec;
+  SpecValidator validator(prefix);
+  VisitThrusterFields(validator, s);
 }
 
 MinImpulsePolicy ParseMinImpulsePolicy(const std::string& field, const std::string& text) {
