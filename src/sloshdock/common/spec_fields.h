@@ -289,4 +289,31 @@ class SpecYamlWriter {
   bool first_ = true;     // no field written yet (flow records)
 };
 
+// The three uses of a field list `visit`, a callable visit(fields, spec) such as
+//   [](auto& f, MpcSpec& s) { VisitMpcFields(f, s); }
+
+// Overwrites the fields of `*spec` that the document `root` holds (no checks).
+template <class Spec, class Visit>
+void ReadSpecFields(const ConfigNode& root, Spec* spec, Visit&& visit, const std::string& config_folder = "") {
+  SpecReader reader(root, config_folder);
+  visit(reader, *spec);
+}
+
+// Checks every field of `spec` (InputError naming the first bad one, after `prefix`).
+template <class Spec, class Visit>
+void ValidateSpecFields(const Spec& spec, Visit&& visit, const std::string& prefix = "") {
+  Spec copy = spec;  // the visitors take the fields by pointer; validating changes none
+  SpecValidator validator(prefix);
+  visit(validator, copy);
+}
+
+// Every field of `spec` as YAML.
+template <class Spec, class Visit>
+std::string SpecFieldsToYaml(const Spec& spec, Visit&& visit, NumberStyle style = NumberStyle::kDigits17) {
+  Spec copy = spec;
+  SpecYamlWriter writer(style);
+  visit(writer, copy);
+  return writer.text();
+}
+
 }  // namespace sloshdock

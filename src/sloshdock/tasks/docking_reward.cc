@@ -50,6 +50,8 @@ void VisitRewardFields(Fields& f, DockingRewardWeights& w) {
   });
 }
 
+constexpr auto kRewardFields = [](auto& f, DockingRewardWeights& w) { VisitRewardFields(f, w); };
+
 }  // namespace
 
 void PinPreShapingRewardDefaults(DockingRewardWeights* w) {
@@ -61,22 +63,16 @@ void PinPreShapingRewardDefaults(DockingRewardWeights* w) {
 }
 
 void ValidateDockingRewardWeights(const DockingRewardWeights& weights) {
-  DockingRewardWeights w = weights;
-  SpecValidator validator;
-  VisitRewardFields(validator, w);
+  ValidateSpecFields(weights, kRewardFields);
 }
 
 void ReadDockingRewardWeights(const ConfigNode& root, DockingRewardWeights* w) {
-  SpecReader reader(root);
-  VisitRewardFields(reader, *w);
+  ReadSpecFields(root, w, kRewardFields);
   ValidateDockingRewardWeights(*w);
 }
 
 std::string DockingRewardWeightsToYaml(const DockingRewardWeights& weights) {
-  DockingRewardWeights w = weights;
-  SpecYamlWriter writer(NumberStyle::kShortest);
-  VisitRewardFields(writer, w);
-  return writer.text();
+  return SpecFieldsToYaml(weights, kRewardFields, NumberStyle::kShortest);
 }
 
 KinematicSample AgentKinematics(const dynamics::TankerState& state, const Eigen::Quaterniond& q_ref,

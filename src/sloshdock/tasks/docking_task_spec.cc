@@ -163,8 +163,7 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& spec) {
       RequireInRange(std::string("task.") + name + "[1]", (*range)(1), low, kSloshScaleMax);
     }
   }
-  SpecValidator validator;
-  VisitDockingTaskFields(validator, s);
+  ValidateSpecFields(s, [](auto& f, DockingTaskSpec& s) { VisitDockingTaskFields(f, s); });
   RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
   if (!(s.fill_max < 1.0)) ThrowOutOfRange("task.fill_max", s.fill_max, "[task.fill_min, 1)");
   if (s.action_mode == DockingActionMode::kVelocity && s.kind != DockingTaskKind::kStandalone) {
@@ -191,8 +190,7 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& spec) {
 
 void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
                          const std::string& config_folder) {
-  SpecReader reader(root);
-  VisitDockingTaskFields(reader, *s);
+  ReadSpecFields(root, s, [](auto& f, DockingTaskSpec& s) { VisitDockingTaskFields(f, s); });
   dynamics::ReadTankerSpec(root, &s->tanker, config_folder);
   dynamics::ReadDockingScenarioSpec(root, &s->scenario);
   mpc::ReadMpcSpec(root, &s->mpc);

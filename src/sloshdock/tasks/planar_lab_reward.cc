@@ -40,25 +40,21 @@ void VisitPlanarRewardFields(Fields& f, PlanarRewardSpec& s) {
   });
 }
 
+constexpr auto kPlanarRewardFields = [](auto& f, PlanarRewardSpec& s) { VisitPlanarRewardFields(f, s); };
+
 }  // namespace
 
 void ValidatePlanarRewardSpec(const PlanarRewardSpec& spec) {
-  PlanarRewardSpec s = spec;
-  SpecValidator validator;
-  VisitPlanarRewardFields(validator, s);
+  ValidateSpecFields(spec, kPlanarRewardFields);
 }
 
 void ReadPlanarRewardSpec(const ConfigNode& root, PlanarRewardSpec* spec) {
-  SpecReader reader(root);
-  VisitPlanarRewardFields(reader, *spec);
+  ReadSpecFields(root, spec, kPlanarRewardFields);
   ValidatePlanarRewardSpec(*spec);
 }
 
 std::string PlanarRewardSpecToYaml(const PlanarRewardSpec& spec) {
-  PlanarRewardSpec s = spec;
-  SpecYamlWriter writer;
-  VisitPlanarRewardFields(writer, s);
-  return writer.text();
+  return SpecFieldsToYaml(spec, kPlanarRewardFields);
 }
 
 double PlanarSharpness(double k0, double t, double episode_duration) {

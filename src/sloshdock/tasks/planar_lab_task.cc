@@ -74,8 +74,7 @@ PlanarLabTaskSpec DefaultPlanarLabTaskSpec(bool with_mpc) {
 
 void ReadPlanarLabTaskSpec(const ConfigNode& root, bool with_mpc, PlanarLabTaskSpec* spec) {
   SLOSHDOCK_ASSERT(spec != nullptr, "ReadPlanarLabTaskSpec needs a spec");
-  SpecReader reader(root);
-  VisitPlanarLabTaskFields(reader, *spec);
+  ReadSpecFields(root, spec, [](auto& f, PlanarLabTaskSpec& s) { VisitPlanarLabTaskFields(f, s); });
   ReadPlanarRewardSpec(root, &spec->reward);
   dynamics::ReadPlanarPlatformSpec(root, &spec->platform);
   if (with_mpc) mpc::ReadPlanarMpcSpec(root, &spec->mpc);
@@ -85,9 +84,7 @@ void ReadPlanarLabTaskSpec(const ConfigNode& root, bool with_mpc, PlanarLabTaskS
 void ValidatePlanarLabTaskSpec(const PlanarLabTaskSpec& s, bool with_mpc) {
   dynamics::ValidatePlanarPlatformSpec(s.platform);
   ValidatePlanarRewardSpec(s.reward);
-  PlanarLabTaskSpec copy = s;
-  SpecValidator validator;
-  VisitPlanarLabTaskFields(validator, copy);
+  ValidateSpecFields(s, [](auto& f, PlanarLabTaskSpec& s) { VisitPlanarLabTaskFields(f, s); });
   const PlanarPushSpec& p = s.pushes;
   if (p.count > 0) {
     const double last = p.first_time + (p.count - 1) * p.period + p.jitter;

@@ -12,9 +12,7 @@
 namespace sloshdock::tasks {
 
 void ValidateVelocityCommandSpec(const VelocityCommandSpec& spec) {
-  VelocityCommandSpec s = spec;
-  SpecValidator validator("task");
-  VisitVelocityCommandFields(validator, s);
+  ValidateSpecFields(spec, [](auto& f, VelocityCommandSpec& s) { VisitVelocityCommandFields(f, s); }, "task");
 }
 
 Eigen::Vector3d CommandedVelocity(const VelocityCommandSpec& s, const Eigen::Vector3d& action) {

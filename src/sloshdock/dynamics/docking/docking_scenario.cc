@@ -68,9 +68,8 @@ void VisitScenarioFields(Fields& f, DockingScenarioSpec& s) {
 }  // namespace
 
 void ValidateDockingScenarioSpec(const DockingScenarioSpec& spec) {
-  DockingScenarioSpec s = spec;
-  SpecValidator validator;
-  VisitScenarioFields(validator, s);
+  ValidateSpecFields(spec, [](auto& f, DockingScenarioSpec& s) { VisitScenarioFields(f, s); });
+  const DockingScenarioSpec& s = spec;
   // The start box lies inside the zone box.
   for (int i = 0; i < 3; ++i) {
     const std::string index = "[" + std::to_string(i) + "]";
@@ -85,16 +84,12 @@ void ValidateDockingScenarioSpec(const DockingScenarioSpec& spec) {
 
 void ReadDockingScenarioSpec(const ConfigNode& root, DockingScenarioSpec* s) {
   if (root.Has("scenario")) RefuseRenamedContactKeys(root.Child("scenario"));
-  SpecReader reader(root);
-  VisitScenarioFields(reader, *s);
+  ReadSpecFields(root, s, [](auto& f, DockingScenarioSpec& s) { VisitScenarioFields(f, s); });
   ValidateDockingScenarioSpec(*s);
 }
 
 std::string DockingScenarioSpecToYaml(const DockingScenarioSpec& spec) {
-  DockingScenarioSpec s = spec;
-  SpecYamlWriter writer;
-  VisitScenarioFields(writer, s);
-  return writer.text();
+  return SpecFieldsToYaml(spec, [](auto& f, DockingScenarioSpec& s) { VisitScenarioFields(f, s); });
 }
 
 Eigen::Quaterniond DockingAttitude() {

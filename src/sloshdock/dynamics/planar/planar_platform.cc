@@ -163,9 +163,7 @@ void FinishPlanarStep(const PlanarPlatformModel& model, PlanarPlatformState* sta
 }  // namespace
 
 void ValidatePlanarPlatformSpec(const PlanarPlatformSpec& spec) {
-  PlanarPlatformSpec s = spec;
-  SpecValidator validator;
-  VisitPlanarPlatformFields(validator, s);
+  ValidateSpecFields(spec, kPlanarPlatformFields);
 }
 
 PlanarActuation ParsePlanarActuation(const std::string& field, const std::string& text) {

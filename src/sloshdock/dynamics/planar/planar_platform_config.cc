@@ -30,8 +30,7 @@ void ReadPair(const ConfigNode& node, const std::string& key, double* first, dou
 
 void ReadPlanarPlatformSpec(const ConfigNode& root, PlanarPlatformSpec* spec) {
   SLOSHDOCK_ASSERT(spec != nullptr, "ReadPlanarPlatformSpec needs a spec");
-  SpecReader reader(root);
-  VisitPlanarPlatformFields(reader, *spec);
+  ReadSpecFields(root, spec, kPlanarPlatformFields);
   ValidatePlanarPlatformSpec(*spec);
 }
 

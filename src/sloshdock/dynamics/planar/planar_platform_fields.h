@@ -62,4 +62,9 @@ void VisitPlanarPlatformFields(Fields& f, PlanarPlatformSpec& s) {
   });
 }
 
+// The list as a callable, for ReadSpecFields, ValidateSpecFields and SpecFieldsToYaml.
+inline constexpr auto kPlanarPlatformFields = [](auto& f, PlanarPlatformSpec& s) {
+  VisitPlanarPlatformFields(f, s);
+};
+
 }  // namespace sloshdock::dynamics

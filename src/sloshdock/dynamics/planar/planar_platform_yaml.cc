@@ -5,10 +5,7 @@
 namespace sloshdock::dynamics {
 
 std::string PlanarPlatformSpecToYaml(const PlanarPlatformSpec& spec) {
-  PlanarPlatformSpec s = spec;
-  SpecYamlWriter writer;
-  VisitPlanarPlatformFields(writer, s);
-  return writer.text();
+  return SpecFieldsToYaml(spec, kPlanarPlatformFields);
 }
 
 }  // namespace sloshdock::dynamics

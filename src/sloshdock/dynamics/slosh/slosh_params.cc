@@ -69,9 +69,7 @@ const char* ToString(SloshModelKind kind) {
 SloshParams BuildSloshParams(const SloshSpec& spec, double default_reference_acceleration,
                              const std::string& prefix) {
   // Input ranges: a physical tank, liquid and fill; the auto numbers only when set.
-  SloshSpec checked = spec;
-  SpecValidator validator(prefix);
-  VisitSloshFields(validator, checked);
+  ValidateSpecFields(spec, [](auto& f, SloshSpec& s) { VisitSloshFields(f, s); }, prefix);
   if (spec.damping_ratio >= 0.0 || !std::isfinite(spec.damping_ratio)) {
     RequireInRange(prefix + ".damping_ratio", spec.damping_ratio, 0.0, 1.0);
   }

@@ -17,8 +17,7 @@ constexpr double kDegree = M_PI / 180.0;
 }  // namespace
 
 void ReadTankerSpec(const ConfigNode& root, TankerSpec* spec, const std::string& config_folder) {
-  SpecReader reader(root, config_folder);
-  VisitTankerFields(reader, *spec);
+  ReadSpecFields(root, spec, [](auto& f, TankerSpec& s) { VisitTankerFields(f, s); }, config_folder);
   // A table file is read here, once for every model built from the spec.
   if (root.Has("tank")) {
     const ConfigNode tank = root.Child("tank");
@@ -82,10 +81,7 @@ void ReadTankerInitialState(const ConfigNode& root, TankerState* state) {
 }
 
 std::string TankerSpecToYaml(const TankerSpec& spec) {
-  TankerSpec s = spec;
-  SpecYamlWriter writer(NumberStyle::kDigits17);
-  VisitTankerFields(writer, s);
-  return writer.text();
+  return SpecFieldsToYaml(spec, [](auto& f, TankerSpec& s) { VisitTankerFields(f, s); }, NumberStyle::kDigits17);
 }
 
 }  // namespace sloshdock::dynamics

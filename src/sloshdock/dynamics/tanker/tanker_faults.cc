@@ -142,30 +142,24 @@ bool AnyTruthFault(const FaultsSpec& f) {
 bool AnyFault(const FaultsSpec& faults) { return AnyNavigationError(faults.navigation) || AnyTruthFault(faults); }
 
 void ValidateFaultsSpec(const FaultsSpec& faults) {
-  FaultsSpec f = faults;
-  SpecValidator validator;
-  VisitFaultsFields(validator, f);
-  for (std::size_t k = 0; k < f.thrusters.stuck_on.size(); ++k) {
-    const ThrusterStuckOn& stuck = f.thrusters.stuck_on[k];
+  ValidateSpecFields(faults, [](auto& f, FaultsSpec& s) { VisitFaultsFields(f, s); });
+  for (std::size_t k = 0; k < faults.thrusters.stuck_on.size(); ++k) {
+    const ThrusterStuckOn& stuck = faults.thrusters.stuck_on[k];
     if (!(stuck.end > stuck.start)) {
       ThrowOutOfRange("faults.thrusters.stuck_on[" + std::to_string(k) + "].end", stuck.end,
                       "> start (" + FormatNumber(stuck.start) + ")");
     }
   }
-  if (!f.orbit_model.empty()) ParseOrbitModelKind("faults.orbit_model", f.orbit_model);
+  if (!faults.orbit_model.empty()) ParseOrbitModelKind("faults.orbit_model", faults.orbit_model);
 }
 
 void ReadFaultsSpec(const ConfigNode& root, FaultsSpec* f, const std::string& config_folder) {
-  SpecReader reader(root, config_folder);
-  VisitFaultsFields(reader, *f);
+  ReadSpecFields(root, f, [](auto& f, FaultsSpec& s) { VisitFaultsFields(f, s); }, config_folder);
   ValidateFaultsSpec(*f);
 }
 
 std::string FaultsSpecToYaml(const FaultsSpec& faults) {
-  FaultsSpec f = faults;
-  SpecYamlWriter writer;
-  VisitFaultsFields(writer, f);
-  return writer.text();
+  return SpecFieldsToYaml(faults, [](auto& f, FaultsSpec& s) { VisitFaultsFields(f, s); });
 }
 
 FaultsSpec LoadFaultsFile(const std::string& path) {

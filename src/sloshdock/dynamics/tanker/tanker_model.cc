@@ -24,9 +24,7 @@ const char* ToString(ActuationKind kind) {
 namespace {
 
 void ValidateBody(const TankerBodySpec& body) {
-  TankerBodySpec s = body;
-  SpecValidator validator("tanker");
-  VisitTankerBodyFields(validator, s);
+  ValidateSpecFields(body, [](auto& f, TankerBodySpec& s) { VisitTankerBodyFields(f, s); }, "tanker");
   // Principal moments of a real body satisfy the triangle inequality I_i <= I_j + I_k.
   for (int i = 0; i < 3; ++i) {
     const double others = body.dry_inertia((i + 1) % 3) + body.dry_inertia((i + 2) % 3);
@@ -42,9 +40,8 @@ void ValidateBody(const TankerBodySpec& body) {
 }
 
 void ValidateIntegrator(const IntegratorSpec& integrator) {
-  IntegratorSpec s = integrator;
-  SpecValidator validator("simulation");
-  VisitIntegratorFields(validator, s);
+  ValidateSpecFields(integrator, [](auto& f, IntegratorSpec& s) { VisitIntegratorFields(f, s); },
+                     "simulation");
 }
 
 // Mass and inertia about the dry CoM of a point mass m at p [m, body].

@@ -6,8 +6,7 @@
 namespace sloshdock::dynamics {
 
 void ReadThrusterSpec(const ConfigNode& node, ThrusterSpec* spec) {
-  SpecReader reader(node);
-  VisitThrusterFields(reader, *spec);
+  ReadSpecFields(node, spec, [](auto& f, ThrusterSpec& s) { VisitThrusterFields(f, s); });
   ValidateThrusterSpec(*spec, node.path());
 }
 

@@ -44,9 +44,7 @@ void FindOppositePairs(ThrusterLayout<kDim, kThrusters>* layout) {
 
 void ValidateThrusterSpec(const ThrusterSpec& spec, const std::string& prefix) {
   // min_on_time is compared with the control step where that is known (AllocatePwm asserts it).
-  ThrusterSpec s = spec;
-  SpecValidator validator(prefix);
-  VisitThrusterFields(validator, s);
+  ValidateSpecFields(spec, [](auto& f, ThrusterSpec& s) { VisitThrusterFields(f, s); }, prefix);
 }
 
 MinImpulsePolicy ParseMinImpulsePolicy(const std::string& field, const std::string& text) {

@@ -15,25 +15,21 @@ void VisitAttitudeTrackerFields(Fields& f, AttitudeTrackerSpec& s) {
   });
 }
 
+constexpr auto kAttitudeTrackerFields = [](auto& f, AttitudeTrackerSpec& s) { VisitAttitudeTrackerFields(f, s); };
+
 }  // namespace
 
 void ValidateAttitudeTrackerSpec(const AttitudeTrackerSpec& spec) {
-  AttitudeTrackerSpec s = spec;
-  SpecValidator validator;
-  VisitAttitudeTrackerFields(validator, s);
+  ValidateSpecFields(spec, kAttitudeTrackerFields);
 }
 
 void ReadAttitudeTrackerSpec(const ConfigNode& root, AttitudeTrackerSpec* spec) {
-  SpecReader reader(root);
-  VisitAttitudeTrackerFields(reader, *spec);
+  ReadSpecFields(root, spec, kAttitudeTrackerFields);
   ValidateAttitudeTrackerSpec(*spec);
 }
 
 std::string AttitudeTrackerSpecToYaml(const AttitudeTrackerSpec& spec) {
-  AttitudeTrackerSpec s = spec;
-  SpecYamlWriter writer;
-  VisitAttitudeTrackerFields(writer, s);
-  return writer.text();
+  return SpecFieldsToYaml(spec, kAttitudeTrackerFields);
 }
 
 }  // namespace sloshdock::mpc

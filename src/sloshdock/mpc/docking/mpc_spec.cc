@@ -74,13 +74,13 @@ void VisitMpcFields(Fields& f, MpcSpec& s) {
   });
 }
 
+constexpr auto kMpcFields = [](auto& f, MpcSpec& s) { VisitMpcFields(f, s); };
+
 }  // namespace
 
-void ValidateMpcSpec(const MpcSpec& spec) {
-  ValidateHorizonTiming(spec.horizon, spec.stage_dt, spec.replan_period, 0.01, 100.0, true);
-  MpcSpec s = spec;
-  SpecValidator validator;
-  VisitMpcFields(validator, s);
+void ValidateMpcSpec(const MpcSpec& s) {
+  ValidateHorizonTiming(s.horizon, s.stage_dt, s.replan_period, 0.01, 100.0, true);
+  ValidateSpecFields(s, kMpcFields);
   // The transfer's timing, checked as the planner's own but named as the transfer's.
   try {
     ValidateHorizonTiming(s.transfer_horizon, s.transfer_stage_dt, s.transfer_replan_period, 0.1,
@@ -93,8 +93,7 @@ void ValidateMpcSpec(const MpcSpec& spec) {
 }
 
 void ReadMpcSpec(const ConfigNode& root, MpcSpec* spec) {
-  SpecReader reader(root);
-  VisitMpcFields(reader, *spec);
+  ReadSpecFields(root, spec, kMpcFields);
   ValidateMpcSpec(*spec);
 }
 
@@ -104,10 +103,7 @@ void PinPreFuelGuidanceDefaults(MpcSpec* spec) {
 }
 
 std::string MpcSpecToYaml(const MpcSpec& spec, const AttitudeTrackerSpec& attitude) {
-  MpcSpec s = spec;
-  SpecYamlWriter writer;
-  VisitMpcFields(writer, s);
-  return writer.text() + AttitudeTrackerSpecToYaml(attitude);
+  return SpecFieldsToYaml(spec, kMpcFields) + AttitudeTrackerSpecToYaml(attitude);
 }
 
 }  // namespace sloshdock::mpc

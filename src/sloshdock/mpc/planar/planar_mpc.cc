@@ -80,26 +80,22 @@ void VisitPlanarMpcFields(Fields& f, PlanarMpcSpec& s) {
   });
 }
 
+constexpr auto kPlanarMpcFields = [](auto& f, PlanarMpcSpec& s) { VisitPlanarMpcFields(f, s); };
+
 }  // namespace
 
 void ValidatePlanarMpcSpec(const PlanarMpcSpec& spec) {
   ValidateHorizonTiming(spec.horizon, spec.stage_dt, spec.replan_period, 1e-3, 10.0, false);
-  PlanarMpcSpec s = spec;
-  SpecValidator validator;
-  VisitPlanarMpcFields(validator, s);
+  ValidateSpecFields(spec, kPlanarMpcFields);
 }
 
 void ReadPlanarMpcSpec(const ConfigNode& root, PlanarMpcSpec* spec) {
-  SpecReader reader(root);
-  VisitPlanarMpcFields(reader, *spec);
+  ReadSpecFields(root, spec, kPlanarMpcFields);
   ValidatePlanarMpcSpec(*spec);
 }
 
 std::string PlanarMpcSpecToYaml(const PlanarMpcSpec& spec) {
-  PlanarMpcSpec s = spec;
-  SpecYamlWriter writer;
-  VisitPlanarMpcFields(writer, s);
-  return writer.text();
+  return SpecFieldsToYaml(spec, kPlanarMpcFields);
 }
 
 PlanarMpcPlanner::PlanarMpcPlanner(const PlanarMpcSpec& spec,
