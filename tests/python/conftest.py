@@ -14,6 +14,19 @@ BUILD_DIR = os.environ.get("SLOSHDOCK_BUILD_DIR", os.path.join(SOURCE_DIR, "buil
 sys.path.insert(0, os.path.join(BUILD_DIR, "python"))
 
 
+def _build_has_rl():
+    try:
+        from sloshdock import _sloshdock
+    except ImportError:
+        return True  # no module: the tests fail on the import itself, with its reason
+    return hasattr(_sloshdock, "Policy")
+
+
+# Marks a test of the RL layer (policies, eval-policy), which a build with
+# SLOSHDOCK_WITH_TORCH=OFF leaves out.
+needs_rl = pytest.mark.skipif(not _build_has_rl(), reason="needs the RL layer (a build with SLOSHDOCK_WITH_TORCH=ON)")
+
+
 def build_program(*relative):
     path = os.path.join(BUILD_DIR, *relative)
     if not os.path.exists(path):

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import sloshdock
+from conftest import needs_rl
 
 
 def test_input_error_is_value_error():
@@ -106,6 +107,7 @@ def test_vector_env_errors():
         vector.step(np.array([[0.0], [np.nan]]))
 
 
+@needs_rl
 def test_missing_and_foreign_policy_files(tmp_path):
     with pytest.raises(ValueError, match=r"/no/such/policy\.pt"):
         sloshdock.load_policy("/no/such/policy.pt")

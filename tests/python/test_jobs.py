@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import sloshdock
+from conftest import needs_rl
 
 SOURCE_DIR = sloshdock._core.source_dir
 
@@ -88,6 +89,7 @@ def test_evaluate_equals_cli_eval(cli_mpc_eval, tmp_path):
     assert_row_equal(again, 0, rows[1])
 
 
+@needs_rl
 def test_load_policy_gives_eval_policy_returns(cli, tmp_path):
     path = f"{SOURCE_DIR}/models/pendulum/ppo_pendulum_seed1/policy.pt"
     cli("eval-policy", "--task", "pendulum", "--policy", path, "--episodes", "3", "--seed", "9",
@@ -109,6 +111,7 @@ def test_load_policy_gives_eval_policy_returns(cli, tmp_path):
         assert f"{episode_return:.10g}" == row["return"] and length == int(row["length"])
 
 
+@needs_rl
 def test_policy_batch_equals_single_calls():
     policy = sloshdock.load_policy(f"{SOURCE_DIR}/models/docking/ppo/policy.pt")
     env = sloshdock.make("docking")
