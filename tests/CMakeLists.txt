@@ -44,6 +44,7 @@ sloshdock_folder_tests(sloshdock/common sloshdock::common)
 sloshdock_folder_tests(sloshdock/math sloshdock::math)
 sloshdock_folder_tests(sloshdock/dynamics sloshdock::dynamics)
 sloshdock_folder_tests(sloshdock/cfd sloshdock::cfd)
+sloshdock_folder_tests(sloshdock/fdir sloshdock::fdir)
 # The closed-loop MPC tests fly the docking episode of tasks/.
 sloshdock_folder_tests(sloshdock/mpc sloshdock::mpc sloshdock::tasks)
 sloshdock_folder_tests(sloshdock/tasks sloshdock::tasks)

@@ -1,5 +1,5 @@
 """The library's layering (docs/design.md): a folder of src/sloshdock includes only the folders above
-it, `common -> math -> dynamics -> mpc -> tasks -> rl -> eval` (cfd is a side layer on dynamics),
+it, `common -> math -> dynamics -> fdir -> mpc -> tasks -> rl -> eval` (cfd is a side layer on dynamics),
 so nothing below eval includes the evaluation library the CLI and the Python module share."""
 import os
 import re
@@ -12,10 +12,11 @@ ALLOWED = {
     "math": {"common", "math"},
     "dynamics": BELOW_MPC,
     "cfd": BELOW_MPC | {"cfd"},
-    "mpc": BELOW_MPC | {"mpc"},
-    "tasks": BELOW_MPC | {"mpc", "tasks"},
-    "rl": BELOW_MPC | {"mpc", "tasks", "rl"},
-    "eval": BELOW_MPC | {"mpc", "tasks", "rl", "eval"},
+    "fdir": BELOW_MPC | {"fdir"},
+    "mpc": BELOW_MPC | {"fdir", "mpc"},
+    "tasks": BELOW_MPC | {"fdir", "mpc", "tasks"},
+    "rl": BELOW_MPC | {"fdir", "mpc", "tasks", "rl"},
+    "eval": BELOW_MPC | {"fdir", "mpc", "tasks", "rl", "eval"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"sloshdock/([a-z_]+)/', re.MULTILINE)
 

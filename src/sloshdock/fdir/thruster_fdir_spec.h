@@ -1,0 +1,35 @@
+// Settings of the thruster fault detection and isolation (the `fdir` section of a config;
+// docs/robustness.md): the noise it expects on what it measures, and the thresholds of its
+// sequential test.
+#pragma once
+
+#include <string>
+
+#include "sloshdock/common/config_node.h"
+
+namespace sloshdock::fdir {
+
+struct ThrusterFdirSpec {
+  bool enabled = true;
+  // The noise of a measured velocity and body-rate increment over one control step, 1 sigma
+  // (twice the navigation noise, as both ends of the step carry their own draw).
+  double velocity_increment_noise = 2e-3;  // [m/s]
+  double rate_increment_noise_deg = 0.02;  // [deg/s]
+  // Loads the prediction leaves out (the liquid's force and torque on the hub, the small-angle
+  // error of the frames), 1 sigma.
+  double force_disturbance = 1.0;   // [N]
+  double torque_disturbance = 0.5;  // [N m]
+  // A fault is detected when one hypothesis' cumulative log-likelihood ratio (CUSUM) reaches
+  // detection_threshold, and isolated once the best hypothesis leads the second best by
+  // isolation_margin [-].
+  double detection_threshold = 30.0;
+  double isolation_margin = 10.0;
+};
+
+// Reads the `fdir` section of `root` when present, then validates (InputError naming the field).
+void ReadThrusterFdirSpec(const ConfigNode& root, ThrusterFdirSpec* spec);
+void ValidateThrusterFdirSpec(const ThrusterFdirSpec& spec);
+// The `fdir` section, every field.
+std::string ThrusterFdirSpecToYaml(const ThrusterFdirSpec& spec);
+
+}  // namespace sloshdock::fdir
