@@ -31,9 +31,22 @@ void ApplyThrusterFaults(const ThrusterFaultModel& faults, double time, double d
   pwm->realised = faults.truth.influence * pwm->on_time / dt;
 }
 
-// Phase 1: thrusters. Turns the command into on-times and piecewise-constant thrust windows.
-void ActuateThrusters(const TankerModel& model, const TankerWrench& commanded, double time,
-                      Windows* windows, PwmCommand<6, 12>* pwm) {
+// The valves' cut of the step's on-times (thruster_valves.h), with the realised wrench and the
+// impulse of what is left, through `layout` and each thruster's `thrust` [N].
+void ApplyValves(const ThrusterValves& valves, const TankerThrusterLayout& layout,
+                 const std::array<double, 12>* thrust, double time, double dt, PwmCommand<6, 12>* pwm) {
+  valves.Apply(time, dt, &pwm->on_time);
+  pwm->impulse = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    pwm->impulse += (thrust != nullptr ? (*thrust)[i] : layout.spec.max_thrust) * pwm->on_time(i);
+  }
+  pwm->realised = layout.influence * pwm->on_time / dt;
+}
+
+// Phase 1: thrusters. Turns the command into on-times and piecewise-constant thrust windows;
+// `valves` may be null (all open).
+void ActuateThrusters(const TankerModel& model, const ThrusterValves* valves, const TankerWrench& commanded,
+                      double time, Windows* windows, PwmCommand<6, 12>* pwm) {
   const double dt = model.spec.integrator.control_step;
   if (model.spec.actuation == ActuationKind::kIdeal) {
     *pwm = PwmCommand<6, 12>();
@@ -47,11 +60,14 @@ void ActuateThrusters(const TankerModel& model, const TankerWrench& commanded, d
   }
   AllocatePwm(model.thrusters, commanded, dt, pwm);
   const TankerThrusterLayout::OnTimes no_previous = TankerThrusterLayout::OnTimes::Zero();
+  const bool cut = valves != nullptr && valves->any_closed();
   if (model.thruster_faults.active) {
     ApplyThrusterFaults(model.thruster_faults, time, dt, pwm);
+    if (cut) ApplyValves(*valves, model.thruster_faults.truth, &model.thruster_faults.thrust, time, dt, pwm);
     BuildThrustWindows(model.thruster_faults.truth, pwm->on_time, no_previous, dt, 0.0, windows);
     return;
   }
+  if (cut) ApplyValves(*valves, model.thrusters, nullptr, time, dt, pwm);
   BuildThrustWindows(model.thrusters, pwm->on_time, no_previous, dt, 0.0, windows);
 }
 
@@ -140,10 +156,15 @@ void OutsideSloshStepper::Start(const TankerState& start) {
 }
 
 void OutsideSloshStepper::Step(const TankerWrench& commanded_body, TankerState* state, TankerStepOutput* out) {
+  Step(nullptr, commanded_body, state, out);
+}
+
+void OutsideSloshStepper::Step(const ThrusterValves* valves, const TankerWrench& commanded_body,
+                               TankerState* state, TankerStepOutput* out) {
   SLOSHDOCK_ASSERT(started_, "OutsideSloshStepper::Step before Start");
   SLOSHDOCK_ASSERT(commanded_body.allFinite(), "OutsideSloshStepper: commanded wrench is not finite");
   Windows windows;
-  ActuateThrusters(hub_, commanded_body, state->time, &windows, &out->pwm);
+  ActuateThrusters(hub_, valves, commanded_body, state->time, &windows, &out->pwm);
   const double dt = hub_.spec.integrator.control_step;
   const double max_substep = hub_.spec.integrator.max_substep;
   TankerVector x = PackTankerState(*state);
@@ -192,9 +213,14 @@ TankerWrench TankerWrenchFromAction(const TankerModel& model, const TankerWrench
 
 void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, TankerState* state,
                 TankerStepOutput* out) {
+  StepTanker(model, nullptr, commanded_body, state, out);
+}
+
+void StepTanker(const TankerModel& model, const ThrusterValves* valves, const TankerWrench& commanded_body,
+                TankerState* state, TankerStepOutput* out) {
   SLOSHDOCK_ASSERT(commanded_body.allFinite(), "StepTanker: commanded wrench is not finite");
   Windows windows;
-  ActuateThrusters(model, commanded_body, state->time, &windows, &out->pwm);
+  ActuateThrusters(model, valves, commanded_body, state->time, &windows, &out->pwm);
 
   TankerVector x = PackTankerState(*state);
   const TankerVector start = x;

@@ -5,6 +5,7 @@
 #include "sloshdock/dynamics/slosh/slosh_load_provider.h"
 #include "sloshdock/dynamics/tanker/tanker_dynamics.h"
 #include "sloshdock/dynamics/thrusters/pwm_allocation.h"
+#include "sloshdock/dynamics/thrusters/thruster_valves.h"
 
 namespace sloshdock::dynamics {
 
@@ -24,6 +25,10 @@ struct TankerStepOutput {
 // out->state_finite is false. Allocation-free.
 void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, TankerState* state,
                 TankerStepOutput* out);
+// The same through the truth's latch valves (thruster_valves.h; null = all open, bit-identical to
+// the step above): a shut valve's thruster fires nothing, out->pwm holds the on-times fired.
+void StepTanker(const TankerModel& model, const ThrusterValves* valves, const TankerWrench& commanded_body,
+                TankerState* state, TankerStepOutput* out);
 
 // The tanker's control step with the slosh loads of an outside provider
 // (slosh/slosh_load_provider.h): the same thrusters and PWM as StepTanker, the hub
@@ -38,6 +43,9 @@ class OutsideSloshStepper {
   // The episode's start: asks the provider for the first substep's loads.
   void Start(const TankerState& start);
   void Step(const TankerWrench& commanded_body, TankerState* state, TankerStepOutput* out);
+  // The same through the truth's latch valves (null = all open).
+  void Step(const ThrusterValves* valves, const TankerWrench& commanded_body, TankerState* state,
+            TankerStepOutput* out);
   const TankerModel& hub_model() const { return hub_; }
 
  private:
