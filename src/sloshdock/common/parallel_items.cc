@@ -18,13 +18,12 @@ void RunParallelItems(const ParallelItems& items) {
   std::mutex mutex;
   std::string error;
   bool input_error = false;
+  // Records the first failure (under `mutex`; the failing worker has closed the claims).
   auto stop = [&](const std::string& message, bool is_input_error) {
-    // Under `mutex`.
     if (error.empty()) {
       error = message;
       input_error = is_input_error;
     }
-    next = items.count;  // the other workers claim nothing more
   };
   auto worker = [&]() {
     for (int item = next++; item < items.count; item = next++) {
@@ -43,6 +42,7 @@ void RunParallelItems(const ParallelItems& items) {
       try {
         items.finished(item);
       } catch (const std::exception& e) {
+        next = items.count;
         stop(e.what(), dynamic_cast<const InputError*>(&e) != nullptr);
         return;
       }

@@ -20,7 +20,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <functional>
 #include <initializer_list>
 #include <sstream>
 #include <string>

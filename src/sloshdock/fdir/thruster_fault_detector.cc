@@ -76,8 +76,8 @@ void ThrusterFaultDetector::Update(const dynamics::TankerState& before, const dy
     for (int mode = 0; mode < 2; ++mode) {
       if (shares[mode] == 0.0) continue;  // the hypothesis predicts nothing this step
       const Eigen::Matrix<double, 6, 1> s = shares[mode] * influence_.col(i);
-      const double increment =
-          s.cwiseProduct(weight_).dot(residual_) - 0.5 * s.cwiseProduct(weight_).dot(s);
+      const Eigen::Matrix<double, 6, 1> weighted = s.cwiseProduct(weight_);
+      const double increment = weighted.dot(residual_) - 0.5 * weighted.dot(s);
       double& g = statistic_[12 * mode + i];
       g = std::max(0.0, g + increment);
     }

@@ -118,16 +118,16 @@ template <class Fields>
 void VisitDockingTaskFields(Fields& f, DockingTaskSpec& s) {
   f.Section("task", [&] {
     f.Choice("mode", &s.mode, {{"train", TaskMode::kTrain}, {"test", TaskMode::kTest}});
-    f.Number("fill", &s.fill);  // 0 or in (0, 1)
+    f.Number("fill", &s.fill, Allowed::Any());  // 0 or in (0, 1), checked after the walk
     f.Number("fill_min", &s.fill_min, Allowed::InOpen(0.0, 1.0));
-    f.Number("fill_max", &s.fill_max);  // in [fill_min, 1)
+    f.Number("fill_max", &s.fill_max, Allowed::Any());  // in [fill_min, 1), after the walk
     f.Number("train_time_limit", &s.train_time_limit, Allowed::In(1.0, 1e6));
     f.Number("test_time_limit", &s.test_time_limit, Allowed::In(1.0, 1e6));
     f.Flag("observe_slosh_loads", &s.observe_slosh_loads);
     f.Flag("observe_pendulum", &s.observe_pendulum);
     f.Number("residual_fraction", &s.residual_fraction, Allowed::In(0.0, 1.0));
     f.Number("residual_taper_distance", &s.residual_taper_distance, Allowed::In(0.0, 1e4));
-    f.Number("residual_off_distance", &s.residual_off_distance);  // below the taper distance
+    f.Number("residual_off_distance", &s.residual_off_distance, Allowed::Any());  // below the taper distance, after the walk
     f.Number("residual_deadband", &s.residual_deadband, Allowed::In(0.0, 0.95));
     f.Choice("action_mode", &s.action_mode,
              {{"wrench", DockingActionMode::kWrench}, {"velocity", DockingActionMode::kVelocity}});
@@ -143,18 +143,7 @@ void VisitDockingTaskFields(Fields& f, DockingTaskSpec& s) {
 
 }  // namespace
 
-void ValidateDockingTaskSpec(const DockingTaskSpec& spec) {
-  DockingTaskSpec s = spec;
-  // Before the walk, so that a non-finite value is named with its range rather than as not
-  // finite: the fill when fixed, a non-finite fill_max, and the residual's off distance against
-  // the taper distance (an off distance that fails here is bad for every valid taper distance).
-  if (s.fill != 0.0) RequireInOpenRange("task.fill", s.fill, 0.0, 1.0);
-  if (!std::isfinite(s.fill_max)) RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
-  if (s.residual_taper_distance > 0.0 &&
-      !(s.residual_off_distance >= 0.0 && s.residual_off_distance < s.residual_taper_distance)) {
-    ThrowOutOfRange("task.residual_off_distance", s.residual_off_distance,
-                    "[0, task.residual_taper_distance)");
-  }
+void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   // A slosh range's high end against its low end, when that is valid (else the walk names the
   // low end): before the walk, so that a high end below 0.05 too is named against the low end.
   for (const auto& [name, range] : SloshScaleRanges(s)) {
@@ -164,8 +153,16 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& spec) {
     }
   }
   ValidateSpecFields(s, [](auto& f, DockingTaskSpec& s) { VisitDockingTaskFields(f, s); });
+  // The fields bounded by another (Allowed::Any in the walk).
+  if (s.fill != 0.0) RequireInOpenRange("task.fill", s.fill, 0.0, 1.0);
   RequireInRange("task.fill_max", s.fill_max, s.fill_min, 1.0);
   if (!(s.fill_max < 1.0)) ThrowOutOfRange("task.fill_max", s.fill_max, "[task.fill_min, 1)");
+  if (s.residual_taper_distance > 0.0 &&
+      !(s.residual_off_distance >= 0.0 && s.residual_off_distance < s.residual_taper_distance)) {
+    ThrowOutOfRange("task.residual_off_distance", s.residual_off_distance,
+                    "[0, task.residual_taper_distance)");
+  }
+  RequireFinite("task.residual_off_distance", s.residual_off_distance);
   if (s.action_mode == DockingActionMode::kVelocity && s.kind != DockingTaskKind::kStandalone) {
     throw InputError(std::string("task.action_mode: 'velocity' is for task 'docking' only (task '") +
                      TaskName(s.kind) + "' flies the MPC's wrench); allowed here: wrench");

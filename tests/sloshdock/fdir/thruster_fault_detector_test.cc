@@ -57,7 +57,8 @@ struct Flight {
 // through its navigation errors, with the detector on the nominal model: every 20 s a 3 s burn
 // of a random force up to 8 N per body axis, coasting between (the bang-coast of the fuel-optimal
 // guidance), and an attitude hold (rate damping plus a random torque up to 1 N m, redrawn every
-// 5 s). `watched`: the thruster whose first commanded firing after its fault is recorded.
+// 5 s). `watched`: the failed-off thruster whose first firing after its failure is recorded
+// (-1: none).
 Flight Fly(double fill, const FaultsSpec& faults, int steps, std::uint64_t seed, int watched,
            std::optional<std::string>* saved_midway = nullptr, int save_at = -1) {
   const TankerModel nominal = NominalModel(fill);
@@ -88,13 +89,11 @@ Flight Fly(double fill, const FaultsSpec& faults, int steps, std::uint64_t seed,
     const TankerState measured_after = navigation.Measure(state);
     detector.Update(measured_before, measured_after, commanded.on_time);
     measured_before = measured_after;
-    if (watched >= 0 && flight.first_firing_s < 0.0) {
-      const bool failed = !faults.thrusters.failed_off.empty();
-      const double t = commanded.on_time(watched);
-      const double from = failed ? faults.thrusters.failed_off[0].from : faults.thrusters.stuck_on[0].start;
-      // A firing that shows: at least 30 % of the step (a pulse of the minimum impulse bit moves
-      // the vehicle less than the navigation noise does).
-      if (state.time > from && (failed ? t >= 0.3 * dt : t < dt)) flight.first_firing_s = state.time - dt;
+    // The failed thruster's first firing that shows: at least 30 % of the step (a pulse of the
+    // minimum impulse bit moves the vehicle less than the navigation noise does).
+    if (watched >= 0 && flight.first_firing_s < 0.0 && state.time > faults.thrusters.failed_off[0].from &&
+        commanded.on_time(watched) >= 0.3 * dt) {
+      flight.first_firing_s = state.time - dt;
     }
     for (double g : detector.statistics()) flight.max_statistic = std::max(flight.max_statistic, g);
     if (saved_midway != nullptr && k == save_at) *saved_midway = detector.SaveState();
@@ -145,7 +144,7 @@ TEST(ThrusterFaultDetector, AStuckOnThrusterIsIsolatedAsStuckOn) {
     FaultsSpec faults;
     faults.navigation = NavigationNoise();
     faults.thrusters.stuck_on.push_back({thruster, 30.0, 90.0});
-    const Flight flight = Fly(0.5, faults, 120, 200 + thruster, thruster);
+    const Flight flight = Fly(0.5, faults, 120, 200 + thruster, -1);
     ASSERT_TRUE(flight.report.isolated) << "thruster " << thruster;
     EXPECT_EQ(flight.report.thruster, thruster);
     EXPECT_EQ(flight.report.mode, ThrusterFaultMode::kStuckOn) << "thruster " << thruster;

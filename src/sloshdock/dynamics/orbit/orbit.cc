@@ -5,6 +5,7 @@
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/common/portable_math.h"
+#include "sloshdock/dynamics/orbit/orbit_spec_fields.h"
 
 namespace sloshdock::dynamics {
 
@@ -26,10 +27,7 @@ const char* ToString(OrbitModelKind kind) {
 }
 
 OrbitModel BuildOrbitModel(const OrbitSpec& spec, const std::string& prefix) {
-  // Altitudes from 100 km to geostationary-and-beyond cover every use of a Hill frame here.
-  RequireInRange(prefix + ".altitude", spec.altitude, 1e5, 1e8);
-  RequirePositive(prefix + ".mu", spec.mu);
-  RequirePositive(prefix + ".earth_radius", spec.earth_radius);
+  ValidateSpecFields(spec, [](auto& f, OrbitSpec& s) { VisitOrbitFields(f, s); }, prefix);
   OrbitModel orbit;
   orbit.kind = spec.model;
   orbit.mu = spec.mu;

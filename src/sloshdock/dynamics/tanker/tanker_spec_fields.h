@@ -3,22 +3,12 @@
 #pragma once
 
 #include "sloshdock/common/spec_fields.h"
+#include "sloshdock/dynamics/orbit/orbit_spec_fields.h"
 #include "sloshdock/dynamics/slosh/slosh_spec_fields.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/dynamics/thrusters/thruster_spec_fields.h"
 
 namespace sloshdock::dynamics {
-
-// The `orbit` section; its ranges are checked by BuildOrbitModel.
-template <class Fields>
-void VisitOrbitFields(Fields& f, OrbitSpec& s) {
-  f.Number("altitude", &s.altitude, Allowed::In(1e5, 1e8));
-  f.Number("mu", &s.mu, Allowed::Positive());
-  f.Number("earth_radius", &s.earth_radius, Allowed::Positive());
-  f.Choice("model", &s.model,
-           {{"cw", OrbitModelKind::kClohessyWiltshire}, {"two_body", OrbitModelKind::kTwoBody},
-            {"inertial", OrbitModelKind::kInertial}});
-}
 
 // The `tanker` section. The triangle inequality of the principal moments and the tank offset's
 // norm are checked after the walk (ValidateBody).

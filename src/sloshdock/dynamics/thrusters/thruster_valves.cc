@@ -29,18 +29,18 @@ void ThrusterValves::Apply(double time, double dt, Eigen::Matrix<double, 12, 1>*
 std::string ThrusterValves::SaveState() const {
   StateWriter out(kStateTag);
   for (double t : closed_from_) out.Value(t);
-  out.Value(any_closed_);
   return out.bytes();
 }
 
 void ThrusterValves::LoadState(const std::string& bytes) {
   StateReader in(bytes, kStateTag);
   std::array<double, 12> closed_from{};
+  bool any = false;
   for (double& t : closed_from) {
     t = in.Value<double>("valve closing time");
     if (std::isnan(t) || t == -std::numeric_limits<double>::infinity()) in.Fail("a valve closing time out of range");
+    any = any || std::isfinite(t);
   }
-  const bool any = in.Value<bool>("any valve closed");
   in.Finish();
   closed_from_ = closed_from;
   any_closed_ = any;

@@ -33,7 +33,7 @@ class ThrusterValves {
 
  private:
   std::array<double, 12> closed_from_;
-  bool any_closed_ = false;
+  bool any_closed_ = false;  // some closing time is finite (kept so that open valves cost nothing)
 };
 
 }  // namespace sloshdock::dynamics
