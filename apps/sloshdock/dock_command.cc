@@ -42,6 +42,7 @@ struct DockOptions {
   std::string models_dir;        // --method: "" = ShippedDataDirectory()/models
   std::string slosh_table;       // "" = the vehicle's own equivalent-pendulum table
   std::string faults_path;       // "" = no faults (tanker_faults.h)
+  std::string fdir;              // "on" / "off": the fault detection; "" = the config's
 };
 
 // --method NAME, as in an evaluation's episodes.csv: mpc is the MPC-only controller, any other
@@ -97,6 +98,7 @@ void RunDock(const DockOptions& options) {
   const std::string& table_path = table_option.path;
   if (!table_path.empty()) method.SetSloshTable(table_option);
   if (!options.faults_path.empty()) method.SetFaults(LoadFaultsOption("--faults", options.faults_path));
+  ApplyFdirOption("--fdir", options.fdir, &method);
   const std::vector<double> fills = ParseFillList("--fill", options.fills, method.default_fill());
   CreateDirectories(options.out_dir);
 
@@ -129,6 +131,7 @@ void RunDock(const DockOptions& options) {
   if (!options.policy_path.empty()) summary["policy"] = options.policy_path;
   if (!table_path.empty()) summary["slosh_table"] = table_path;
   if (!options.faults_path.empty()) summary["faults"] = options.faults_path;
+  if (!options.fdir.empty()) summary["fdir"] = options.fdir;
   summary["episodes_per_fill"] = options.episodes;
   summary["first_seed"] = options.seed;
   std::string table =
@@ -209,6 +212,9 @@ void RegisterDockCommand(CLI::App* app) {
                       "a YAML file whose faults section (navigation errors, thruster faults, mass "
                       "and slosh truth; docs/robustness.md) the truth flies; the controller keeps "
                       "its nominal model");
+  command->add_option("--fdir", options->fdir,
+                      "on or off: the vehicle's thruster fault detection and isolation (default: "
+                      "the config's, on; docs/robustness.md)");
   command->add_option("--fill", options->fills,
                       "fill fraction(s) in (0, 1), comma-separated (default: the config's tank.fill)");
   command->add_option("--seed", options->seed,

@@ -45,6 +45,9 @@ void RegisterEvalCommand(CLI::App* app) {
   command->add_option("--faults", options->faults,
                       "docking: a YAML file whose faults section (navigation errors, thruster "
                       "faults, mass and slosh truth; docs/robustness.md) every method's truth flies");
+  command->add_option("--fdir", options->fdir,
+                      "docking: on or off, every method's thruster fault detection and isolation "
+                      "(default: each method's config, on; docs/robustness.md)");
   command->add_flag("--quiet", options->quiet, "no progress on stderr");
   command->add_flag("--resume", options->resume,
                     "continue an interrupted evaluation of the same job in --out: fly only the "

@@ -81,6 +81,26 @@ void SpecReader::List(const std::string& name, double* values, int size, Allowed
   for (int i = 0; i < size; ++i) values[i] = read[i];
 }
 
+void SpecReader::Range(const std::string& name, NumberOrRange* value, Allowed) {
+  if (!node().Has(name)) return;
+  Eigen::VectorXd read(2);
+  node().ReadNumberOrVector(name, 2, &read);
+  *value = NumberOrRange(read[0], read[1]);
+}
+
+void SpecValidator::Range(const std::string& name, NumberOrRange* value, Allowed each) {
+  if (!value->drawn()) {
+    each.Check(FieldName(name), value->low);
+    return;
+  }
+  each.Check(FieldName(name) + "[0]", value->low);
+  each.Check(FieldName(name) + "[1]", value->high);
+  if (!(value->low < value->high)) {
+    throw InputError("field '" + FieldName(name) + "' = [" + FormatNumber(value->low) + ", " +
+                     FormatNumber(value->high) + "] is not a range: allowed [low, high] with low <= high");
+  }
+}
+
 void SpecReader::Path(const std::string& name, std::string* value, EmptyPath) {
   if (!node().Has(name)) return;
   std::string text;

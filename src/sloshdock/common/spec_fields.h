@@ -81,6 +81,16 @@ enum class AutoWrite { kWritten, kOmitted };
 // A path field in YAML: kQuotedEmpty writes "" when empty, kOmitted leaves an empty one out.
 enum class EmptyPath { kQuotedEmpty, kOmitted };
 
+// A number, or the range [low, high] it is drawn from (YAML: 5 or [2, 8]); a range of one value
+// is the number.
+struct NumberOrRange {
+  NumberOrRange(double value = 0.0) : low(value), high(value) {}  // NOLINT: a number is a range of one
+  NumberOrRange(double low_value, double high_value) : low(low_value), high(high_value) {}
+  bool drawn() const { return high != low; }
+  double low;
+  double high;
+};
+
 class SpecReader {
  public:
   // `config_folder`: where relative paths of Path fields are taken from ("" = the current
@@ -108,6 +118,12 @@ class SpecReader {
   }
   void NumberOrAuto(const std::string& name, double* value, AutoWrite = AutoWrite::kWritten,
                     NumberStyle = NumberStyle::kShortest);
+  // A number that may be left out: `absent` stands for the missing key.
+  void Optional(const std::string& name, double* value, double /*absent*/, Allowed = Allowed::Finite()) {
+    node().Read(name, value);
+  }
+  // A number or a two-number range (NumberOrRange).
+  void Range(const std::string& name, NumberOrRange* value, Allowed = Allowed::Finite());
   void Flag(const std::string& name, bool* value) { node().Read(name, value); }
   void Vector(const std::string& name, Eigen::Vector3d* value, Allowed = Allowed::Finite()) {
     node().Read(name, value);
@@ -183,6 +199,11 @@ class SpecValidator {
   }
   void NumberOrAuto(const std::string&, double*, AutoWrite = AutoWrite::kWritten,
                     NumberStyle = NumberStyle::kShortest) {}
+  void Optional(const std::string& name, double* value, double absent, Allowed allowed = Allowed::Finite()) {
+    if (*value != absent) allowed.Check(FieldName(name), *value);
+  }
+  // Both ends are checked ("name[0]", "name[1]"), and low <= high.
+  void Range(const std::string& name, NumberOrRange* value, Allowed each = Allowed::Finite());
   void Flag(const std::string&, bool*) {}
   // Each entry is checked as "name[i]".
   void Vector(const std::string& name, Eigen::Vector3d* value, Allowed each = Allowed::Finite()) {
@@ -243,6 +264,15 @@ class SpecYamlWriter {
   // A set number is printed in `style`; an auto one as `write` says.
   void NumberOrAuto(const std::string& name, double* value, AutoWrite write = AutoWrite::kWritten,
                     NumberStyle style = NumberStyle::kShortest);
+  // Left out when it is `absent`.
+  void Optional(const std::string& name, double* value, double absent, Allowed = Allowed::Finite()) {
+    if (*value != absent) Line(name, Format(*value, style_));
+  }
+  // "name: 5", or "name: [2, 8]" for a range.
+  void Range(const std::string& name, NumberOrRange* value, Allowed = Allowed::Finite()) {
+    Line(name, value->drawn() ? "[" + Format(value->low, style_) + ", " + Format(value->high, style_) + "]"
+                              : Format(value->low, style_));
+  }
   void Flag(const std::string& name, bool* value) { Line(name, *value ? "true" : "false"); }
   void Vector(const std::string& name, Eigen::Vector3d* value, Allowed = Allowed::Finite()) {
     Line(name, YamlList(*value));

@@ -104,6 +104,12 @@ struct DockingMethod::Impl {
 #endif
     return setup.faults;
   }
+  fdir::ThrusterFdirSpec& fdir() {
+#if defined(SLOSHDOCK_HAVE_RL)
+    if (policy) return task.fdir;
+#endif
+    return setup.fdir;
+  }
 };
 
 DockingMethod::DockingMethod(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -229,6 +235,18 @@ void DockingMethod::SetFaults(const dynamics::FaultsSpec& faults) {
 
 const dynamics::FaultsSpec& DockingMethod::faults() const { return impl_->faults(); }
 
+void DockingMethod::SetFdirEnabled(bool enabled) { impl_->fdir().enabled = enabled; }
+
+bool DockingMethod::fdir_enabled() const { return impl_->fdir().enabled; }
+
+void ApplyFdirOption(const std::string& option, const std::string& value, DockingMethod* method) {
+  if (value.empty()) return;
+  if (value != "on" && value != "off") {
+    throw InputError("option '" + option + "' = '" + value + "' is not allowed: allowed on or off");
+  }
+  method->SetFdirEnabled(value == "on");
+}
+
 dynamics::FaultsSpec LoadFaultsOption(const std::string& option, const std::string& path) {
   try {
     return dynamics::LoadFaultsFile(path);
@@ -262,6 +280,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
   dynamics::TankerSpec vehicle;
   dynamics::DockingScenarioSpec scenario;
   dynamics::FaultsSpec faults;
+  fdir::ThrusterFdirSpec fdir;
   double contact_speed = 0.0;
 #if defined(SLOSHDOCK_HAVE_RL)
   tasks::DockingTaskSpec task;
@@ -271,6 +290,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
     vehicle = tasks::DockingVehicle(task, fill);
     scenario = tasks::DockingTaskScenario(task);
     faults = task.faults;
+    fdir = task.fdir;
     contact_speed = task.mpc.contact_speed;
   } else
 #endif
@@ -279,9 +299,10 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
     vehicle.slosh.fill = fill;
     scenario = impl_->setup.scenario;
     faults = impl_->setup.faults;
+    fdir = impl_->setup.fdir;
     contact_speed = impl_->setup.mpc.contact_speed;
   }
-  tasks::DockingEpisode episode(vehicle, scenario, faults);
+  tasks::DockingEpisode episode(vehicle, scenario, faults, fdir);
   // The start of docs/physics.md 5 from the episode seed (the same for every method), or the
   // config's.
   Rng rng(seed);
@@ -316,6 +337,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
   record.result.success = episode.outcome() == dynamics::DockingOutcome::kDocked;
   if (controller->guidance() != nullptr) record.planner = controller->guidance()->planner().stats();
   record.fuel_floor = episode.FuelFloor(contact_speed);
+  record.fdir = episode.fault_report();
   if (history != nullptr) *history = writer.csv();
 #if defined(SLOSHDOCK_HAVE_RL)
   controller.reset();

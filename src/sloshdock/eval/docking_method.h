@@ -57,6 +57,10 @@ class DockingMethod {
   // keeps its nominal model. A FaultsSpec() restores the fault-free truth.
   void SetFaults(const dynamics::FaultsSpec& faults);
   const dynamics::FaultsSpec& faults() const;
+  // Thruster fault detection and isolation on or off (`--fdir`) for every episode flown
+  // afterwards, its other settings the config's or the task's.
+  void SetFdirEnabled(bool enabled);
+  bool fdir_enabled() const;
 
   // Flies the episode of `seed` at `fill`; with `history`, writes its per-step CSV. Safe to call
   // from several threads at once (each call builds its own vehicle, controller and policy).
@@ -78,6 +82,10 @@ struct SloshTableOption {
 // as it is, a file as an absolute path (a relative one is taken from the current directory),
 // read and parsed (SpherePendulumTable::Parse). Throws InputError naming the option and the file.
 SloshTableOption ResolveSloshTableOption(const std::string& option, const std::string& path);
+
+// Option `option` ("--fdir") = "on" or "off" sets the method's thruster fault detection; ""
+// leaves its config's. Throws InputError naming the option for any other word.
+void ApplyFdirOption(const std::string& option, const std::string& value, DockingMethod* method);
 
 // The `faults` section of the file given to option `option` ("--faults"), read and validated
 // (tanker_faults.h). Throws InputError naming the option and the file.

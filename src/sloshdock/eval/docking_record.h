@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "sloshdock/fdir/thruster_fault_detector.h"
 #include "sloshdock/mpc/docking/mpc_planner.h"
 #include "sloshdock/tasks/docking_episode.h"
 
@@ -17,6 +18,8 @@ struct DockingEpisodeRecord {
   mpc::MpcPlannerStats planner;
   // The episode's fuel floor (docs/physics.md 5a, mpc/docking/fuel_floor.h) [N s]: NaN unless docked.
   double fuel_floor = std::numeric_limits<double>::quiet_NaN();
+  // What the thruster fault detection concluded (nothing detected without a fault).
+  fdir::ThrusterFaultReport fdir;
   // Control effort over the fuel floor [-], NaN without a floor.
   double effort_over_floor() const { return result.metrics.control_effort / fuel_floor; }
 };

@@ -30,6 +30,7 @@ DockingSetup ReadDockingSetup(const ConfigNode& root, const std::string& folder,
   setup.has_initial_state = root.Has("initial_state");
   dynamics::ReadTankerInitialState(root, &setup.initial_state);
   dynamics::ReadFaultsSpec(root, &setup.faults, folder);
+  fdir::ReadThrusterFdirSpec(root, &setup.fdir);
   root.RequireAllKeysUsed();
   return setup;
 }
@@ -38,7 +39,8 @@ std::string DockingSetupToYaml(const DockingSetup& setup) {
   return "vehicle: tanker\n" + dynamics::TankerSpecToYaml(setup.tanker) +
          dynamics::DockingScenarioSpecToYaml(setup.scenario) +
          mpc::MpcSpecToYaml(setup.mpc, setup.attitude) +
-         (dynamics::AnyFault(setup.faults) ? dynamics::FaultsSpecToYaml(setup.faults) : std::string());
+         (dynamics::AnyFault(setup.faults) ? dynamics::FaultsSpecToYaml(setup.faults) : std::string()) +
+         fdir::ThrusterFdirSpecToYamlUnlessDefault(setup.fdir);
 }
 
 }  // namespace sloshdock::eval

@@ -9,6 +9,7 @@
 #include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/dynamics/tanker/tanker_faults.h"
 #include "sloshdock/dynamics/tanker/tanker_config.h"
+#include "sloshdock/fdir/thruster_fdir_spec.h"
 #include "sloshdock/mpc/docking/mpc_spec.h"
 
 namespace sloshdock::eval {
@@ -21,6 +22,7 @@ struct DockingSetup {
   bool has_initial_state = false;
   dynamics::TankerState initial_state;  // from `initial_state` when present
   dynamics::FaultsSpec faults;          // of the truth (section `faults`, tanker_faults.h; off by default)
+  fdir::ThrusterFdirSpec fdir;          // the vehicle's fault detection (section `fdir`; on by default)
 };
 
 // Reads `path` ("" = the built-in copy of configs/mpc_docking.yaml, data_paths.h); `fill`

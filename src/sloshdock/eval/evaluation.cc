@@ -223,6 +223,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
     }
     if (!table_path.empty()) flown.back().SetSloshTable(table_option);
     if (!options.faults.empty()) flown.back().SetFaults(faults);
+    ApplyFdirOption("--fdir", options.fdir, &flown.back());
   }
   std::string episodes = fmt::format("task {} runs {} seed {} fills", options.task, options.runs, options.seed);
   for (double fill : fills) episodes += fmt::format(" {:a}", fill);
@@ -348,6 +349,7 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   // summaries of runs without it stay as they were).
   if (!table_path.empty()) summary["scenario"]["slosh_table"] = table_path;
   if (!options.faults.empty()) summary["scenario"]["faults"] = options.faults;
+  if (!options.fdir.empty()) summary["scenario"]["fdir"] = options.fdir;
   nlohmann::json timing;
   timing["wall_seconds"] = wall_seconds;
   timing["threads"] = threads;
@@ -468,6 +470,10 @@ std::string RunPlanarEvaluation(const EvalOptions& options, const std::string& s
   if (!options.faults.empty()) {
     throw InputError("option '--faults' applies to --task docking only (the lab platform's "
                      "effects are its task config's lab section)");
+  }
+  if (!options.fdir.empty()) {
+    throw InputError("option '--fdir' applies to --task docking only (the lab platform has no "
+                     "thruster fault detection)");
   }
   RequireInRange("--runs", options.runs, 1, 100000000);
   RequireInRange("--threads", options.threads, 1, 64);

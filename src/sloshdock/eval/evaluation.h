@@ -24,6 +24,9 @@ struct EvalOptions {
   // Docking only: a file whose `faults` section (tanker_faults.h) every method's truth flies
   // ("" = none); `eval --faults`. Part of the job's identity.
   std::string faults;
+  // Docking only: "on" or "off" sets every method's thruster fault detection, "" leaves each
+  // method's config (on by default); `eval --fdir`. Part of the job's identity.
+  std::string fdir;
 };
 
 // `sloshdock eval`: flies the Monte Carlo and writes its files into out_dir; returns table.md's

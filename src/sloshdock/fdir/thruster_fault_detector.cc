@@ -51,9 +51,17 @@ ThrusterFaultDetector::ThrusterFaultDetector(const ThrusterFdirSpec& spec, const
   statistic_.fill(0.0);
 }
 
+void ThrusterFaultDetector::Reset() {
+  statistic_.fill(0.0);
+  report_ = ThrusterFaultReport();
+  residual_.setZero();
+}
+
 void ThrusterFaultDetector::Update(const dynamics::TankerState& before, const dynamics::TankerState& after,
                                    const Eigen::Matrix<double, 12, 1>& on_time) {
   if (!spec_.enabled || report_.isolated) return;
+  // Above the rate limit the test pauses (docs/robustness.md): the statistics are held.
+  if (std::max(before.w_body.norm(), after.w_body.norm()) > spec_.max_rate_deg_s * kDegree) return;
   // The measured accelerations over the step, at its middle.
   const Eigen::Vector3d r_mid = 0.5 * (before.r_rsw + after.r_rsw);
   const Eigen::Vector3d v_mid = 0.5 * (before.v_rsw + after.v_rsw);

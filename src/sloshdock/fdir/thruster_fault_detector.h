@@ -51,6 +51,10 @@ class ThrusterFaultDetector {
   // InputError when the spec is out of range.
   ThrusterFaultDetector(const ThrusterFdirSpec& spec, const dynamics::TankerModel& model);
 
+  // A new episode: no statistics, nothing detected.
+  void Reset();
+  bool enabled() const { return spec_.enabled; }
+
   // One control step: the navigated state at its start and end and the on-times commanded for
   // it [s]. Does nothing when disabled or once a fault is isolated. Allocation-free.
   void Update(const dynamics::TankerState& before, const dynamics::TankerState& after,

@@ -16,6 +16,7 @@ void VisitThrusterFdirFields(Fields& f, ThrusterFdirSpec& s) {
     f.Number("torque_disturbance", &s.torque_disturbance, Allowed::In(0.0, 100.0));
     f.Number("detection_threshold", &s.detection_threshold, Allowed::In(1.0, 1e6));
     f.Number("isolation_margin", &s.isolation_margin, Allowed::In(0.0, 1e6));
+    f.Number("max_rate_deg_s", &s.max_rate_deg_s, Allowed::InLeftOpen(0.0, 360.0));
   });
 }
 
@@ -32,6 +33,11 @@ void ReadThrusterFdirSpec(const ConfigNode& root, ThrusterFdirSpec* spec) {
 
 std::string ThrusterFdirSpecToYaml(const ThrusterFdirSpec& spec) {
   return SpecFieldsToYaml(spec, kThrusterFdirFields);
+}
+
+std::string ThrusterFdirSpecToYamlUnlessDefault(const ThrusterFdirSpec& spec) {
+  const std::string text = ThrusterFdirSpecToYaml(spec);
+  return text == ThrusterFdirSpecToYaml(ThrusterFdirSpec()) ? std::string() : text;
 }
 
 }  // namespace sloshdock::fdir

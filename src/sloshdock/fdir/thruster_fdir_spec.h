@@ -24,6 +24,10 @@ struct ThrusterFdirSpec {
   // isolation_margin [-].
   double detection_threshold = 30.0;
   double isolation_margin = 10.0;
+  // The test pauses (its statistics held) while the measured body rate exceeds this [deg/s]:
+  // under such a spin the liquid's lag and centrifugal loads on the hub reach several newtons,
+  // beyond the disturbance above (random full-range commands spin the tanker to 10-20 deg/s).
+  double max_rate_deg_s = 5.0;
 };
 
 // Reads the `fdir` section of `root` when present, then validates (InputError naming the field).
@@ -31,5 +35,8 @@ void ReadThrusterFdirSpec(const ConfigNode& root, ThrusterFdirSpec* spec);
 void ValidateThrusterFdirSpec(const ThrusterFdirSpec& spec);
 // The `fdir` section, every field.
 std::string ThrusterFdirSpecToYaml(const ThrusterFdirSpec& spec);
+// The section when a field differs from the defaults, else "" (so that a config that leaves the
+// detection as it is resolves to the text it always had).
+std::string ThrusterFdirSpecToYamlUnlessDefault(const ThrusterFdirSpec& spec);
 
 }  // namespace sloshdock::fdir

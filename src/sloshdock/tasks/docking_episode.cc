@@ -7,13 +7,26 @@
 
 namespace sloshdock::tasks {
 
+namespace {
+
+// The detection's settings for `model`: off without thrusters (ideal actuation).
+fdir::ThrusterFdirSpec FdirFor(const dynamics::TankerModel& model, fdir::ThrusterFdirSpec spec) {
+  fdir::ValidateThrusterFdirSpec(spec);
+  if (model.spec.actuation != dynamics::ActuationKind::kThrusters) spec.enabled = false;
+  return spec;
+}
+
+
+}  // namespace
+
 DockingEpisode::DockingEpisode(const dynamics::TankerSpec& vehicle,
                                const dynamics::DockingScenarioSpec& scenario,
-                               const dynamics::FaultsSpec& faults)
+                               const dynamics::FaultsSpec& faults, const fdir::ThrusterFdirSpec& fdir)
     : model_(std::make_unique<dynamics::TankerModel>(dynamics::BuildTankerModel(vehicle))),
       faults_(faults),
       monitor_(scenario, model_->orbit.mean_motion, model_->spec.integrator.control_step,
-               scenario.time_limit) {
+               scenario.time_limit),
+      detector_(FdirFor(*model_, fdir), *model_) {
   dynamics::ValidateFaultsSpec(faults_);
   if (dynamics::AnyTruthFault(faults_)) {
     truth_model_ = std::make_unique<dynamics::TankerModel>(dynamics::BuildTruthTankerModel(vehicle, faults_));
@@ -21,14 +34,23 @@ DockingEpisode::DockingEpisode(const dynamics::TankerSpec& vehicle,
 }
 
 void DockingEpisode::SetSloshLoadProvider(dynamics::SloshLoadProvider* provider) {
+  slosh_provider_ = provider;
   outside_slosh_ = provider != nullptr ? std::make_unique<dynamics::OutsideSloshStepper>(truth_model(), provider)
                                        : nullptr;
 }
 
-void DockingEpisode::Reset(const dynamics::TankerState& start, std::uint64_t navigation_seed) {
+void DockingEpisode::Reset(const dynamics::TankerState& start, std::uint64_t episode_seed) {
   if (dynamics::AnyNavigationError(faults_.navigation)) {
-    navigation_ = dynamics::NavigationErrors(faults_.navigation, navigation_seed);
+    navigation_ = dynamics::NavigationErrors(faults_.navigation, episode_seed);
   }
+  if (dynamics::AnyDrawnThrusterFault(faults_.thrusters)) {
+    dynamics::DrawThrusterFaultTimes(faults_.thrusters, episode_seed, &truth_model_->thruster_faults);
+    // The outside provider's stepper keeps its own copy of the truth.
+    if (outside_slosh_) SetSloshLoadProvider(slosh_provider_);
+  }
+  detector_.Reset();
+  valves_ = dynamics::ThrusterValves();
+  excluded_ = 0;
   start_ = start;
   state_ = start;
   measured_ = navigation_.Measure(state_);
@@ -44,12 +66,24 @@ dynamics::DockingOutcome DockingEpisode::Step(const dynamics::TankerWrench& comm
     outcome_ = monitor_.MarkNonFinite();
     return outcome_;
   }
+  const dynamics::TankerState measured_before = measured_;
+  const dynamics::ThrusterReconfiguration reconfiguration{&valves_, excluded_};
   if (outside_slosh_) {
-    outside_slosh_->Step(command, &state_, &step_output_);
+    outside_slosh_->Step(reconfiguration, command, &state_, &step_output_);
   } else {
-    dynamics::StepTanker(truth_model(), command, &state_, &step_output_);
+    dynamics::StepTanker(truth_model(), reconfiguration, command, &state_, &step_output_);
   }
   measured_ = navigation_.Measure(state_);
+  if (detector_.enabled() && !detector_.report().isolated && step_output_.state_finite) {
+    detector_.Update(measured_before, measured_, step_output_.allocated_on_time);
+    const fdir::ThrusterFaultReport& report = detector_.report();
+    if (report.isolated) {
+      // The isolated thruster's valve is commanded shut (a stuck-on one thus stops firing after
+      // the valve delay) and the allocation flies without it from the next step.
+      valves_.Close(report.thruster, state_.time);
+      excluded_ = static_cast<std::uint16_t>(excluded_ | 1U << report.thruster);
+    }
+  }
   outcome_ = monitor_.Update(state_, step_output_);
   return outcome_;
 }
@@ -119,6 +153,26 @@ void DockingEpisode::LoadNavigation(StateReader* in) {
   in->Matrix("measured velocity", &measured_.v_rsw);
   measured_.q_rsw_body = in->Quaternion("measured attitude");
   in->Matrix("measured body rate", &measured_.w_body);
+}
+
+void DockingEpisode::SaveFdir(StateWriter* out) const {
+  if (!detector_.enabled()) return;
+  out->String(detector_.SaveState());
+  out->String(valves_.SaveState());
+  out->Value(static_cast<int>(excluded_));
+}
+
+void DockingEpisode::LoadFdir(StateReader* in) {
+  if (!detector_.enabled()) return;
+  try {
+    detector_.LoadState(in->String("fault detection"));
+    valves_.LoadState(in->String("valves"));
+  } catch (const InputError&) {
+    in->Fail("bad fault detection or valves state");
+  }
+  const int excluded = in->Value<int>("excluded thrusters");
+  if (excluded < 0 || excluded >= (1 << 12)) in->Fail("excluded thrusters out of range");
+  excluded_ = static_cast<std::uint16_t>(excluded);
 }
 
 void FlyDockingEpisode(DockingEpisode* episode, DockingEpisodeController* controller,

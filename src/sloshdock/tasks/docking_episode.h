@@ -1,12 +1,16 @@
 // The docking episode: one steppable closed loop, the same whatever flies it (the MPC-only
 // controller, a policy, RL-MPC, the residual) and whoever calls it (`dock`, `eval`, `run`,
-// training, Python). It holds the truth (the vehicle with its faults), the navigation errors
-// through which every controller sees it, the thrusters' allocation and PWM (inside the truth's
-// step), the judge of docs/physics.md 5 and, at its end, the episode's fuel floor
-// (docs/physics.md 5a). A new part of the closed loop is wired here once.
+// training, Python). It holds the truth (the vehicle with its faults and latch valves), the
+// navigation errors through which every controller sees it, the thrusters' allocation and PWM
+// (inside the truth's step), the thruster fault detection and isolation (fdir/), the judge of
+// docs/physics.md 5 and, at its end, the episode's fuel floor (docs/physics.md 5a). A new part
+// of the closed loop is wired here once.
 //
-// Each control step: command (from the measured state) -> the truth's step (coupled slosh, PWM)
-// -> the measurement of the new state (this step's navigation noise) -> the judgement.
+// Each control step: command (from the measured state) -> the truth's step (coupled slosh, PWM
+// over the healthy thrusters, valves) -> the measurement of the new state (this step's
+// navigation noise) -> fault detection on the measured step and the commanded on-times (an
+// isolated thruster: its valve commanded shut, the allocation reconfigured without it) -> the
+// judgement.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +21,8 @@
 #include "sloshdock/dynamics/tanker/tanker_faults.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
+#include "sloshdock/dynamics/thrusters/thruster_valves.h"
+#include "sloshdock/fdir/thruster_fault_detector.h"
 #include "sloshdock/mpc/docking/mpc_docking_controller.h"
 
 namespace sloshdock::tasks {
@@ -33,19 +39,22 @@ class DockingEpisode {
  public:
   // `vehicle` is the nominal vehicle of the episode (its fill and slosh scales set), what every
   // controller knows; the truth is `vehicle` with `faults` applied. `scenario.time_limit` ends
-  // the episode. Throws InputError for a vehicle or faults that do not validate.
+  // the episode. `fdir` sets the thruster fault detection (off by its `enabled`, and with ideal
+  // actuation, which has no thrusters). Throws InputError for a vehicle, faults or fdir settings
+  // that do not validate.
   DockingEpisode(const dynamics::TankerSpec& vehicle, const dynamics::DockingScenarioSpec& scenario,
-                 const dynamics::FaultsSpec& faults);
+                 const dynamics::FaultsSpec& faults, const fdir::ThrusterFdirSpec& fdir);
 
   // The truth's slosh loads from an outside provider (dynamics/slosh/slosh_load_provider.h: a
   // CFD co-simulation) instead of the built-in pendulum, for every episode Reset afterwards;
   // null restores the built-in pendulum. `provider` must outlive the episode.
   void SetSloshLoadProvider(dynamics::SloshLoadProvider* provider);
 
-  // Starts at the true state `start`; the navigation errors (when the faults have any) are
-  // drawn from a generator of their own seeded by `navigation_seed`, and the start is measured
-  // through them (the first draw).
-  void Reset(const dynamics::TankerState& start, std::uint64_t navigation_seed);
+  // Starts at the true state `start`, every valve open and nothing detected. The episode's own
+  // draws come from `episode_seed`, each from a generator of its own: the navigation errors
+  // (when the faults have any; the start is measured through them, their first draw) and the
+  // failure times the faults give as ranges.
+  void Reset(const dynamics::TankerState& start, std::uint64_t episode_seed);
   // One control step under the commanded body wrench [N; N m about the dry CoM]. A command that
   // is not finite ends the episode as non-finite without a step. Returns the judgement.
   dynamics::DockingOutcome Step(const dynamics::TankerWrench& command);
@@ -66,6 +75,16 @@ class DockingEpisode {
   const dynamics::TankerStepOutput& last_step_output() const { return step_output_; }
   const dynamics::DockingMonitor& monitor() const { return monitor_; }
   const dynamics::DockingEpisodeMetrics& metrics() const { return monitor_.metrics(); }
+  // Thruster fault detection: on for this episode; what it has concluded; the thrusters the
+  // allocation leaves out (bit i: thruster i); the truth's valves.
+  bool fdir_enabled() const { return detector_.enabled(); }
+  const fdir::ThrusterFaultDetector& fault_detector() const { return detector_; }
+  const fdir::ThrusterFaultReport& fault_report() const { return detector_.report(); }
+  std::uint16_t excluded_thrusters() const { return excluded_; }
+  const dynamics::ThrusterValves& valves() const { return valves_; }
+  // The part of the last command the healthy thrusters could not give (the allocation's closest
+  // reachable wrench, pwm_allocation.h) [N; N m, body]: zero inside the wrench set.
+  const dynamics::TankerWrench& unachieved_wrench() const { return step_output_.pwm.unachieved; }
 
   // The least translational impulse from the start to the docked state in the episode's
   // flight time (docs/physics.md 5a, mpc/docking/fuel_floor.h) [N s], for the truth's mass and a
@@ -82,6 +101,10 @@ class DockingEpisode {
   void LoadJudge(StateReader* in);
   void SaveNavigation(StateWriter* out) const;
   void LoadNavigation(StateReader* in);
+  // The fault detection's statistics and report, the valves and the allocation's excluded
+  // thrusters (written only when the detection is on).
+  void SaveFdir(StateWriter* out) const;
+  void LoadFdir(StateReader* in);
 
  private:
   std::unique_ptr<dynamics::TankerModel> model_;
@@ -94,7 +117,11 @@ class DockingEpisode {
   dynamics::TankerState measured_;
   dynamics::TankerStepOutput step_output_;
   dynamics::DockingOutcome outcome_ = dynamics::DockingOutcome::kRunning;
+  dynamics::SloshLoadProvider* slosh_provider_ = nullptr;
   std::unique_ptr<dynamics::OutsideSloshStepper> outside_slosh_;  // null: the built-in pendulum
+  fdir::ThrusterFaultDetector detector_;
+  dynamics::ThrusterValves valves_;
+  std::uint16_t excluded_ = 0;
 };
 
 // What flies a docking episode: the command of each control step from what the vehicle

@@ -56,7 +56,7 @@ void DockingTask::BuildForFill(double fill, const Eigen::Vector3d& slosh_scales)
   slosh_scales_ = slosh_scales;
   maps_.reset();
   episode_ = std::make_unique<DockingEpisode>(DockingVehicle(spec_, fill, slosh_scales), scenario_,
-                                              spec_.faults);
+                                              spec_.faults, spec_.fdir);
   maps_ = std::make_unique<DockingAgentMaps>(spec_, scenario_, *episode_);
 }
 
@@ -92,13 +92,13 @@ void DockingTask::Reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::Vec
     }
   }
   BuildForFill(fill, scales);
-  // The navigation errors' own generator, from the episode seed (as `dock` draws them for the
-  // MPC-only controller), else from the task's stream.
-  std::uint64_t navigation_seed = 0;
-  if (dynamics::AnyNavigationError(spec_.faults.navigation)) {
-    navigation_seed = seed.has_value() ? *seed : rng_.NextU64();
+  // The episode's own draws (navigation errors, ranged fault times) from the episode seed (as
+  // `dock` draws them for the MPC-only controller), else from the task's stream.
+  std::uint64_t episode_seed = 0;
+  if (dynamics::AnyNavigationError(spec_.faults.navigation) || dynamics::AnyDrawnThrusterFault(spec_.faults.thrusters)) {
+    episode_seed = seed.has_value() ? *seed : rng_.NextU64();
   }
-  episode_->Reset(start, navigation_seed);
+  episode_->Reset(start, episode_seed);
   elapsed_steps_ = 0;
   episode_running_ = true;
   maps_->Begin(*episode_);

@@ -179,6 +179,7 @@ void ValidateDockingTaskSpec(const DockingTaskSpec& s) {
   mpc::ValidateAttitudeTrackerSpec(s.attitude);
   ValidateDockingRewardWeights(s.reward);
   dynamics::ValidateFaultsSpec(s.faults);
+  fdir::ValidateThrusterFdirSpec(s.fdir);
   // The vehicle is validated by BuildTankerModel (with the episode's fill).
   dynamics::TankerSpec probe = s.tanker;
   probe.slosh.fill = s.fill != 0.0 ? s.fill : s.fill_min;
@@ -194,6 +195,7 @@ void ReadDockingTaskSpec(const ConfigNode& root, DockingTaskSpec* s,
   mpc::ReadAttitudeTrackerSpec(root, &s->attitude);
   ReadDockingRewardWeights(root, &s->reward);
   dynamics::ReadFaultsSpec(root, &s->faults, config_folder);
+  fdir::ReadThrusterFdirSpec(root, &s->fdir);
   ValidateDockingTaskSpec(*s);
 }
 
@@ -204,7 +206,8 @@ std::string DockingTaskSpecToYaml(const DockingTaskSpec& spec) {
   return std::string("# ") + TaskName(s.kind) + " task, resolved\n" + writer.text() +
          dynamics::TankerSpecToYaml(s.tanker) + dynamics::DockingScenarioSpecToYaml(s.scenario) +
          mpc::MpcSpecToYaml(s.mpc, s.attitude) + DockingRewardWeightsToYaml(s.reward) +
-         (dynamics::AnyFault(s.faults) ? dynamics::FaultsSpecToYaml(s.faults) : std::string());
+         (dynamics::AnyFault(s.faults) ? dynamics::FaultsSpecToYaml(s.faults) : std::string()) +
+         fdir::ThrusterFdirSpecToYamlUnlessDefault(s.fdir);
 }
 
 }  // namespace sloshdock::tasks

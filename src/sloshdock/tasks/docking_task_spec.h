@@ -10,6 +10,7 @@
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/dynamics/docking/docking_scenario.h"
 #include "sloshdock/dynamics/tanker/tanker_faults.h"
+#include "sloshdock/fdir/thruster_fdir_spec.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/mpc/attitude/attitude_tracker.h"
 #include "sloshdock/mpc/docking/mpc_spec.h"
@@ -76,6 +77,9 @@ struct DockingTaskSpec {
   // MPC-only wrench it observes and the residual's base see the navigation errors and keep the
   // nominal vehicle; the physics, the judge and the reward are the truth's.
   dynamics::FaultsSpec faults;
+  // The vehicle's thruster fault detection and isolation (fdir/thruster_fdir_spec.h; section
+  // `fdir`, on by default).
+  fdir::ThrusterFdirSpec fdir;
 };
 
 // The slosh randomisation's ranges by key, in draw order (m1, L1, damping), of a spec or a const

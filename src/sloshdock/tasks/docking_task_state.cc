@@ -23,6 +23,7 @@ std::string DockingTask::SaveState() const {
   maps_->SaveGuidance(&out);
   // The navigation errors only when configured (the format of every other task is unchanged).
   episode_->SaveNavigation(&out);
+  episode_->SaveFdir(&out);
   return out.bytes();
 }
 
@@ -52,6 +53,7 @@ void DockingTask::LoadState(const std::string& bytes) {
   loaded.episode_->LoadJudge(&in);
   loaded.maps_->LoadGuidance(&in);
   loaded.episode_->LoadNavigation(&in);
+  loaded.episode_->LoadFdir(&in);
   in.Finish();
   *this = std::move(loaded);
 }

@@ -91,7 +91,7 @@ Flight Fly(double fill, const FaultsSpec& faults, int steps, std::uint64_t seed,
     measured_before = measured_after;
     // The failed thruster's first firing that shows: at least 30 % of the step (a pulse of the
     // minimum impulse bit moves the vehicle less than the navigation noise does).
-    if (watched >= 0 && flight.first_firing_s < 0.0 && state.time > faults.thrusters.failed_off[0].from &&
+    if (watched >= 0 && flight.first_firing_s < 0.0 && state.time > faults.thrusters.failed_off[0].from.low &&
         commanded.on_time(watched) >= 0.3 * dt) {
       flight.first_firing_s = state.time - dt;
     }
@@ -114,6 +114,42 @@ TEST(ThrusterFaultDetector, AHealthyVehicleUnderNavigationNoiseAndSloshRaisesNoA
           << "fill " << fill << ", seed " << seed;
     }
   }
+}
+
+// Isolations among 30 healthy 150 s flights under random full-range commands redrawn every
+// step (an untrained policy's exploration), at 10, 50 and 90 % fill.
+int IsolationsUnderRandomCommands(const ThrusterFdirSpec& spec) {
+  int isolated = 0;
+  for (double fill : {0.1, 0.5, 0.9}) {
+    const TankerModel model = NominalModel(fill);
+    for (std::uint64_t seed = 0; seed < 10; ++seed) {
+      ThrusterFaultDetector detector(spec, model);
+      Rng rng(100 + seed);
+      const double scale = 0.1 + 0.1 * static_cast<double>(seed);
+      TankerState state;
+      state.r_rsw = Eigen::Vector3d(0.0, -50.0, 0.0);
+      for (int k = 0; k < 150; ++k) {
+        dynamics::TankerWrench wrench;
+        for (int j = 0; j < 6; ++j) wrench(j) = scale * rng.Uniform(-1.0, 1.0) * model.thrusters.wrench_limit(j);
+        const TankerState before = state;
+        dynamics::TankerStepOutput out;
+        dynamics::StepTanker(model, wrench, &state, &out);
+        detector.Update(before, state, out.allocated_on_time);
+      }
+      isolated += detector.report().isolated ? 1 : 0;
+    }
+  }
+  return isolated;
+}
+
+TEST(ThrusterFaultDetector, RandomFullRangeCommandsRaiseNoAlarmBecauseTheTestPausesInASpin) {
+  // Such commands spin the tanker to 10-20 deg/s, where the liquid's loads on the hub reach
+  // several newtons; the test pauses above max_rate_deg_s. Without the pause it isolates
+  // healthy thrusters.
+  EXPECT_EQ(IsolationsUnderRandomCommands(ThrusterFdirSpec{}), 0);
+  ThrusterFdirSpec never_paused;
+  never_paused.max_rate_deg_s = 360.0;
+  EXPECT_GT(IsolationsUnderRandomCommands(never_paused), 3);
 }
 
 TEST(ThrusterFaultDetector, EveryFailedOffThrusterIsIsolatedSoonAfterItIsCommanded) {

@@ -48,7 +48,7 @@ TEST(DockingEpisode, ThrustAddsUpAsEffortAndANanCommandEndsTheEpisode) {
   dynamics::TankerWrench push = dynamics::TankerWrench::Zero();
   push(0) = 20.0;  // straight ahead along body x
   ConstantController pusher(push);
-  DockingEpisode episode(dynamics::TankerSpec(), scenario, dynamics::FaultsSpec());
+  DockingEpisode episode(dynamics::TankerSpec(), scenario, dynamics::FaultsSpec(), fdir::ThrusterFdirSpec());
   episode.Reset(FarStart(), 1);
   FlyDockingEpisode(&episode, &pusher, nullptr);
   EXPECT_EQ(episode.outcome(), dynamics::DockingOutcome::kTimeLimit);
@@ -78,8 +78,8 @@ TEST(DockingEpisode, FaultsReachTheTruthAndTheControllerSeesTheMeasuredState) {
   faults.navigation.position_noise = 0.01;
   dynamics::TankerWrench push = dynamics::TankerWrench::Zero();
   push(0) = 20.0;
-  DockingEpisode faulty(dynamics::TankerSpec(), scenario, faults);
-  DockingEpisode nominal(dynamics::TankerSpec(), scenario, dynamics::FaultsSpec());
+  DockingEpisode faulty(dynamics::TankerSpec(), scenario, faults, fdir::ThrusterFdirSpec());
+  DockingEpisode nominal(dynamics::TankerSpec(), scenario, dynamics::FaultsSpec(), fdir::ThrusterFdirSpec());
   EXPECT_TRUE(faulty.navigated());
   EXPECT_FALSE(nominal.navigated());
   ConstantController a(push), b(push);
@@ -105,7 +105,7 @@ TEST(DockingEpisode, ASavedEpisodeGoesOnBitIdentically) {
   dynamics::TankerWrench push = dynamics::TankerWrench::Zero();
   push(0) = 2.0;
   push(4) = 0.5;
-  DockingEpisode a(dynamics::TankerSpec(), scenario, faults);
+  DockingEpisode a(dynamics::TankerSpec(), scenario, faults, fdir::ThrusterFdirSpec());
   a.Reset(FarStart(), 11);
   for (int k = 0; k < 30; ++k) a.Step(push);
   ASSERT_TRUE(a.running());
@@ -113,7 +113,7 @@ TEST(DockingEpisode, ASavedEpisodeGoesOnBitIdentically) {
   a.SaveMotion(&out);
   a.SaveJudge(&out);
   a.SaveNavigation(&out);
-  DockingEpisode b(dynamics::TankerSpec(), scenario, faults);
+  DockingEpisode b(dynamics::TankerSpec(), scenario, faults, fdir::ThrusterFdirSpec());
   b.Reset(FarStart(), 99);  // another episode, overwritten by the load
   StateReader in(out.bytes(), "docking-episode-test");
   b.LoadMotion(&in);
@@ -141,7 +141,7 @@ TEST(DockingEpisode, AnOutsideSloshProviderFliesTheEpisode) {
     vehicle.integrator.max_substep = max_substep;
     dynamics::DockingScenarioSpec scenario;
     scenario.time_limit = 300;
-    DockingEpisode episode(vehicle, scenario, dynamics::FaultsSpec());
+    DockingEpisode episode(vehicle, scenario, dynamics::FaultsSpec(), fdir::ThrusterFdirSpec());
     dynamics::testing::PendulumCoSimulation pendulum(episode.truth_model());
     if (outside) episode.SetSloshLoadProvider(&pendulum);
     Rng rng(21);
@@ -167,6 +167,106 @@ TEST(DockingEpisode, AnOutsideSloshProviderFliesTheEpisode) {
   // Closer at the finer substep, in the state and in the fuel the closed loop spends.
   EXPECT_LT(fine, coarse);
   EXPECT_LT(std::abs(effort_fine_outside - effort_fine_builtin), std::abs(effort_outside - effort_builtin));
+}
+
+// The thruster fault detection in the loop.
+
+fdir::ThrusterFdirSpec FdirOff() {
+  fdir::ThrusterFdirSpec off;
+  off.enabled = false;
+  return off;
+}
+
+// A +x push that needs thrusters 0 and 1 (docs/physics.md 3), no torque.
+dynamics::TankerWrench ForwardPush() {
+  dynamics::TankerWrench push = dynamics::TankerWrench::Zero();
+  push(0) = 12.0;
+  return push;
+}
+
+TEST(DockingEpisode, WithoutAFaultTheDetectionChangesNothing) {
+  dynamics::DockingScenarioSpec scenario;
+  scenario.time_limit = 120;
+  dynamics::FaultsSpec faults;
+  faults.navigation.velocity_noise = 0.0005;
+  DockingEpisode on(dynamics::TankerSpec(), scenario, faults, fdir::ThrusterFdirSpec());
+  DockingEpisode off(dynamics::TankerSpec(), scenario, faults, FdirOff());
+  EXPECT_TRUE(on.fdir_enabled());
+  EXPECT_FALSE(off.fdir_enabled());
+  on.Reset(FarStart(), 3);
+  off.Reset(FarStart(), 3);
+  for (int k = 0; k < 120 && on.running(); ++k) {
+    dynamics::TankerWrench w = ForwardPush();
+    w(1) = 4.0 * std::sin(0.1 * k);
+    on.Step(w);
+    off.Step(w);
+    ASSERT_EQ(dynamics::PackTankerState(on.state()), dynamics::PackTankerState(off.state())) << "step " << k;
+  }
+  EXPECT_FALSE(on.fault_report().detected);
+  EXPECT_EQ(on.excluded_thrusters(), 0);
+}
+
+TEST(DockingEpisode, AFailedThrusterIsIsolatedItsValveShutAndTheAllocationFliesWithoutIt) {
+  dynamics::DockingScenarioSpec scenario;
+  scenario.time_limit = 200;
+  dynamics::FaultsSpec faults;
+  faults.thrusters.failed_off.push_back({0, NumberOrRange(20.0, 40.0)});
+  DockingEpisode episode(dynamics::TankerSpec(), scenario, faults, fdir::ThrusterFdirSpec());
+  episode.Reset(FarStart(), 5);
+  const double failed_at = episode.truth_model().thruster_faults.failed_from[0];
+  EXPECT_GE(failed_at, 20.0);
+  EXPECT_LT(failed_at, 40.0);
+  while (episode.running() && !episode.fault_report().isolated && episode.state().time < 150.0) {
+    episode.Step(ForwardPush());
+  }
+  const fdir::ThrusterFaultReport& report = episode.fault_report();
+  ASSERT_TRUE(report.isolated);
+  EXPECT_EQ(report.thruster, 0);
+  EXPECT_EQ(report.mode, fdir::ThrusterFaultMode::kFailedOff);
+  EXPECT_GE(report.detected_s, failed_at);
+  EXPECT_LE(report.isolated_s - failed_at, 5.0);
+  EXPECT_EQ(episode.excluded_thrusters(), 1U << 0);
+  EXPECT_EQ(episode.valves().closed_from(0), report.isolated_s + dynamics::ThrusterValves::kCloseDelay);
+  episode.Step(ForwardPush());
+  EXPECT_EQ(episode.last_step_output().allocated_on_time(0), 0.0);
+  // A pure +x force needed thruster 0: the allocation reports what it could not give.
+  EXPECT_GT(episode.unachieved_wrench()(0), 0.0);
+  // Another episode starts healthy, its failure time drawn afresh.
+  episode.Reset(FarStart(), 6);
+  EXPECT_FALSE(episode.fault_report().detected);
+  EXPECT_EQ(episode.excluded_thrusters(), 0);
+  EXPECT_NE(episode.truth_model().thruster_faults.failed_from[0], failed_at);
+}
+
+TEST(DockingEpisode, ASavedEpisodeGoesOnWithItsDetectionAndValves) {
+  dynamics::DockingScenarioSpec scenario;
+  scenario.time_limit = 200;
+  dynamics::FaultsSpec faults;
+  faults.thrusters.failed_off.push_back({1, 10.0});
+  DockingEpisode a(dynamics::TankerSpec(), scenario, faults, fdir::ThrusterFdirSpec());
+  a.Reset(FarStart(), 1);
+  for (int k = 0; k < 40; ++k) a.Step(ForwardPush());
+  ASSERT_TRUE(a.fault_report().isolated);
+  StateWriter out("docking-episode-test");
+  a.SaveMotion(&out);
+  a.SaveJudge(&out);
+  a.SaveNavigation(&out);
+  a.SaveFdir(&out);
+  DockingEpisode b(dynamics::TankerSpec(), scenario, faults, fdir::ThrusterFdirSpec());
+  b.Reset(FarStart(), 1);
+  StateReader in(out.bytes(), "docking-episode-test");
+  b.LoadMotion(&in);
+  b.LoadJudge(&in);
+  b.LoadNavigation(&in);
+  b.LoadFdir(&in);
+  in.Finish();
+  EXPECT_EQ(b.excluded_thrusters(), a.excluded_thrusters());
+  EXPECT_EQ(b.fault_report().thruster, 1);
+  for (int k = 40; k < 80; ++k) {
+    a.Step(ForwardPush());
+    b.Step(ForwardPush());
+    ASSERT_EQ(dynamics::PackTankerState(a.state()), dynamics::PackTankerState(b.state())) << "step " << k;
+  }
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ Trace RunSteps(Task* task, int steps, std::optional<std::uint64_t> seed, bool re
 // The MPC-only controller on the task's vehicle, scenario and faults, flown as `dock` flies it
 // from the episode of `seed`.
 dynamics::DockingEpisodeMetrics FlyMpcOnly(const DockingTaskSpec& spec, std::uint64_t seed) {
-  DockingEpisode episode(DockingVehicle(spec, spec.fill), DockingTaskScenario(spec), spec.faults);
+  DockingEpisode episode(DockingVehicle(spec, spec.fill), DockingTaskScenario(spec), spec.faults, spec.fdir);
   Rng rng(seed);
   episode.Reset(dynamics::SampleDockingInitialState(episode.scenario(), episode.model().orbit.mean_motion, &rng),
                 seed);

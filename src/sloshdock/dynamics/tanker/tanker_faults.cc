@@ -70,16 +70,16 @@ void VisitFaultsFields(Fields& f, FaultsSpec& s) {
       failure.thruster = -1;
       f.Records("failed_off", &t.failed_off, failure, [](auto& r, ThrusterFailure& x) {
         r.Number("thruster", &x.thruster, Allowed::In(0, 11));
-        r.Number("from", &x.from, Allowed::NonNegative());
+        r.Range("from", &x.from, Allowed::NonNegative());
       });
-      ThrusterStuckOn stuck;
+      ThrusterStuckOnFault stuck;
       stuck.thruster = -1;
-      f.Records("stuck_on", &t.stuck_on, stuck, [](auto& r, ThrusterStuckOn& x) {
+      f.Records("stuck_on", &t.stuck_on, stuck, [](auto& r, ThrusterStuckOnFault& x) {
         r.Number("thruster", &x.thruster, Allowed::In(0, 11));
-        r.Number("start", &x.start, Allowed::NonNegative());
-        // The end is bounded by the start alone, checked after the walk (an end of +inf, stuck
-        // for good, is allowed).
-        r.Number("end", &x.end, Allowed::Any());
+        r.Range("start", &x.start, Allowed::NonNegative());
+        // The end is bounded by the start, checked after the walk.
+        r.Optional("end", &x.end, ThrusterStuckOnFault::kForGood, Allowed::Finite());
+        r.Optional("duration", &x.duration, ThrusterStuckOnFault::kForGood, Allowed::Positive());
       });
     });
     f.Section("mass", [&] {
@@ -117,6 +117,26 @@ Eigen::Vector3d TiltAxis(const Eigen::Vector3d& direction) {
   return direction.cross(next).normalized();
 }
 
+// The failure and stuck-on times of `spec` into `faults`: each range drawn from `rng`, in the
+// spec's order, or at its low end without one.
+void CompileThrusterFaultTimes(const ThrusterFaultSpec& spec, Rng* rng, ThrusterFaultModel* faults) {
+  const auto time_of = [rng](const NumberOrRange& time) {
+    return time.drawn() && rng != nullptr ? rng->Uniform(time.low, time.high) : time.low;
+  };
+  faults->failed_from.fill(std::numeric_limits<double>::infinity());
+  for (const ThrusterFailure& failure : spec.failed_off) {
+    faults->failed_from[failure.thruster] = std::min(faults->failed_from[failure.thruster], time_of(failure.from));
+  }
+  faults->stuck_on.clear();
+  for (const ThrusterStuckOnFault& stuck : spec.stuck_on) {
+    ThrusterStuckOn window;
+    window.thruster = stuck.thruster;
+    window.start = time_of(stuck.start);
+    window.end = stuck.end != ThrusterStuckOnFault::kForGood ? stuck.end : window.start + stuck.duration;
+    faults->stuck_on.push_back(window);
+  }
+}
+
 }  // namespace
 
 bool AnyNavigationError(const NavigationErrorSpec& navigation) {
@@ -133,6 +153,16 @@ bool AnyThrusterFault(const ThrusterFaultSpec& t) {
   return !t.failed_off.empty() || !t.stuck_on.empty();
 }
 
+bool AnyDrawnThrusterFault(const ThrusterFaultSpec& t) {
+  for (const ThrusterFailure& failure : t.failed_off) {
+    if (failure.from.drawn()) return true;
+  }
+  for (const ThrusterStuckOnFault& stuck : t.stuck_on) {
+    if (stuck.start.drawn()) return true;
+  }
+  return false;
+}
+
 bool AnyTruthFault(const FaultsSpec& f) {
   return AnyThrusterFault(f.thrusters) || f.mass.dry_mass != 0.0 || f.mass.inertia != 0.0 ||
          f.mass.tank_offset != 0.0 || f.slosh.damping_scale != 1.0 || !f.slosh.table.empty() ||
@@ -144,10 +174,15 @@ bool AnyFault(const FaultsSpec& faults) { return AnyNavigationError(faults.navig
 void ValidateFaultsSpec(const FaultsSpec& faults) {
   ValidateSpecFields(faults, [](auto& f, FaultsSpec& s) { VisitFaultsFields(f, s); });
   for (std::size_t k = 0; k < faults.thrusters.stuck_on.size(); ++k) {
-    const ThrusterStuckOn& stuck = faults.thrusters.stuck_on[k];
-    if (!(stuck.end > stuck.start)) {
-      ThrowOutOfRange("faults.thrusters.stuck_on[" + std::to_string(k) + "].end", stuck.end,
-                      "> start (" + FormatNumber(stuck.start) + ")");
+    const ThrusterStuckOnFault& stuck = faults.thrusters.stuck_on[k];
+    const std::string field = "faults.thrusters.stuck_on[" + std::to_string(k) + "]";
+    const bool has_end = stuck.end != ThrusterStuckOnFault::kForGood;
+    if (has_end && stuck.duration != ThrusterStuckOnFault::kForGood) {
+      throw InputError("field '" + field + "' has both an end and a duration: give one (neither: stuck for good)");
+    }
+    if (has_end && !(stuck.end > stuck.start.high)) {
+      ThrowOutOfRange(field + ".end", stuck.end,
+                      "> start (" + FormatNumber(stuck.start.high) + (stuck.start.drawn() ? ", its latest" : "") + ")");
     }
   }
   if (!faults.orbit_model.empty()) ParseOrbitModelKind("faults.orbit_model", faults.orbit_model);
@@ -191,7 +226,6 @@ TankerModel BuildTruthTankerModel(const TankerSpec& nominal, const FaultsSpec& f
   ThrusterFaultModel& f = truth.thruster_faults;
   f.active = true;
   f.truth = truth.thrusters;
-  f.failed_from.fill(std::numeric_limits<double>::infinity());
   for (int i = 0; i < 12; ++i) {
     const Eigen::Vector3d d = truth.thrusters.direction.col(i);
     const Eigen::Vector3d tilted =
@@ -201,11 +235,13 @@ TankerModel BuildTruthTankerModel(const TankerSpec& nominal, const FaultsSpec& f
     f.truth.influence.col(i).head<3>() = f.thrust[i] * tilted;
     f.truth.influence.col(i).tail<3>() = f.thrust[i] * truth.thrusters.position.col(i).cross(tilted);
   }
-  for (const ThrusterFailure& failure : t.failed_off) {
-    f.failed_from[failure.thruster] = std::min(f.failed_from[failure.thruster], failure.from);
-  }
-  f.stuck_on = t.stuck_on;
+  CompileThrusterFaultTimes(t, nullptr, &f);
   return truth;
+}
+
+void DrawThrusterFaultTimes(const ThrusterFaultSpec& spec, std::uint64_t episode_seed, ThrusterFaultModel* faults) {
+  Rng rng(episode_seed ^ 0x7468727573746572ULL);
+  CompileThrusterFaultTimes(spec, &rng, faults);
 }
 
 NavigationErrors::NavigationErrors(const NavigationErrorSpec& spec, std::uint64_t episode_seed)

@@ -27,6 +27,9 @@
 //       misalignment_deg: 0          # one number or 12 [deg]
 //       failed_off: [{thruster: 0, from: 0}]                # from [s], any number of them
 //       stuck_on: [{thruster: 3, start: 100, end: 110}]     # [s], any number of them
+//     a failure time may be a range, drawn per episode: from: [200, 600]; a stuck-on window
+//     without an end and a duration is stuck for good; its start may be a range too, then with
+//     a duration: {thruster: 3, start: [200, 600], duration: 60}
 //     mass: {dry_mass: 0.1, inertia: 0.1, tank_offset: 0}   # truth = model x (1 + fraction)
 //     slosh: {damping_scale: 1, table: builtin:sp106}       # table "" = the model's
 //     orbit_model: two_body                                 # "" = the model's
@@ -41,6 +44,7 @@
 
 #include "sloshdock/common/config_node.h"
 #include "sloshdock/common/rng.h"
+#include "sloshdock/common/spec_fields.h"
 #include "sloshdock/dynamics/tanker/tanker_model.h"
 #include "sloshdock/dynamics/tanker/tanker_state.h"
 
@@ -61,15 +65,25 @@ struct NavigationErrorSpec {
 };
 
 struct ThrusterFailure {
-  int thruster = 0;    // index in the layout (thruster_layout.h), 0-11
-  double from = 0.0;   // fails off at this time [s]; fires nothing afterwards
+  int thruster = 0;         // index in the layout (thruster_layout.h), 0-11
+  NumberOrRange from = 0.0;  // fails off at this time [s] (a range: drawn per episode); fires nothing afterwards
+};
+
+// A thruster stuck on from `start` [s] (a range: drawn per episode) until `end` [s], or for
+// `duration` [s] from the start; with neither, stuck for good.
+struct ThrusterStuckOnFault {
+  static constexpr double kForGood = std::numeric_limits<double>::infinity();
+  int thruster = 0;
+  NumberOrRange start = 0.0;
+  double end = kForGood;       // > every start
+  double duration = kForGood;  // > 0; not with an end
 };
 
 struct ThrusterFaultSpec {
   std::array<double, 12> thrust_scale = Ones();       // truth thrust / nominal [-], in [0, 2]
   std::array<double, 12> misalignment_deg = Zeros();  // firing direction tilt [deg], in [0, 30]
   std::vector<ThrusterFailure> failed_off;
-  std::vector<ThrusterStuckOn> stuck_on;
+  std::vector<ThrusterStuckOnFault> stuck_on;
 
   static std::array<double, 12> Ones() { std::array<double, 12> a; a.fill(1.0); return a; }
   static std::array<double, 12> Zeros() { std::array<double, 12> a; a.fill(0.0); return a; }
@@ -102,6 +116,8 @@ bool AnyFault(const FaultsSpec& faults);
 bool AnyNavigationError(const NavigationErrorSpec& navigation);
 bool AnyTruthFault(const FaultsSpec& faults);  // anything but navigation
 bool AnyThrusterFault(const ThrusterFaultSpec& thrusters);
+// True when some failure or stuck-on start is a range (drawn per episode).
+bool AnyDrawnThrusterFault(const ThrusterFaultSpec& thrusters);
 
 // Throws InputError naming the field ("faults.thrusters.thrust_scale[3]") and its range.
 void ValidateFaultsSpec(const FaultsSpec& faults);
@@ -118,8 +134,13 @@ FaultsSpec FaultsFromConfig(const ConfigNode& root, const std::string& config_fo
 // The truth's vehicle: `nominal` with the mass and slosh faults applied (the thruster faults
 // live in the model, see BuildTruthTankerModel).
 TankerSpec TruthTankerSpec(const TankerSpec& nominal, const FaultsSpec& faults);
-// The truth model: BuildTankerModel(TruthTankerSpec) with the thruster faults compiled in.
+// The truth model: BuildTankerModel(TruthTankerSpec) with the thruster faults compiled in (a
+// ranged time at its low end; DrawThrusterFaultTimes draws an episode's).
 TankerModel BuildTruthTankerModel(const TankerSpec& nominal, const FaultsSpec& faults);
+// One episode's failure and stuck-on times in `faults` (a truth model's): the fixed ones as
+// given, each range drawn uniformly, in the spec's order, from a generator of its own derived
+// from `episode_seed` (the episode's other draws stay as they are).
+void DrawThrusterFaultTimes(const ThrusterFaultSpec& spec, std::uint64_t episode_seed, ThrusterFaultModel* faults);
 
 // What the controller observes: the truth plus the navigation errors of one episode.
 class NavigationErrors {

@@ -43,13 +43,15 @@ void ApplyValves(const ThrusterValves& valves, const TankerThrusterLayout& layou
   pwm->realised = layout.influence * pwm->on_time / dt;
 }
 
-// Phase 1: thrusters. Turns the command into on-times and piecewise-constant thrust windows;
-// `valves` may be null (all open).
-void ActuateThrusters(const TankerModel& model, const ThrusterValves* valves, const TankerWrench& commanded,
-                      double time, Windows* windows, PwmCommand<6, 12>* pwm) {
+// Phase 1: thrusters. Turns the command into on-times (the allocation's in `allocated`, the
+// fired ones in pwm) and piecewise-constant thrust windows.
+void ActuateThrusters(const TankerModel& model, const ThrusterReconfiguration& reconfiguration,
+                      const TankerWrench& commanded, double time, Windows* windows, PwmCommand<6, 12>* pwm,
+                      TankerThrusterLayout::OnTimes* allocated) {
   const double dt = model.spec.integrator.control_step;
   if (model.spec.actuation == ActuationKind::kIdeal) {
     *pwm = PwmCommand<6, 12>();
+    allocated->setZero();
     pwm->commanded = commanded;
     pwm->realised = commanded;
     windows->window_count = 1;
@@ -58,8 +60,10 @@ void ActuateThrusters(const TankerModel& model, const ThrusterValves* valves, co
     windows->wrench[0] = commanded;
     return;
   }
-  AllocatePwm(model.thrusters, commanded, dt, pwm);
+  AllocateTankerPwm(model.thrusters, reconfiguration.excluded, commanded, dt, pwm);
+  *allocated = pwm->on_time;
   const TankerThrusterLayout::OnTimes no_previous = TankerThrusterLayout::OnTimes::Zero();
+  const ThrusterValves* valves = reconfiguration.valves;
   const bool cut = valves != nullptr && valves->any_closed();
   if (model.thruster_faults.active) {
     ApplyThrusterFaults(model.thruster_faults, time, dt, pwm);
@@ -156,15 +160,15 @@ void OutsideSloshStepper::Start(const TankerState& start) {
 }
 
 void OutsideSloshStepper::Step(const TankerWrench& commanded_body, TankerState* state, TankerStepOutput* out) {
-  Step(nullptr, commanded_body, state, out);
+  Step(ThrusterReconfiguration(), commanded_body, state, out);
 }
 
-void OutsideSloshStepper::Step(const ThrusterValves* valves, const TankerWrench& commanded_body,
+void OutsideSloshStepper::Step(const ThrusterReconfiguration& reconfiguration, const TankerWrench& commanded_body,
                                TankerState* state, TankerStepOutput* out) {
   SLOSHDOCK_ASSERT(started_, "OutsideSloshStepper::Step before Start");
   SLOSHDOCK_ASSERT(commanded_body.allFinite(), "OutsideSloshStepper: commanded wrench is not finite");
   Windows windows;
-  ActuateThrusters(hub_, valves, commanded_body, state->time, &windows, &out->pwm);
+  ActuateThrusters(hub_, reconfiguration, commanded_body, state->time, &windows, &out->pwm, &out->allocated_on_time);
   const double dt = hub_.spec.integrator.control_step;
   const double max_substep = hub_.spec.integrator.max_substep;
   TankerVector x = PackTankerState(*state);
@@ -213,14 +217,14 @@ TankerWrench TankerWrenchFromAction(const TankerModel& model, const TankerWrench
 
 void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, TankerState* state,
                 TankerStepOutput* out) {
-  StepTanker(model, nullptr, commanded_body, state, out);
+  StepTanker(model, ThrusterReconfiguration(), commanded_body, state, out);
 }
 
-void StepTanker(const TankerModel& model, const ThrusterValves* valves, const TankerWrench& commanded_body,
-                TankerState* state, TankerStepOutput* out) {
+void StepTanker(const TankerModel& model, const ThrusterReconfiguration& reconfiguration,
+                const TankerWrench& commanded_body, TankerState* state, TankerStepOutput* out) {
   SLOSHDOCK_ASSERT(commanded_body.allFinite(), "StepTanker: commanded wrench is not finite");
   Windows windows;
-  ActuateThrusters(model, valves, commanded_body, state->time, &windows, &out->pwm);
+  ActuateThrusters(model, reconfiguration, commanded_body, state->time, &windows, &out->pwm, &out->allocated_on_time);
 
   TankerVector x = PackTankerState(*state);
   const TankerVector start = x;

@@ -2,6 +2,8 @@
 // outputs (docs/design.md rule 2).
 #pragma once
 
+#include <cstdint>
+
 #include "sloshdock/dynamics/slosh/slosh_load_provider.h"
 #include "sloshdock/dynamics/tanker/tanker_dynamics.h"
 #include "sloshdock/dynamics/thrusters/pwm_allocation.h"
@@ -10,11 +12,22 @@
 namespace sloshdock::dynamics {
 
 struct TankerStepOutput {
-  PwmCommand<6, 12> pwm;        // on-times, commanded and realised wrench, impulse [N s]
+  PwmCommand<6, 12> pwm;        // on-times fired, commanded and realised wrench, impulse [N s]
+  // The on-times the allocation commanded [s], before the truth's thruster faults and valves:
+  // what the vehicle knows it asked for (pwm.on_time is what the truth fired).
+  Eigen::Matrix<double, 12, 1> allocated_on_time = Eigen::Matrix<double, 12, 1>::Zero();
   SloshLoads slosh_mean;        // slosh force/torque averaged over the step [N, N m, body]
   SloshLoads slosh_end;         // slosh force/torque at the end of the step [N, N m, body]
   int substeps = 0;             // RK4 substeps taken
   bool state_finite = true;     // false if the state became NaN/inf (then left unchanged)
+};
+
+// What fault isolation has changed about a control step's thrusters: the truth's latch valves
+// (thruster_valves.h; null = all open) and the thrusters the allocation leaves out (bit i:
+// thruster i, AllocateTankerPwm; 0 = the nominal allocation). The default changes nothing.
+struct ThrusterReconfiguration {
+  const ThrusterValves* valves = nullptr;
+  std::uint16_t excluded = 0;
 };
 
 // Advances `state` by one control step (model.spec.integrator.control_step) under the
@@ -25,10 +38,11 @@ struct TankerStepOutput {
 // out->state_finite is false. Allocation-free.
 void StepTanker(const TankerModel& model, const TankerWrench& commanded_body, TankerState* state,
                 TankerStepOutput* out);
-// The same through the truth's latch valves (thruster_valves.h; null = all open, bit-identical to
-// the step above): a shut valve's thruster fires nothing, out->pwm holds the on-times fired.
-void StepTanker(const TankerModel& model, const ThrusterValves* valves, const TankerWrench& commanded_body,
-                TankerState* state, TankerStepOutput* out);
+// The same with the thrusters reconfigured (the default reconfiguration is bit-identical to the
+// step above): the allocation spares the excluded thrusters, a shut valve's thruster fires
+// nothing.
+void StepTanker(const TankerModel& model, const ThrusterReconfiguration& reconfiguration,
+                const TankerWrench& commanded_body, TankerState* state, TankerStepOutput* out);
 
 // The tanker's control step with the slosh loads of an outside provider
 // (slosh/slosh_load_provider.h): the same thrusters and PWM as StepTanker, the hub
@@ -43,9 +57,9 @@ class OutsideSloshStepper {
   // The episode's start: asks the provider for the first substep's loads.
   void Start(const TankerState& start);
   void Step(const TankerWrench& commanded_body, TankerState* state, TankerStepOutput* out);
-  // The same through the truth's latch valves (null = all open).
-  void Step(const ThrusterValves* valves, const TankerWrench& commanded_body, TankerState* state,
-            TankerStepOutput* out);
+  // The same with the thrusters reconfigured.
+  void Step(const ThrusterReconfiguration& reconfiguration, const TankerWrench& commanded_body,
+            TankerState* state, TankerStepOutput* out);
   const TankerModel& hub_model() const { return hub_; }
 
  private:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "sloshdock/common/error.h"
 
@@ -46,6 +47,30 @@ void DiamondFractions(const DiamondGroup& group, double f, double m,
   (*fraction)(group.minus_a) = std::max(-a, 0.0);
   (*fraction)(group.plus_b) = std::max(b, 0.0);
   (*fraction)(group.minus_b) = std::max(-b, 0.0);
+}
+
+// The healthy on-fractions of one diamond group for normalised (f, m), `excluded` leaving
+// thrusters out: a = u_pa - u_ma and b = u_pb - u_mb range over a box whose sides the healthy
+// thrusters set, and (f, m) = a (1, 1) + b (-1, 1) is sqrt(2) times a rotation of (a, b), so the
+// closest reachable (f, m) in the Euclidean norm has a and b clamped into their ranges; the
+// thruster bounding each sign fires |a| and |b|, the least fuel for them. Returns false when a
+// clamp cut the command; then (*f, *m) become the reachable pair aimed at.
+template <int kThrusters>
+bool HealthyDiamondFractions(const DiamondGroup& group, std::uint16_t excluded, double* f, double* m,
+                             Eigen::Matrix<double, kThrusters, 1>* fraction) {
+  const auto healthy = [excluded](int thruster) { return (excluded >> thruster & 1U) != 0U ? 0.0 : 1.0; };
+  const double a_wanted = 0.5 * (*f + *m);
+  const double b_wanted = 0.5 * (*m - *f);
+  const double a = std::clamp(a_wanted, -healthy(group.minus_a), healthy(group.plus_a));
+  const double b = std::clamp(b_wanted, -healthy(group.minus_b), healthy(group.plus_b));
+  (*fraction)(group.plus_a) = std::max(a, 0.0);
+  (*fraction)(group.minus_a) = std::max(-a, 0.0);
+  (*fraction)(group.plus_b) = std::max(b, 0.0);
+  (*fraction)(group.minus_b) = std::max(-b, 0.0);
+  if (a == a_wanted && b == b_wanted) return true;
+  *f = a - b;
+  *m = a + b;
+  return false;
 }
 
 // Normalised planar wrench: forces along e1, e2 in units of F and torque in sqrt(2) arm F.
@@ -135,10 +160,12 @@ bool RoundToMinimumBit(double min_on_time, double* on_time) {
 
 // Applies the minimum impulse bit to all on-times [s]; true if the wrench was changed
 // (rounding). kExact adds the same extra on-time to a short pulse and its opposite thruster,
-// which leaves the wrench unchanged, unless that would not fit into dt.
+// which leaves the wrench unchanged, unless that would not fit into dt or the opposite is one of
+// the `excluded` thrusters (bit i: thruster i left out); then the pulse is rounded.
 template <int kDim, int kThrusters>
 bool ApplyMinimumImpulseBit(const ThrusterLayout<kDim, kThrusters>& layout, double dt,
-                            typename ThrusterLayout<kDim, kThrusters>::OnTimes* on_time) {
+                            typename ThrusterLayout<kDim, kThrusters>::OnTimes* on_time,
+                            std::uint16_t excluded = 0) {
   const double min_on_time = layout.spec.min_on_time;
   if (min_on_time <= 0.0) return false;
   bool quantised = false;
@@ -163,7 +190,8 @@ bool ApplyMinimumImpulseBit(const ThrusterLayout<kDim, kThrusters>& layout, doub
     double& shorter = t_i <= t_j ? t_i : t_j;
     double& longer = t_i <= t_j ? t_j : t_i;
     const double extra = min_on_time - shorter;  // [s]
-    if (longer + extra <= dt) {
+    const bool pair_healthy = ((excluded >> i | excluded >> j) & 1U) == 0U;
+    if (pair_healthy && longer + extra <= dt) {
       longer = std::max(min_on_time, longer + extra);
       shorter = min_on_time;
     } else {
@@ -197,9 +225,41 @@ void AllocatePwm(const ThrusterLayout<kDim, kThrusters>& layout,
   out->on_time = (dt * fraction).cwiseMax(0.0).cwiseMin(dt);
 
   // Minimum impulse bit, then the wrench the on-times really deliver.
+  out->unachieved = (1.0 - scale) * commanded;
   out->quantised = ApplyMinimumImpulseBit(layout, dt, &out->on_time);
   out->realised = layout.influence * out->on_time / dt;
   out->impulse = layout.spec.max_thrust * out->on_time.sum();
+}
+
+void AllocateTankerPwm(const TankerThrusterLayout& layout, std::uint16_t excluded,
+                       const TankerThrusterLayout::Wrench& commanded, double dt, PwmCommand<6, 12>* out) {
+  if (excluded == 0) {
+    AllocatePwm(layout, commanded, dt, out);
+    return;
+  }
+  SLOSHDOCK_ASSERT(out != nullptr, "AllocateTankerPwm needs an output");
+  SLOSHDOCK_ASSERT(std::isfinite(dt) && dt > 0.0, "control step dt must be > 0");
+  SLOSHDOCK_ASSERT(layout.spec.min_on_time <= dt, "min_on_time must not exceed the control step");
+  SLOSHDOCK_ASSERT(commanded.allFinite(), "non-finite wrench command");
+  out->commanded = commanded;
+  const double thrust = layout.spec.max_thrust;
+  const double torque_unit = layout.spec.arm * thrust;
+  TankerThrusterLayout::OnTimes fraction;
+  out->saturated = false;
+  out->unachieved.setZero();
+  for (int group = 0; group < 3; ++group) {
+    const int torque = kTankerTorqueIndex[group];
+    double f = commanded(group) / thrust;
+    double m = commanded(torque) / torque_unit;
+    if (HealthyDiamondFractions<12>(kTankerGroups[group], excluded, &f, &m, &fraction)) continue;
+    out->saturated = true;
+    out->unachieved(group) = commanded(group) - f * thrust;
+    out->unachieved(torque) = commanded(torque) - m * torque_unit;
+  }
+  out->on_time = (dt * fraction).cwiseMax(0.0).cwiseMin(dt);
+  out->quantised = ApplyMinimumImpulseBit(layout, dt, &out->on_time, excluded);
+  out->realised = layout.influence * out->on_time / dt;
+  out->impulse = thrust * out->on_time.sum();
 }
 
 template <int kDim, int kThrusters>

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include "sloshdock/dynamics/thrusters/thruster_layout.h"
 
@@ -19,6 +20,9 @@ struct PwmCommand {
   typename Layout::OnTimes on_time = Layout::OnTimes::Zero();  // [s], each in [0, dt]
   typename Layout::Wrench commanded = Layout::Wrench::Zero();  // wrench asked for [N; N m]
   typename Layout::Wrench realised = Layout::Wrench::Zero();   // average wrench delivered [N; N m]
+  // The part of the command the allocation could not aim at: commanded minus the wrench it
+  // allocated for, before the minimum impulse bit [N; N m]; zero inside the wrench set.
+  typename Layout::Wrench unachieved = Layout::Wrench::Zero();
   double impulse = 0.0;     // total impulse spent, sum of max_thrust * on_time [N s]
   bool saturated = false;   // the command was outside the wrench set and was scaled down
   bool quantised = false;   // an on-time was rounded to the minimum impulse bit (kRound)
@@ -30,6 +34,20 @@ template <int kDim, int kThrusters>
 void AllocatePwm(const ThrusterLayout<kDim, kThrusters>& layout,
                  const typename ThrusterLayout<kDim, kThrusters>::Wrench& commanded, double dt,
                  PwmCommand<kDim, kThrusters>* out);
+
+// The tanker's allocation over its healthy thrusters: bit i of `excluded` set leaves thruster i
+// out (an isolated fault). It aims at the achievable wrench closest to `commanded` in the
+// normalised Euclidean norm
+//   || (F_x, F_y, F_z) / F, (M_x, M_y, M_z) / (arm F) ||_2     (F = max_thrust)
+// with the least total on-time among the on-times that give it; out->unachieved is the rest of
+// the command and out->saturated says it is not zero. The layout's three groups (x force with
+// M_z, y force with M_x, z force with M_y) are independent, and in each the healthy on-fractions
+// span a box in the coordinates of the diamond's two generators, so the closest point is a
+// clamp. With excluded == 0 this is AllocatePwm, bit for bit (which scales a command outside the
+// set back along its ray instead). Never allocates memory.
+void AllocateTankerPwm(const ThrusterLayout<6, 12>& layout, std::uint16_t excluded,
+                       const typename ThrusterLayout<6, 12>::Wrench& commanded, double dt,
+                       PwmCommand<6, 12>* out);
 
 // Maps a normalised action in [-1, 1]^kDim (clipped) to a wrench: action .* wrench_limit.
 template <int kDim, int kThrusters>

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sloshdock/common/error.h"
 #include "sloshdock/math/rotation.h"
@@ -280,6 +281,63 @@ TEST(TankerFaults, TheSectionReadsWritesAndReadsBack) {
   EXPECT_FALSE(AnyFault(neutral));
 }
 
+TEST(TankerFaults, RangedTimesAreDrawnPerEpisodeFromTheirOwnStream) {
+  const ConfigNode root = ConfigNode::Parse(
+      "faults:\n"
+      "  thrusters:\n"
+      "    failed_off: [{thruster: 2, from: [200, 600]}, {thruster: 5, from: 30}]\n"
+      "    stuck_on: [{thruster: 3, start: [100, 400], duration: 60}, {thruster: 8, start: 7}]\n",
+      "faults.yaml");
+  FaultsSpec f;
+  ReadFaultsSpec(root, &f);
+  root.RequireAllKeysUsed();
+  EXPECT_TRUE(AnyDrawnThrusterFault(f.thrusters));
+  // The file's text reads back to the same spec, and a fixed record keeps its old text.
+  FaultsSpec back;
+  ReadFaultsSpec(ConfigNode::Parse(FaultsSpecToYaml(f), "written"), &back);
+  EXPECT_EQ(FaultsSpecToYaml(back), FaultsSpecToYaml(f));
+  EXPECT_NE(FaultsSpecToYaml(f).find("from: [200, 600]"), std::string::npos) << FaultsSpecToYaml(f);
+  EXPECT_NE(FaultsSpecToYaml(f).find("{thruster: 8, start: 7}"), std::string::npos) << FaultsSpecToYaml(f);
+
+  TankerModel truth = BuildTruthTankerModel(ThrusterTanker(), f);
+  double lowest = 1e9, highest = 0.0;
+  for (std::uint64_t seed = 0; seed < 400; ++seed) {
+    DrawThrusterFaultTimes(f.thrusters, seed, &truth.thruster_faults);
+    const ThrusterFaultModel& drawn = truth.thruster_faults;
+    EXPECT_GE(drawn.failed_from[2], 200.0);
+    EXPECT_LT(drawn.failed_from[2], 600.0);
+    lowest = std::min(lowest, drawn.failed_from[2]);
+    highest = std::max(highest, drawn.failed_from[2]);
+    EXPECT_EQ(drawn.failed_from[5], 30.0);
+    ASSERT_EQ(drawn.stuck_on.size(), 2u);
+    EXPECT_GE(drawn.stuck_on[0].start, 100.0);
+    EXPECT_LT(drawn.stuck_on[0].start, 400.0);
+    EXPECT_DOUBLE_EQ(drawn.stuck_on[0].end - drawn.stuck_on[0].start, 60.0);
+    EXPECT_EQ(drawn.stuck_on[1].start, 7.0);
+    EXPECT_EQ(drawn.stuck_on[1].end, std::numeric_limits<double>::infinity());  // stuck for good
+    // The same seed draws the same times; the generator is the episode's own (another seed,
+    // other times).
+    ThrusterFaultModel again = drawn;
+    DrawThrusterFaultTimes(f.thrusters, seed, &again);
+    EXPECT_EQ(again.failed_from, drawn.failed_from);
+    EXPECT_EQ(again.stuck_on[0].start, drawn.stuck_on[0].start);
+  }
+  EXPECT_LT(lowest, 210.0);  // 400 uniform draws cover the range
+  EXPECT_GT(highest, 590.0);
+}
+
+TEST(TankerFaults, AThrusterStuckForGoodFiresToTheEnd) {
+  FaultsSpec faults;
+  faults.thrusters.stuck_on.push_back({4, 1.0});
+  const TankerModel truth = BuildTruthTankerModel(ThrusterTanker(), faults);
+  TankerState state;
+  for (int k = 0; k < 200; ++k) {
+    TankerStepOutput out;
+    StepTanker(truth, TankerWrench::Zero(), &state, &out);
+    EXPECT_EQ(out.pwm.on_time(4), k == 0 ? 0.0 : truth.spec.integrator.control_step) << "step " << k;
+  }
+}
+
 TEST(TankerFaults, BadValuesNameTheField) {
   const std::pair<const char*, const char*> cases[] = {
       {"faults:\n  navigation: {position_noise: -1}\n", "faults.navigation.position_noise"},
@@ -287,6 +345,12 @@ TEST(TankerFaults, BadValuesNameTheField) {
       {"faults:\n  thrusters: {thrust_scale: [1, 1]}\n", "faults.thrusters.thrust_scale"},
       {"faults:\n  thrusters: {failed_off: [{thruster: 12, from: 0}]}\n", "faults.thrusters.failed_off[0].thruster"},
       {"faults:\n  thrusters: {stuck_on: [{thruster: 1, start: 5, end: 4}]}\n", "faults.thrusters.stuck_on[0].end"},
+      {"faults:\n  thrusters: {failed_off: [{thruster: 2, from: [600, 200]}]}\n", "faults.thrusters.failed_off[0].from"},
+      {"faults:\n  thrusters: {failed_off: [{thruster: 2, from: [-1, 200]}]}\n", "faults.thrusters.failed_off[0].from[0]"},
+      {"faults:\n  thrusters: {failed_off: [{thruster: 2, from: [1, 2, 3]}]}\n", "faults.thrusters.failed_off[0].from"},
+      {"faults:\n  thrusters: {stuck_on: [{thruster: 1, start: [5, 50], end: 40}]}\n", "faults.thrusters.stuck_on[0].end"},
+      {"faults:\n  thrusters: {stuck_on: [{thruster: 1, start: 5, end: 40, duration: 3}]}\n", "faults.thrusters.stuck_on[0]"},
+      {"faults:\n  thrusters: {stuck_on: [{thruster: 1, start: 5, duration: 0}]}\n", "faults.thrusters.stuck_on[0].duration"},
       {"faults:\n  mass: {dry_mass: -0.7}\n", "faults.mass.dry_mass"},
       {"faults:\n  slosh: {damping_scale: 0}\n", "faults.slosh.damping_scale"},
       {"faults:\n  navigation: {position_noise: .nan}\n", "faults.navigation.position_noise"},

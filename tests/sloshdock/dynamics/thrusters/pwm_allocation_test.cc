@@ -586,5 +586,121 @@ TEST(PwmThrustWindowsTest, AllocatedPulsesThroughWindowsDeliverTheRealisedImpuls
   }
 }
 
+// The allocation over the healthy thrusters (AllocateTankerPwm).
+
+// The normalised wrench of the reallocation's norm: forces over F, torques over arm F.
+Eigen::Matrix<double, 6, 1> Normalised(const TankerThrusterLayout& layout, const Eigen::Matrix<double, 6, 1>& w) {
+  Eigen::Matrix<double, 6, 1> n;
+  n << w.head<3>() / layout.spec.max_thrust, w.tail<3>() / (layout.spec.arm * layout.spec.max_thrust);
+  return n;
+}
+
+// Independent oracle of the closest reachable wrench: projected gradient descent on the
+// on-fractions u in [0, 1]^12 (the excluded ones held at 0) of || N (B u - w) ||^2, a convex
+// problem; returns the least distance it reaches.
+double ClosestDistanceByProjectedGradient(const TankerThrusterLayout& layout, std::uint16_t excluded,
+                                          const Eigen::Matrix<double, 6, 1>& w) {
+  Eigen::Matrix<double, 6, 12> nb;
+  for (int i = 0; i < 12; ++i) nb.col(i) = Normalised(layout, layout.influence.col(i));
+  const Eigen::Matrix<double, 6, 1> target = Normalised(layout, w);
+  const double step = 1.0 / (nb.transpose() * nb).diagonal().sum();  // 1 / trace >= 1 / L
+  Eigen::Matrix<double, 12, 1> u = Eigen::Matrix<double, 12, 1>::Constant(0.5);
+  for (int iteration = 0; iteration < 20000; ++iteration) {
+    u -= step * 2.0 * nb.transpose() * (nb * u - target);
+    u = u.cwiseMax(0.0).cwiseMin(1.0);
+    for (int i = 0; i < 12; ++i) {
+      if (excluded >> i & 1U) u(i) = 0.0;
+    }
+  }
+  return (nb * u - target).norm();
+}
+
+TEST(HealthyAllocationTest, WithNoThrusterExcludedItIsTodaysAllocationBitForBit) {
+  const auto layout = MakeTankerThrusterLayout(TankerSpec(kMinOnTime, MinImpulsePolicy::kRound));
+  Rng rng(71);
+  for (int trial = 0; trial < 500; ++trial) {
+    const auto w = RandomWrenchWithUsage(layout, rng.Uniform(0.0, 2.0), &rng);
+    PwmCommand<6, 12> today, healthy;
+    AllocatePwm(layout, w, kTankerDt, &today);
+    AllocateTankerPwm(layout, 0, w, kTankerDt, &healthy);
+    EXPECT_EQ(today.on_time, healthy.on_time);
+    EXPECT_EQ(today.realised, healthy.realised);
+    EXPECT_EQ(today.saturated, healthy.saturated);
+  }
+}
+
+TEST(HealthyAllocationTest, ReachesTheClosestWrenchOfTheHealthyThrustersWithTheLeastFuel) {
+  const auto layout = MakeTankerThrusterLayout(TankerSpec(0.0, MinImpulsePolicy::kRound));
+  Rng rng(72);
+  for (int failed = 0; failed < 12; ++failed) {
+    const std::uint16_t excluded = static_cast<std::uint16_t>(1U << failed);
+    TankerThrusterLayout healthy_columns = layout;
+    healthy_columns.influence.col(failed).setZero();
+    for (int trial = 0; trial < 12; ++trial) {
+      const auto w = RandomWrenchWithUsage(layout, rng.Uniform(0.1, 1.5), &rng);
+      PwmCommand<6, 12> pwm;
+      AllocateTankerPwm(layout, excluded, w, kTankerDt, &pwm);
+      ExpectHonest(layout, pwm, kTankerDt);
+      EXPECT_EQ(pwm.on_time(failed), 0.0) << "thruster " << failed;
+      EXPECT_LE(MaxRelativeError(pwm.realised + pwm.unachieved, w, layout.wrench_limit), 1e-12);
+      const double distance = Normalised(layout, pwm.unachieved).norm();
+      const double oracle = ClosestDistanceByProjectedGradient(layout, excluded, w);
+      EXPECT_LE(distance, oracle + 1e-9) << "thruster " << failed << " trial " << trial;
+      EXPECT_NEAR(distance, oracle, 1e-6) << "thruster " << failed << " trial " << trial;
+      EXPECT_EQ(pwm.saturated, distance > 0.0);
+      const double least = layout.spec.max_thrust * kTankerDt * OracleMinFuelFraction(healthy_columns, pwm.realised);
+      EXPECT_NEAR(pwm.impulse, least, 1e-9 * (1.0 + least)) << "thruster " << failed << " trial " << trial;
+    }
+  }
+}
+
+TEST(HealthyAllocationTest, AWrenchTheHealthyThrustersReachIsRealisedExactly) {
+  // Thruster 0 (+x from +arm, torque -z) failed: a pure +x force needed it beside thruster 1
+  // (+x, torque +z), so it is cut; a -x force (2 and 3), a pure +z torque (1 and 2), any y or z
+  // wrench and +x with its +z side effect (1 alone) are still reached.
+  const auto layout = MakeTankerThrusterLayout(TankerSpec(0.0, MinImpulsePolicy::kRound));
+  const std::uint16_t excluded = 1U << 0;
+  Eigen::Matrix<double, 6, 1> reachable[4];
+  reachable[0] << -6.0, 0, 0, 0, 0, 0;
+  reachable[1] << 0, 0, 0, 0, 0, 2.0;
+  reachable[2] << 0, 7.0, -3.0, 1.0, -2.0, 0;
+  reachable[3] << 4.0, 0, 0, 0, 0, 2.0;  // thruster 1 alone at 40 %: +x with +z torque
+  for (const auto& w : reachable) {
+    PwmCommand<6, 12> pwm;
+    AllocateTankerPwm(layout, excluded, w, kTankerDt, &pwm);
+    EXPECT_FALSE(pwm.saturated) << w.transpose();
+    EXPECT_TRUE(pwm.unachieved.isZero(0.0)) << w.transpose();
+    EXPECT_LE(MaxRelativeError(pwm.realised, w, layout.wrench_limit), 1e-14) << w.transpose();
+  }
+  Eigen::Matrix<double, 6, 1> pure_plus_x;
+  pure_plus_x << 6.0, 0, 0, 0, 0, 0;
+  PwmCommand<6, 12> pwm;
+  AllocateTankerPwm(layout, excluded, pure_plus_x, kTankerDt, &pwm);
+  EXPECT_TRUE(pwm.saturated);
+  // The closest reachable: thruster 1 alone, a = 0.3 of (1, 1), i.e. 3 N of +x with +1.5 N m of z
+  // torque (the half of the force the lost thruster would have given, and its torque).
+  EXPECT_NEAR(pwm.realised(0), 3.0, 1e-12);
+  EXPECT_NEAR(pwm.realised(5), 1.5, 1e-12);
+  EXPECT_NEAR(pwm.unachieved(0), 3.0, 1e-12);
+  EXPECT_NEAR(pwm.unachieved(5), -1.5, 1e-12);
+}
+
+TEST(HealthyAllocationTest, TheExactMinimumBitNeverFiresAnExcludedOpposite) {
+  const auto layout = MakeTankerThrusterLayout(TankerSpec(kMinOnTime, MinImpulsePolicy::kExact));
+  Rng rng(73);
+  for (int failed = 0; failed < 12; ++failed) {
+    for (int trial = 0; trial < 50; ++trial) {
+      // Small commands, so that many pulses fall below the minimum bit.
+      const auto w = RandomWrenchWithUsage(layout, rng.Uniform(0.0, 0.01), &rng);
+      PwmCommand<6, 12> pwm;
+      AllocateTankerPwm(layout, static_cast<std::uint16_t>(1U << failed), w, kTankerDt, &pwm);
+      EXPECT_EQ(pwm.on_time(failed), 0.0) << "thruster " << failed;
+      for (int i = 0; i < 12; ++i) {
+        EXPECT_TRUE(pwm.on_time(i) == 0.0 || pwm.on_time(i) >= kMinOnTime - 1e-15);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sloshdock::dynamics

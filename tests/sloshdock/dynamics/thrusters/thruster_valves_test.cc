@@ -36,7 +36,7 @@ TEST(ThrusterValves, AllOpenTheStepIsBitIdentical) {
     w(4) = 0.3 * (k % 3 - 1);
     TankerStepOutput out_a, out_b;
     StepTanker(model, w, &a, &out_a);
-    StepTanker(model, &open, w, &b, &out_b);
+    StepTanker(model, ThrusterReconfiguration{&open, 0}, w, &b, &out_b);
     ASSERT_EQ(PackTankerState(a), PackTankerState(b)) << "step " << k;
     ASSERT_EQ(out_a.pwm.on_time, out_b.pwm.on_time);
     ASSERT_EQ(out_a.pwm.impulse, out_b.pwm.impulse);
@@ -55,14 +55,30 @@ TEST(ThrusterValves, AShutValveFiresNothingFromTheDelayAfterItsCommand) {
   for (int k = 0; k < 12; ++k) {
     const double start = state.time;
     TankerStepOutput out;
-    StepTanker(model, &valves, PlusX(), &state, &out);
+    StepTanker(model, ThrusterReconfiguration{&valves, 0}, PlusX(), &state, &out);
     const double allowed = std::clamp(10.7 - start, 0.0, dt);
     EXPECT_LE(out.pwm.on_time(0), allowed + 1e-12) << "step from " << start;
-    if (start >= 10.7) EXPECT_EQ(out.pwm.on_time(0), 0.0);
+    if (start >= 10.7) {
+      EXPECT_EQ(out.pwm.on_time(0), 0.0);
+    }
     // The others fire as commanded, and the realised wrench is what the on-times give.
     EXPECT_GT(out.pwm.on_time(1), 0.0);
     EXPECT_TRUE(out.pwm.realised.isApprox(model.thrusters.influence * out.pwm.on_time / dt, 1e-12));
   }
+}
+
+TEST(ThrusterReconfiguration, AnExcludedThrusterIsNeverAllocatedAndTheRestIsReported) {
+  // Thruster 0 isolated: the allocation aims at the closest wrench the other 11 give, and the
+  // step reports what it allocated beside what fired.
+  const TankerModel model = Model();
+  TankerState state;
+  TankerStepOutput out;
+  StepTanker(model, ThrusterReconfiguration{nullptr, 1U << 0}, PlusX(), &state, &out);
+  EXPECT_EQ(out.allocated_on_time(0), 0.0);
+  EXPECT_EQ(out.allocated_on_time, out.pwm.on_time);
+  EXPECT_TRUE(out.pwm.saturated);
+  EXPECT_TRUE((out.pwm.realised + out.pwm.unachieved).isApprox(PlusX(), 1e-12));
+  EXPECT_GT(out.pwm.unachieved(0), 0.0);
 }
 
 TEST(ThrusterValves, ShuttingAStuckOnThrusterMakesItFailedOff) {
@@ -76,10 +92,16 @@ TEST(ThrusterValves, ShuttingAStuckOnThrusterMakesItFailedOff) {
   for (int k = 0; k < 6; ++k) {
     const double start = state.time;
     TankerStepOutput out;
-    StepTanker(truth, &valves, TankerWrench::Zero(), &state, &out);
-    if (start + 1.0 <= 3.5) EXPECT_EQ(out.pwm.on_time(4), 1.0) << "step from " << start;
-    if (start >= 3.5) EXPECT_EQ(out.pwm.on_time(4), 0.0) << "step from " << start;
-    if (start == 3.0) EXPECT_DOUBLE_EQ(out.pwm.on_time(4), 0.5);
+    StepTanker(truth, ThrusterReconfiguration{&valves, 0}, TankerWrench::Zero(), &state, &out);
+    if (start + 1.0 <= 3.5) {
+      EXPECT_EQ(out.pwm.on_time(4), 1.0) << "step from " << start;
+    }
+    if (start >= 3.5) {
+      EXPECT_EQ(out.pwm.on_time(4), 0.0) << "step from " << start;
+    }
+    if (start == 3.0) {
+      EXPECT_DOUBLE_EQ(out.pwm.on_time(4), 0.5);
+    }
   }
 }
 

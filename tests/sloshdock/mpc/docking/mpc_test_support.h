@@ -20,7 +20,7 @@ inline SeededEpisode RunSeededMpcEpisode(const dynamics::TankerModel& model,
                                          const dynamics::DockingScenarioSpec& scenario,
                                          std::uint64_t seed, const MpcSpec& mpc = MpcSpec()) {
   Rng rng(seed);
-  tasks::DockingEpisode flown(model.spec, scenario, dynamics::FaultsSpec());
+  tasks::DockingEpisode flown(model.spec, scenario, dynamics::FaultsSpec(), fdir::ThrusterFdirSpec());
   flown.Reset(dynamics::SampleDockingInitialState(scenario, model.orbit.mean_motion, &rng), seed);
   MpcDockingController controller(mpc, AttitudeTrackerSpec(), scenario, flown.model());
   tasks::MeasuredStateController measured(&controller, &controller);
