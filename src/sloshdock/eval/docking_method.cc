@@ -338,6 +338,7 @@ DockingEpisodeRecord DockingMethod::Fly(double fill, std::uint64_t seed, std::st
   if (controller->guidance() != nullptr) record.planner = controller->guidance()->planner().stats();
   record.fuel_floor = episode.FuelFloor(contact_speed);
   record.fdir = episode.fault_report();
+  record.truth_fault = episode.truth_fault();
   if (history != nullptr) *history = writer.csv();
 #if defined(SLOSHDOCK_HAVE_RL)
   controller.reset();

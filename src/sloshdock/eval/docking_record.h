@@ -20,6 +20,8 @@ struct DockingEpisodeRecord {
   double fuel_floor = std::numeric_limits<double>::quiet_NaN();
   // What the thruster fault detection concluded (nothing detected without a fault).
   fdir::ThrusterFaultReport fdir;
+  // The truth's thruster fault: when it began and first showed (the measure of detection delays).
+  tasks::TruthThrusterFault truth_fault;
   // Control effort over the fuel floor [-], NaN without a floor.
   double effort_over_floor() const { return result.metrics.control_effort / fuel_floor; }
 };

@@ -1,5 +1,6 @@
 #include "sloshdock/tasks/docking_episode.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sloshdock/common/error.h"
@@ -16,6 +17,10 @@ fdir::ThrusterFdirSpec FdirFor(const dynamics::TankerModel& model, fdir::Thruste
   return spec;
 }
 
+
+bool HasFailedOrStuckThruster(const dynamics::FaultsSpec& faults) {
+  return !faults.thrusters.failed_off.empty() || !faults.thrusters.stuck_on.empty();
+}
 
 }  // namespace
 
@@ -51,6 +56,19 @@ void DockingEpisode::Reset(const dynamics::TankerState& start, std::uint64_t epi
   detector_.Reset();
   valves_ = dynamics::ThrusterValves();
   excluded_ = 0;
+  truth_fault_ = TruthThrusterFault();
+  const dynamics::ThrusterFaultSpec& thrusters = faults_.thrusters;
+  if (HasFailedOrStuckThruster(faults_)) {
+    const dynamics::ThrusterFaultModel& compiled = truth_model_->thruster_faults;
+    truth_fault_.stuck_on = thrusters.failed_off.empty();
+    if (truth_fault_.stuck_on) {
+      truth_fault_.thruster = compiled.stuck_on.front().thruster;
+      truth_fault_.onset_s = truth_fault_.first_firing_s = compiled.stuck_on.front().start;
+    } else {
+      truth_fault_.thruster = thrusters.failed_off.front().thruster;
+      truth_fault_.onset_s = compiled.failed_from[truth_fault_.thruster];
+    }
+  }
   start_ = start;
   state_ = start;
   measured_ = navigation_.Measure(state_);
@@ -67,6 +85,7 @@ dynamics::DockingOutcome DockingEpisode::Step(const dynamics::TankerWrench& comm
     return outcome_;
   }
   const dynamics::TankerState measured_before = measured_;
+  const double step_start = state_.time;
   const dynamics::ThrusterReconfiguration reconfiguration{&valves_, excluded_};
   if (outside_slosh_) {
     outside_slosh_->Step(reconfiguration, command, &state_, &step_output_);
@@ -74,6 +93,12 @@ dynamics::DockingOutcome DockingEpisode::Step(const dynamics::TankerWrench& comm
     dynamics::StepTanker(truth_model(), reconfiguration, command, &state_, &step_output_);
   }
   measured_ = navigation_.Measure(state_);
+  if (truth_fault_.thruster >= 0 && std::isnan(truth_fault_.first_firing_s)) {
+    const double on_time = step_output_.allocated_on_time(truth_fault_.thruster);
+    if (on_time >= TruthThrusterFault::kVisibleFiring && step_start + on_time > truth_fault_.onset_s) {
+      truth_fault_.first_firing_s = std::max(step_start, truth_fault_.onset_s);
+    }
+  }
   if (detector_.enabled() && !detector_.report().isolated && step_output_.state_finite) {
     detector_.Update(measured_before, measured_, step_output_.allocated_on_time);
     const fdir::ThrusterFaultReport& report = detector_.report();
@@ -156,6 +181,20 @@ void DockingEpisode::LoadNavigation(StateReader* in) {
 }
 
 void DockingEpisode::SaveFdir(StateWriter* out) const {
+  if (HasFailedOrStuckThruster(faults_)) {
+    // The episode's drawn failure and stuck-on times, and when the fault first showed.
+    const dynamics::ThrusterFaultModel& compiled = truth_model_->thruster_faults;
+    for (double from : compiled.failed_from) out->Value(from);
+    out->Value(static_cast<std::int64_t>(compiled.stuck_on.size()));
+    for (const dynamics::ThrusterStuckOn& stuck : compiled.stuck_on) {
+      out->Value(stuck.start);
+      out->Value(stuck.end);
+    }
+    out->Value(truth_fault_.thruster);
+    out->Value(truth_fault_.stuck_on);
+    out->Value(truth_fault_.onset_s);
+    out->Value(truth_fault_.first_firing_s);
+  }
   if (!detector_.enabled()) return;
   out->String(detector_.SaveState());
   out->String(valves_.SaveState());
@@ -163,6 +202,21 @@ void DockingEpisode::SaveFdir(StateWriter* out) const {
 }
 
 void DockingEpisode::LoadFdir(StateReader* in) {
+  if (HasFailedOrStuckThruster(faults_)) {
+    dynamics::ThrusterFaultModel& compiled = truth_model_->thruster_faults;
+    for (double& from : compiled.failed_from) from = in->Value<double>("failure times");
+    const auto windows = in->Value<std::int64_t>("stuck-on windows");
+    if (windows != static_cast<std::int64_t>(faults_.thrusters.stuck_on.size())) in->Fail("stuck-on windows of another fault");
+    for (dynamics::ThrusterStuckOn& stuck : compiled.stuck_on) {
+      stuck.start = in->Value<double>("stuck-on start");
+      stuck.end = in->Value<double>("stuck-on end");
+    }
+    truth_fault_.thruster = in->Value<int>("faulty thruster");
+    truth_fault_.stuck_on = in->Value<bool>("faulty thruster's mode");
+    truth_fault_.onset_s = in->Value<double>("fault onset");
+    truth_fault_.first_firing_s = in->Value<double>("fault's first firing");
+    if (truth_fault_.thruster < -1 || truth_fault_.thruster > 11) in->Fail("faulty thruster out of range");
+  }
   if (!detector_.enabled()) return;
   try {
     detector_.LoadState(in->String("fault detection"));

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 
 #include "sloshdock/common/state_archive.h"
@@ -26,6 +27,18 @@
 #include "sloshdock/mpc/docking/mpc_docking_controller.h"
 
 namespace sloshdock::tasks {
+
+// The truth's first thruster fault as evaluation sees it (the detector never does): which
+// thruster, when it failed or stuck, and when it first showed. A failed-off thruster shows at the
+// first step from its failure on in which the allocation commanded it for at least
+// kVisibleFiring; until then it is latent (first_firing_s NaN). A stuck-on one shows at its onset.
+struct TruthThrusterFault {
+  static constexpr double kVisibleFiring = 0.1;  // [s] of commanded on-time (1 N s at 10 N)
+  int thruster = -1;  // -1: no failed-off or stuck-on thruster
+  bool stuck_on = false;
+  double onset_s = std::numeric_limits<double>::quiet_NaN();
+  double first_firing_s = std::numeric_limits<double>::quiet_NaN();
+};
 
 // The outcome of one flown episode, as evaluation records it.
 struct DockingEpisodeResult {
@@ -81,6 +94,7 @@ class DockingEpisode {
   const fdir::ThrusterFaultDetector& fault_detector() const { return detector_; }
   const fdir::ThrusterFaultReport& fault_report() const { return detector_.report(); }
   std::uint16_t excluded_thrusters() const { return excluded_; }
+  const TruthThrusterFault& truth_fault() const { return truth_fault_; }
   const dynamics::ThrusterValves& valves() const { return valves_; }
   // The part of the last command the healthy thrusters could not give (the allocation's closest
   // reachable wrench, pwm_allocation.h) [N; N m, body]: zero inside the wrench set.
@@ -102,7 +116,8 @@ class DockingEpisode {
   void SaveNavigation(StateWriter* out) const;
   void LoadNavigation(StateReader* in);
   // The fault detection's statistics and report, the valves and the allocation's excluded
-  // thrusters (written only when the detection is on).
+  // thrusters (when the detection is on), and the truth fault's first firing (when the truth
+  // has a failed-off or stuck-on thruster).
   void SaveFdir(StateWriter* out) const;
   void LoadFdir(StateReader* in);
 
@@ -122,6 +137,7 @@ class DockingEpisode {
   fdir::ThrusterFaultDetector detector_;
   dynamics::ThrusterValves valves_;
   std::uint16_t excluded_ = 0;
+  TruthThrusterFault truth_fault_;
 };
 
 // What flies a docking episode: the command of each control step from what the vehicle

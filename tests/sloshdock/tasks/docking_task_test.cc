@@ -215,6 +215,27 @@ TEST(DockingTask, SaveAndLoadMidEpisodeContinueBitIdentically) {
   }
 }
 
+TEST(DockingTask, SaveAndLoadCarryTheDrawnFaultTimesAndTheDetection) {
+  // A failure drawn early, so that the saved episode has it isolated; a drawn stuck-on window
+  // still ahead.
+  DockingTaskSpec spec = SpecOf(DockingTaskKind::kMpcGuided);
+  spec.faults.thrusters.failed_off.push_back({4, NumberOrRange(2.0, 8.0)});
+  spec.faults.thrusters.stuck_on.push_back({9, NumberOrRange(40.0, 50.0), dynamics::ThrusterStuckOnFault::kForGood, 5.0});
+  DockingTask a(spec);
+  RunSteps(&a, 25, 99);
+  const std::string saved = a.SaveState();
+  DockingTask b(spec);
+  b.LoadState(saved);
+  EXPECT_EQ(b.SaveState(), saved);
+  EXPECT_EQ(b.episode().truth_model().thruster_faults.failed_from, a.episode().truth_model().thruster_faults.failed_from);
+  EXPECT_EQ(b.episode().truth_model().thruster_faults.stuck_on[0].start,
+            a.episode().truth_model().thruster_faults.stuck_on[0].start);
+  EXPECT_EQ(b.episode().excluded_thrusters(), a.episode().excluded_thrusters());
+  const Trace ta = RunSteps(&a, 40, std::nullopt, false);
+  const Trace tb = RunSteps(&b, 40, std::nullopt, false);
+  ExpectIdentical(ta, tb);
+}
+
 TEST(DockingTask, LoadStateRejectsOtherStrings) {
   DockingTask task(SpecOf(DockingTaskKind::kMpcGuided));
   const std::string saved = task.SaveState();
