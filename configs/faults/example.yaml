@@ -17,8 +17,10 @@ faults:
   thrusters:
     thrust_scale: 1         # truth thrust / nominal: one number for all, or a list of 12, each in [0, 2]
     misalignment_deg: 0     # firing direction tilt [deg]: one number or 12, each in [0, 30]
-    failed_off: []          # e.g. [{thruster: 0, from: 0}]: fires nothing from `from` [s]
-    stuck_on: []            # e.g. [{thruster: 3, start: 100, end: 110}]: on over [start, end) [s]
+    failed_off: []          # e.g. [{thruster: 0, from: 0}]: fires nothing from `from` [s];
+                            # from: [200, 600] draws the time per episode
+    stuck_on: []            # e.g. [{thruster: 3, start: 100, end: 110}]: on over [start, end) [s];
+                            # no end: stuck for good; start: [200, 600] with duration: 60 draws the start
   mass:                     # truth = model x (1 + fraction)
     dry_mass: 0             # in (-0.5, 1]
     inertia: 0              # every principal moment, in (-0.5, 1]
