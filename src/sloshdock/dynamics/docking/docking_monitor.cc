@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sloshdock/common/error.h"
 
@@ -21,9 +22,31 @@ const char* ToString(DockingOutcome outcome) {
   return "unknown";
 }
 
+const char* ToString(OutcomeClass outcome_class) {
+  switch (outcome_class) {
+    case OutcomeClass::kDocked: return "docked";
+    case OutcomeClass::kSafeAbort: return "safe_abort";
+    case OutcomeClass::kUnsafe: return "unsafe";
+  }
+  return "unknown";
+}
+
+OutcomeClass ClassifyOutcome(const DockingEpisodeMetrics& m) {
+  if (m.outcome == DockingOutcome::kDocked) return OutcomeClass::kDocked;
+  // The collision-avoidance manoeuvre is not flown yet: the time limit is the one way to abort.
+  if (m.outcome == DockingOutcome::kTimeLimit && !m.violated && m.ended_passively_safe) {
+    return OutcomeClass::kSafeAbort;
+  }
+  return OutcomeClass::kUnsafe;
+}
+
 DockingMonitor::DockingMonitor(const DockingScenarioSpec& scenario, double mean_motion,
                                double control_step, double time_limit)
-    : scenario_(scenario), mean_motion_(mean_motion), time_limit_(time_limit) {
+    : scenario_(scenario),
+      mean_motion_(mean_motion),
+      passive_safety_(BuildPassiveSafetyCheck(mean_motion, scenario.keep_out_radius,
+                                              OrbitPeriod(mean_motion))),
+      time_limit_(time_limit) {
   RequirePositive("control_step", control_step);
   RequirePositive("time_limit", time_limit);
   const int window = std::max(1, static_cast<int>(std::lround(100.0 / control_step)));
@@ -41,6 +64,8 @@ void DockingMonitor::Reset(const TankerState& initial) {
   std::fill(torque_squares_.begin(), torque_squares_.end(), 0.0);
   window_count_ = 0;
   window_next_ = 0;
+  steps_outside_keep_out_ = 0;
+  passively_safe_steps_ = 0;
 }
 
 DockingOutcome DockingMonitor::MarkNonFinite() {
@@ -71,6 +96,17 @@ DockingOutcome DockingMonitor::Update(const TankerState& state, const TankerStep
   peak.keep_out = std::max(peak.keep_out, v.keep_out);
   peak.speed = std::max(peak.speed, v.speed);
   metrics_.violated = metrics_.violated || v.Max() > 0.0;
+
+  // Passive safety of the new state, counted outside the keep-out sphere.
+  const bool outside_keep_out = state.r_rsw.norm() > scenario_.keep_out_radius;
+  const bool passively_safe =
+      outside_keep_out && DriftStaysClear(passive_safety_, state.r_rsw, state.v_rsw);
+  if (outside_keep_out) {
+    ++steps_outside_keep_out_;
+    if (passively_safe) ++passively_safe_steps_;
+    metrics_.passive_safe_share =
+        static_cast<double>(passively_safe_steps_) / steps_outside_keep_out_;
+  }
 
   // Errors, then the ends in order: contact, zone, keep-out, time limit.
   const DockingErrors previous = last_errors_;
@@ -106,7 +142,10 @@ DockingOutcome DockingMonitor::Update(const TankerState& state, const TankerStep
     outcome = DockingOutcome::kTimeLimit;
   }
   metrics_.outcome = outcome;
-  if (outcome != DockingOutcome::kRunning) FinishRms();
+  if (outcome != DockingOutcome::kRunning) {
+    metrics_.ended_passively_safe = passively_safe;
+    FinishRms();
+  }
   return outcome;
 }
 
@@ -169,6 +208,9 @@ void DockingMonitor::Save(StateWriter* out) const {
   }
   out->Value(window_count_);
   out->Value(window_next_);
+  out->Value(steps_outside_keep_out_);
+  out->Value(passively_safe_steps_);
+  out->Value(metrics_.ended_passively_safe);
 }
 
 void DockingMonitor::Load(StateReader* in) {
@@ -203,6 +245,17 @@ void DockingMonitor::Load(StateReader* in) {
       window_next_ < 0 || window_next_ >= static_cast<int>(force_squares_.size())) {
     in->Fail("bad slosh window index");
   }
+  steps_outside_keep_out_ = in->Value<int>("steps outside the keep-out sphere");
+  passively_safe_steps_ = in->Value<int>("passively safe steps");
+  if (steps_outside_keep_out_ < 0 || passively_safe_steps_ < 0 ||
+      passively_safe_steps_ > steps_outside_keep_out_ || steps_outside_keep_out_ > metrics_.steps) {
+    in->Fail("bad passive safety counts");
+  }
+  metrics_.passive_safe_share =
+      steps_outside_keep_out_ > 0
+          ? static_cast<double>(passively_safe_steps_) / steps_outside_keep_out_
+          : std::numeric_limits<double>::quiet_NaN();
+  metrics_.ended_passively_safe = in->Value<bool>("ended passively safe");
 }
 
 }  // namespace sloshdock::dynamics

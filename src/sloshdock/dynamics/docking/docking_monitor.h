@@ -1,18 +1,21 @@
 // The docking judge of docs/physics.md section 5, the same for every controller: it watches an
 // episode step by step, decides when and how it ends (contact with the port plane, leaving the
 // zone, entering the keep-out sphere outside the corridor, the time limit, a non-finite state)
-// and accumulates the episode metrics (paper Table V and more).
+// and accumulates the episode metrics (paper Table V and more), passive safety included
+// (docs/physics.md 5b), and classifies the episode as docked, safe abort or unsafe.
 //
 // The docking episode (tasks/docking_episode.h) judges every controller with it, so every
 // method is judged by one piece of code. Allocation-free after construction.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "sloshdock/common/state_archive.h"
 #include "sloshdock/dynamics/docking/docking_scenario.h"
+#include "sloshdock/dynamics/docking/passive_safety.h"
 #include "sloshdock/dynamics/tanker/tanker_step.h"
 
 namespace sloshdock::dynamics {
@@ -53,11 +56,29 @@ struct DockingEpisodeMetrics {
   double slosh_force_rms = 0.0;     // |f_s| RMS over the last 100 s [N]
   double slosh_torque_rms = 0.0;    // |tau_s| RMS over the last 100 s [N m]
   DockingViolation peak_violation;  // largest violation of each constraint [m, m/s]
+  // Of the control steps that ended outside the keep-out sphere (|r| > keep_out_radius), the
+  // share whose one-orbit free drift stays clear of it (passive_safety.h) [-]; NaN when none did.
+  double passive_safe_share = std::numeric_limits<double>::quiet_NaN();
+  // The last state, outside the sphere, drifts clear of it for one orbit (false for an episode
+  // that ended non-finite or inside the sphere).
+  bool ended_passively_safe = false;
 };
+
+// The honest outcome classes of docs/robustness.md, "Outcome classes and passive safety".
+enum class OutcomeClass {
+  kDocked,     // success: DockingOutcome::kDocked
+  kSafeAbort,  // not docked, no constraint violated, the end passively safe (today: the time limit)
+  kUnsafe,     // everything else, the time limit at a state that is not passively safe included
+};
+// "docked", "safe_abort", "unsafe".
+const char* ToString(OutcomeClass outcome_class);
+// The class of an ended episode (kUnsafe for one still running).
+OutcomeClass ClassifyOutcome(const DockingEpisodeMetrics& metrics);
 
 class DockingMonitor {
  public:
-  // control_step [s] sizes the 100 s slosh window; time_limit [s] ends an episode.
+  // control_step [s] sizes the 100 s slosh window; time_limit [s] ends an episode; passive
+  // safety is judged over one orbit of mean_motion [rad/s] (a straight drift for 0).
   DockingMonitor(const DockingScenarioSpec& scenario, double mean_motion, double control_step,
                  double time_limit);
 
@@ -84,6 +105,7 @@ class DockingMonitor {
 
   DockingScenarioSpec scenario_;
   double mean_motion_ = 0.0;
+  PassiveSafetyCheck passive_safety_;
   double time_limit_ = 0.0;
   double start_time_ = 0.0;
   DockingEpisodeMetrics metrics_;
@@ -94,6 +116,9 @@ class DockingMonitor {
   std::vector<double> torque_squares_;
   int window_count_ = 0;
   int window_next_ = 0;
+  // Control steps ended outside the keep-out sphere, and those of them passively safe.
+  int steps_outside_keep_out_ = 0;
+  int passively_safe_steps_ = 0;
 };
 
 }  // namespace sloshdock::dynamics

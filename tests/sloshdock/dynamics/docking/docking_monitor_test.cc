@@ -1,6 +1,7 @@
 // The contact event of docs/physics.md section 5: constructed states that dock, come in too fast,
 // misaligned, drifting sideways or turned, cut through the keep-out sphere, leave the zone or run
-// out of time, each judged by DockingMonitor (the docking episode's judge, tasks/docking_episode.h).
+// out of time, each judged by DockingMonitor (the docking episode's judge, tasks/docking_episode.h);
+// and the outcome classes with the passive-safety share (docs/physics.md 5b) of such episodes.
 #include "sloshdock/dynamics/docking/docking_monitor.h"
 
 #include <gtest/gtest.h>
@@ -71,6 +72,11 @@ TEST(DockingContact, SlowAlignedContactDocks) {
   const Judged r =
       Coast(spec, Approach(spec, MeanMotion(), 0.105, 0.02, Eigen::Vector3d(0, 0.01, 0)));
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kDocked);
+  EXPECT_EQ(ClassifyOutcome(r.metrics), OutcomeClass::kDocked);
+  // Flown inside the sphere from start to contact: no step to share over, and the docked
+  // state (inside) is not passively safe.
+  EXPECT_TRUE(std::isnan(r.metrics.passive_safe_share));
+  EXPECT_FALSE(r.metrics.ended_passively_safe);
   EXPECT_TRUE(r.success);
   EXPECT_TRUE(r.metrics.docked_precisely);
   EXPECT_TRUE(r.metrics.contact);
@@ -181,6 +187,10 @@ TEST(DockingContact, CuttingThroughTheKeepOutSphereFailsBeforeContact) {
   EXPECT_TRUE(r.metrics.violated);
   EXPECT_GT(r.metrics.peak_violation.keep_out, 0.0);
   EXPECT_LT(r.metrics.peak_violation.keep_out, 0.06);
+  EXPECT_EQ(ClassifyOutcome(r.metrics), OutcomeClass::kUnsafe);
+  // The one step outside (the first) already drifted into the sphere.
+  EXPECT_EQ(r.metrics.passive_safe_share, 0.0);
+  EXPECT_FALSE(r.metrics.ended_passively_safe);
 }
 
 TEST(DockingContact, LeavingTheZoneFails) {
@@ -204,6 +214,87 @@ TEST(DockingContact, TimeLimitEndsAnEpisodeWithoutContact) {
   EXPECT_FALSE(IsTerminal(r.metrics.outcome));
   EXPECT_EQ(r.metrics.steps, 20);
   EXPECT_FALSE(r.metrics.contact);
+}
+
+// Holding on V-bar 50 m behind, at rest (a CW equilibrium), until the time limit: every step
+// and the end are passively safe, a safe abort.
+TEST(OutcomeClass, TimeLimitAtAVBarHoldIsASafeAbort) {
+  DockingScenarioSpec spec;
+  spec.time_limit = 20.0;
+  TankerState start = Approach(spec, MeanMotion(), 0.0, 0.0, Eigen::Vector3d::Zero());
+  start.r_rsw = Eigen::Vector3d(0.0, -50.0, 0.0);
+  const Judged r = Coast(spec, start);
+  ASSERT_EQ(r.metrics.outcome, DockingOutcome::kTimeLimit);
+  EXPECT_EQ(r.metrics.passive_safe_share, 1.0);
+  EXPECT_TRUE(r.metrics.ended_passively_safe);
+  EXPECT_EQ(ClassifyOutcome(r.metrics), OutcomeClass::kSafeAbort);
+  EXPECT_STREQ(ToString(OutcomeClass::kSafeAbort), "safe_abort");
+}
+
+// At rest 1 m below V-bar, 30 m behind: the CW secular drift carries the vehicle forward
+// (x = x0 (4 - 3 cos nt), y = y0 - 6 x0 (nt - sin nt)) past the target, 5.6 m below it, two
+// thirds of an orbit later.
+// Drifting like that when time runs out is unsafe, though no constraint was broken.
+TEST(OutcomeClass, TimeLimitWhileDriftingTowardTheTargetIsUnsafe) {
+  DockingScenarioSpec spec;
+  spec.time_limit = 20.0;
+  TankerState start = Approach(spec, MeanMotion(), 0.0, 0.0, Eigen::Vector3d::Zero());
+  start.r_rsw = Eigen::Vector3d(-1.0, -30.0, 0.0);
+  const Judged r = Coast(spec, start);
+  ASSERT_EQ(r.metrics.outcome, DockingOutcome::kTimeLimit);
+  EXPECT_FALSE(r.metrics.violated);
+  EXPECT_EQ(r.metrics.passive_safe_share, 0.0);
+  EXPECT_FALSE(r.metrics.ended_passively_safe);
+  EXPECT_EQ(ClassifyOutcome(r.metrics), OutcomeClass::kUnsafe);
+}
+
+TEST(OutcomeClass, ContactOutsideTheEnvelopeAndViolationsAreUnsafe) {
+  const DockingScenarioSpec spec;
+  // 0.3 m/s closing: a collision.
+  const Judged collision = Coast(spec, Approach(spec, MeanMotion(), 0.5, 0.0, Eigen::Vector3d(0, 0.3, 0)));
+  ASSERT_EQ(collision.metrics.outcome, DockingOutcome::kContactOutOfTolerance);
+  EXPECT_EQ(ClassifyOutcome(collision.metrics), OutcomeClass::kUnsafe);
+  // A passively safe end does not make up for a broken constraint: a time limit after one.
+  DockingEpisodeMetrics violated;
+  violated.outcome = DockingOutcome::kTimeLimit;
+  violated.violated = true;
+  violated.ended_passively_safe = true;
+  EXPECT_EQ(ClassifyOutcome(violated), OutcomeClass::kUnsafe);
+  violated.violated = false;
+  EXPECT_EQ(ClassifyOutcome(violated), OutcomeClass::kSafeAbort);
+  for (DockingOutcome o : {DockingOutcome::kLeftZone, DockingOutcome::kKeepOut, DockingOutcome::kNonFinite,
+                           DockingOutcome::kSpeedViolation, DockingOutcome::kRunning}) {
+    violated.outcome = o;
+    EXPECT_EQ(ClassifyOutcome(violated), OutcomeClass::kUnsafe) << ToString(o);
+  }
+}
+
+// The share counts the steps outside the sphere: states given one by one, four on a V-bar
+// hold (safe), two inside the corridor (not counted), two below V-bar (drifting in).
+TEST(OutcomeClass, PassiveSafeShareCountsTheStepsOutsideTheSphere) {
+  DockingScenarioSpec spec;
+  spec.time_limit = 8.0;
+  DockingMonitor monitor(spec, MeanMotion(), 1.0, spec.time_limit);
+  TankerState state = Approach(spec, MeanMotion(), 0.0, 0.0, Eigen::Vector3d::Zero());
+  state.r_rsw = Eigen::Vector3d(0.0, -40.0, 0.0);
+  monitor.Reset(state);
+  const TankerStepOutput out;
+  const Eigen::Vector3d positions[] = {{0.0, -40.0, 0.0}, {0.0, -40.0, 0.0}, {0.0, -30.0, 0.0},
+                                       {0.0, -30.0, 0.0}, {0.0, -9.0, 0.0},  {0.0, -8.0, 0.0},
+                                       {-1.0, -30.0, 0.0}, {-1.0, -30.0, 0.0}};
+  for (int k = 0; k < 8; ++k) {
+    state.time = k + 1.0;
+    state.r_rsw = positions[k];
+    monitor.Update(state, out);
+    if (k == 3) {
+      EXPECT_EQ(monitor.metrics().passive_safe_share, 1.0);
+    }
+  }
+  ASSERT_EQ(monitor.metrics().outcome, DockingOutcome::kTimeLimit);
+  EXPECT_FALSE(monitor.metrics().violated);  // at rest in the corridor
+  EXPECT_EQ(monitor.metrics().passive_safe_share, 4.0 / 6.0);
+  EXPECT_FALSE(monitor.metrics().ended_passively_safe);
+  EXPECT_EQ(ClassifyOutcome(monitor.metrics()), OutcomeClass::kUnsafe);
 }
 
 TEST(DockingMonitor, SaveAndLoadContinueIdentically) {
@@ -236,12 +327,55 @@ TEST(DockingMonitor, SaveAndLoadContinueIdentically) {
   EXPECT_EQ(a.metrics().steps, b.metrics().steps);
   EXPECT_EQ(a.metrics().contact_lateral_misalignment, b.metrics().contact_lateral_misalignment);
   EXPECT_EQ(a.metrics().slosh_force_rms, b.metrics().slosh_force_rms);
+  EXPECT_EQ(a.metrics().ended_passively_safe, b.metrics().ended_passively_safe);
   // A foreign string is refused.
   DockingMonitor c(spec, n, 1.0, 1000.0);
   StateWriter other("monitor");
   other.Value(1.0);
   StateReader bad(other.bytes(), "monitor");
   EXPECT_THROW(c.Load(&bad), InputError);
+}
+
+// The passive-safety counts resume: a monitor saved after five hold steps and two drifting
+// ones ends with the share of one that judged all twelve steps (and of one that did not load,
+// a different share).
+TEST(DockingMonitor, SaveAndLoadCarryThePassiveSafetyCounts) {
+  DockingScenarioSpec spec;
+  spec.time_limit = 12.0;
+  const double n = MeanMotion();
+  TankerState state = Approach(spec, n, 0.0, 0.0, Eigen::Vector3d::Zero());
+  state.r_rsw = Eigen::Vector3d(0.0, -40.0, 0.0);
+  DockingMonitor a(spec, n, 1.0, spec.time_limit), b(spec, n, 1.0, spec.time_limit),
+      fresh(spec, n, 1.0, spec.time_limit);
+  a.Reset(state);
+  fresh.Reset(state);
+  const TankerStepOutput out;
+  auto position = [](int k) {
+    return k < 5 || k >= 9 ? Eigen::Vector3d(0.0, -40.0, 0.0) : Eigen::Vector3d(-1.0, -30.0, 0.0);
+  };
+  for (int k = 0; k < 7; ++k) {
+    state.time = k + 1.0;
+    state.r_rsw = position(k);
+    a.Update(state, out);
+  }
+  StateWriter writer("monitor");
+  a.Save(&writer);
+  StateReader reader(writer.bytes(), "monitor");
+  b.Load(&reader);
+  reader.Finish();
+  for (int k = 7; k < 12; ++k) {
+    state.time = k + 1.0;
+    state.r_rsw = position(k);
+    a.Update(state, out);
+    b.Update(state, out);
+    fresh.Update(state, out);
+  }
+  ASSERT_EQ(b.metrics().outcome, DockingOutcome::kTimeLimit);
+  EXPECT_EQ(a.metrics().passive_safe_share, 8.0 / 12.0);
+  EXPECT_EQ(b.metrics().passive_safe_share, a.metrics().passive_safe_share);
+  EXPECT_EQ(fresh.metrics().passive_safe_share, 3.0 / 5.0);
+  EXPECT_TRUE(b.metrics().ended_passively_safe);
+  EXPECT_EQ(ClassifyOutcome(b.metrics()), OutcomeClass::kSafeAbort);
 }
 
 }  // namespace
