@@ -26,9 +26,10 @@ function(sloshdock_folder_tests folder)
   if(long_sources)
     list(REMOVE_ITEM sources ${long_sources})
   endif()
-  # The train and eval-policy commands exist only in builds with the torch-based RL layer.
+  # The train and eval-policy commands exist only in builds with the torch-based RL layer
+  # (shipped_models_test flies only the MPC-only docking episodes without it).
   if(NOT SLOSHDOCK_WITH_TORCH)
-    list(FILTER sources EXCLUDE REGEX "(train_command|eval_policy_command|shipped_models)_test\\.cc$")
+    list(FILTER sources EXCLUDE REGEX "(train_command|eval_policy_command)_test\\.cc$")
   endif()
   get_filename_component(name ${folder} NAME)
   set(SLOSHDOCK_TEST_LIBRARIES ${ARGN})

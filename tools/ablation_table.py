@@ -17,6 +17,7 @@ from collections import Counter
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from outcome_classes import classes_text, faults_text, outcome_columns  # noqa: E402
 from run_provenance import made_at  # noqa: E402
 
 
@@ -51,11 +52,14 @@ def row(label, rows):
     docked = [r for r in rows if r["success"] == "1"]
     failures = Counter(r["outcome"] for r in rows if r["success"] != "1")
     reasons = ", ".join(f"{k} {v}" for k, v in failures.most_common()) or "none"
+    shares, passive_share, detected, isolated = outcome_columns(rows)
     return (f"| {label} | {len(rows)} | {100 * len(docked) / len(rows):.1f} % | "
             f"{100 * sum(r['docked_precisely'] == '1' for r in rows) / len(rows):.1f} % | "
             f"{mean([float(r['time_to_dock_s']) for r in docked], 0)} | "
             f"{mean([float(r['control_effort_N_s']) for r in docked], 0)} | "
-            f"{mean([float(r['final_port_distance_m']) for r in rows if r['success'] != '1'], 3)} | {reasons} |")
+            f"{mean([float(r['final_port_distance_m']) for r in rows if r['success'] != '1'], 3)} | "
+            f"{classes_text(shares)} | {'-' if passive_share is None else f'{passive_share[0]:.3f}'} | "
+            f"{faults_text(detected, isolated)} | {reasons} |")
 
 
 def main(argv):
@@ -80,11 +84,13 @@ def main(argv):
           "summary.json's).\n")
     print("## Test episodes (test mode, 10 000 s limit)\n")
     print("| bonuses | episodes | capture success | docked precisely | time to dock (s) | control effort (N s) "
-          "| port distance at a failed end (m) | failures |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| port distance at a failed end (m) | docked / safe abort / unsafe (%) | passive-safe share "
+          "| faults detected / isolated | failures |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     print(row("potential-based shaping (shipped)", shipped))
     print(row("per step (paper's literal eq. 15)", per_step))
-    print("\nMeans over the docked episodes (the port distance over the failed ones).\n")
+    print("\nMeans over the docked episodes (the port distance over the failed ones; the outcome classes and "
+          "the mean passive-safe share over every episode, docs/robustness.md).\n")
     print("## Validation during training (10 fixed episodes, train mode, 5000 s limit)\n")
     print("| environment steps | shaping: success | shaping: mean length (s) | per step: success | "
           "per step: mean length (s) | per step: mean return |")

@@ -20,6 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from outcome_classes import classes_text, faults_text, outcome_columns  # noqa: E402
 from results_tables import episode_rows as episodes  # noqa: E402
 from run_provenance import made_at  # noqa: E402
 
@@ -63,15 +64,19 @@ def summarise(rows):
         "qp_ms": column("mean_qp_ms", rows),
         "qp_iterations": column("mean_qp_iterations", rows),
         "failures": ", ".join(f"{k} {v}" for k, v in sorted(failures.items())) or "none",
+        "outcome_columns": outcome_columns(rows),
     }
 
 
 def row(label, fill, s):
+    shares, passive_share, detected, isolated = s["outcome_columns"]
     return (f"| {label} | {fill} | {100 * s['success']:.1f} % | {100 * s['precise']:.1f} % | "
             f"{s['violated']} | {mean_std(s['effort'], 1)} | {mean_std(s['floor'], 1)} | "
             f"{mean_std(s['over_floor'], 2)} | {s['mean_over_mean']:.2f} | {mean_std(s['time'], 0)} | "
             f"{mean_std(s['slosh'], 3)} | {statistics.median(s['qp_ms']):.2f} | "
-            f"{statistics.mean(s['qp_iterations']):.1f} | {s['failures']} |")
+            f"{statistics.mean(s['qp_iterations']):.1f} | {classes_text(shares)} | "
+            f"{'-' if passive_share is None else f'{passive_share[0]:.3f}'} | {faults_text(detected, isolated)} | "
+            f"{s['failures']} |")
 
 
 def main():
@@ -90,7 +95,8 @@ def main():
     header = ("| planner | fill | success | docked precisely | episodes with a violation | "
               "effort (N s) | fuel floor (N s) | effort / floor | mean effort / mean floor | "
               "time to dock (s) | slosh force RMS last 100 s (N) | median re-plan QP (ms) | "
-              "QP iterations per solve | failures |\n" + "|---" * 14 + "|")
+              "QP iterations per solve | docked / safe abort / unsafe (%) | passive-safe share | "
+              "faults detected / isolated | failures |\n" + "|---" * 17 + "|")
     lines = ["# MPC-only: quadratic input cost against the fuel-optimal guidance (l1)", "",
              f"Made by `tools/make_mpc_fuel` {made_at(seconds, threads)}: `sloshdock dock` on "
              "configs/mpc_docking.yaml (its slosh model: the CFD-calibrated pendulum, `builtin:cfd`), "

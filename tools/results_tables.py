@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from outcome_classes import classes_text, faults_text, outcome_columns  # noqa: E402
 from run_provenance import made_at  # noqa: E402
 
 DOCKING_METHODS = [
@@ -162,7 +163,11 @@ def docking(work, command, seconds=None):
           "start states; success = contact inside the capture envelope (the IDSS initial-contact "
           "bounds) with no constraint violated, docked precisely = inside the precision envelope "
           "as well (docs/physics.md 5); effort / floor = control effort over the episode's fuel floor "
-          "(docs/physics.md 5a). Means +- sample std over the successful episodes. MPC-only flies the docking "
+          "(docs/physics.md 5a). Means +- sample std over the successful episodes. Outcome classes over every "
+          "episode: docked, safe abort (not docked, nothing violated, the time limit at a passively safe state), "
+          "unsafe (the rest); passive-safe share = the share of an episode's steps outside the keep-out sphere "
+          "whose one-orbit free drift stays clear of it, mean +- std over the episodes (docs/robustness.md, "
+          "\"Outcome classes and passive safety\"). MPC-only flies the docking "
           "default slosh model, the CFD-calibrated pendulum (`tank.slosh_table: builtin:cfd`, results/cfd/"
           f"validation.md); {policy_slosh_models(m for m, _ in present if m != 'mpc')}. Made by:\n")
     print("```sh\n" + command.strip() + "\n```\n")
@@ -171,11 +176,13 @@ def docking(work, command, seconds=None):
     print("## All fills pooled, beside the paper\n")
     print("| method | success (95 % CI) | paper | docked precisely (95 % CI) | lateral misalignment (m) "
           "| paper | attitude error (deg) | paper | control effort (N s) | paper | effort / floor "
-          "| closing speed (m/s) | time to dock (s) | slosh force RMS (N) | failures |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| closing speed (m/s) | time to dock (s) | slosh force RMS (N) | docked / safe abort / unsafe (%) "
+          "| passive-safe share | faults detected / isolated | failures |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for m, label in present:
         rows = episode_rows(work / "dock" / m)
         p, interval, stat = pooled(rows)
+        shares, passive_share, detected, isolated = outcome_columns(rows)
         paper = PAPER_TABLE_V.get(m, {})
         failures = {}
         for r in rows:
@@ -190,6 +197,7 @@ def docking(work, command, seconds=None):
               f"{paper.get('effort', '-')} | {mean_std(stat('effort_over_floor'), 2)} | "
               f"{mean_std(stat('closing_speed_m_s'), 4)} | "
               f"{mean_std(stat('time_to_dock_s'), 0)} | {mean_std(stat('slosh_force_rms_N'), 4)} | "
+              f"{classes_text(shares)} | {mean_std(passive_share, 3)} | {faults_text(detected, isolated)} | "
               f"{failures_text(failures)} |")
     print()
 
@@ -197,8 +205,9 @@ def docking(work, command, seconds=None):
     print("Effort ratio: the method's mean control effort over MPC-only's at the same fill.\n")
     print("| method | fill | success (95 % CI) | docked precisely (95 % CI) | lateral misalignment (m) "
           "| attitude error (deg) | control effort (N s) | effort / floor | effort / MPC-only "
-          "| closing speed (m/s) | time to dock (s) | slosh force RMS (N) | failures |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| closing speed (m/s) | time to dock (s) | slosh force RMS (N) | docked / safe abort / unsafe (%) "
+          "| passive-safe share | faults detected / isolated | failures |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for m, label in present:
         for f in summaries[m]["fills"]:
             effort = f["control_effort_N_s"]
@@ -211,6 +220,8 @@ def docking(work, command, seconds=None):
                   f"{mean_std(effort, 1)} | {mean_std(f['effort_over_floor'], 2)} | {ratio} | "
                   f"{mean_std(f['closing_speed_m_s'], 4)} | "
                   f"{mean_std(f['time_to_dock_s'], 0)} | {mean_std(f['slosh_force_rms_N'], 4)} | "
+                  f"{classes_text(f.get('outcome_class_shares'))} | {mean_std(f.get('passive_safe_share'), 3)} | "
+                  f"{faults_text(f.get('faults_detected'), f.get('faults_isolated'))} | "
                   f"{failures_text(f['failures'])} |")
     print()
     print("The paper's numbers are its Table V (1000 Monte Carlo runs per method, fills pooled; "

@@ -9,6 +9,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from outcome_classes import classes_text, faults_text  # noqa: E402
 from run_provenance import made_at  # noqa: E402
 
 import matplotlib
@@ -61,6 +62,18 @@ def mean_of(entry, key):
     if not value or value[0] is None:
         return "-"
     return f"{value[0]:.0f}"
+
+
+def classes_cell(entry):
+    """An aggregate's outcome classes "docked / safe abort / unsafe" (%), its mean passive-safe
+    share and its episodes with a fault detected / isolated; "-" for a summary written before
+    them."""
+    shares = entry.get("outcome_class_shares")
+    if not shares:
+        return "-"
+    share = entry.get("passive_safe_share")
+    share_text = "-" if not share or share[0] is None else f"{share[0]:.2f}"
+    return f"{classes_text(shares)} / {share_text} / {faults_text(entry['faults_detected'], entry['faults_isolated'])}"
 
 
 def header(first_columns, methods):
@@ -116,6 +129,21 @@ def main():
                 f"{mean_of(e, 'control_effort_N_s')} / {leading_failure(e, n)}"
             )
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
+
+    lines += [
+        "",
+        "### Outcome classes and passive safety",
+        "",
+        "Each cell, over every episode: docked % / safe abort % (not docked, nothing violated, the time limit "
+        "reached at a passively safe state) / unsafe % / the mean passive-safe share (of the steps outside the "
+        "keep-out sphere, those whose one-orbit free drift stays clear of it) / episodes with a thruster fault "
+        "detected / isolated (docs/robustness.md, \"Outcome classes and passive safety\").",
+        "",
+        *header(["case"], methods),
+    ]
+    for case, label in CASES:
+        methods_json = summaries[case]["methods"]
+        lines.append(f"| {label} | " + " | ".join(classes_cell(methods_json[m]["all_fills"]) for m in methods) + " |")
 
     lines += [
         "",

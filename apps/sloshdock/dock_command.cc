@@ -135,8 +135,9 @@ void RunDock(const DockOptions& options) {
       "| fill | success (95 % CI) | docked precisely (95 % CI) | lateral misalignment (m) | "
       "closing speed (m/s) | attitude error (deg) | control effort (N s) | fuel floor (N s) | "
       "effort / floor | time to dock (s) | slosh force RMS last 100 s (N) | peak violation | "
+      "docked / safe abort / unsafe (%) | passive-safe share | faults detected / isolated | "
       "failures |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t f = 0; f < fills.size(); ++f) {
     std::vector<const DockingEpisodeRecord*> group;
     for (int i = 0; i < options.episodes; ++i) group.push_back(&records[f * options.episodes + i]);
@@ -145,14 +146,14 @@ void RunDock(const DockOptions& options) {
     entry["fill"] = fills[f];
     summary["fills"].push_back(entry);
     table += fmt::format(
-        "| {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3g} | {} |\n",
+        "| {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3g} | {} | {} | {} | {} |\n",
         100.0 * fills[f], FormatRatio(a.success_ratio(), a.success_low, a.success_high),
         FormatRatio(a.precise_ratio(), a.precise_low, a.precise_high),
         FormatMeanStd(a.lateral_misalignment, 4), FormatMeanStd(a.closing_speed, 4),
         FormatMeanStd(a.attitude_error_deg, 3), FormatMeanStd(a.control_effort, 1),
         FormatMeanStd(a.fuel_floor, 1), FormatMeanStd(a.effort_over_floor, 2),
         FormatMeanStd(a.time_to_dock, 0), FormatMeanStd(a.slosh_force_rms, 3), a.peak_violation,
-        a.FailureText());
+        a.OutcomeClassText(), FormatMeanStd(a.passive_safe_share, 3), a.FaultText(), a.FailureText());
   }
   table += std::string("\n") + kDockingTableFootnote;
   WriteFileAtomically(options.out_dir + "/episodes.csv", csv);

@@ -404,6 +404,45 @@ TEST_F(EvalCommand, AResumedRecordMustHoldItsCountersAndSeedExactly) {
   }
 }
 
+// The outcome classes, the passive-safe share and the fault report reach every output of a
+// docking evaluation; a state file written before the records carried them (its lines end at the
+// wall time, 33 fields after the index) is refused by --resume, naming the line, not resumed
+// with made-up values.
+TEST_F(EvalCommand, OutcomeClassesReachEveryOutputAndAnEarlierStateFileIsRefused) {
+  const std::string job = "eval --methods mpc --runs 2 --fill 0.5 --seed 5000 --quiet --models " + Models();
+  ASSERT_EQ(Run(job + " --out " + (dir_ / "full").string()), 0) << Stderr();
+  const std::string episodes = ReadFile(dir_ / "full" / "episodes.csv");
+  EXPECT_THAT(episodes.substr(0, episodes.find('\n')),
+              HasSubstr(",max_slack,outcome_class,fault_detected_s,isolated_thruster,isolation_mode,"
+                        "isolated_s,passive_safe_share"));
+  // MPC-only docks both from these starts; no fault flies, so none is detected.
+  EXPECT_THAT(episodes, HasSubstr(",docked,nan,-1,none,nan,"));
+  const std::string table = ReadFile(dir_ / "full" / "table.md");
+  EXPECT_THAT(table, HasSubstr("| docked / safe abort / unsafe (%) | 100.0 / 0.0 / 0.0 |"));
+  EXPECT_THAT(table, HasSubstr("| faults detected / isolated (episodes) | 0 / 0 |"));
+  EXPECT_THAT(table, HasSubstr("| passive-safe share of the approach |"));
+  EXPECT_THAT(ReadFile(dir_ / "full" / "summary.json"), HasSubstr("\"outcome_class_shares\""));
+
+  const std::string state = ReadFile(dir_ / "full" / "eval_state.txt");
+  std::istringstream in(state);
+  std::string header, fingerprint, earlier;
+  std::getline(in, header);
+  std::getline(in, fingerprint);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream items_in(line);
+    std::vector<std::string> items;
+    for (std::string item; items_in >> item;) items.push_back(item);
+    ASSERT_EQ(items.size(), 42u) << line;
+    for (std::size_t i = 0; i < 34; ++i) earlier += (i ? " " : "") + items[i];
+    earlier += "\n";
+  }
+  fs::create_directories(dir_ / "earlier");
+  std::ofstream(dir_ / "earlier" / "eval_state.txt") << header << "\n" << fingerprint << "\n" << earlier;
+  EXPECT_EQ(Run(job + " --out " + (dir_ / "earlier").string() + " --resume"), 2);
+  EXPECT_THAT(Stderr(), HasSubstr("line 3 is corrupt or of an older record format"));
+  EXPECT_FALSE(fs::exists(dir_ / "earlier" / "episodes.csv"));
+}
+
 // Found by review beside fuzz_eval_state's finding (planar evaluation exists only with the RL
 // layer, which the fuzz build has not): a planar record with another push count than the task's
 // passed the resume check, and its CSV row then read push times past the record's end.

@@ -5,6 +5,9 @@
 // AVX2/FMA variants hidden: the episodes must not depend on the processor. Each must end with the
 // recorded outcome and every metric within 1e-6 relative (timing columns excepted), and every
 // shipped model (a finished run: summary.json beside policy.pt) must have its recorded episodes.
+// A docking row recorded before the columns that episodes.csv appends last (kAppendedDockingColumns)
+// holds all the others, and those are compared. Without the RL layer only the MPC-only docking
+// episodes are flown (the policies and `stabilize` need it).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,6 +75,11 @@ std::vector<RecordedEpisode> ReadRecorded() {
   return out;
 }
 
+// The last columns of dock's episodes.csv, added after the shipped episodes were recorded
+// (docking_episode_csv.h): a recorded row may end before them.
+const std::vector<std::string> kAppendedDockingColumns = {
+    "outcome_class", "fault_detected_s", "isolated_thruster", "isolation_mode", "isolated_s", "passive_safe_share"};
+
 // Columns that measure the machine, not the episode.
 bool IsTimingColumn(const std::string& name) {
   return name == "wall_time_s" || name == "mean_qp_ms" || name.find("_ms") != std::string::npos;
@@ -82,9 +90,15 @@ void ExpectSameEpisode(const std::string& header, const std::string& recorded, c
   const std::vector<std::string> names = SplitCsv(header);
   const std::vector<std::string> want = SplitCsv(recorded);
   const std::vector<std::string> got = SplitCsv(flown);
-  ASSERT_EQ(want.size(), names.size()) << what << ": recorded row does not match the header";
   ASSERT_EQ(got.size(), names.size()) << what;
-  for (size_t c = 0; c < names.size(); ++c) {
+  if (want.size() != names.size()) {
+    // A row recorded before the appended columns: the header's others, in order.
+    const size_t recorded_columns = names.size() - kAppendedDockingColumns.size();
+    ASSERT_EQ(want.size(), recorded_columns) << what << ": recorded row does not match the header";
+    ASSERT_EQ(std::vector<std::string>(names.begin() + recorded_columns, names.end()), kAppendedDockingColumns)
+        << what << ": the header does not end with the appended columns";
+  }
+  for (size_t c = 0; c < want.size(); ++c) {
     if (IsTimingColumn(names[c])) continue;
     char* end_want = nullptr;
     char* end_got = nullptr;
@@ -139,6 +153,9 @@ TEST_F(ShippedModels, RecordedEpisodesAreReproduced) {
     std::string arguments;
     // Model "mpc" is the MPC-only controller (no policy file).
     const bool mpc = e.model == "mpc";
+#if !defined(SLOSHDOCK_TEST_HAVE_RL)
+    if (!mpc || e.kind != "docking") continue;
+#endif
     if (e.kind == "docking") {
       arguments = "dock " +
                   (mpc ? "--controller mpc --config " + (kSource / "configs/mpc_docking.yaml").string()

@@ -7,7 +7,8 @@ sloshdock_embed_text(${CMAKE_CURRENT_BINARY_DIR}/default_mpc_docking_yaml.cc
   kDefaultMpcDockingYaml ${PROJECT_SOURCE_DIR}/configs/mpc_docking.yaml)
 add_library(sloshdock_eval ${sloshdock_eval_sources} ${CMAKE_CURRENT_BINARY_DIR}/default_mpc_docking_yaml.cc)
 add_library(sloshdock::eval ALIAS sloshdock_eval)
-target_link_libraries(sloshdock_eval PUBLIC sloshdock::tasks nlohmann_json::nlohmann_json fmt::fmt)
+# The records carry the thruster fault detector's report (fdir/).
+target_link_libraries(sloshdock_eval PUBLIC sloshdock::tasks sloshdock::fdir nlohmann_json::nlohmann_json fmt::fmt)
 if(TARGET sloshdock::rl)
   # The trained-policy methods (planar_runs.h, policy_pool.h) exist only with the RL layer; no
   # torch headers are included here (rl/'s public headers are torch-free).

@@ -30,6 +30,16 @@ std::string DockingAggregate::FailureText() const {
   return text.empty() ? "none" : text;
 }
 
+std::string DockingAggregate::OutcomeClassText() const {
+  return fmt::format("{:.1f} / {:.1f} / {:.1f}", 100.0 * class_share(dynamics::OutcomeClass::kDocked),
+                     100.0 * class_share(dynamics::OutcomeClass::kSafeAbort),
+                     100.0 * class_share(dynamics::OutcomeClass::kUnsafe));
+}
+
+std::string DockingAggregate::FaultText() const {
+  return fmt::format("{} / {}", faults_detected, faults_isolated);
+}
+
 nlohmann::json DockingAggregate::ToJson(bool timings) const {
   nlohmann::json failure_counts = nlohmann::json::object();
   for (dynamics::DockingOutcome kind : FailureKinds()) failure_counts[ToString(kind)] = 0;
@@ -52,6 +62,15 @@ nlohmann::json DockingAggregate::ToJson(bool timings) const {
           {"time_to_dock_s", pair(time_to_dock)},
           {"slosh_force_rms_N", pair(slosh_force_rms)},
           {"slosh_torque_rms_N_m", pair(slosh_torque_rms)}};
+  nlohmann::json classes = nlohmann::json::object();
+  for (dynamics::OutcomeClass c :
+       {dynamics::OutcomeClass::kDocked, dynamics::OutcomeClass::kSafeAbort, dynamics::OutcomeClass::kUnsafe}) {
+    classes[ToString(c)] = class_share(c);
+  }
+  json["outcome_class_shares"] = classes;
+  json["passive_safe_share"] = pair(passive_safe_share);
+  json["faults_detected"] = faults_detected;
+  json["faults_isolated"] = faults_isolated;
   if (timings) json["wall_time_per_episode_s"] = pair(wall_time);
   return json;
 }
@@ -59,13 +78,17 @@ nlohmann::json DockingAggregate::ToJson(bool timings) const {
 DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>& records) {
   DockingAggregate a;
   std::vector<double> lateral, closing, attitude, effort, time, slosh, torque, wall;
-  std::vector<double> floor, over_floor, effort_with_floor;
+  std::vector<double> floor, over_floor, effort_with_floor, passive_safe;
   std::vector<int> failure_counts(FailureKinds().size(), 0);
   for (const DockingEpisodeRecord* r : records) {
     const dynamics::DockingEpisodeMetrics& m = r->result.metrics;
     ++a.episodes;
     a.peak_violation = std::max(a.peak_violation, m.peak_violation.Max());
     wall.push_back(r->result.wall_time_s);
+    ++a.outcome_classes[static_cast<int>(dynamics::ClassifyOutcome(m))];
+    if (std::isfinite(m.passive_safe_share)) passive_safe.push_back(m.passive_safe_share);
+    if (r->fdir.detected) ++a.faults_detected;
+    if (r->fdir.isolated) ++a.faults_isolated;
     if (!r->result.success) {
       for (std::size_t k = 0; k < FailureKinds().size(); ++k) {
         if (FailureKinds()[k] == m.outcome) ++failure_counts[k];
@@ -105,6 +128,7 @@ DockingAggregate AggregateDocking(const std::vector<const DockingEpisodeRecord*>
   a.slosh_force_rms = ComputeMeanStd(slosh);
   a.slosh_torque_rms = ComputeMeanStd(torque);
   a.wall_time = ComputeMeanStd(wall);
+  a.passive_safe_share = ComputeMeanStd(passive_safe);
   return a;
 }
 

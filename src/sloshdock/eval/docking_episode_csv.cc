@@ -19,7 +19,9 @@ std::string DockingEpisodeCsvHeader(bool timings) {
              "effort_over_floor,slosh_force_rms_N,slosh_torque_rms_N_m,"
              "peak_zone_violation_m,peak_keep_out_violation_m,peak_speed_violation_m_s,plans,"
              "qp_failures,mean_qp_iterations,") +
-         (timings ? "mean_qp_ms,max_slack,wall_time_s\n" : "max_slack\n");
+         (timings ? "mean_qp_ms,max_slack,wall_time_s," : "max_slack,") +
+         "outcome_class,fault_detected_s,isolated_thruster,isolation_mode,isolated_s,"
+         "passive_safe_share\n";
 }
 
 void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv, bool timings) {
@@ -38,6 +40,8 @@ void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv,
   if (timings) row.Add(1e3 * r.planner.total_solve_time_s / solves);
   row.Add(r.planner.max_slack);
   if (timings) row.Add(r.result.wall_time_s);
+  row.Add(ToString(dynamics::ClassifyOutcome(m))).Add(r.fdir.detected_s).Add(r.fdir.thruster);
+  row.Add(fdir::ToString(r.fdir.mode)).Add(r.fdir.isolated_s).Add(m.passive_safe_share);
 }
 
 }  // namespace sloshdock::eval

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <limits>
 
 #include "sloshdock/eval/record_fields.h"
@@ -22,12 +23,15 @@ std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& r) {
       e.lateral_misalignment, e.closing_speed, e.lateral_speed, p.plans, p.qp_solves, p.failures,
       p.cold_retries, p.total_iterations, p.total_solve_time_s, p.max_slack,
       m.docked_precisely ? 1 : 0, r.fuel_floor) +
-         fmt::format(" {:a}", r.result.wall_time_s);
+         fmt::format(" {:a} {:a} {} {} {:a} {} {} {} {:a}", r.result.wall_time_s, m.passive_safe_share,
+                     m.ended_passively_safe ? 1 : 0, r.fdir.detected ? 1 : 0, r.fdir.detected_s,
+                     r.fdir.isolated ? 1 : 0, r.fdir.thruster, static_cast<int>(r.fdir.mode),
+                     r.fdir.isolated_s);
 }
 
 bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r) {
   RecordFields fields(line);
-  if (fields.size() != 33) return false;
+  if (fields.size() != 41) return false;
   DockingEpisodeRecord out;
   dynamics::DockingEpisodeMetrics& m = out.result.metrics;
   dynamics::DockingErrors& e = m.final_errors;
@@ -67,6 +71,17 @@ bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* r)
   m.docked_precisely = fields.Integer() != 0;
   out.fuel_floor = fields.RealOrNonFinite();
   out.result.wall_time_s = fields.Real();
+  m.passive_safe_share = fields.Real(true);
+  fields.Require(std::isnan(m.passive_safe_share) ||
+                 (m.passive_safe_share >= 0.0 && m.passive_safe_share <= 1.0));
+  m.ended_passively_safe = fields.Integer(1) != 0;
+  fdir::ThrusterFaultReport& f = out.fdir;
+  f.detected = fields.Integer(1) != 0;
+  f.detected_s = fields.Real(true);
+  f.isolated = fields.Integer(1) != 0;
+  f.thruster = static_cast<int>(fields.SignedInteger(-1, 11));
+  f.mode = static_cast<fdir::ThrusterFaultMode>(fields.Integer(static_cast<int>(fdir::ThrusterFaultMode::kStuckOn)));
+  f.isolated_s = fields.Real(true);
   if (!fields.ok()) return false;
   *r = out;
   return true;

@@ -356,8 +356,9 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   std::string breakdown =
       "| method | fill | success (95 % CI) | docked precisely (95 % CI) | lateral misalignment (m) | "
       "attitude error (deg) | control effort (N s) | effort / floor | effort / MPC-only | "
-      "slosh force RMS last 100 s (N) | failures |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "slosh force RMS last 100 s (N) | docked / safe abort / unsafe (%) | passive-safe share | "
+      "faults detected / isolated | failures |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t m = 0; m < methods.size(); ++m) {
     nlohmann::json entry;
     entry["source"] = flown[m].source();
@@ -371,14 +372,15 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
       const double ratio = mpc_index >= 0 ? a.control_effort.mean / by_fill[mpc_index][f].control_effort.mean
                                           : std::nan("");
       breakdown += fmt::format(
-          "| {} | {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+          "| {} | {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
           methods[m]->label, 100.0 * fills[f],
           FormatRatio(a.success_ratio(), a.success_low, a.success_high),
           FormatRatio(a.precise_ratio(), a.precise_low, a.precise_high),
           FormatMeanStd(a.lateral_misalignment, 4), FormatMeanStd(a.attitude_error_deg, 3),
           FormatMeanStd(a.control_effort, 1), FormatMeanStd(a.effort_over_floor, 2),
           std::isfinite(ratio) ? fmt::format("{:.2f}", ratio) : "-",
-          FormatMeanStd(a.slosh_force_rms, 3), a.FailureText());
+          FormatMeanStd(a.slosh_force_rms, 3), a.OutcomeClassText(), FormatMeanStd(a.passive_safe_share, 3),
+          a.FaultText(), a.FailureText());
     }
     summary["methods"][methods[m]->name] = entry;
     // Over every episode of the method (a resumed run's earlier ones included).
@@ -433,6 +435,12 @@ std::string RunDockingEvaluation(const EvalOptions& options, const std::string& 
   for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].time_to_dock, 0) + " |";
   table += "\n| slosh force RMS, last 100 s (N) |";
   for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].slosh_force_rms, 3) + " |";
+  table += "\n| docked / safe abort / unsafe (%) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + overall[m].OutcomeClassText() + " |";
+  table += "\n| passive-safe share of the approach |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + FormatMeanStd(overall[m].passive_safe_share, 3) + " |";
+  table += "\n| faults detected / isolated (episodes) |";
+  for (std::size_t m = 0; m < methods.size(); ++m) table += " " + overall[m].FaultText() + " |";
   table += "\n| failures |";
   for (std::size_t m = 0; m < methods.size(); ++m) table += " " + overall[m].FailureText() + " |";
   table += std::string("\n\n") + kDockingTableFootnote + "\n## By fill level\n\n" + breakdown;

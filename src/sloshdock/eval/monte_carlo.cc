@@ -97,8 +97,8 @@ int ParseEvalState(const MonteCarloJob& job, const std::string& text, const std:
     const long index = space == std::string::npos ? -1 : std::strtol(line.c_str(), &end, 10);
     if (space == std::string::npos || end != line.c_str() + space || index < 0 || index >= job.total ||
         (*have)[index] || !job.is_record(line.substr(space + 1))) {
-      throw InputError(fmt::format("option '--resume': '{}' line {} is corrupt; run without "
-                                   "--resume to start afresh", path, number));
+      throw InputError(fmt::format("option '--resume': '{}' line {} is corrupt or of an older "
+                                   "record format; run without --resume to start afresh", path, number));
     }
     (*records)[index] = line.substr(space + 1);
     (*have)[index] = 1;

@@ -35,13 +35,15 @@ double RecordFields::Real(bool nan_allowed) {
   return value;
 }
 
-long long RecordFields::Integer(long long max) {
+long long RecordFields::Integer(long long max) { return SignedInteger(0, max); }
+
+long long RecordFields::SignedInteger(long long min, long long max) {
   const std::string* text = Next();
   if (text == nullptr) return 0;
   char* end = nullptr;
   errno = 0;
   const long long value = std::strtoll(text->c_str(), &end, 10);
-  Require(end == text->c_str() + text->size() && errno != ERANGE && value >= 0 && value <= max);
+  Require(end == text->c_str() + text->size() && errno != ERANGE && value >= min && value <= max);
   return value;
 }
 

@@ -28,6 +28,8 @@ class RecordFields {
   double RealOrNonFinite();
   // A whole number in [0, max]; out-of-range text (strtoll's ERANGE) is refused.
   long long Integer(long long max = std::numeric_limits<int>::max());
+  // A whole number in [min, max], which may be negative.
+  long long SignedInteger(long long min, long long max);
   // A seed: any 64-bit unsigned number, digits only (no sign, no blanks).
   unsigned long long Seed();
 

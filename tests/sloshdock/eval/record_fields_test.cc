@@ -69,6 +69,21 @@ TEST(RecordFields, IntegersAreWholeAndInRange) {
   EXPECT_TRUE(accepted("9223372036854775807", 9223372036854775807LL));
 }
 
+TEST(RecordFields, SignedIntegersAreWholeAndInTheirRange) {
+  auto accepted = [](const std::string& text) {
+    RecordFields fields(text);
+    fields.SignedInteger(-1, 11);
+    return fields.ok();
+  };
+  EXPECT_TRUE(accepted("-1"));
+  EXPECT_TRUE(accepted("0"));
+  EXPECT_TRUE(accepted("11"));
+  EXPECT_FALSE(accepted("-2"));
+  EXPECT_FALSE(accepted("12"));
+  EXPECT_FALSE(accepted("-1.0"));
+  EXPECT_FALSE(accepted("-"));
+}
+
 TEST(RecordFields, SeedsAreUnsignedDigitsOnly) {
   auto accepted = [](const std::string& text) {
     RecordFields fields(text);
