@@ -204,12 +204,17 @@ TEST(DockingContact, LeavingTheZoneFails) {
   EXPECT_EQ(r.metrics.steps, 3);
 }
 
-TEST(DockingContact, TimeLimitEndsAnEpisodeWithoutContact) {
+// Coasting in the docking attitude from rest at `position` [m, RSW] until a 20 s time limit.
+Judged CoastFromRestUntilTheTimeLimit(const Eigen::Vector3d& position) {
   DockingScenarioSpec spec;
   spec.time_limit = 20.0;
   TankerState start = Approach(spec, MeanMotion(), 0.0, 0.0, Eigen::Vector3d::Zero());
-  start.r_rsw = Eigen::Vector3d(0.0, -50.0, 0.0);
-  const Judged r = Coast(spec, start);
+  start.r_rsw = position;
+  return Coast(spec, start);
+}
+
+TEST(DockingContact, TimeLimitEndsAnEpisodeWithoutContact) {
+  const Judged r = CoastFromRestUntilTheTimeLimit(Eigen::Vector3d(0.0, -50.0, 0.0));
   EXPECT_EQ(r.metrics.outcome, DockingOutcome::kTimeLimit);
   EXPECT_FALSE(IsTerminal(r.metrics.outcome));
   EXPECT_EQ(r.metrics.steps, 20);
@@ -219,11 +224,7 @@ TEST(DockingContact, TimeLimitEndsAnEpisodeWithoutContact) {
 // Holding on V-bar 50 m behind, at rest (a CW equilibrium), until the time limit: every step
 // and the end are passively safe, a safe abort.
 TEST(OutcomeClass, TimeLimitAtAVBarHoldIsASafeAbort) {
-  DockingScenarioSpec spec;
-  spec.time_limit = 20.0;
-  TankerState start = Approach(spec, MeanMotion(), 0.0, 0.0, Eigen::Vector3d::Zero());
-  start.r_rsw = Eigen::Vector3d(0.0, -50.0, 0.0);
-  const Judged r = Coast(spec, start);
+  const Judged r = CoastFromRestUntilTheTimeLimit(Eigen::Vector3d(0.0, -50.0, 0.0));
   ASSERT_EQ(r.metrics.outcome, DockingOutcome::kTimeLimit);
   EXPECT_EQ(r.metrics.passive_safe_share, 1.0);
   EXPECT_TRUE(r.metrics.ended_passively_safe);
@@ -236,11 +237,7 @@ TEST(OutcomeClass, TimeLimitAtAVBarHoldIsASafeAbort) {
 // thirds of an orbit later.
 // Drifting like that when time runs out is unsafe, though no constraint was broken.
 TEST(OutcomeClass, TimeLimitWhileDriftingTowardTheTargetIsUnsafe) {
-  DockingScenarioSpec spec;
-  spec.time_limit = 20.0;
-  TankerState start = Approach(spec, MeanMotion(), 0.0, 0.0, Eigen::Vector3d::Zero());
-  start.r_rsw = Eigen::Vector3d(-1.0, -30.0, 0.0);
-  const Judged r = Coast(spec, start);
+  const Judged r = CoastFromRestUntilTheTimeLimit(Eigen::Vector3d(-1.0, -30.0, 0.0));
   ASSERT_EQ(r.metrics.outcome, DockingOutcome::kTimeLimit);
   EXPECT_FALSE(r.metrics.violated);
   EXPECT_EQ(r.metrics.passive_safe_share, 0.0);
