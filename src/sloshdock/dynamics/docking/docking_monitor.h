@@ -64,7 +64,7 @@ struct DockingEpisodeMetrics {
   bool ended_passively_safe = false;
 };
 
-// The honest outcome classes of docs/robustness.md, "Outcome classes and passive safety".
+// The outcome classes of docs/robustness.md, "Outcome classes and passive safety".
 enum class OutcomeClass {
   kDocked,     // success: DockingOutcome::kDocked
   kSafeAbort,  // not docked, no constraint violated, the end passively safe (today: the time limit)
