@@ -15,7 +15,7 @@ namespace {
 using DriftState = Eigen::Matrix<double, 6, 1>;  // [r (m); v (m/s)], RSW
 
 // The longest sampling step [s]; the bound of an interval shrinks with its length squared.
-constexpr double kLongestStep = 60.0;
+constexpr double kLongestStep = 120.0;
 
 // f = |r|^2 - radius^2 [m^2] and its rate f' = 2 r.v [m^2/s] at one state.
 struct Clearance {

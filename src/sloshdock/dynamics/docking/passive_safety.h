@@ -4,14 +4,14 @@
 // equilibrium, so a V-bar hold point outside the sphere is passively safe.
 //
 // Method. The drift is propagated by the closed-form CW state transition (CwStateTransition,
-// orbit/orbit.h) in equal steps of at most 60 s, and each step's interval is bounded from below
+// orbit/orbit.h) in equal steps of at most 120 s, and each step's interval is bounded from below
 // rigorously: with f(t) = |r|^2 - radius^2, its slope f' = 2 r.v known at both ends and a bound
 // M on |f''| over the interval, f lies above both end tangents minus M s^2 / 2, and the lower of
 // their upper envelope is the interval's bound. M follows from the CW equations alone: with
 // rho = |r| and sigma = |v|, |a| <= 3 n^2 rho + 2 n sigma, so w = n rho + sigma grows at most
 // as exp(3 n s); then sigma <= W = w(0) exp(3 n tau), rho <= rho(0) + tau W and
 // |f''| = 2 |v^2 + r.a| <= 2 (W^2 + rho (3 n^2 rho + 2 n W)). An interval whose bound is below
-// zero is halved, and its halves tested again, down to steps of 60 s / 2^24.
+// zero is halved, and its halves tested again, down to steps of 120 s / 2^24.
 //
 // The verdict is exact but for a band of kPassiveSafetyResolution about the radius: "not
 // clear" is returned only for a drift that was sampled inside the radius; "clear" only when
