@@ -40,6 +40,13 @@ OutcomeClass ClassifyOutcome(const DockingEpisodeMetrics& m) {
   return OutcomeClass::kUnsafe;
 }
 
+namespace {
+// Of `outside` steps outside the keep-out sphere, the share of the `safe` ones; NaN without any.
+double PassiveSafeShare(int safe, int outside) {
+  return outside > 0 ? static_cast<double>(safe) / outside : std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace
+
 DockingMonitor::DockingMonitor(const DockingScenarioSpec& scenario, double mean_motion,
                                double control_step, double time_limit)
     : scenario_(scenario),
@@ -104,8 +111,7 @@ DockingOutcome DockingMonitor::Update(const TankerState& state, const TankerStep
   if (outside_keep_out) {
     ++steps_outside_keep_out_;
     if (passively_safe) ++passively_safe_steps_;
-    metrics_.passive_safe_share =
-        static_cast<double>(passively_safe_steps_) / steps_outside_keep_out_;
+    metrics_.passive_safe_share = PassiveSafeShare(passively_safe_steps_, steps_outside_keep_out_);
   }
 
   // Errors, then the ends in order: contact, zone, keep-out, time limit.
@@ -251,10 +257,7 @@ void DockingMonitor::Load(StateReader* in) {
       passively_safe_steps_ > steps_outside_keep_out_ || steps_outside_keep_out_ > metrics_.steps) {
     in->Fail("bad passive safety counts");
   }
-  metrics_.passive_safe_share =
-      steps_outside_keep_out_ > 0
-          ? static_cast<double>(passively_safe_steps_) / steps_outside_keep_out_
-          : std::numeric_limits<double>::quiet_NaN();
+  metrics_.passive_safe_share = PassiveSafeShare(passively_safe_steps_, steps_outside_keep_out_);
   metrics_.ended_passively_safe = in->Value<bool>("ended passively safe");
 }
 
