@@ -19,7 +19,9 @@ std::string DockingEpisodeCsvHeader(bool timings) {
              "effort_over_floor,slosh_force_rms_N,slosh_torque_rms_N_m,"
              "peak_zone_violation_m,peak_keep_out_violation_m,peak_speed_violation_m_s,plans,"
              "qp_failures,mean_qp_iterations,") +
-         (timings ? "mean_qp_ms,max_slack,wall_time_s\n" : "max_slack\n");
+         (timings ? "mean_qp_ms,max_slack,wall_time_s," : "max_slack,") +
+         "outcome_class,fault_detected_s,isolated_thruster,isolation_mode,isolated_s,"
+         "passive_safe_share,fault_thruster,fault_mode,fault_onset_s,fault_first_firing_s\n";
 }
 
 void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv, bool timings) {
@@ -38,6 +40,12 @@ void AppendDockingEpisodeCsvRow(const DockingEpisodeRecord& r, std::string* csv,
   if (timings) row.Add(1e3 * r.planner.total_solve_time_s / solves);
   row.Add(r.planner.max_slack);
   if (timings) row.Add(r.result.wall_time_s);
+  row.Add(ToString(dynamics::ClassifyOutcome(m))).Add(r.fdir.detected_s).Add(r.fdir.thruster);
+  row.Add(fdir::ToString(r.fdir.mode)).Add(r.fdir.isolated_s).Add(m.passive_safe_share);
+  // The truth's fault (what the detection is measured against): -1 and none without one.
+  const tasks::TruthThrusterFault& t = r.truth_fault;
+  row.Add(t.thruster).Add(t.thruster < 0 ? "none" : t.stuck_on ? "stuck_on" : "failed_off");
+  row.Add(t.onset_s).Add(t.first_firing_s);
 }
 
 }  // namespace sloshdock::eval

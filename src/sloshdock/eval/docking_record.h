@@ -1,6 +1,6 @@
 // One flown docking episode as evaluation records it: the episode's outcome and metrics, the
-// planner's statistics and the fuel floor; and the record as one line of exact text (the state
-// file of an interrupted job).
+// planner's statistics, the fuel floor and what the thruster fault detector concluded; and the
+// record as one line of exact text (the state file of an interrupted job).
 #pragma once
 
 #include <limits>
@@ -27,7 +27,8 @@ struct DockingEpisodeRecord {
 };
 
 // One record as one line of exact text (hex floats), and back: the state file of an
-// interrupted evaluation. Parse returns false for a line that is not such a record.
+// interrupted evaluation. Parse returns false for a line that is not such a record, a line of
+// the shorter format before passive safety and fault detection were recorded included.
 std::string SerializeDockingEpisodeRecord(const DockingEpisodeRecord& record);
 bool ParseDockingEpisodeRecord(const std::string& line, DockingEpisodeRecord* record);
 
