@@ -43,18 +43,20 @@ ThrusterFaultDetector::ThrusterFaultDetector(const ThrusterFdirSpec& spec, const
   // plus the loads the prediction leaves out.
   const double force_noise = m * spec_.velocity_increment_noise / dt_;
   for (int j = 0; j < 3; ++j) {
-    weight_(j) = 1.0 / (force_noise * force_noise + spec_.force_disturbance * spec_.force_disturbance);
+    floor_variance_(j) = force_noise * force_noise + spec_.force_disturbance * spec_.force_disturbance;
     const double torque_noise = hub_inertia_(j, j) * spec_.rate_increment_noise_deg * kDegree / dt_;
-    weight_(3 + j) =
-        1.0 / (torque_noise * torque_noise + spec_.torque_disturbance * spec_.torque_disturbance);
+    floor_variance_(3 + j) = torque_noise * torque_noise + spec_.torque_disturbance * spec_.torque_disturbance;
   }
-  statistic_.fill(0.0);
+  Reset();
 }
 
 void ThrusterFaultDetector::Reset() {
   statistic_.fill(0.0);
   report_ = ThrusterFaultReport();
   residual_.setZero();
+  quiet_variance_ = floor_variance_;
+  quiet_steps_ = 0;
+  weight_ = floor_variance_.cwiseInverse();
 }
 
 void ThrusterFaultDetector::Update(const dynamics::TankerState& before, const dynamics::TankerState& after,
@@ -77,6 +79,14 @@ void ThrusterFaultDetector::Update(const dynamics::TankerState& before, const dy
   measured.head<3>() += w_mid.cross(w_mid.cross(hub_first_moment_));
   measured.tail<3>() += w_mid.cross(hub_inertia_ * w_mid);
   residual_ = measured - influence_ * on_time / dt_;
+  // A quiet step measures the residual's variance (before this step's test, so that the test
+  // weighs it with what came before).
+  if (on_time.sum() <= spec_.quiet_on_time) {
+    ++quiet_steps_;
+    const double rate = std::max(1.0 / static_cast<double>(quiet_steps_), 1.0 / spec_.noise_memory);
+    quiet_variance_ += rate * (residual_.cwiseAbs2() - quiet_variance_);
+    weight_ = floor_variance_.cwiseMax(quiet_variance_).cwiseInverse();
+  }
 
   for (int i = 0; i < 12; ++i) {
     const double t = std::clamp(on_time(i), 0.0, dt_);
@@ -121,6 +131,8 @@ std::string ThrusterFaultDetector::SaveState() const {
   out.Value(report_.mode);
   out.Value(report_.isolated_s);
   out.Matrix(residual_);
+  out.Matrix(quiet_variance_);
+  out.Value(quiet_steps_);
   return out.bytes();
 }
 
@@ -140,7 +152,13 @@ void ThrusterFaultDetector::LoadState(const std::string& bytes) {
   report.isolated_s = in.Value<double>("isolation time");
   Eigen::Matrix<double, 6, 1> residual;
   in.Matrix("residual", &residual);
+  Eigen::Matrix<double, 6, 1> quiet_variance;
+  in.Matrix("quiet-step variance", &quiet_variance);
+  const long quiet_steps = in.Value<long>("quiet steps");
   in.Finish();
+  if (!(quiet_variance.minCoeff() > 0.0) || !quiet_variance.allFinite() || quiet_steps < 0) {
+    in.Fail("a measured variance out of range");
+  }
   const bool mode_ok = report.mode == ThrusterFaultMode::kNone || report.mode == ThrusterFaultMode::kFailedOff ||
                        report.mode == ThrusterFaultMode::kStuckOn;
   if (!mode_ok || report.thruster < -1 || report.thruster > 11 || (report.isolated && !report.detected)) {
@@ -149,6 +167,9 @@ void ThrusterFaultDetector::LoadState(const std::string& bytes) {
   statistic_ = statistic;
   report_ = report;
   residual_ = residual;
+  quiet_variance_ = quiet_variance;
+  quiet_steps_ = quiet_steps;
+  weight_ = floor_variance_.cwiseMax(quiet_variance_).cwiseInverse();
 }
 
 }  // namespace sloshdock::fdir

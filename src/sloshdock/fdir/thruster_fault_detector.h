@@ -12,6 +12,8 @@
 // Gaussians of variance sigma_j^2 (ThrusterFdirSpec), each hypothesis keeps a CUSUM of its
 // log-likelihood ratio against "no fault",
 //   g_h <- max(0, g_h + s' W e - s' W s / 2),   W = diag(1 / sigma_j^2),
+// sigma_j^2 the larger of the settings' variance and the residual's variance measured on quiet
+// steps (almost nothing commanded, so no fault signature to speak of),
 // which grows by s' W s / 2 per step under h and falls under any other explanation. A fault is
 // detected when the largest g_h reaches the detection threshold, and isolated (thruster and
 // mode) once the largest leads the second largest by the isolation margin: the torque part
@@ -78,7 +80,10 @@ class ThrusterFaultDetector {
   Eigen::Matrix<double, 6, 6> hub_mass_;       // the hub's mass matrix [[m I, -[h]x], [[h]x, I]]
   Eigen::Matrix3d hub_inertia_;                // [kg m^2, body]
   Eigen::Vector3d hub_first_moment_;           // [kg m, body]
-  Eigen::Matrix<double, 6, 1> weight_;         // W = 1 / sigma_j^2 [1/N^2; 1/(N m)^2]
+  Eigen::Matrix<double, 6, 1> floor_variance_;  // sigma_j^2 of the settings [N^2; (N m)^2]
+  Eigen::Matrix<double, 6, 1> quiet_variance_;  // measured on quiet steps [N^2; (N m)^2]
+  long quiet_steps_ = 0;
+  Eigen::Matrix<double, 6, 1> weight_;         // W = 1 / max(floor, quiet) [1/N^2; 1/(N m)^2]
   double dt_ = 0.0;                            // control step [s]
   std::array<double, kHypotheses> statistic_{};
   ThrusterFaultReport report_;

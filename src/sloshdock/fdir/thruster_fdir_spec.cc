@@ -17,6 +17,8 @@ void VisitThrusterFdirFields(Fields& f, ThrusterFdirSpec& s) {
     f.Number("detection_threshold", &s.detection_threshold, Allowed::In(1.0, 1e6));
     f.Number("isolation_margin", &s.isolation_margin, Allowed::In(0.0, 1e6));
     f.Number("max_rate_deg_s", &s.max_rate_deg_s, Allowed::InLeftOpen(0.0, 360.0));
+    f.Number("quiet_on_time", &s.quiet_on_time, Allowed::In(0.0, 1.0));
+    f.Number("noise_memory", &s.noise_memory, Allowed::In(1.0, 1e6));
   });
 }
 

@@ -12,7 +12,10 @@ namespace sloshdock::fdir {
 struct ThrusterFdirSpec {
   bool enabled = true;
   // The noise of a measured velocity and body-rate increment over one control step, 1 sigma
-  // (twice the navigation noise, as both ends of the step carry their own draw).
+  // (about sqrt(2) times the navigation noise, as both ends of the step carry their own draw).
+  // With the disturbances below, the least residual variance the test assumes; on quiet steps
+  // (commanded on-times adding up to at most quiet_on_time) it measures the residual's variance
+  // and uses it where it is larger (a noisier navigation than these settings, a livelier liquid).
   double velocity_increment_noise = 2e-3;  // [m/s]
   double rate_increment_noise_deg = 0.02;  // [deg/s]
   // Loads the prediction leaves out (the liquid's force and torque on the hub, the small-angle
@@ -28,6 +31,12 @@ struct ThrusterFdirSpec {
   // under such a spin the liquid's lag and centrifugal loads on the hub reach several newtons,
   // beyond the disturbance above (random full-range commands spin the tanker to 10-20 deg/s).
   double max_rate_deg_s = 5.0;
+  // A quiet step commands at most this much on-time over all thrusters [s]: a failed-off
+  // thruster's signature on it is at most 0.5 N, so the residual it measures is noise and
+  // disturbance. Its variance is a running mean over the first quiet steps, then an average
+  // forgetting with the time constant noise_memory [steps].
+  double quiet_on_time = 0.05;
+  double noise_memory = 100.0;
 };
 
 // Reads the `fdir` section of `root` when present, then validates (InputError naming the field).
