@@ -339,12 +339,13 @@ class MpcControllerCore {
 // built-in configs/mpc_docking.yaml) or a shipped or given policy, flown at every fill for
 // seeds seed .. seed + episodes - 1 as the same job as the CLI's (eval/docking_job.h: worker
 // threads, the truth's faults of the file `faults`, the slosh table `slosh_table` for the
-// vehicle). Returns episodes.csv's text for these episodes: the method column, then dock's
+// vehicle, the fault detection `fdir` "on" or "off", "" = the config's). Returns episodes.csv's text for these episodes: the method column, then dock's
 // columns without the timings, as `sloshdock eval` writes them.
 std::string DockEpisodesCsv(const std::string& method_name, const std::string& config, const std::string& policy,
                             const std::string& task_config, const std::vector<double>& fills_given,
                             std::uint64_t seed, int episodes, const std::string& models_dir,
-                            const std::string& faults, const std::string& slosh_table, int threads) {
+                            const std::string& faults, const std::string& slosh_table, const std::string& fdir,
+                            int threads) {
   RequireInRange("episodes", episodes, 1, 1000000);
   RequireInRange("threads", threads, 1, 64);
   // A given policy file, else the method's shipped model (none for mpc), as `dock --method`.
@@ -359,6 +360,7 @@ std::string DockEpisodesCsv(const std::string& method_name, const std::string& c
   }
   if (!slosh_table.empty()) method->SetSloshTable(eval::ResolveSloshTableOption("slosh_table", slosh_table));
   if (!faults.empty()) method->SetFaults(eval::LoadFaultsOption("faults", faults));
+  eval::ApplyFdirOption("fdir", fdir, &*method);
   std::vector<double> fills = fills_given;
   if (fills.empty()) fills.push_back(method->default_fill());
   for (double fill : fills) RequireInOpenRange("fill", fill, 0.0, 1.0);
@@ -450,14 +452,15 @@ PYBIND11_MODULE(_sloshdock, m) {
       "dock_csv",
       [](const std::string& method, const std::string& config, const std::string& policy,
          const std::string& task_config, const std::vector<double>& fills, std::uint64_t seed, int episodes,
-         const std::string& models_dir, const std::string& faults, const std::string& slosh_table, int threads) {
+         const std::string& models_dir, const std::string& faults, const std::string& slosh_table,
+         const std::string& fdir, int threads) {
         py::gil_scoped_release release;
         return DockEpisodesCsv(method, config, policy, task_config, fills, seed, episodes, models_dir, faults,
-                               slosh_table, threads);
+                               slosh_table, fdir, threads);
       },
       py::arg("method"), py::arg("config"), py::arg("policy"), py::arg("task_config"), py::arg("fills"),
       py::arg("seed"), py::arg("episodes"), py::arg("models_dir"), py::arg("faults"), py::arg("slosh_table"),
-      py::arg("threads"));
+      py::arg("fdir"), py::arg("threads"));
 
   m.def(
       "simulate",
@@ -476,7 +479,7 @@ PYBIND11_MODULE(_sloshdock, m) {
       "run_evaluation",
       [](const std::string& task, const std::string& methods, int runs, const std::string& fills,
          std::uint64_t seed, int threads, const std::string& models_dir, const std::string& out_dir,
-         const std::string& slosh_table, const std::string& faults) {
+         const std::string& slosh_table, const std::string& faults, const std::string& fdir) {
         eval::EvalOptions options;
         options.task = task;
         options.methods = methods;
@@ -489,9 +492,10 @@ PYBIND11_MODULE(_sloshdock, m) {
         options.quiet = true;
         options.slosh_table = slosh_table;
         options.faults = faults;
+        options.fdir = fdir;
         py::gil_scoped_release release;
         return eval::RunEvaluation(options);
       },
       py::arg("task"), py::arg("methods"), py::arg("runs"), py::arg("fills"), py::arg("seed"), py::arg("threads"),
-      py::arg("models_dir"), py::arg("out_dir"), py::arg("slosh_table"), py::arg("faults"));
+      py::arg("models_dir"), py::arg("out_dir"), py::arg("slosh_table"), py::arg("faults"), py::arg("fdir"));
 }

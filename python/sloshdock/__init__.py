@@ -324,14 +324,16 @@ def simulate(config, with_summary=False):
 
 
 def dock(method="mpc", fill=None, seed=1, episodes=1, config=None, policy=None, task_config=None,
-         models_dir=None, faults=None, slosh_table=None, threads=1):
+         models_dir=None, faults=None, slosh_table=None, threads=1, fdir=None):
     """Docking episodes as `sloshdock dock --method METHOD` flies them (the same job): `method`
     is mpc (the MPC-only controller with `config`, default the built-in configs/mpc_docking.yaml)
     or a shipped model (models/docking/METHOD/policy.pt, or under models_dir); `policy` flies a
     given policy.pt instead. One episode per fill (a number or a list; default the config's) and
     seed seed .. seed + episodes - 1. `faults` is a YAML file whose faults section the truth flies
     (`--faults`), `slosh_table` an equivalent-pendulum table CSV or builtin: keyword for the
-    vehicle (`--slosh-table`), `threads` the worker threads (the results do not depend on it).
+    vehicle (`--slosh-table`), `threads` the worker threads (the results do not depend on it),
+    `fdir` True or False the thruster fault detection and isolation (`--fdir on|off`; None: the
+    config's, on).
     Returns episodes.csv's columns for these episodes (the rows `sloshdock eval` writes), as a
     dict of numpy arrays."""
     if fill is None:
@@ -342,14 +344,24 @@ def dock(method="mpc", fill=None, seed=1, episodes=1, config=None, policy=None, 
                           "" if task_config is None else os.fspath(task_config), fills, int(seed), int(episodes),
                           "" if models_dir is None else os.fspath(models_dir),
                           "" if faults is None else os.fspath(faults),
-                          "" if slosh_table is None else os.fspath(slosh_table), int(threads))
+                          "" if slosh_table is None else os.fspath(slosh_table), _fdir_word(fdir), int(threads))
     return _read_csv_columns(text)
 
 
+def _fdir_word(fdir):
+    """`fdir` (None, True, False) as the CLI's --fdir word ("", "on", "off")."""
+    if fdir is None:
+        return ""
+    if not isinstance(fdir, bool):
+        raise InputError(f"fdir = {fdir!r} is not allowed: allowed True, False or None")
+    return "on" if fdir else "off"
+
+
 def evaluate(task="docking", methods=None, runs=1000, fills=None, seed=5000, threads=2, models_dir=None,
-             out_dir=None, slosh_table=None, faults=None):
+             out_dir=None, slosh_table=None, faults=None, fdir=None):
     """The Monte Carlo of `sloshdock eval` (the same library code): every method on the same
-    episodes (docking: `slosh_table` and `faults` as `--slosh-table` and `--faults`). Returns (episodes, summary): episodes.csv as a dict of numpy arrays, summary.json
+    episodes (docking: `slosh_table`, `faults` and `fdir` as `--slosh-table`, `--faults` and
+    `--fdir`; fdir True, False or None). Returns (episodes, summary): episodes.csv as a dict of numpy arrays, summary.json
     as a dict. With out_dir the files (episodes.csv, summary.json, table.md, timing.json,
     histories/) are kept there; otherwise in a temporary folder that is removed."""
     if isinstance(methods, (list, tuple)):
@@ -363,7 +375,7 @@ def evaluate(task="docking", methods=None, runs=1000, fills=None, seed=5000, thr
         _core.run_evaluation(task, methods or "", int(runs), fills or "", int(seed), int(threads),
                              "" if models_dir is None else os.fspath(models_dir), folder,
                              "" if slosh_table is None else os.fspath(slosh_table),
-                             "" if faults is None else os.fspath(faults))
+                             "" if faults is None else os.fspath(faults), _fdir_word(fdir))
         with open(os.path.join(folder, "episodes.csv")) as f:
             episodes = _read_csv_columns(f.read())
         with open(os.path.join(folder, "summary.json")) as f:

@@ -73,6 +73,25 @@ def test_dock_with_faults_and_slosh_table_equals_cli_dock_rows(cli, tmp_path, fa
     assert nominal["control_effort_N_s"].tolist() != columns["control_effort_N_s"].tolist()
 
 
+def test_dock_fdir_switch_reaches_the_episode(cli, tmp_path):
+    """fdir=False is `--fdir off`: the failed thruster stays unnoticed; by default it is isolated,
+    as the CLI isolates it."""
+    faults_file = os.path.join(SOURCE_DIR, "configs", "faults", "robustness", "failed_plus_s.yaml")
+    on = sloshdock.dock(method="mpc", fill=0.5, seed=3, episodes=1, faults=faults_file)
+    off = sloshdock.dock(method="mpc", fill=0.5, seed=3, episodes=1, faults=faults_file, fdir=False)
+    assert on["isolated_thruster"].tolist() == [0]
+    assert off["isolated_thruster"].tolist() == [-1]
+    out = tmp_path / "cli_dock"
+    cli("dock", "--method", "mpc", "--fill", "0.5", "--seed", "3", "--episodes", "1", "--faults", faults_file,
+        "--fdir", "off", "--out", str(out))
+    row = read_csv_rows(out / "episodes.csv")[0]
+    del row["mean_qp_ms"], row["wall_time_s"]
+    row["method"] = "mpc"
+    assert_row_equal(off, 0, row)
+    with pytest.raises(sloshdock.InputError, match="fdir"):
+        sloshdock.dock(method="mpc", fill=0.5, episodes=1, fdir="off")
+
+
 def test_evaluate_equals_cli_eval(cli_mpc_eval, tmp_path):
     episodes, summary = sloshdock.evaluate(methods=["mpc"], runs=2, fills=[0.3, 0.7], seed=41, threads=2,
                                            out_dir=tmp_path / "py_eval")
