@@ -119,14 +119,14 @@ def isolated_thruster(r):
 
 
 def detection_lines(work):
-    lines = ["| fault | episodes | latent | detected | detection delay (s) median / 90 % / max | isolated | "
+    lines = ["| fault | episodes | latent | missed | detected | detection delay (s) median / 90 % / max | isolated | "
              "isolation delay (s) median / 90 % / max | correct isolation | detected before the onset |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|"]
     per_thruster = ["| fault | " + " | ".join(str(i) for i in range(12)) + " |", "|---|" + "---|" * 12]
     summary = {}
     for kind, title, stuck in FAULT_KINDS:
         rows = fault_rows(work, kind)
-        latent = detected = isolated = correct = early = 0
+        latent = missed = detected = isolated = correct = early = 0
         detection, isolation = [], []
         correct_by_thruster = [[0, 0] for _ in range(12)]
         for r in rows:
@@ -140,6 +140,7 @@ def detection_lines(work):
                 latent += 1
                 continue
             if math.isnan(detected_s):
+                missed += 1
                 continue
             detected += 1
             detection.append(detected_s - shown)
@@ -152,7 +153,7 @@ def detection_lines(work):
                 correct_by_thruster[r["_thruster"]][0] += right
             correct_by_thruster[r["_thruster"]][1] += 1
         summary[kind] = (detection, correct, detected)
-        lines.append(f"| {title} | {len(rows)} | {latent} | {detected} | {spread(detection)} | {isolated} | "
+        lines.append(f"| {title} | {len(rows)} | {latent} | {missed} | {detected} | {spread(detection)} | {isolated} | "
                      f"{spread(isolation)} | {correct} of {detected} ({percent(correct, detected)}) | {early} |")
         per_thruster.append(f"| {title} | " + " | ".join(f"{c}/{n}" for c, n in correct_by_thruster) + " |")
     return lines, per_thruster, summary
@@ -229,7 +230,8 @@ def main():
         f"Each of the 12 thrusters, {a.episodes} episodes per fill at 10/50/90 % for MPC-only and the residual "
         "SAC-MPC (both pooled here). A failed-off thruster's delays count from its first commanded firing of at "
         "least 0.1 s after the failure; a fault never so commanded stays latent (nothing to see) and is "
-        "counted apart. A stuck-on thruster's delays count from its onset. Correct isolation: the failed "
+        "counted apart; missed: commanded so, but not detected by the episode's end. A stuck-on thruster's "
+        "delays count from its onset. Correct isolation: the failed "
         "thruster and its mode, of the detected faults.",
         "",
         *detection,
