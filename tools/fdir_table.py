@@ -11,16 +11,10 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from docking_methods import METHOD_NAMES  # noqa: E402
+from outcome_classes import OUTCOME_CLASSES  # noqa: E402
 from run_provenance import made_at  # noqa: E402
 
-METHOD_NAMES = {
-    "mpc": "MPC-only",
-    "ppo": "PPO",
-    "sac": "SAC",
-    "ppo_mpc": "PPO-MPC",
-    "sac_mpc": "SAC-MPC",
-    "residual_sac_mpc": "residual SAC-MPC",
-}
 FALSE_ALARM_CASES = [
     ("nominal", "nominal, fills 10-90 %"),
     ("navigation_noise", "navigation noise and bias"),
@@ -171,7 +165,7 @@ def success_lines(work):
             cells = []
             for m in ("mpc", "residual_sac_mpc"):
                 mine = [r for r in rows if r["method"] == m]
-                counts = [sum(1 for r in mine if r["outcome_class"] == c) for c in ("docked", "safe_abort", "unsafe")]
+                counts = [sum(1 for r in mine if r["outcome_class"] == c) for c in OUTCOME_CLASSES]
                 for k in range(3):
                     totals[m][k] += counts[k]
                 totals[m][3] += len(mine)

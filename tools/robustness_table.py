@@ -9,6 +9,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from docking_methods import METHOD_NAMES  # noqa: E402
 from outcome_classes import classes_text, faults_text  # noqa: E402
 from run_provenance import made_at  # noqa: E402
 
@@ -27,14 +28,6 @@ CASES = [
     ("sp106_slosh", "SP-106 slosh as truth (trained on CFD)"),
     ("fills_outside", "fills 5 % and 95 % (outside training)"),
 ]
-METHOD_NAMES = {
-    "mpc": "MPC-only",
-    "ppo": "PPO",
-    "sac": "SAC",
-    "ppo_mpc": "PPO-MPC",
-    "sac_mpc": "SAC-MPC",
-    "residual_sac_mpc": "residual SAC-MPC",
-}
 
 
 def load(path):

@@ -12,7 +12,6 @@ namespace {
 
 // The detection's settings for `model`: off without thrusters (ideal actuation).
 fdir::ThrusterFdirSpec FdirFor(const dynamics::TankerModel& model, fdir::ThrusterFdirSpec spec) {
-  fdir::ValidateThrusterFdirSpec(spec);
   if (model.spec.actuation != dynamics::ActuationKind::kThrusters) spec.enabled = false;
   return spec;
 }
@@ -20,6 +19,23 @@ fdir::ThrusterFdirSpec FdirFor(const dynamics::TankerModel& model, fdir::Thruste
 
 bool HasFailedOrStuckThruster(const dynamics::FaultsSpec& faults) {
   return !faults.thrusters.failed_off.empty() || !faults.thrusters.stuck_on.empty();
+}
+
+// The truth's first failed-off (else stuck-on) thruster and its onset in the episode's compiled
+// fault times; not yet shown unless stuck on (none without such a fault).
+TruthThrusterFault TruthFaultAtOnset(const dynamics::FaultsSpec& faults, const dynamics::TankerModel& truth) {
+  TruthThrusterFault fault;
+  if (!HasFailedOrStuckThruster(faults)) return fault;
+  const dynamics::ThrusterFaultModel& compiled = truth.thruster_faults;
+  fault.stuck_on = faults.thrusters.failed_off.empty();
+  if (fault.stuck_on) {
+    fault.thruster = compiled.stuck_on.front().thruster;
+    fault.onset_s = fault.first_firing_s = compiled.stuck_on.front().start;
+  } else {
+    fault.thruster = faults.thrusters.failed_off.front().thruster;
+    fault.onset_s = compiled.failed_from[fault.thruster];
+  }
+  return fault;
 }
 
 }  // namespace
@@ -56,19 +72,7 @@ void DockingEpisode::Reset(const dynamics::TankerState& start, std::uint64_t epi
   detector_.Reset();
   valves_ = dynamics::ThrusterValves();
   excluded_ = 0;
-  truth_fault_ = TruthThrusterFault();
-  const dynamics::ThrusterFaultSpec& thrusters = faults_.thrusters;
-  if (HasFailedOrStuckThruster(faults_)) {
-    const dynamics::ThrusterFaultModel& compiled = truth_model_->thruster_faults;
-    truth_fault_.stuck_on = thrusters.failed_off.empty();
-    if (truth_fault_.stuck_on) {
-      truth_fault_.thruster = compiled.stuck_on.front().thruster;
-      truth_fault_.onset_s = truth_fault_.first_firing_s = compiled.stuck_on.front().start;
-    } else {
-      truth_fault_.thruster = thrusters.failed_off.front().thruster;
-      truth_fault_.onset_s = compiled.failed_from[truth_fault_.thruster];
-    }
-  }
+  truth_fault_ = TruthFaultAtOnset(faults_, truth_model());
   start_ = start;
   state_ = start;
   measured_ = navigation_.Measure(state_);
@@ -190,9 +194,6 @@ void DockingEpisode::SaveFdir(StateWriter* out) const {
       out->Value(stuck.start);
       out->Value(stuck.end);
     }
-    out->Value(truth_fault_.thruster);
-    out->Value(truth_fault_.stuck_on);
-    out->Value(truth_fault_.onset_s);
     out->Value(truth_fault_.first_firing_s);
   }
   if (!detector_.enabled()) return;
@@ -211,11 +212,8 @@ void DockingEpisode::LoadFdir(StateReader* in) {
       stuck.start = in->Value<double>("stuck-on start");
       stuck.end = in->Value<double>("stuck-on end");
     }
-    truth_fault_.thruster = in->Value<int>("faulty thruster");
-    truth_fault_.stuck_on = in->Value<bool>("faulty thruster's mode");
-    truth_fault_.onset_s = in->Value<double>("fault onset");
+    truth_fault_ = TruthFaultAtOnset(faults_, truth_model());
     truth_fault_.first_firing_s = in->Value<double>("fault's first firing");
-    if (truth_fault_.thruster < -1 || truth_fault_.thruster > 11) in->Fail("faulty thruster out of range");
   }
   if (!detector_.enabled()) return;
   try {

@@ -35,29 +35,16 @@ constexpr int kTankerTorqueIndex[3] = {5, 3, 4};
 constexpr DiamondGroup kPlanarGroupE1 = {6, 7, 2, 3};
 constexpr DiamondGroup kPlanarGroupE2 = {0, 1, 4, 5};
 
-// Fuel-optimal on-fractions of one diamond group for normalised (f, m): the two thrusters that
-// bound the quadrant of (f, m) fire |a| and |b|. Any fractions u give (f, m) = (u_pa - u_ma)
-// (1, 1) + (u_pb - u_mb) (-1, 1), so sum u >= |a| + |b| = max(|f|, |m|), reached here.
+// Fuel-optimal on-fractions of one diamond group for normalised (f, m), the thrusters of
+// `excluded` (bit i: thruster i) left out. Any fractions u give (f, m) = a (1, 1) + b (-1, 1)
+// with a = u_pa - u_ma and b = u_pb - u_mb; the healthy thrusters bound a and b to a box (|a|,
+// |b| <= 1 with all four), and as (f, m) is sqrt(2) times a rotation of (a, b) the closest
+// reachable pair in the Euclidean norm has a and b clamped into it. The thruster bounding each
+// sign fires |a| and |b|: sum u >= |a| + |b| (= max(|f|, |m|) inside the set), the least fuel.
+// Returns false when a clamp cut the command; then (*f, *m) become the pair aimed at.
 template <int kThrusters>
-void DiamondFractions(const DiamondGroup& group, double f, double m,
-                      Eigen::Matrix<double, kThrusters, 1>* fraction) {
-  const double a = std::clamp(0.5 * (f + m), -1.0, 1.0);
-  const double b = std::clamp(0.5 * (m - f), -1.0, 1.0);
-  (*fraction)(group.plus_a) = std::max(a, 0.0);
-  (*fraction)(group.minus_a) = std::max(-a, 0.0);
-  (*fraction)(group.plus_b) = std::max(b, 0.0);
-  (*fraction)(group.minus_b) = std::max(-b, 0.0);
-}
-
-// The healthy on-fractions of one diamond group for normalised (f, m), `excluded` leaving
-// thrusters out: a = u_pa - u_ma and b = u_pb - u_mb range over a box whose sides the healthy
-// thrusters set, and (f, m) = a (1, 1) + b (-1, 1) is sqrt(2) times a rotation of (a, b), so the
-// closest reachable (f, m) in the Euclidean norm has a and b clamped into their ranges; the
-// thruster bounding each sign fires |a| and |b|, the least fuel for them. Returns false when a
-// clamp cut the command; then (*f, *m) become the reachable pair aimed at.
-template <int kThrusters>
-bool HealthyDiamondFractions(const DiamondGroup& group, std::uint16_t excluded, double* f, double* m,
-                             Eigen::Matrix<double, kThrusters, 1>* fraction) {
+bool DiamondFractions(const DiamondGroup& group, double* f, double* m, Eigen::Matrix<double, kThrusters, 1>* fraction,
+                      std::uint16_t excluded = 0) {
   const auto healthy = [excluded](int thruster) { return (excluded >> thruster & 1U) != 0U ? 0.0 : 1.0; };
   const double a_wanted = 0.5 * (*f + *m);
   const double b_wanted = 0.5 * (*m - *f);
@@ -118,9 +105,9 @@ void FuelOptimalFractions(const TankerThrusterLayout& layout,
                           TankerThrusterLayout::OnTimes* fraction) {
   const double thrust = layout.spec.max_thrust;
   for (int group = 0; group < 3; ++group) {
-    const double f = wrench(group) / thrust;
-    const double m = wrench(kTankerTorqueIndex[group]) / (layout.spec.arm * thrust);
-    DiamondFractions<12>(kTankerGroups[group], f, m, fraction);
+    double f = wrench(group) / thrust;
+    double m = wrench(kTankerTorqueIndex[group]) / (layout.spec.arm * thrust);
+    DiamondFractions<12>(kTankerGroups[group], &f, &m, fraction);
   }
 }
 
@@ -147,8 +134,9 @@ void FuelOptimalFractions(const PlanarThrusterLayout& layout,
 
   const double proportional = abs1 + abs2 > 0.0 ? n.m * abs1 / (abs1 + abs2) : 0.5 * n.m;
   const double split = std::clamp(proportional, lo, hi);
-  DiamondFractions<8>(kPlanarGroupE1, n.f1, split, fraction);
-  DiamondFractions<8>(kPlanarGroupE2, n.f2, n.m - split, fraction);
+  double f1 = n.f1, m1 = split, f2 = n.f2, m2 = n.m - split;
+  DiamondFractions<8>(kPlanarGroupE1, &f1, &m1, fraction);
+  DiamondFractions<8>(kPlanarGroupE2, &f2, &m2, fraction);
 }
 
 // Rounds an on-time in (0, t_min) to 0 or t_min, whichever is nearer; true if it changed.
@@ -202,16 +190,35 @@ bool ApplyMinimumImpulseBit(const ThrusterLayout<kDim, kThrusters>& layout, doub
   return quantised;
 }
 
+template <int kDim, int kThrusters>
+void CheckAllocationInput(const ThrusterLayout<kDim, kThrusters>& layout,
+                          const typename ThrusterLayout<kDim, kThrusters>::Wrench& commanded, double dt,
+                          const PwmCommand<kDim, kThrusters>* out) {
+  SLOSHDOCK_ASSERT(out != nullptr, "the allocation needs an output");
+  SLOSHDOCK_ASSERT(std::isfinite(dt) && dt > 0.0, "control step dt must be > 0");
+  SLOSHDOCK_ASSERT(layout.spec.min_on_time <= dt, "min_on_time must not exceed the control step");
+  SLOSHDOCK_ASSERT(commanded.allFinite(), "non-finite wrench command");
+}
+
+// On-fractions in [0, 1] to on-times [s] within the step, the minimum impulse bit (sparing the
+// `excluded` thrusters), then the wrench and the impulse the on-times really deliver.
+template <int kDim, int kThrusters>
+void FireFractions(const ThrusterLayout<kDim, kThrusters>& layout,
+                   const typename ThrusterLayout<kDim, kThrusters>::OnTimes& fraction, double dt,
+                   std::uint16_t excluded, PwmCommand<kDim, kThrusters>* out) {
+  out->on_time = (dt * fraction).cwiseMax(0.0).cwiseMin(dt);
+  out->quantised = ApplyMinimumImpulseBit(layout, dt, &out->on_time, excluded);
+  out->realised = layout.influence * out->on_time / dt;
+  out->impulse = layout.spec.max_thrust * out->on_time.sum();
+}
+
 }  // namespace
 
 template <int kDim, int kThrusters>
 void AllocatePwm(const ThrusterLayout<kDim, kThrusters>& layout,
                  const typename ThrusterLayout<kDim, kThrusters>::Wrench& commanded, double dt,
                  PwmCommand<kDim, kThrusters>* out) {
-  SLOSHDOCK_ASSERT(out != nullptr, "AllocatePwm needs an output");
-  SLOSHDOCK_ASSERT(std::isfinite(dt) && dt > 0.0, "control step dt must be > 0");
-  SLOSHDOCK_ASSERT(layout.spec.min_on_time <= dt, "min_on_time must not exceed the control step");
-  SLOSHDOCK_ASSERT(commanded.allFinite(), "non-finite wrench command");
+  CheckAllocationInput(layout, commanded, dt, out);
   out->commanded = commanded;
 
   // Saturation: scale the whole wrench back to the boundary of the set along its ray.
@@ -219,16 +226,11 @@ void AllocatePwm(const ThrusterLayout<kDim, kThrusters>& layout,
   out->saturated = usage > 1.0 + kSaturationTolerance;
   const double scale = out->saturated ? 1.0 / usage : 1.0;
 
-  // Fuel-optimal on-fractions in [0, 1], then on-times [s] within the step.
+  // Fuel-optimal on-fractions in [0, 1].
   typename ThrusterLayout<kDim, kThrusters>::OnTimes fraction;
   FuelOptimalFractions(layout, (scale * commanded).eval(), &fraction);
-  out->on_time = (dt * fraction).cwiseMax(0.0).cwiseMin(dt);
-
-  // Minimum impulse bit, then the wrench the on-times really deliver.
   out->unachieved = (1.0 - scale) * commanded;
-  out->quantised = ApplyMinimumImpulseBit(layout, dt, &out->on_time);
-  out->realised = layout.influence * out->on_time / dt;
-  out->impulse = layout.spec.max_thrust * out->on_time.sum();
+  FireFractions(layout, fraction, dt, 0, out);
 }
 
 void AllocateTankerPwm(const TankerThrusterLayout& layout, std::uint16_t excluded,
@@ -237,10 +239,7 @@ void AllocateTankerPwm(const TankerThrusterLayout& layout, std::uint16_t exclude
     AllocatePwm(layout, commanded, dt, out);
     return;
   }
-  SLOSHDOCK_ASSERT(out != nullptr, "AllocateTankerPwm needs an output");
-  SLOSHDOCK_ASSERT(std::isfinite(dt) && dt > 0.0, "control step dt must be > 0");
-  SLOSHDOCK_ASSERT(layout.spec.min_on_time <= dt, "min_on_time must not exceed the control step");
-  SLOSHDOCK_ASSERT(commanded.allFinite(), "non-finite wrench command");
+  CheckAllocationInput(layout, commanded, dt, out);
   out->commanded = commanded;
   const double thrust = layout.spec.max_thrust;
   const double torque_unit = layout.spec.arm * thrust;
@@ -251,15 +250,12 @@ void AllocateTankerPwm(const TankerThrusterLayout& layout, std::uint16_t exclude
     const int torque = kTankerTorqueIndex[group];
     double f = commanded(group) / thrust;
     double m = commanded(torque) / torque_unit;
-    if (HealthyDiamondFractions<12>(kTankerGroups[group], excluded, &f, &m, &fraction)) continue;
+    if (DiamondFractions<12>(kTankerGroups[group], &f, &m, &fraction, excluded)) continue;
     out->saturated = true;
     out->unachieved(group) = commanded(group) - f * thrust;
     out->unachieved(torque) = commanded(torque) - m * torque_unit;
   }
-  out->on_time = (dt * fraction).cwiseMax(0.0).cwiseMin(dt);
-  out->quantised = ApplyMinimumImpulseBit(layout, dt, &out->on_time, excluded);
-  out->realised = layout.influence * out->on_time / dt;
-  out->impulse = thrust * out->on_time.sum();
+  FireFractions(layout, fraction, dt, excluded, out);
 }
 
 template <int kDim, int kThrusters>
